@@ -1,0 +1,437 @@
+//! Integer class keys for paths (N = 2): exact signed crossing counts with spanning chains.
+//!
+//! For each component S build a chain C with ∂C = S: the cone from an apex o over S,
+//! C = Σ_σ [o, σ] (D ≥ 3; o near the centroid of S, moved off every degenerate position), or
+//! for D = 2 the ray from the point to infinity along a fixed generic direction (apex at
+//! infinity). Away from C, ψ_S = dΦ with Φ(x) = Ω_C(x)/A_{D−1} the normalised solid angle of C
+//! seen from x, and Φ jumps by exactly 1 across C. Hence for a path γ from p to q avoiding S
+//!
+//! `χ_S(γ) = Φ(q) − Φ(p) + Σ (signed crossings of γ's edges with C)`,
+//!
+//! so two paths with the same ends are in the same χ-class iff their crossing vectors agree:
+//! an integer comparison, no rounding, no threshold.
+//!
+//! Crossings are decided by exact orientation predicates ([`crate::predicates`]). The apex is
+//! perturbed symbolically (o + Σ ε^k e_k), which resolves every coincidence that involves
+//! it: an edge through a face shared by two cone simplices, or a vertex on a cone simplex's
+//! hyperplane. The coincidences that remain either mean the edge meets S itself (reported as
+//! [`ChiError::TouchesSingularity`]) or provably are not crossings. A point that lies exactly
+//! in the affine hull of a singularity simplex is counted on the positive side of every cone
+//! simplex over it; the rule is a function of the point alone, so counts stay additive along
+//! paths. Edges are also tested against S with a distance tolerance, like [`crate::invariant`].
+
+use crate::bvh::{Aabb, Bvh};
+use crate::distance::simplex_distance;
+use crate::error::ChiError;
+use crate::predicates::{Hyperplane, det_sign, perturbed_sign};
+use crate::quadrature::{Estimate, QuadratureOptions};
+use crate::simplex::{Point, bounding_box};
+use crate::singularity::Singularity;
+use crate::solid_angle::{simplex_solid_angle, sphere_area};
+
+/// A non-zero signed crossing count of one edge with one component's spanning chain.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Crossing {
+    /// The component index.
+    pub component: usize,
+    /// The signed number of crossings (usually ±1).
+    pub delta: i32,
+}
+
+/// Options for [`ClassKeys::new`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KeyOptions {
+    /// Absolute distance below which an edge counts as touching S (an error).
+    pub touch_tolerance: f64,
+    /// Quadrature settings for the potential Φ in D ≥ 4.
+    pub quadrature: QuadratureOptions,
+}
+
+impl Default for KeyOptions {
+    fn default() -> Self {
+        Self { touch_tolerance: 1e-9, quadrature: QuadratureOptions { abs_tol: 1e-12, rel_tol: 1e-12, max_regions: 20_000 } }
+    }
+}
+
+#[derive(Debug, Clone)]
+struct ConeSimplex<const D: usize> {
+    component: usize,
+    singularity_simplex: usize,
+    weight: i32,
+    /// Homogeneous rows, apex first: D × (D + 1).
+    rows: Vec<f64>,
+    plane: Hyperplane<D>,
+    sigma: Vec<Point<D>>,
+    sigma_box: Aabb<D>,
+}
+
+/// The spanning chains of a set of (D − 2)-dimensional singularity components, ready to count
+/// crossings of path edges and to evaluate χ of paths.
+///
+/// ```
+/// use chi_core::prelude::*;
+/// use std::f64::consts::TAU;
+/// let ring: Vec<Point<3>> = (0..48)
+///     .map(|i| { let t = f64::from(i) / 48.0 * TAU; Point::<3>::new(t.cos(), t.sin(), 0.0) })
+///     .collect();
+/// let keys = ClassKeys::new(&[Singularity::closed_polyline(&ring).unwrap()], Default::default()).unwrap();
+/// // Up through the ring: one crossing; beside it: none.
+/// let up = keys.crossings(&Point::<3>::new(0.1, 0.2, -1.0), &Point::<3>::new(0.1, 0.2, 1.0)).unwrap();
+/// let beside = keys.crossings(&Point::<3>::new(3.0, 0.0, -1.0), &Point::<3>::new(3.0, 0.0, 1.0)).unwrap();
+/// assert_eq!(up[0].abs(), 1);
+/// assert_eq!(beside[0], 0);
+/// ```
+#[derive(Debug, Clone)]
+pub struct ClassKeys<const D: usize> {
+    cones: Vec<ConeSimplex<D>>,
+    bvh: Bvh<D>,
+    components: usize,
+    opts: KeyOptions,
+    /// Apex per component (finite, D ≥ 3) or the direction at infinity (D = 2).
+    apexes: Vec<Point<D>>,
+}
+
+/// A fixed generic direction: irrational-looking, no zero coordinate, unit length.
+fn generic_direction<const D: usize>(attempt: usize) -> Point<D> {
+    let seeds = [0.577_215_664_9, 0.318_309_886_2, 0.707_106_781_2, 0.693_147_180_6, 0.367_879_441_2, 0.434_294_481_9, 0.301_029_995_7, 0.236_067_977_5];
+    let v = Point::<D>::from_fn(|k, _| {
+        let s = seeds[(k + attempt) % seeds.len()];
+        (s * (k as f64 + 1.0) * (attempt as f64 * 0.731 + 1.0)).sin() + 0.1 * (k as f64 + 1.0)
+    });
+    v / v.norm()
+}
+
+fn to_array<const D: usize>(p: &Point<D>) -> [f64; D] {
+    std::array::from_fn(|k| p[k])
+}
+
+impl<const D: usize> ClassKeys<D> {
+    /// Builds spanning chains for `singularities` (each of simplex dimension D − 2).
+    ///
+    /// # Errors
+    /// [`ChiError::Unsupported`] for D < 2 or components of another dimension.
+    pub fn new(singularities: &[Singularity<D>], opts: KeyOptions) -> Result<Self, ChiError> {
+        if D < 2 {
+            return Err(ChiError::Unsupported("class keys need D ≥ 2".into()));
+        }
+        let mut cones = Vec::new();
+        let mut apexes = Vec::new();
+        for (ci, s) in singularities.iter().enumerate() {
+            if s.simplex_dim() != D - 2 {
+                return Err(ChiError::Unsupported(format!(
+                    "class keys are for paths (N = 2): singularity {ci} has simplex dimension {} but R^{D} needs {}",
+                    s.simplex_dim(),
+                    D - 2
+                )));
+            }
+            let (apex, built) = build_cone(ci, s)?;
+            apexes.push(apex);
+            cones.extend(built);
+        }
+        let boxes: Vec<Aabb<D>> = cones.iter().map(|c| cone_box(c)).collect();
+        Ok(Self { bvh: Bvh::new(&boxes), cones, components: singularities.len(), opts, apexes })
+    }
+
+    /// Number of components (the length of a class key).
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.components
+    }
+
+    /// True when there are no components.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.components == 0
+    }
+
+    /// The apex of each component's cone (for D = 2: the direction of its ray).
+    #[must_use]
+    pub fn apexes(&self) -> &[Point<D>] {
+        &self.apexes
+    }
+
+    /// Appends the non-zero crossing counts of the edge a → b to `out`, one entry per
+    /// component that it crosses (counts of one component summed).
+    ///
+    /// # Errors
+    /// [`ChiError::TouchesSingularity`] when the edge meets S or comes within the touch
+    /// tolerance (`chain_simplex` is 0: the caller knows which edge it asked about).
+    pub fn edge_crossings(&self, a: &Point<D>, b: &Point<D>, out: &mut Vec<Crossing>) -> Result<(), ChiError> {
+        let (aa, bb) = (to_array(a), to_array(b));
+        let t = self.opts.touch_tolerance;
+        let qbox: Aabb<D> = (std::array::from_fn(|k| aa[k].min(bb[k]) - t), std::array::from_fn(|k| aa[k].max(bb[k]) + t));
+        let mut err = None;
+        let first = out.len();
+        self.bvh.query(&qbox, |i| {
+            if err.is_some() {
+                return;
+            }
+            match self.cone_crossing(&self.cones[i], a, b, &aa, &bb, &qbox) {
+                Ok(0) => {}
+                Ok(delta) => {
+                    let c = self.cones[i].component;
+                    if let Some(e) = out[first..].iter_mut().find(|e| e.component == c) {
+                        e.delta += delta;
+                    } else {
+                        out.push(Crossing { component: c, delta });
+                    }
+                }
+                Err(e) => err = Some(e),
+            }
+        });
+        if let Some(e) = err {
+            out.truncate(first);
+            return Err(e);
+        }
+        let mut w = first;
+        for r in first..out.len() {
+            if out[r].delta != 0 {
+                out[w] = out[r];
+                w += 1;
+            }
+        }
+        out.truncate(w);
+        Ok(())
+    }
+
+    /// The dense crossing vector of the edge a → b (one entry per component).
+    ///
+    /// # Errors
+    /// As [`ClassKeys::edge_crossings`].
+    pub fn crossings(&self, a: &Point<D>, b: &Point<D>) -> Result<Vec<i32>, ChiError> {
+        let mut sparse = Vec::new();
+        self.edge_crossings(a, b, &mut sparse)?;
+        let mut dense = vec![0; self.components];
+        for c in sparse {
+            dense[c.component] += c.delta;
+        }
+        Ok(dense)
+    }
+
+    /// The class key of a polyline: its summed crossing vector.
+    ///
+    /// # Errors
+    /// [`ChiError::TouchesSingularity`] naming the first offending segment.
+    pub fn path_key(&self, points: &[Point<D>]) -> Result<Vec<i64>, ChiError> {
+        let mut key = vec![0i64; self.components];
+        let mut buf = Vec::new();
+        for (i, w) in points.windows(2).enumerate() {
+            buf.clear();
+            self.edge_crossings(&w[0], &w[1], &mut buf).map_err(|e| rename_edge(e, i))?;
+            for c in &buf {
+                key[c.component] += i64::from(c.delta);
+            }
+        }
+        Ok(key)
+    }
+
+    /// The potential Φ(x) = Ω_C(x)/A_{D−1} of every component at x (exact closed forms in
+    /// D = 2, 3; quadrature with an error estimate in D ≥ 4). On C itself the one-sided value
+    /// that agrees with the crossing convention is returned.
+    #[must_use]
+    pub fn potential(&self, x: &Point<D>) -> Vec<Estimate> {
+        let mut phi = vec![Estimate::default(); self.components];
+        let xa = to_array(x);
+        let area = sphere_area(D);
+        for c in &self.cones {
+            let side = c.plane.side(&xa);
+            let omega = if side == 0 {
+                Estimate { value: on_plane_limit(c, x) * area, error: 0.0 }
+            } else {
+                let w: Vec<Point<D>> = (0..D)
+                    .map(|r| {
+                        let row = &c.rows[r * (D + 1)..(r + 1) * (D + 1)];
+                        let p = Point::<D>::from_fn(|k, _| row[k]);
+                        if row[D] == 0.0 { p } else { p - x }
+                    })
+                    .collect();
+                simplex_solid_angle(&w, &self.opts.quadrature)
+            };
+            phi[c.component] += Estimate { value: omega.value / area, error: omega.error / area } * f64::from(c.weight);
+        }
+        phi
+    }
+
+    /// χ of the polyline through `points` by the keys: Φ(end) − Φ(start) + crossings.
+    ///
+    /// # Errors
+    /// As [`ClassKeys::path_key`].
+    pub fn path_chi(&self, points: &[Point<D>]) -> Result<Vec<Estimate>, ChiError> {
+        let key = self.path_key(points)?;
+        let (Some(p), Some(q)) = (points.first(), points.last()) else {
+            return Ok(vec![Estimate::default(); self.components]);
+        };
+        let (a, b) = (self.potential(p), self.potential(q));
+        Ok((0..self.components)
+            .map(|i| Estimate { value: b[i].value - a[i].value + key[i] as f64, error: a[i].error + b[i].error })
+            .collect())
+    }
+
+    fn cone_crossing(&self, c: &ConeSimplex<D>, a: &Point<D>, b: &Point<D>, aa: &[f64; D], bb: &[f64; D], qbox: &Aabb<D>) -> Result<i32, ChiError> {
+        // Distance to S itself when the edge comes near σ.
+        if (0..D).all(|k| c.sigma_box.0[k] <= qbox.1[k] && qbox.0[k] <= c.sigma_box.1[k]) {
+            let d = simplex_distance(&[*a, *b], &c.sigma);
+            if d <= self.opts.touch_tolerance {
+                return Err(ChiError::TouchesSingularity {
+                    chain_simplex: 0,
+                    component: c.component,
+                    singularity_simplex: c.singularity_simplex,
+                    distance: d,
+                    tolerance: self.opts.touch_tolerance,
+                });
+            }
+        }
+        let side = |x: &[f64; D]| match c.plane.side_perturbed(x, 0) {
+            0 => 1,
+            s => s,
+        };
+        let sa = side(aa);
+        if sa == side(bb) {
+            return Ok(0);
+        }
+        // Does the line a b pass through the interior of the cone simplex? (−1)^i g_i are the
+        // barycentric signs of the crossing point, g_i = det[A, B, T without row i].
+        let n = D + 1;
+        let mut m = vec![0.0; n * n];
+        let mut signs = 0i8;
+        let mut zero = false;
+        for i in 0..D {
+            m[..D].copy_from_slice(aa);
+            m[D] = 1.0;
+            m[n..n + D].copy_from_slice(bb);
+            m[n + D] = 1.0;
+            let mut r = 2;
+            for t in 0..D {
+                if t != i {
+                    m[r * n..(r + 1) * n].copy_from_slice(&c.rows[t * n..(t + 1) * n]);
+                    r += 1;
+                }
+            }
+            let mut g = det_sign(&m, n);
+            if g == 0 && i != 0 {
+                // The apex sits at row 2 whenever it is present.
+                g = perturbed_sign(&mut m, n, 2);
+            }
+            if g == 0 {
+                zero = true;
+                continue;
+            }
+            let s = if i % 2 == 0 { g } else { -g };
+            if signs == 0 {
+                signs = s;
+            } else if signs != s {
+                return Ok(0);
+            }
+        }
+        if zero {
+            // The crossing point lies on the boundary of the cone simplex away from the
+            // (perturbed) apex: on S itself.
+            return Err(ChiError::TouchesSingularity {
+                chain_simplex: 0,
+                component: c.component,
+                singularity_simplex: c.singularity_simplex,
+                distance: 0.0,
+                tolerance: self.opts.touch_tolerance,
+            });
+        }
+        Ok(i32::from(sa) * c.weight)
+    }
+}
+
+fn rename_edge(e: ChiError, edge: usize) -> ChiError {
+    match e {
+        ChiError::TouchesSingularity { component, singularity_simplex, distance, tolerance, .. } => {
+            ChiError::TouchesSingularity { chain_simplex: edge, component, singularity_simplex, distance, tolerance }
+        }
+        other => other,
+    }
+}
+
+/// Φ contribution (in units of the whole sphere) of a cone simplex whose hyperplane holds x:
+/// ±½ when x lies inside the simplex (the side given by the perturbation), 0 outside.
+fn on_plane_limit<const D: usize>(c: &ConeSimplex<D>, x: &Point<D>) -> f64 {
+    // Barycentric coordinates of x in the simplex, in floating point (a rare, reporting-only
+    // path: the integer key never depends on it).
+    let finite: Vec<(Point<D>, bool)> = (0..D)
+        .map(|r| {
+            let row = &c.rows[r * (D + 1)..(r + 1) * (D + 1)];
+            (Point::<D>::from_fn(|k, _| row[k]), row[D] != 0.0)
+        })
+        .collect();
+    let base = finite.iter().find(|(_, f)| *f).map_or_else(Point::<D>::zeros, |(p, _)| *p);
+    let cols: Vec<Point<D>> = finite.iter().filter(|(p, f)| !*f || *p != base).map(|(p, f)| if *f { p - base } else { *p }).collect();
+    let m = nalgebra::DMatrix::from_fn(D, cols.len(), |i, j| cols[j][i]);
+    let rhs = nalgebra::DVector::from_fn(D, |i, _| x[i] - base[i]);
+    let Ok(sol) = m.clone().svd(true, true).solve(&rhs, 1e-14) else { return 0.0 };
+    let finite_sum: f64 = finite.iter().filter(|(p, f)| *f && *p != base).zip(sol.iter()).map(|(_, v)| *v).sum();
+    let inside = sol.iter().all(|v| *v > 0.0) && finite_sum < 1.0;
+    if !inside {
+        return 0.0;
+    }
+    let s = c.plane.side_perturbed(&to_array(x), 0);
+    0.5 * f64::from(if s == 0 { 1 } else { s })
+}
+
+fn cone_box<const D: usize>(c: &ConeSimplex<D>) -> Aabb<D> {
+    let mut lo = [f64::INFINITY; D];
+    let mut hi = [f64::NEG_INFINITY; D];
+    for r in 0..D {
+        let row = &c.rows[r * (D + 1)..(r + 1) * (D + 1)];
+        for k in 0..D {
+            if row[D] == 0.0 {
+                // A direction: the box extends to infinity where it points.
+                if row[k] > 0.0 {
+                    hi[k] = f64::INFINITY;
+                } else if row[k] < 0.0 {
+                    lo[k] = f64::NEG_INFINITY;
+                }
+            } else {
+                lo[k] = lo[k].min(row[k]);
+                hi[k] = hi[k].max(row[k]);
+            }
+        }
+    }
+    (lo, hi)
+}
+
+/// The cone (or D = 2 ray) over one component, with a non-degenerate apex.
+fn build_cone<const D: usize>(ci: usize, s: &Singularity<D>) -> Result<(Point<D>, Vec<ConeSimplex<D>>), ChiError> {
+    let verts: Vec<Point<D>> = s.vertices().copied().collect();
+    let (lo, hi) = bounding_box(&verts);
+    let diam = (hi - lo).norm().max(f64::MIN_POSITIVE);
+    let centroid = verts.iter().fold(Point::<D>::zeros(), |acc, v| acc + v) / verts.len() as f64;
+    for attempt in 0..16 {
+        let dir = generic_direction::<D>(attempt);
+        let (apex, apex_row): (Point<D>, Vec<f64>) = if D == 2 {
+            (dir, dir.iter().copied().chain(std::iter::once(0.0)).collect())
+        } else {
+            let o = centroid + dir * (diam * 1e-3 * (attempt as f64 + 1.0));
+            (o, o.iter().copied().chain(std::iter::once(1.0)).collect())
+        };
+        let mut out = Vec::with_capacity(s.simplices().len());
+        let mut ok = true;
+        for (si, sigma) in s.simplices().iter().enumerate() {
+            let mut rows: Vec<Vec<f64>> = vec![apex_row.clone()];
+            rows.extend(sigma.vertices().iter().map(|v| v.iter().copied().chain(std::iter::once(1.0)).collect()));
+            let plane = Hyperplane::<D>::new(&rows);
+            if plane.is_degenerate() {
+                ok = false;
+                break;
+            }
+            let (slo, shi) = bounding_box(sigma.vertices());
+            out.push(ConeSimplex {
+                component: ci,
+                singularity_simplex: si,
+                weight: if s.sign() < 0.0 { -1 } else { 1 },
+                rows: rows.into_iter().flatten().collect(),
+                plane,
+                sigma: sigma.vertices().to_vec(),
+                sigma_box: (to_array(&slo), to_array(&shi)),
+            });
+        }
+        if ok {
+            return Ok((apex, out));
+        }
+    }
+    Err(ChiError::Unsupported(format!("could not place a non-degenerate cone apex for singularity {ci}")))
+}

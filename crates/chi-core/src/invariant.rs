@@ -1,0 +1,181 @@
+//! χ of candidate chains against singularity components (the paper's ψ_S integrated).
+//!
+//! For a chain simplex e and a singularity simplex σ the integral of ψ_σ over e is
+//! Ω(P)/A_{D−1}, the normalised signed solid angle of P = e − σ seen from the origin
+//! ([`crate::product`] triangulates P). The orientation (σ × e, singularity first) makes the
+//! special cases the classical ones: in D = 2 the counter-clockwise winding angle / 2π; in
+//! D = 3, N = 2 the line integral of the Biot–Savart field of a unit current along S
+//! (right-hand rule), so a loop threading S once along the field gives +1 (Ampère); in D = 3,
+//! N = 3 the outward flux of a unit charge's field (Gauss).
+
+use rayon::prelude::*;
+
+use crate::chain::Chain;
+use crate::distance::simplex_distance;
+use crate::error::ChiError;
+use crate::product::{Staircase, staircase};
+use crate::quadrature::{Estimate, QuadratureOptions};
+use crate::simplex::{Point, Simplex, bounding_box};
+use crate::singularity::Singularity;
+use crate::solid_angle::{simplex_quadrature, simplex_solid_angle, sphere_area};
+
+/// Which evaluation of the per-pair solid angles to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// Exact closed forms in D = 2 and D = 3, quadrature otherwise.
+    #[default]
+    Auto,
+    /// The paper's general quadrature in every dimension (for cross-checks).
+    Quadrature,
+}
+
+/// Options of a χ evaluation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChiOptions {
+    /// Closed form or quadrature.
+    pub method: Method,
+    /// Target for the summed error estimate of one component's χ (quadrature only; the
+    /// closed forms are exact up to rounding). It is split evenly over the simplex integrals.
+    pub abs_tol: f64,
+    /// Region budget of one simplex integral.
+    pub max_regions: usize,
+    /// A chain simplex closer than this fraction of the inputs' bounding-box diagonal to a
+    /// singularity simplex is an error ([`ChiError::TouchesSingularity`]): χ is undefined on S
+    /// and ill-conditioned next to it.
+    pub rel_touch_tolerance: f64,
+    /// Evaluate components in parallel once the number of simplex pairs exceeds this.
+    pub parallel_threshold: usize,
+}
+
+impl Default for ChiOptions {
+    fn default() -> Self {
+        Self { method: Method::Auto, abs_tol: 1e-9, max_regions: 2000, rel_touch_tolerance: 1e-9, parallel_threshold: 4096 }
+    }
+}
+
+/// The touch tolerance in force for these inputs: `rel_touch_tolerance` × the diagonal of the
+/// bounding box of all chain and singularity vertices.
+fn touch_tolerance<const D: usize>(chain: &Chain<D>, sings: &[Singularity<D>], rel: f64) -> f64 {
+    let mut pts: Vec<Point<D>> = chain.simplices().iter().flat_map(|s| s.vertices().iter().copied()).collect();
+    for s in sings {
+        pts.extend(s.vertices().copied());
+    }
+    let (lo, hi) = bounding_box(&pts);
+    rel * (hi - lo).norm()
+}
+
+fn check_dims<const D: usize>(chain: &Chain<D>, s: &Singularity<D>, component: usize) -> Result<(), ChiError> {
+    let p = chain.simplex_dim();
+    let q = s.simplex_dim();
+    if p + q + 1 != D {
+        return Err(ChiError::DimensionMismatch {
+            d: D,
+            chain_dim: p,
+            n: p + 1,
+            component,
+            singularity_dim: q,
+            expected: D.saturating_sub(p + 1),
+        });
+    }
+    Ok(())
+}
+
+/// χ_S of `chain` for one component S, with an error estimate.
+///
+/// `component` only names S in errors.
+///
+/// # Errors
+/// [`ChiError::DimensionMismatch`] unless (chain simplex dim) + (singularity simplex dim) =
+/// D − 1; [`ChiError::TouchesSingularity`] when a chain simplex comes within the touch
+/// tolerance of S.
+pub fn chi_component<const D: usize>(
+    chain: &Chain<D>,
+    s: &Singularity<D>,
+    component: usize,
+    opts: &ChiOptions,
+) -> Result<Estimate, ChiError> {
+    let tol = touch_tolerance(chain, std::slice::from_ref(s), opts.rel_touch_tolerance);
+    chi_component_with(chain, s, component, opts, tol)
+}
+
+fn chi_component_with<const D: usize>(
+    chain: &Chain<D>,
+    s: &Singularity<D>,
+    component: usize,
+    opts: &ChiOptions,
+    touch: f64,
+) -> Result<Estimate, ChiError> {
+    check_dims(chain, s, component)?;
+    let p = chain.simplex_dim();
+    let q = s.simplex_dim();
+    let stairs = staircase(q, p);
+    let pairs = chain.simplices().len() * s.simplices().len();
+    let quad = QuadratureOptions {
+        abs_tol: opts.abs_tol * sphere_area(D) / (pairs * stairs.len()).max(1) as f64,
+        rel_tol: 1e-14,
+        max_regions: opts.max_regions,
+    };
+    let bounds: Vec<(Point<D>, f64)> = s.simplices().iter().map(|t| (t.centroid(), t.radius())).collect();
+    let mut total = Estimate::default();
+    for (ei, e) in chain.simplices().iter().enumerate() {
+        let (ec, er) = (e.centroid(), e.radius());
+        for (si, sigma) in s.simplices().iter().enumerate() {
+            let (sc, sr) = bounds[si];
+            if (ec - sc).norm() - er - sr <= touch {
+                let dist = simplex_distance(e.vertices(), sigma.vertices());
+                if dist <= touch {
+                    return Err(ChiError::TouchesSingularity {
+                        chain_simplex: ei,
+                        component,
+                        singularity_simplex: si,
+                        distance: dist,
+                        tolerance: touch,
+                    });
+                }
+            }
+            total += pair_solid_angle(e, sigma, &stairs, opts.method, &quad);
+        }
+    }
+    Ok(total * (s.sign() / sphere_area(D)))
+}
+
+/// Ω(e − σ), un-normalised, summed over the staircase simplices.
+fn pair_solid_angle<const D: usize>(
+    e: &Simplex<D>,
+    sigma: &Simplex<D>,
+    stairs: &[Staircase],
+    method: Method,
+    quad: &QuadratureOptions,
+) -> Estimate {
+    let (a, b) = (e.vertices(), sigma.vertices());
+    let mut w = [Point::<D>::zeros(); D];
+    let mut sum = Estimate::default();
+    for st in stairs {
+        for (slot, &(i, j)) in w.iter_mut().zip(&st.vertices) {
+            *slot = a[j] - b[i];
+        }
+        let omega = match method {
+            Method::Auto => simplex_solid_angle(&w, quad),
+            Method::Quadrature => simplex_quadrature(&w, quad),
+        };
+        sum += omega * f64::from(st.sign);
+    }
+    sum
+}
+
+/// The χ vector [χ_S1, …, χ_Sm] of `chain`, one estimate per component, in input order.
+///
+/// Components are independent and are evaluated in parallel (rayon) when the work is large.
+///
+/// # Errors
+/// As [`chi_component`]; the first failing component in input order is reported.
+pub fn chi<const D: usize>(chain: &Chain<D>, singularities: &[Singularity<D>], opts: &ChiOptions) -> Result<Vec<Estimate>, ChiError> {
+    let touch = touch_tolerance(chain, singularities, opts.rel_touch_tolerance);
+    let work: usize = singularities.iter().map(|s| s.simplices().len() * chain.simplices().len()).sum();
+    let eval = |(i, s): (usize, &Singularity<D>)| chi_component_with(chain, s, i, opts, touch);
+    if work > opts.parallel_threshold && singularities.len() > 1 {
+        singularities.par_iter().enumerate().map(eval).collect()
+    } else {
+        singularities.iter().enumerate().map(eval).collect()
+    }
+}

@@ -1,0 +1,254 @@
+//! Exact signs of determinants of small f64 matrices, for orientation tests.
+//!
+//! Every f64 is a dyadic rational, so a determinant of f64 entries has an exact sign. It is
+//! found first in floating point with a rigorous error bound (Laplace expansion; the error is
+//! at most 2 n² u · perm(|A|), u = 2⁻⁵³, perm the permanent of the absolute values); only when
+//! the value is within that bound of zero is it recomputed exactly by fraction-free Gaussian
+//! elimination (Bareiss) on big integers. The answer is therefore always the sign of the exact
+//! determinant of the given f64 numbers.
+
+use num_bigint::BigInt;
+use num_traits::{Signed, ToPrimitive, Zero};
+
+const U: f64 = f64::EPSILON / 2.0;
+
+/// Value and permanent of the determinant of the `n × n` row-major matrix `a` restricted to
+/// rows `row..n` and the columns in `cols` (a bit mask), by Laplace expansion along the row.
+fn laplace(a: &[f64], n: usize, row: usize, cols: u32) -> (f64, f64) {
+    if row == n - 1 {
+        let c = cols.trailing_zeros() as usize;
+        let v = a[row * n + c];
+        return (v, v.abs());
+    }
+    let (mut det, mut perm) = (0.0, 0.0);
+    let mut sign = 1.0;
+    let mut rest = cols;
+    while rest != 0 {
+        let c = rest.trailing_zeros() as usize;
+        rest &= rest - 1;
+        let x = a[row * n + c];
+        if x != 0.0 {
+            let (d, p) = laplace(a, n, row + 1, cols & !(1 << c));
+            det += sign * x * d;
+            perm += x.abs() * p;
+        }
+        sign = -sign;
+    }
+    (det, perm)
+}
+
+/// Splits a finite f64 into (mantissa, exponent) with x = m · 2^e exactly.
+fn decompose(x: f64) -> (i64, i32) {
+    if x == 0.0 {
+        return (0, 0);
+    }
+    let bits = x.to_bits();
+    let sign = if bits >> 63 == 0 { 1 } else { -1 };
+    let exp = i32::try_from((bits >> 52) & 0x7ff).unwrap_or(0);
+    let frac = i64::try_from(bits & 0x000f_ffff_ffff_ffff).unwrap_or(0);
+    let (m, e) = if exp == 0 { (frac, -1074) } else { (frac | (1 << 52), exp - 1075) };
+    (sign * m, e)
+}
+
+/// The exact determinant of `a` (row-major, n × n) as (integer D, exponent E) with
+/// det = D · 2^E. Rows are scaled to integers by their smallest exponent, then Bareiss.
+fn exact_det(a: &[f64], n: usize) -> (BigInt, i64) {
+    let mut m: Vec<BigInt> = Vec::with_capacity(n * n);
+    let mut exp_total: i64 = 0;
+    for r in 0..n {
+        let parts: Vec<(i64, i32)> = (0..n).map(|c| decompose(a[r * n + c])).collect();
+        let emin = parts.iter().filter(|(mm, _)| *mm != 0).map(|(_, e)| *e).min().unwrap_or(0);
+        exp_total += i64::from(emin);
+        for (mm, e) in parts {
+            let v = BigInt::from(mm);
+            m.push(if mm == 0 { v } else { v << usize::try_from(e - emin).unwrap_or(0) });
+        }
+    }
+    let mut sign = 1;
+    let mut prev = BigInt::from(1);
+    for k in 0..n.saturating_sub(1) {
+        if m[k * n + k].is_zero() {
+            let Some(piv) = (k + 1..n).find(|&i| !m[i * n + k].is_zero()) else {
+                return (BigInt::zero(), 0);
+            };
+            for c in 0..n {
+                m.swap(k * n + c, piv * n + c);
+            }
+            sign = -sign;
+        }
+        for i in (k + 1)..n {
+            for j in (k + 1)..n {
+                let v = (&m[i * n + j] * &m[k * n + k] - &m[i * n + k] * &m[k * n + j]) / &prev;
+                m[i * n + j] = v;
+            }
+        }
+        prev = m[k * n + k].clone();
+    }
+    let d = &m[n * n - 1] * sign;
+    (d, exp_total)
+}
+
+/// Sign (−1, 0, +1) of the exact determinant of the row-major `n × n` matrix `a` of finite
+/// f64 numbers (n ≤ 8).
+///
+/// ```
+/// use chi_core::predicates::det_sign;
+/// assert_eq!(det_sign(&[1.0, 2.0, 3.0, 4.0], 2), -1);
+/// // fl(0.2) = 2·fl(0.1) and fl(0.6) = 2·fl(0.3) exactly, so this is exactly singular.
+/// assert_eq!(det_sign(&[0.1, 0.3, 0.2, 0.6], 2), 0);
+/// ```
+#[must_use]
+pub fn det_sign(a: &[f64], n: usize) -> i8 {
+    debug_assert_eq!(a.len(), n * n);
+    let (det, perm) = laplace(a, n, 0, (1u32 << n) - 1);
+    let bound = 2.0 * (n * n) as f64 * U * perm;
+    // Below ~1e-290 the bound itself loses meaning to underflow: go exact.
+    if det.abs() > bound && perm > 1e-290 && perm.is_finite() {
+        return if det > 0.0 { 1 } else { -1 };
+    }
+    exact_sign(a, n)
+}
+
+/// Sign of the exact determinant, always by big-integer arithmetic.
+#[must_use]
+pub fn exact_sign(a: &[f64], n: usize) -> i8 {
+    let (d, _) = exact_det(a, n);
+    if d.is_zero() {
+        0
+    } else if d.is_positive() {
+        1
+    } else {
+        -1
+    }
+}
+
+/// The exact determinant rounded to f64 with relative error at most 2u (0 when exactly 0;
+/// ±∞ or 0 if the magnitude is outside the f64 range).
+#[must_use]
+pub fn exact_det_f64(a: &[f64], n: usize) -> f64 {
+    let (d, e) = exact_det(a, n);
+    if d.is_zero() {
+        return 0.0;
+    }
+    let bits = d.bits();
+    let shift = bits.saturating_sub(64);
+    let top: BigInt = &d >> usize::try_from(shift).unwrap_or(0);
+    let mant = top.to_f64().unwrap_or(0.0);
+    let mut scale = e + i64::try_from(shift).unwrap_or(0);
+    let mut v = mant;
+    // Scale by 2^scale in steps that cannot overflow the exponent of powi.
+    while scale > 0 {
+        let s = scale.min(1000);
+        v *= 2f64.powi(i32::try_from(s).unwrap_or(0));
+        scale -= s;
+    }
+    while scale < 0 {
+        let s = (-scale).min(1000);
+        v /= 2f64.powi(i32::try_from(s).unwrap_or(0));
+        scale += s;
+    }
+    v
+}
+
+/// An oriented hyperplane through D points of R^D (or points at infinity): the linear form
+/// `orient(x) = det[[t_0, w_0]; …; [t_{D−1}, w_{D−1}]; [x, 1]] = n·x + c`, where a finite
+/// point has homogeneous weight w = 1 and a direction (a point at infinity) w = 0.
+///
+/// `n` and `c` are the exact cofactors rounded to f64 (relative error ≤ 2u each), so
+/// [`Hyperplane::side`] can certify most signs with D + 1 multiplications and falls back to
+/// the exact determinant only within its proven error bound of zero.
+#[derive(Debug, Clone)]
+pub struct Hyperplane<const D: usize> {
+    /// Homogeneous rows of the defining points, D × (D + 1), row-major.
+    rows: Vec<f64>,
+    n: [f64; D],
+    c: f64,
+}
+
+impl<const D: usize> Hyperplane<D> {
+    /// The hyperplane through homogeneous rows (each of length D + 1).
+    #[must_use]
+    pub fn new(rows: &[Vec<f64>]) -> Self {
+        debug_assert_eq!(rows.len(), D);
+        let flat: Vec<f64> = rows.iter().flat_map(|r| r.iter().copied()).collect();
+        let mut n = [0.0; D];
+        let mut c = 0.0;
+        // Cofactor of column k in the last row: (−1)^{D+k} · minor(D, k).
+        let mut minor = vec![0.0; D * D];
+        for k in 0..=D {
+            for r in 0..D {
+                let mut cc = 0;
+                for col in 0..=D {
+                    if col != k {
+                        minor[r * D + cc] = flat[r * (D + 1) + col];
+                        cc += 1;
+                    }
+                }
+            }
+            let v = exact_det_f64(&minor, D);
+            let v = if (D + k) % 2 == 0 { v } else { -v };
+            if k < D {
+                n[k] = v;
+            } else {
+                c = v;
+            }
+        }
+        Self { rows: flat, n, c }
+    }
+
+    /// True when all cofactors vanish: the defining points do not span a hyperplane.
+    #[must_use]
+    pub fn is_degenerate(&self) -> bool {
+        self.n.iter().all(|x| *x == 0.0) && self.c == 0.0
+    }
+
+    /// The exact sign of `orient(x)`.
+    #[must_use]
+    pub fn side(&self, x: &[f64; D]) -> i8 {
+        let mut f = self.c;
+        let mut mag = self.c.abs();
+        for k in 0..D {
+            f += self.n[k] * x[k];
+            mag += (self.n[k] * x[k]).abs();
+        }
+        let bound = (2 * D + 8) as f64 * U * mag;
+        if f.abs() > bound && mag.is_finite() && mag > 1e-290 {
+            return if f > 0.0 { 1 } else { -1 };
+        }
+        let mut m = self.rows.clone();
+        m.extend_from_slice(x);
+        m.push(1.0);
+        det_sign(&m, D + 1)
+    }
+
+    /// The exact sign of `orient(x)` with row `perturbed` moved by Σ_k ε^k e_k for an
+    /// infinitesimal ε > 0 (Simulation of Simplicity restricted to one point): the first
+    /// non-zero of the unperturbed sign and the signs with that row replaced by (e_k, 0).
+    /// Returns 0 only when the perturbation cannot help (the other D rows are dependent).
+    #[must_use]
+    pub fn side_perturbed(&self, x: &[f64; D], perturbed: usize) -> i8 {
+        let s = self.side(x);
+        if s != 0 {
+            return s;
+        }
+        let mut m = self.rows.clone();
+        m.extend_from_slice(x);
+        m.push(1.0);
+        perturbed_sign(&mut m, D + 1, perturbed)
+    }
+}
+
+/// Sign of the determinant of `m` (n × n, row-major) once row `row` is replaced by
+/// `row + Σ_k ε^k (e_k, 0)`, assuming the unperturbed determinant is zero.
+pub(crate) fn perturbed_sign(m: &mut [f64], n: usize, row: usize) -> i8 {
+    for k in 0..n - 1 {
+        for c in 0..n {
+            m[row * n + c] = if c == k { 1.0 } else { 0.0 };
+        }
+        let s = det_sign(m, n);
+        if s != 0 {
+            return s;
+        }
+    }
+    0
+}

@@ -1,0 +1,258 @@
+//! Adaptive Gauss–Legendre quadrature over simplices, with an error estimate.
+//!
+//! A region is an m-simplex. On each region the integrand is integrated by the collapsed
+//! (Duffy / Stroud conical product) tensor Gauss–Legendre rule of order `k` per axis and of
+//! order `k − 1`; the difference of the two is the region's error estimate, and the order-k
+//! value is kept. Globally the region with the largest estimate is bisected across its longest
+//! edge until the summed estimate falls below the tolerance or the region budget runs out. The
+//! estimate is the usual a-posteriori one: it is not a rigorous bound, but for integrands that
+//! are smooth on the simplex it overestimates the true error of the order-k rule by orders of
+//! magnitude (tests compare it with closed forms).
+
+use std::collections::BinaryHeap;
+use std::sync::OnceLock;
+
+use nalgebra::DMatrix;
+
+/// A value and an estimate of its absolute error.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Estimate {
+    /// The value.
+    pub value: f64,
+    /// An estimate of |value − exact|.
+    pub error: f64,
+}
+
+impl std::ops::Add for Estimate {
+    type Output = Self;
+    fn add(self, o: Self) -> Self {
+        Self { value: self.value + o.value, error: self.error + o.error }
+    }
+}
+
+impl std::ops::AddAssign for Estimate {
+    fn add_assign(&mut self, o: Self) {
+        self.value += o.value;
+        self.error += o.error;
+    }
+}
+
+impl std::ops::Mul<f64> for Estimate {
+    type Output = Self;
+    fn mul(self, s: f64) -> Self {
+        Self { value: self.value * s, error: self.error * s.abs() }
+    }
+}
+
+/// How hard the adaptive quadrature works.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct QuadratureOptions {
+    /// Absolute error target for one integral.
+    pub abs_tol: f64,
+    /// Relative error target for one integral (stop when either is met).
+    pub rel_tol: f64,
+    /// Upper bound on the number of regions (the answer then carries a larger estimate).
+    pub max_regions: usize,
+}
+
+impl Default for QuadratureOptions {
+    fn default() -> Self {
+        Self { abs_tol: 1e-12, rel_tol: 1e-12, max_regions: 4096 }
+    }
+}
+
+/// Order of the kept rule per axis.
+const ORDER: usize = 5;
+
+/// Gauss–Legendre nodes and weights on [0, 1] of order `n` (Newton on P_n).
+#[must_use]
+pub fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
+    let mut out = Vec::with_capacity(n);
+    for i in 0..n {
+        let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+        let mut dp = 1.0;
+        for _ in 0..100 {
+            // P_n(x) and its derivative by the three-term recurrence.
+            let (mut p0, mut p1) = (1.0, x);
+            for k in 2..=n {
+                let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
+                p0 = p1;
+                p1 = p2;
+            }
+            let pn = if n == 0 { 1.0 } else if n == 1 { x } else { p1 };
+            let pm = if n == 1 { 1.0 } else { p0 };
+            dp = n as f64 * (x * pn - pm) / (x * x - 1.0);
+            let dx = pn / dp;
+            x -= dx;
+            if dx.abs() < 1e-16 {
+                break;
+            }
+        }
+        let w = 2.0 / ((1.0 - x * x) * dp * dp);
+        out.push(((1.0 + x) / 2.0, w / 2.0));
+    }
+    out
+}
+
+/// A collapsed tensor rule on the standard m-simplex {λ ≥ 0, Σλ ≤ 1}: barycentric λ_1..λ_m
+/// and weights summing to 1/m!.
+struct SimplexRule {
+    points: Vec<Vec<f64>>,
+    weights: Vec<f64>,
+}
+
+fn simplex_rule(m: usize, k: usize) -> SimplexRule {
+    let gl = gauss_legendre(k);
+    let total = (0..m).fold(1usize, |acc, _| acc * k);
+    let mut points = Vec::with_capacity(total);
+    let mut weights = Vec::with_capacity(total);
+    for idx in 0..total {
+        let mut rem = idx;
+        let mut lam = vec![0.0; m];
+        let mut w = 1.0;
+        let mut left = 1.0;
+        for l in &mut lam {
+            let (xi, wi) = gl[rem % k];
+            rem /= k;
+            // λ_i = Π_{j<i}(1 − ξ_j) ξ_i; the Jacobian is the product of those prefactors.
+            *l = left * xi;
+            w *= wi * left;
+            left *= 1.0 - xi;
+        }
+        points.push(lam);
+        weights.push(w);
+    }
+    SimplexRule { points, weights }
+}
+
+/// The (order − 1, order) rule pair for dimension m, built once.
+fn rules(m: usize) -> &'static (SimplexRule, SimplexRule) {
+    static CACHE: OnceLock<Vec<(SimplexRule, SimplexRule)>> = OnceLock::new();
+    let cache = CACHE.get_or_init(|| {
+        (0..=MAX_DIM).map(|m| (simplex_rule(m, ORDER - 1), simplex_rule(m, ORDER))).collect()
+    });
+    &cache[m]
+}
+
+/// Largest outer dimension supported (D − 2 for D ≤ 8).
+pub const MAX_DIM: usize = 6;
+
+struct Region {
+    vertices: Vec<Vec<f64>>,
+    est: Estimate,
+}
+
+impl PartialEq for Region {
+    fn eq(&self, o: &Self) -> bool {
+        self.est.error == o.est.error
+    }
+}
+impl Eq for Region {}
+impl PartialOrd for Region {
+    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Region {
+    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+        self.est.error.total_cmp(&o.est.error)
+    }
+}
+
+fn volume_factor(vertices: &[Vec<f64>]) -> f64 {
+    let m = vertices.len() - 1;
+    if m == 0 {
+        return 1.0;
+    }
+    let mat = DMatrix::from_fn(m, m, |i, j| vertices[j + 1][i] - vertices[0][i]);
+    mat.determinant().abs()
+}
+
+fn apply_rule(rule: &SimplexRule, vertices: &[Vec<f64>], f: &mut impl FnMut(&[f64]) -> f64) -> f64 {
+    let m = vertices.len() - 1;
+    let mut y = vec![0.0; m];
+    let mut sum = 0.0;
+    for (lam, w) in rule.points.iter().zip(&rule.weights) {
+        for (d, yd) in y.iter_mut().enumerate() {
+            let mut v = vertices[0][d];
+            for (i, l) in lam.iter().enumerate() {
+                v += l * (vertices[i + 1][d] - vertices[0][d]);
+            }
+            *yd = v;
+        }
+        sum += w * f(&y);
+    }
+    sum * volume_factor(vertices)
+}
+
+fn estimate_region(vertices: Vec<Vec<f64>>, f: &mut impl FnMut(&[f64]) -> f64) -> Region {
+    let m = vertices.len() - 1;
+    let (lo, hi) = rules(m);
+    let a = apply_rule(lo, &vertices, f);
+    let b = apply_rule(hi, &vertices, f);
+    Region { vertices, est: Estimate { value: b, error: (b - a).abs() } }
+}
+
+/// Bisects a simplex across its longest edge.
+fn bisect(vertices: &[Vec<f64>]) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    let n = vertices.len();
+    let (mut bi, mut bj, mut best) = (0, 1, -1.0);
+    for i in 0..n {
+        for j in (i + 1)..n {
+            let l: f64 = vertices[i].iter().zip(&vertices[j]).map(|(a, b)| (a - b) * (a - b)).sum();
+            if l > best {
+                (bi, bj, best) = (i, j, l);
+            }
+        }
+    }
+    let mid: Vec<f64> = vertices[bi].iter().zip(&vertices[bj]).map(|(a, b)| 0.5 * (a + b)).collect();
+    let mut a = vertices.to_vec();
+    let mut b = vertices.to_vec();
+    a[bi].clone_from(&mid);
+    b[bj] = mid;
+    (a, b)
+}
+
+/// Integrates `f` over the m-simplex with the given vertices (m + 1 points of R^m), adaptively.
+///
+/// Returns the value and the summed error estimate (see the module docs for what it means).
+/// With m = 0 the "simplex" is a point and the result is `f` there, exactly.
+///
+/// ```
+/// use chi_core::quadrature::{integrate_simplex, QuadratureOptions};
+/// // ∫ over the unit triangle of x·y = 1/24.
+/// let tri = vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![0.0, 1.0]];
+/// let r = integrate_simplex(&tri, &QuadratureOptions::default(), |p| p[0] * p[1]);
+/// assert!((r.value - 1.0 / 24.0).abs() < 1e-15);
+/// ```
+pub fn integrate_simplex(
+    vertices: &[Vec<f64>],
+    opts: &QuadratureOptions,
+    mut f: impl FnMut(&[f64]) -> f64,
+) -> Estimate {
+    let m = vertices.len().saturating_sub(1);
+    if m == 0 {
+        return Estimate { value: f(&[]), error: 0.0 };
+    }
+    assert!(m <= MAX_DIM, "quadrature dimension {m} exceeds {MAX_DIM}");
+    let first = estimate_region(vertices.to_vec(), &mut f);
+    let mut total = first.est;
+    let mut heap = BinaryHeap::new();
+    heap.push(first);
+    while total.error > opts.abs_tol.max(opts.rel_tol * total.value.abs()) && heap.len() < opts.max_regions {
+        let Some(worst) = heap.pop() else { break };
+        let (a, b) = bisect(&worst.vertices);
+        let ra = estimate_region(a, &mut f);
+        let rb = estimate_region(b, &mut f);
+        total.value += ra.est.value + rb.est.value - worst.est.value;
+        total.error += ra.est.error + rb.est.error - worst.est.error;
+        heap.push(ra);
+        heap.push(rb);
+    }
+    // Re-sum to shed the drift of the running updates.
+    let mut sum = Estimate::default();
+    for r in &heap {
+        sum += r.est;
+    }
+    sum
+}

@@ -1,0 +1,159 @@
+//! Signed solid angles of (D − 1)-simplices seen from the origin of R^D.
+//!
+//! For vertices w_0 … w_{D−1} the signed solid angle is
+//! `Ω = det[w_0, …, w_{D−1}] · ∫_{Δ^{D−1}} du / |x(u)|^D` (x(u) the point with barycentric
+//! coordinates u), positive when the vertices are seen counter-clockwise from the origin in
+//! D = 2 and in general when det[w] > 0. Divided by [`sphere_area`] it is the fraction of the
+//! whole sphere of directions the simplex covers.
+
+use crate::quadrature::{Estimate, QuadratureOptions, integrate_simplex};
+use crate::simplex::Point;
+
+/// The area A_{D−1} = D π^{D/2} / Γ(D/2 + 1) of the unit (D − 1)-sphere in R^D.
+///
+/// ```
+/// assert!((chi_core::solid_angle::sphere_area(3) - 4.0 * std::f64::consts::PI).abs() < 1e-15);
+/// ```
+#[must_use]
+pub fn sphere_area(d: usize) -> f64 {
+    use std::f64::consts::PI;
+    // A_{n} = 2π A_{n−2} / (n − 1) for the n-sphere, from A_0 = 2 and A_1 = 2π.
+    let n = d.saturating_sub(1);
+    let (mut a, mut k) = if n % 2 == 0 { (2.0, 0) } else { (2.0 * PI, 1) };
+    while k < n {
+        k += 2;
+        a *= 2.0 * PI / (k - 1) as f64;
+    }
+    a
+}
+
+/// Exact D = 2 form: the signed angle from w_0 to w_1 in (−π, π].
+///
+/// Error: a few units of rounding (atan2 of an exactly-rounded cross and dot product).
+#[must_use]
+pub fn angle_2d(w0: &Point<2>, w1: &Point<2>) -> f64 {
+    let cross = w0.x * w1.y - w0.y * w1.x;
+    let dot = w0.dot(w1);
+    cross.atan2(dot)
+}
+
+/// Exact D = 3 form (Van Oosterom & Strackee, 1983): the signed solid angle of the triangle
+/// (r1, r2, r3) seen from the origin, in (−2π, 2π].
+///
+/// Error: a few units of rounding relative to 2π, except within rounding distance of the
+/// triangle's plane where the sign of the triple product itself is uncertain.
+#[must_use]
+pub fn triangle_3d(r1: &Point<3>, r2: &Point<3>, r3: &Point<3>) -> f64 {
+    let (l1, l2, l3) = (r1.norm(), r2.norm(), r3.norm());
+    let num = r1.dot(&r2.cross(r3));
+    let den = l1 * l2 * l3 + r1.dot(r2) * l3 + r1.dot(r3) * l2 + r2.dot(r3) * l1;
+    2.0 * num.atan2(den)
+}
+
+/// ∫_θ0^θ1 cos^k θ dθ by the Wallis recurrence, from sines and cosines at both ends.
+fn cos_power_integral(k: usize, t0: (f64, f64, f64), t1: (f64, f64, f64)) -> f64 {
+    // t = (θ, sin θ, cos θ)
+    let mut jm2 = t1.0 - t0.0; // J_0
+    if k == 0 {
+        return jm2;
+    }
+    let mut jm1 = t1.1 - t0.1; // J_1
+    if k == 1 {
+        return jm1;
+    }
+    let (mut c0k, mut c1k) = (t0.2, t1.2); // cos^{j−1}
+    for j in 2..=k {
+        let j_f = j as f64;
+        let jj = (c1k * t1.1 - c0k * t0.1) / j_f + (j_f - 1.0) / j_f * jm2;
+        jm2 = jm1;
+        jm1 = jj;
+        c0k *= t0.2;
+        c1k *= t1.2;
+    }
+    jm1
+}
+
+/// The first level done analytically: ∫_0^L dt / |c + t g|^D.
+///
+/// With a = |g|, u = a (t + c·g/a²) and h the distance from the origin to the line, the
+/// integral is h^{1−D}/a ∫ cos^{D−2} θ dθ between θ = atan(u/h) at both ends (the paper's
+/// ∫ (p z + q)/(a z² + b z + c)^{D/2} dz in a numerically stable form). h is computed from
+/// the 2 × 2 minors of (c, g) (Lagrange's identity) to avoid cancellation.
+fn line_integral<const D: usize>(c: &Point<D>, g: &Point<D>, len: f64) -> f64 {
+    let a2 = g.norm_squared();
+    let a = a2.sqrt();
+    let mut minors = 0.0;
+    for i in 0..D {
+        for j in (i + 1)..D {
+            let m = c[i] * g[j] - c[j] * g[i];
+            minors += m * m;
+        }
+    }
+    let h = (minors / a2).sqrt();
+    let u0 = c.dot(g) / a;
+    let u1 = u0 + a * len;
+    let ends = |u: f64| {
+        let r = u.hypot(h);
+        (u.atan2(h), u / r, h / r)
+    };
+    let dj = cos_power_integral(D - 2, ends(u0), ends(u1));
+    dj / (a * h.powi(i32::try_from(D - 1).unwrap_or(i32::MAX)))
+}
+
+/// The signed solid angle of the simplex `w` (D vertices) seen from the origin, by the
+/// paper's method: first level analytic, the remaining D − 2 levels by adaptive
+/// Gauss–Legendre (see [`crate::quadrature`]). Works for every D ≥ 2 (D = 2 needs no
+/// quadrature at all). Returns the value and an error estimate.
+///
+/// A simplex whose hyperplane passes exactly through the origin has solid angle 0 (the
+/// origin must not lie on the simplex itself; callers check that).
+#[must_use]
+pub fn simplex_quadrature<const D: usize>(w: &[Point<D>], opts: &QuadratureOptions) -> Estimate {
+    debug_assert_eq!(w.len(), D);
+    let det = crate::simplex::det_columns(w);
+    if det == 0.0 {
+        return Estimate::default();
+    }
+    let n = D - 1;
+    // x(z) = w_0 + z_n (w_1 − w_0) + … + z_2 (w_{n−1} − w_{n−2}) + z_1 (w_n − w_{n−1}),
+    // 0 ≤ z_1 ≤ … ≤ z_n ≤ 1; the inner variable z_1 runs along g = w_n − w_{n−1}.
+    let g = w[n] - w[n - 1];
+    let m = n - 1;
+    // Outer coordinates y = (z_2, …, z_n); the region is the simplex with vertices
+    // V_j = (0, …, 0, 1, …, 1) (j trailing ones).
+    let vertices: Vec<Vec<f64>> = (0..=m).map(|j| (0..m).map(|i| if i + j >= m { 1.0 } else { 0.0 }).collect()).collect();
+    let steps: Vec<Point<D>> = (2..=n).map(|j| w[n + 1 - j] - w[n - j]).collect();
+    // Scale the tolerance into the units of the raw integral.
+    let scaled = QuadratureOptions { abs_tol: opts.abs_tol / det.abs(), ..*opts };
+    let est = integrate_simplex(&vertices, &scaled, |y| {
+        let mut c = w[0];
+        for (yj, s) in y.iter().zip(&steps) {
+            c += s * *yj;
+        }
+        let len = if m == 0 { 1.0 } else { y[0] };
+        if len <= 0.0 {
+            return 0.0;
+        }
+        line_integral(&c, &g, len)
+    });
+    est * det
+}
+
+/// The signed solid angle of `w` seen from the origin: exact closed forms in D = 2 and 3,
+/// [`simplex_quadrature`] otherwise.
+#[must_use]
+pub fn simplex_solid_angle<const D: usize>(w: &[Point<D>], opts: &QuadratureOptions) -> Estimate {
+    let ulp = 8.0 * f64::EPSILON * std::f64::consts::TAU;
+    match D {
+        2 => {
+            let a = Point::<2>::from_iterator(w[0].iter().copied());
+            let b = Point::<2>::from_iterator(w[1].iter().copied());
+            Estimate { value: angle_2d(&a, &b), error: ulp }
+        }
+        3 => {
+            let p = |i: usize| Point::<3>::from_iterator(w[i].iter().copied());
+            Estimate { value: triangle_3d(&p(0), &p(1), &p(2)), error: ulp }
+        }
+        _ => simplex_quadrature(w, opts),
+    }
+}
