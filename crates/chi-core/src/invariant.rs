@@ -35,8 +35,11 @@ pub struct ChiOptions {
     /// Closed form or quadrature.
     pub method: Method,
     /// Target for the summed error estimate of one component's χ (quadrature only; the
-    /// closed forms are exact up to rounding). It is split evenly over the simplex integrals.
+    /// closed forms are exact up to rounding). It is split evenly over the simplex integrals;
+    /// an integral also stops once its estimate is below `rel_tol` of its own magnitude.
     pub abs_tol: f64,
+    /// Relative error target of one simplex integral.
+    pub rel_tol: f64,
     /// Region budget of one simplex integral.
     pub max_regions: usize,
     /// A chain simplex closer than this fraction of the inputs' bounding-box diagonal to a
@@ -49,7 +52,7 @@ pub struct ChiOptions {
 
 impl Default for ChiOptions {
     fn default() -> Self {
-        Self { method: Method::Auto, abs_tol: 1e-9, max_regions: 2000, rel_touch_tolerance: 1e-9, parallel_threshold: 4096 }
+        Self { method: Method::Auto, abs_tol: 1e-8, rel_tol: 1e-10, max_regions: 400, rel_touch_tolerance: 1e-9, parallel_threshold: 512 }
     }
 }
 
@@ -112,11 +115,11 @@ fn chi_component_with<const D: usize>(
     let pairs = chain.simplices().len() * s.simplices().len();
     let quad = QuadratureOptions {
         abs_tol: opts.abs_tol * sphere_area(D) / (pairs * stairs.len()).max(1) as f64,
-        rel_tol: 1e-14,
+        rel_tol: opts.rel_tol,
         max_regions: opts.max_regions,
     };
     let bounds: Vec<(Point<D>, f64)> = s.simplices().iter().map(|t| (t.centroid(), t.radius())).collect();
-    let mut total = Estimate::default();
+    // χ is undefined on S: check every pair first (bounding balls, then the exact distance).
     for (ei, e) in chain.simplices().iter().enumerate() {
         let (ec, er) = (e.centroid(), e.radius());
         for (si, sigma) in s.simplices().iter().enumerate() {
@@ -133,9 +136,20 @@ fn chi_component_with<const D: usize>(
                     });
                 }
             }
-            total += pair_solid_angle(e, sigma, &stairs, opts.method, &quad);
         }
     }
+    let per_edge = |e: &Simplex<D>| {
+        let mut sum = Estimate::default();
+        for sigma in s.simplices() {
+            sum += pair_solid_angle(e, sigma, &stairs, opts.method, &quad);
+        }
+        sum
+    };
+    let total = if pairs > opts.parallel_threshold {
+        chain.simplices().par_iter().map(per_edge).reduce(Estimate::default, |a, b| a + b)
+    } else {
+        chain.simplices().iter().map(per_edge).fold(Estimate::default(), |a, b| a + b)
+    };
     Ok(total * (s.sign() / sphere_area(D)))
 }
 

@@ -79,6 +79,12 @@ fn cos_power_integral(k: usize, t0: (f64, f64, f64), t1: (f64, f64, f64)) -> f64
 /// integral is h^{1−D}/a ∫ cos^{D−2} θ dθ between θ = atan(u/h) at both ends (the paper's
 /// ∫ (p z + q)/(a z² + b z + c)^{D/2} dz in a numerically stable form). h is computed from
 /// the 2 × 2 minors of (c, g) (Lagrange's identity) to avoid cancellation.
+///
+/// When both ends lie on one side of the foot of the perpendicular and at least 2h from it,
+/// both angles crowd ±π/2 and the difference of the antiderivatives would cancel
+/// catastrophically (then multiplied by h^{1−D}); there the substitution v = 1/|u| gives
+/// (1/a) ∫ v^{D−2} (1 + h² v²)^{−D/2} dv, whose integrand is analytic with h v ≤ ½, and a
+/// 10-point Gauss–Legendre rule is exact to ~1e-18 relative (Bernstein ellipse ρ > 8).
 fn line_integral<const D: usize>(c: &Point<D>, g: &Point<D>, len: f64) -> f64 {
     let a2 = g.norm_squared();
     let a = a2.sqrt();
@@ -92,13 +98,37 @@ fn line_integral<const D: usize>(c: &Point<D>, g: &Point<D>, len: f64) -> f64 {
     let h = (minors / a2).sqrt();
     let u0 = c.dot(g) / a;
     let u1 = u0 + a * len;
+    let (near, far) = if u0 > 0.0 { (u0, u1) } else { (-u1, -u0) };
+    if near >= 2.0 * h && u0.signum() == u1.signum() {
+        let (v0, v1) = (1.0 / far, 1.0 / near);
+        let half = 0.5 * (v1 - v0);
+        let mid = 0.5 * (v1 + v0);
+        let mut sum = 0.0;
+        for (x, w) in GL10 {
+            for v in [mid - half * x, mid + half * x] {
+                sum += w * v.powi(i32::try_from(D - 2).unwrap_or(0)) * (1.0 + h * h * v * v).powf(-(D as f64) / 2.0);
+            }
+        }
+        return sum * half / a;
+    }
+    // ∫ cos^k needs θ itself only for even k (D even); skip the atan2 otherwise.
+    let even = D % 2 == 0;
     let ends = |u: f64| {
-        let r = u.hypot(h);
-        (u.atan2(h), u / r, h / r)
+        let r = (u * u + h * h).sqrt();
+        (if even { u.atan2(h) } else { 0.0 }, u / r, h / r)
     };
     let dj = cos_power_integral(D - 2, ends(u0), ends(u1));
     dj / (a * h.powi(i32::try_from(D - 1).unwrap_or(i32::MAX)))
 }
+
+/// Positive nodes and weights of the 10-point Gauss–Legendre rule on [−1, 1].
+const GL10: [(f64, f64); 5] = [
+    (0.148_874_338_981_631_21, 0.295_524_224_714_752_87),
+    (0.433_395_394_129_247_19, 0.269_266_719_309_996_36),
+    (0.679_409_568_299_024_41, 0.219_086_362_515_982_04),
+    (0.865_063_366_688_984_51, 0.149_451_349_150_580_59),
+    (0.973_906_528_517_171_72, 0.066_671_344_308_688_14),
+];
 
 /// The signed solid angle of the simplex `w` (D vertices) seen from the origin, by the
 /// paper's method: first level analytic, the remaining D − 2 levels by adaptive

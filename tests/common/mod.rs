@@ -1,0 +1,78 @@
+//! Shapes shared by the integration tests: rings, loops, and parametric triangulations.
+#![allow(dead_code, reason = "each test binary uses a different subset of the shapes")]
+
+use chi_core::prelude::*;
+use std::f64::consts::{PI, TAU};
+
+/// A regular n-gon of radius r in the xy-plane, counter-clockwise seen from +z, centred at c.
+pub fn ring(n: usize, r: f64, c: [f64; 3]) -> Vec<Point<3>> {
+    (0..n)
+        .map(|i| {
+            let t = i as f64 / n as f64 * TAU;
+            Point::<3>::new(c[0] + r * t.cos(), c[1] + r * t.sin(), c[2])
+        })
+        .collect()
+}
+
+/// A closed polygon in the xz-plane through the point (cx − r, 0, 0) … a circle of radius r
+/// centred at (cx, 0, 0): it threads a unit ring at the origin once when cx = 1, r = 1.
+pub fn xz_loop(n: usize, cx: f64, r: f64) -> Vec<Point<3>> {
+    (0..n)
+        .map(|i| {
+            let t = i as f64 / n as f64 * TAU;
+            Point::<3>::new(cx + r * t.cos(), 0.0, r * t.sin())
+        })
+        .collect()
+}
+
+/// Points of a UV sphere (radius r) as triangles with outward orientation: `bands` latitude
+/// bands, `sectors` longitudes, poles as fan vertices. Coordinates (x, y, z).
+pub fn uv_sphere(r: f64, bands: usize, sectors: usize) -> Vec<[[f64; 3]; 3]> {
+    let p = |i: usize, j: usize| -> [f64; 3] {
+        // i = 0 south pole … bands north pole.
+        if i == 0 {
+            return [0.0, 0.0, -r];
+        }
+        if i == bands {
+            return [0.0, 0.0, r];
+        }
+        let th = -PI / 2.0 + PI * i as f64 / bands as f64;
+        let ph = TAU * (j % sectors) as f64 / sectors as f64;
+        [r * th.cos() * ph.cos(), r * th.cos() * ph.sin(), r * th.sin()]
+    };
+    let mut tris = Vec::new();
+    for j in 0..sectors {
+        tris.push([p(0, 0), p(1, j + 1), p(1, j)]);
+        tris.push([p(bands - 1, j), p(bands - 1, j + 1), p(bands, 0)]);
+        for i in 1..bands - 1 {
+            tris.push([p(i, j), p(i, j + 1), p(i + 1, j + 1)]);
+            tris.push([p(i, j), p(i + 1, j + 1), p(i + 1, j)]);
+        }
+    }
+    tris
+}
+
+/// Embeds (x, y, z) triangles into R^D by a coordinate map.
+pub fn embed<const D: usize>(tris: &[[[f64; 3]; 3]], f: impl Fn([f64; 3]) -> Point<D>) -> Vec<Simplex<D>> {
+    tris.iter().map(|t| Simplex::new(t.iter().map(|v| f(*v)).collect())).collect()
+}
+
+/// The paper's section 4.1 torus in R^5 (x1 = x2 = 0), triangulated on an n × n grid of
+/// (θ', φ'):
+/// x3 = (R + r cos φ') cos θ' − (R + r), x4 = (R + r cos φ') sin θ', x5 = r sin φ'.
+pub fn paper_torus(big_r: f64, r: f64, n: usize) -> Vec<Simplex<5>> {
+    let p = |i: usize, j: usize| -> Point<5> {
+        let th = TAU * (i % n) as f64 / n as f64;
+        let ph = TAU * (j % n) as f64 / n as f64;
+        let rho = big_r + r * ph.cos();
+        Point::<5>::from_column_slice(&[0.0, 0.0, rho * th.cos() - (big_r + r), rho * th.sin(), r * ph.sin()])
+    };
+    let mut out = Vec::new();
+    for i in 0..n {
+        for j in 0..n {
+            out.push(Simplex::new(vec![p(i, j), p(i + 1, j), p(i + 1, j + 1)]));
+            out.push(Simplex::new(vec![p(i, j), p(i + 1, j + 1), p(i, j + 1)]));
+        }
+    }
+    out
+}
