@@ -43,7 +43,7 @@ pub mod solid_angle;
 /// The items most programs need.
 pub mod prelude {
     pub use crate::chain::Chain;
-    pub use crate::class_key::{ClassKeys, Crossing};
+    pub use crate::class_key::{ClassKeys, Crossing, KeyOptions};
     pub use crate::error::ChiError;
     pub use crate::invariant::{ChiOptions, Method, chi, chi_component};
     pub use crate::quadrature::Estimate;
