@@ -5,7 +5,7 @@ mod common;
 
 use chi_core::prelude::*;
 use chi_core::distance::simplex_distance;
-use chi_core::solid_angle::{simplex_quadrature, triangle_3d};
+use chi_core::solid_angle::{segment_pair_3d, simplex_quadrature, triangle_3d};
 use chi_core::quadrature::QuadratureOptions;
 use common::{ring, xz_loop};
 use proptest::prelude::*;
@@ -100,6 +100,14 @@ proptest! {
         // The estimate must cover the true error, and be met.
         prop_assert!((q.value - exact).abs() <= q.error + 1e-13, "quad {q:?} exact {exact}");
         prop_assert!(q.error < 1e-9, "{q:?}");
+    }
+
+    #[test]
+    fn fused_segment_kernel_equals_two_triangles(a0 in pt(), a1 in pt(), b0 in pt(), b1 in pt()) {
+        prop_assume!(simplex_distance(&[a0, a1], &[b0, b1]) > 1e-3);
+        let (p1, p2, p3, p4) = (a0 - b0, a0 - b1, a1 - b1, a1 - b0);
+        let two = triangle_3d(&p1, &p2, &p3) + triangle_3d(&p1, &p3, &p4);
+        prop_assert!((segment_pair_3d(&a0, &a1, &b0, &b1) - two).abs() < 1e-12);
     }
 
     #[test]

@@ -61,8 +61,56 @@ struct ConeSimplex<const D: usize> {
     /// Homogeneous rows, apex first: D × (D + 1).
     rows: Vec<f64>,
     plane: Hyperplane<D>,
+    /// For each i < D the coefficients K_jk of g_i = det[A, B, T without row i] as a linear
+    /// form in the Plücker coordinates L_jk of the line a b (j < k ≤ D), exact and rounded.
+    pluecker: Vec<f64>,
     sigma: Vec<Point<D>>,
     sigma_box: Aabb<D>,
+}
+
+/// Number of Plücker coordinates of a line in homogeneous R^{D+1}: C(D + 1, 2).
+const fn pair_count(d: usize) -> usize {
+    (d + 1) * d / 2
+}
+
+/// The Plücker coordinates L_jk = A_j B_k − A_k B_j (A = (a, 1), B = (b, 1)), j < k ≤ D,
+/// and for each the magnitude |A_j B_k| + |A_k B_j| for error bounds.
+fn line_coordinates<const D: usize>(a: &[f64; D], b: &[f64; D], l: &mut [f64], mag: &mut [f64]) {
+    let h = |x: &[f64; D], j: usize| if j == D { 1.0 } else { x[j] };
+    let mut idx = 0;
+    for j in 0..=D {
+        for k in (j + 1)..=D {
+            let (x, y) = (h(a, j) * h(b, k), h(a, k) * h(b, j));
+            l[idx] = x - y;
+            mag[idx] = x.abs() + y.abs();
+            idx += 1;
+        }
+    }
+}
+
+/// K_jk = (−1)^{j+k+1} det(rows without columns j, k), from the generalised Laplace expansion
+/// of det[A, B, rows] along its first two rows.
+fn pluecker_coefficients<const D: usize>(rows: &[f64]) -> Vec<f64> {
+    let n = D + 1;
+    let r = rows.len() / n; // D − 1 rows
+    let mut out = Vec::with_capacity(pair_count(D));
+    let mut minor = vec![0.0; r * r];
+    for j in 0..n {
+        for k in (j + 1)..n {
+            for row in 0..r {
+                let mut c = 0;
+                for col in 0..n {
+                    if col != j && col != k {
+                        minor[row * r + c] = rows[row * n + col];
+                        c += 1;
+                    }
+                }
+            }
+            let v = if r == 0 { 1.0 } else { crate::predicates::exact_det_f64(&minor, r) };
+            out.push(if (j + k) % 2 == 0 { -v } else { v });
+        }
+    }
+    out
 }
 
 /// The spanning chains of a set of (D − 2)-dimensional singularity components, ready to count
@@ -290,36 +338,56 @@ impl<const D: usize> ClassKeys<D> {
             return Ok(0);
         }
         // Does the line a b pass through the interior of the cone simplex? (−1)^i g_i are the
-        // barycentric signs of the crossing point, g_i = det[A, B, T without row i].
+        // barycentric signs of the crossing point, g_i = det[A, B, T without row i]; each is
+        // first evaluated as Σ L_jk K_jk with a proven error bound, exactly only if needed.
         let n = D + 1;
-        let mut m = vec![0.0; n * n];
+        let pc = pair_count(D);
+        let mut l = [0.0f64; 36];
+        let mut lmag = [0.0f64; 36];
+        line_coordinates(aa, bb, &mut l[..pc], &mut lmag[..pc]);
         let mut signs = 0i8;
         let mut zero = false;
         for i in 0..D {
-            m[..D].copy_from_slice(aa);
-            m[D] = 1.0;
-            m[n..n + D].copy_from_slice(bb);
-            m[n + D] = 1.0;
-            let mut r = 2;
-            for t in 0..D {
-                if t != i {
-                    m[r * n..(r + 1) * n].copy_from_slice(&c.rows[t * n..(t + 1) * n]);
-                    r += 1;
+            let k = &c.pluecker[i * pc..(i + 1) * pc];
+            let (mut g, mut mag) = (0.0, 0.0);
+            for t in 0..pc {
+                g += l[t] * k[t];
+                mag += lmag[t] * k[t].abs();
+            }
+            let bound = (2 * pc + 10) as f64 * f64::EPSILON * 0.5 * mag;
+            let mut g = if g.abs() > bound && mag.is_finite() && mag > 1e-290 {
+                if g > 0.0 { 1 } else { -1 }
+            } else {
+                let mut storage = [0.0f64; 81];
+                let m = &mut storage[..n * n];
+                m[..D].copy_from_slice(aa);
+                m[D] = 1.0;
+                m[n..n + D].copy_from_slice(bb);
+                m[n + D] = 1.0;
+                let mut r = 2;
+                for t in 0..D {
+                    if t != i {
+                        m[r * n..(r + 1) * n].copy_from_slice(&c.rows[t * n..(t + 1) * n]);
+                        r += 1;
+                    }
                 }
-            }
-            let mut g = det_sign(&m, n);
-            if g == 0 && i != 0 {
-                // The apex sits at row 2 whenever it is present.
-                g = perturbed_sign(&mut m, n, 2);
-            }
+                let mut e = det_sign(m, n);
+                if e == 0 && i != 0 {
+                    // The apex sits at row 2 whenever it is present.
+                    e = perturbed_sign(m, n, 2);
+                }
+                e
+            };
             if g == 0 {
                 zero = true;
                 continue;
             }
-            let s = if i % 2 == 0 { g } else { -g };
+            if i % 2 == 1 {
+                g = -g;
+            }
             if signs == 0 {
-                signs = s;
-            } else if signs != s {
+                signs = g;
+            } else if signs != g {
                 return Ok(0);
             }
         }
@@ -419,7 +487,15 @@ fn build_cone<const D: usize>(ci: usize, s: &Singularity<D>) -> Result<(Point<D>
                 break;
             }
             let (slo, shi) = bounding_box(sigma.vertices());
+            let flat: Vec<f64> = rows.iter().flatten().copied().collect();
+            let n = D + 1;
+            let mut pluecker = Vec::with_capacity(D * pair_count(D));
+            for i in 0..D {
+                let others: Vec<f64> = (0..D).filter(|t| *t != i).flat_map(|t| flat[t * n..(t + 1) * n].iter().copied()).collect();
+                pluecker.extend(pluecker_coefficients::<D>(&others));
+            }
             out.push(ConeSimplex {
+                pluecker,
                 component: ci,
                 singularity_simplex: si,
                 weight: if s.sign() < 0.0 { -1 } else { 1 },
@@ -434,4 +510,41 @@ fn build_cone<const D: usize>(ci: usize, s: &Singularity<D>) -> Result<(Point<D>
         }
     }
     Err(ChiError::Unsupported(format!("could not place a non-degenerate cone apex for singularity {ci}")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The Plücker form Σ L_jk K_jk is the Laplace expansion of det[A, B, R]: compare it with
+    /// the exact determinant on a spread of lines and rows (D = 3 and 4).
+    #[test]
+    fn pluecker_form_equals_the_determinant() {
+        fn check<const D: usize>(seed: u64) {
+            let mut x = seed;
+            let mut next = || {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                (x % 20_000) as f64 / 1000.0 - 10.0
+            };
+            for _ in 0..200 {
+                let a: [f64; D] = std::array::from_fn(|_| next());
+                let b: [f64; D] = std::array::from_fn(|_| next());
+                let rows: Vec<f64> = (0..D - 1).flat_map(|_| (0..D).map(|_| next()).chain(std::iter::once(1.0)).collect::<Vec<_>>()).collect();
+                let k = pluecker_coefficients::<D>(&rows);
+                let pc = pair_count(D);
+                let (mut l, mut m) = (vec![0.0; pc], vec![0.0; pc]);
+                line_coordinates(&a, &b, &mut l, &mut m);
+                let g: f64 = l.iter().zip(&k).map(|(x, y)| x * y).sum();
+                let n = D + 1;
+                let mut full: Vec<f64> = a.iter().copied().chain([1.0]).chain(b.iter().copied()).chain([1.0]).collect();
+                full.extend_from_slice(&rows);
+                let exact = crate::predicates::exact_det_f64(&full, n);
+                assert!((g - exact).abs() <= 1e-9 * exact.abs().max(1.0), "{g} vs {exact}");
+            }
+        }
+        check::<3>(0x9e37_79b9_7f4a_7c15);
+        check::<4>(0x2545_f491_4f6c_dd1d);
+    }
 }

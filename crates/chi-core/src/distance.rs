@@ -40,9 +40,56 @@ pub fn hull_distance<const D: usize>(points: &[Point<D>]) -> f64 {
     best
 }
 
-/// Distance between the simplices with vertex sets `a` and `b`.
+/// Distance from p to the segment [a, b] (closed form, clamped projection).
+#[must_use]
+pub fn point_segment_distance<const D: usize>(p: &Point<D>, a: &Point<D>, b: &Point<D>) -> f64 {
+    let d = b - a;
+    let len2 = d.norm_squared();
+    let t = if len2 > 0.0 { ((p - a).dot(&d) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    (a + d * t - p).norm()
+}
+
+/// Distance between the segments [p0, p1] and [q0, q1] in R^D (closed form: the clamped
+/// closest-point parameters of the two lines, Ericson's method), exact up to rounding.
+#[must_use]
+pub fn segment_segment_distance<const D: usize>(p0: &Point<D>, p1: &Point<D>, q0: &Point<D>, q1: &Point<D>) -> f64 {
+    let (d1, d2, r) = (p1 - p0, q1 - q0, p0 - q0);
+    let (a, e, f) = (d1.norm_squared(), d2.norm_squared(), d2.dot(&r));
+    if a == 0.0 || e == 0.0 {
+        return if a == 0.0 { point_segment_distance(p0, q0, q1) } else { point_segment_distance(q0, p0, p1) };
+    }
+    let (b, c) = (d1.dot(&d2), d1.dot(&r));
+    let denom = a * e - b * b;
+    let mut s = if denom > 0.0 { ((b * f - c * e) / denom).clamp(0.0, 1.0) } else { 0.0 };
+    let mut t = (b * s + f) / e;
+    if t < 0.0 {
+        t = 0.0;
+        s = (-c / a).clamp(0.0, 1.0);
+    } else if t > 1.0 {
+        t = 1.0;
+        s = ((b - c) / a).clamp(0.0, 1.0);
+    }
+    // The closest pair on the lines is unique unless they are parallel; in every case the
+    // four end-to-segment distances bound the answer from above, so take the least.
+    let inner = (p0 + d1 * s - (q0 + d2 * t)).norm();
+    inner
+        .min(point_segment_distance(p0, q0, q1))
+        .min(point_segment_distance(p1, q0, q1))
+        .min(point_segment_distance(q0, p0, p1))
+        .min(point_segment_distance(q1, p0, p1))
+}
+
+/// Distance between the simplices with vertex sets `a` and `b`: closed forms for points and
+/// segments, [`hull_distance`] of the Minkowski difference otherwise.
 #[must_use]
 pub fn simplex_distance<const D: usize>(a: &[Point<D>], b: &[Point<D>]) -> f64 {
+    match (a.len(), b.len()) {
+        (1, 1) => return (a[0] - b[0]).norm(),
+        (1, 2) => return point_segment_distance(&a[0], &b[0], &b[1]),
+        (2, 1) => return point_segment_distance(&b[0], &a[0], &a[1]),
+        (2, 2) => return segment_segment_distance(&a[0], &a[1], &b[0], &b[1]),
+        _ => {}
+    }
     let diff: Vec<Point<D>> = a.iter().flat_map(|x| b.iter().map(move |y| x - y)).collect();
     hull_distance(&diff)
 }

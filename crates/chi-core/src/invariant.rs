@@ -17,7 +17,7 @@ use crate::product::{Staircase, staircase};
 use crate::quadrature::{Estimate, QuadratureOptions};
 use crate::simplex::{Point, Simplex, bounding_box};
 use crate::singularity::Singularity;
-use crate::solid_angle::{simplex_quadrature, simplex_solid_angle, sphere_area};
+use crate::solid_angle::{segment_pair_3d, simplex_quadrature, simplex_solid_angle, sphere_area};
 
 /// Which evaluation of the per-pair solid angles to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -162,6 +162,11 @@ fn pair_solid_angle<const D: usize>(
     quad: &QuadratureOptions,
 ) -> Estimate {
     let (a, b) = (e.vertices(), sigma.vertices());
+    if D == 3 && a.len() == 2 && b.len() == 2 && method == Method::Auto {
+        let p = |x: &Point<D>| Point::<3>::from_iterator(x.iter().copied());
+        let value = segment_pair_3d(&p(&a[0]), &p(&a[1]), &p(&b[0]), &p(&b[1]));
+        return Estimate { value, error: 8.0 * f64::EPSILON * std::f64::consts::TAU };
+    }
     let mut w = [Point::<D>::zeros(); D];
     let mut sum = Estimate::default();
     for st in stairs {

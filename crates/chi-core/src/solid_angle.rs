@@ -50,6 +50,27 @@ pub fn triangle_3d(r1: &Point<3>, r2: &Point<3>, r3: &Point<3>) -> f64 {
     2.0 * num.atan2(den)
 }
 
+/// Exact D = 3, N = 2 kernel: the signed solid angle of the parallelogram
+/// {x − x' : x ∈ [a0, a1], x' ∈ [b0, b1]} (oriented as σ × e) seen from the origin, i.e. 4π ×
+/// χ of the segment a0 → a1 against the singularity segment b0 → b1.
+///
+/// The two Van Oosterom–Strackee triangles (p1, p2, p3) and (p1, p3, p4) share p1 and p3, so
+/// four norms suffice, and the two half-angles are added inside one atan2: a convex planar
+/// quadrilateral not containing the viewpoint subtends |Ω| < 2π, so the sum of the halves
+/// stays in (−π, π) where atan2 is exact. Error: rounding only, as [`triangle_3d`].
+#[must_use]
+#[inline]
+pub fn segment_pair_3d(a0: &Point<3>, a1: &Point<3>, b0: &Point<3>, b1: &Point<3>) -> f64 {
+    let (p1, p2, p3, p4) = (a0 - b0, a0 - b1, a1 - b1, a1 - b0);
+    let (l1, l2, l3, l4) = (p1.norm(), p2.norm(), p3.norm(), p4.norm());
+    let d13 = p1.dot(&p3);
+    let n1 = p1.dot(&p2.cross(&p3));
+    let d1 = l1 * l2 * l3 + p1.dot(&p2) * l3 + d13 * l2 + p2.dot(&p3) * l1;
+    let n2 = p1.dot(&p3.cross(&p4));
+    let d2 = l1 * l3 * l4 + d13 * l4 + p1.dot(&p4) * l3 + p3.dot(&p4) * l1;
+    2.0 * (n1 * d2 + n2 * d1).atan2(d1 * d2 - n1 * n2)
+}
+
 /// ∫_θ0^θ1 cos^k θ dθ by the Wallis recurrence, from sines and cosines at both ends.
 fn cos_power_integral(k: usize, t0: (f64, f64, f64), t1: (f64, f64, f64)) -> f64 {
     // t = (θ, sin θ, cos θ)
