@@ -12,7 +12,12 @@ use common::{embed, ring, uv_sphere, xz_loop};
 use std::f64::consts::TAU;
 
 fn direct<const D: usize>(pts: &[Point<D>], closed: bool, s: &[Singularity<D>]) -> Vec<Estimate> {
-    chi(&Chain::polyline(pts, closed).unwrap(), s, &ChiOptions::default()).unwrap()
+    chi(
+        &Chain::polyline(pts, closed).unwrap(),
+        s,
+        &ChiOptions::default(),
+    )
+    .unwrap()
 }
 
 fn closed(mut pts: Vec<Point<3>>) -> Vec<Point<3>> {
@@ -36,11 +41,21 @@ fn keys_equal_linking_numbers_on_closed_loops() {
         let key = keys.path_key(lp).unwrap();
         let chi = direct(lp, false, &sings);
         for (k, c) in key.iter().zip(&chi) {
-            assert!((*k as f64 - c.value).abs() < 1e-9, "key {key:?} vs χ {chi:?}");
+            assert!(
+                (*k as f64 - c.value).abs() < 1e-9,
+                "key {key:?} vs χ {chi:?}"
+            );
         }
     }
     // The loop through both: up through A, down through B.
-    assert_eq!(keys.path_key(&loops[2]).unwrap().iter().map(|k| k.abs()).collect::<Vec<_>>(), vec![1, 1]);
+    assert_eq!(
+        keys.path_key(&loops[2])
+            .unwrap()
+            .iter()
+            .map(|k| k.abs())
+            .collect::<Vec<_>>(),
+        vec![1, 1]
+    );
 }
 
 #[test]
@@ -48,14 +63,26 @@ fn potential_plus_crossings_equals_the_direct_integral_on_open_paths() {
     let s = [Singularity::closed_polyline(&ring(64, 1.2, [0.3, -0.1, 0.2])).unwrap()];
     let keys = ClassKeys::new(&s, KeyOptions::default()).unwrap();
     let paths: Vec<Vec<Point<3>>> = vec![
-        vec![Point::<3>::new(-2.0, 0.1, -1.0), Point::<3>::new(0.2, 0.0, 1.5), Point::<3>::new(2.0, 2.0, 0.3)],
+        vec![
+            Point::<3>::new(-2.0, 0.1, -1.0),
+            Point::<3>::new(0.2, 0.0, 1.5),
+            Point::<3>::new(2.0, 2.0, 0.3),
+        ],
         xz_loop(64, 1.3, 1.0)[..41].to_vec(),
-        (0..50).map(|i| { let t = f64::from(i) / 10.0; Point::<3>::new(t.cos() * 0.6, t.sin() * 0.6, t - 2.5) }).collect(),
+        (0..50)
+            .map(|i| {
+                let t = f64::from(i) / 10.0;
+                Point::<3>::new(t.cos() * 0.6, t.sin() * 0.6, t - 2.5)
+            })
+            .collect(),
     ];
     for p in &paths {
         let by_keys = keys.path_chi(p).unwrap()[0];
         let by_integral = direct(p, false, &s)[0];
-        assert!((by_keys.value - by_integral.value).abs() < 1e-10, "{by_keys:?} vs {by_integral:?}");
+        assert!(
+            (by_keys.value - by_integral.value).abs() < 1e-10,
+            "{by_keys:?} vs {by_integral:?}"
+        );
     }
 }
 
@@ -64,24 +91,58 @@ fn potential_plus_crossings_equals_the_direct_integral_on_open_paths() {
 /// the cone faces over it. Every closed walk's key must still equal its χ exactly.
 #[test]
 fn lattice_walks_along_the_lines_of_a_square_ring() {
-    let sq = [[2.5, 2.5], [5.5, 2.5], [5.5, 5.5], [2.5, 5.5]].map(|[x, y]| Point::<3>::new(x, y, 2.5));
+    let sq =
+        [[2.5, 2.5], [5.5, 2.5], [5.5, 5.5], [2.5, 5.5]].map(|[x, y]| Point::<3>::new(x, y, 2.5));
     let s = [Singularity::closed_polyline(&sq).unwrap()];
     let keys = ClassKeys::new(&s, KeyOptions::default()).unwrap();
     let p = |x: f64, y: f64, z: f64| Point::<3>::new(x, y, z);
     let walks: Vec<Vec<Point<3>>> = vec![
         // On the line of the bottom edge (outside it) on both sides, looping around the wire.
-        vec![p(0.5, 2.5, 2.5), p(1.5, 2.5, 2.5), p(1.5, 2.5, 0.5), p(7.5, 2.5, 0.5), p(7.5, 2.5, 2.5), p(6.5, 2.5, 2.5), p(6.5, 2.5, 4.5), p(0.5, 2.5, 4.5), p(0.5, 2.5, 2.5)],
+        vec![
+            p(0.5, 2.5, 2.5),
+            p(1.5, 2.5, 2.5),
+            p(1.5, 2.5, 0.5),
+            p(7.5, 2.5, 0.5),
+            p(7.5, 2.5, 2.5),
+            p(6.5, 2.5, 2.5),
+            p(6.5, 2.5, 4.5),
+            p(0.5, 2.5, 4.5),
+            p(0.5, 2.5, 2.5),
+        ],
         // Down through the inside of the square, back up outside along its plane.
-        vec![p(4.5, 4.5, 4.5), p(4.5, 4.5, 0.5), p(8.5, 4.5, 0.5), p(8.5, 4.5, 2.5), p(8.5, 4.5, 4.5), p(4.5, 4.5, 4.5)],
+        vec![
+            p(4.5, 4.5, 4.5),
+            p(4.5, 4.5, 0.5),
+            p(8.5, 4.5, 0.5),
+            p(8.5, 4.5, 2.5),
+            p(8.5, 4.5, 4.5),
+            p(4.5, 4.5, 4.5),
+        ],
         // Across the square's plane exactly through cell centres on the lines of two edges.
-        vec![p(3.5, 1.5, 2.5), p(3.5, 2.0, 3.5), p(3.5, 6.5, 3.5), p(3.5, 6.5, 1.5), p(3.5, 1.5, 1.5), p(3.5, 1.5, 2.5)],
+        vec![
+            p(3.5, 1.5, 2.5),
+            p(3.5, 2.0, 3.5),
+            p(3.5, 6.5, 3.5),
+            p(3.5, 6.5, 1.5),
+            p(3.5, 1.5, 1.5),
+            p(3.5, 1.5, 2.5),
+        ],
         // Diagonal steps through the square's corner region, never touching it.
-        vec![p(1.5, 1.5, 3.5), p(2.0, 2.0, 2.5), p(1.5, 1.5, 1.5), p(0.5, 0.5, 2.5), p(1.5, 1.5, 3.5)],
+        vec![
+            p(1.5, 1.5, 3.5),
+            p(2.0, 2.0, 2.5),
+            p(1.5, 1.5, 1.5),
+            p(0.5, 0.5, 2.5),
+            p(1.5, 1.5, 3.5),
+        ],
     ];
     for w in &walks {
         let key = keys.path_key(w).unwrap()[0];
         let chi = direct(w, false, &s)[0];
-        assert!((key as f64 - chi.value).abs() < 1e-9, "walk {w:?}: key {key} vs χ {chi:?}");
+        assert!(
+            (key as f64 - chi.value).abs() < 1e-9,
+            "walk {w:?}: key {key} vs χ {chi:?}"
+        );
     }
     // Walk 0 is coplanar with the bottom edge and holds both corners where the ring leaves
     // that plane on the same side: not linked. Walk 1 threads the square: linked once.
@@ -89,7 +150,10 @@ fn lattice_walks_along_the_lines_of_a_square_ring() {
     assert_eq!(keys.path_key(&walks[1]).unwrap()[0].abs(), 1);
     // Running along the line of an edge onto the edge itself touches S.
     let onto = keys.path_key(&[p(0.5, 2.5, 2.5), p(7.5, 2.5, 2.5)]);
-    assert!(matches!(onto, Err(ChiError::TouchesSingularity { .. })), "{onto:?}");
+    assert!(
+        matches!(onto, Err(ChiError::TouchesSingularity { .. })),
+        "{onto:?}"
+    );
 }
 
 /// Edges through the apex of the cone and through the faces between cone simplices are the
@@ -99,7 +163,11 @@ fn edges_through_the_apex_count_once() {
     let s = [Singularity::closed_polyline(&ring(8, 1.0, [0.0; 3])).unwrap()];
     let keys = ClassKeys::new(&s, KeyOptions::default()).unwrap();
     let o = keys.apexes()[0];
-    for dir in [Point::<3>::new(0.0, 0.0, 1.0), Point::<3>::new(0.3, -0.2, 1.0), Point::<3>::new(1.0, 0.0, 0.0)] {
+    for dir in [
+        Point::<3>::new(0.0, 0.0, 1.0),
+        Point::<3>::new(0.3, -0.2, 1.0),
+        Point::<3>::new(1.0, 0.0, 0.0),
+    ] {
         // a, o, b collinear in exact arithmetic: b = o + (o − a) is not exact, so use the apex
         // itself as a path vertex.
         let a = o - dir * 2.0;
@@ -108,7 +176,10 @@ fn edges_through_the_apex_count_once() {
         let lp = vec![a, o, b, far, a];
         let key = keys.path_key(&lp).unwrap()[0];
         let chi = direct(&lp, false, &s)[0];
-        assert!((key as f64 - chi.value).abs() < 1e-9, "dir {dir:?}: key {key} vs χ {chi:?}");
+        assert!(
+            (key as f64 - chi.value).abs() < 1e-9,
+            "dir {dir:?}: key {key} vs χ {chi:?}"
+        );
     }
 }
 
@@ -122,7 +193,10 @@ fn d2_keys_count_windings() {
     let twice: Vec<Point<2>> = (0..=200)
         .map(|i| {
             let t = f64::from(i) / 200.0 * 2.0 * TAU;
-            Point::<2>::new(t.cos() * (1.0 + 0.1 * (t / 2.0).sin()), t.sin() * (1.0 + 0.1 * (t / 2.0).sin()))
+            Point::<2>::new(
+                t.cos() * (1.0 + 0.1 * (t / 2.0).sin()),
+                t.sin() * (1.0 + 0.1 * (t / 2.0).sin()),
+            )
         })
         .collect();
     assert_eq!(keys.path_key(&twice).unwrap(), vec![2, 0]);
@@ -135,14 +209,20 @@ fn d2_keys_count_windings() {
         .collect();
     assert_eq!(keys.path_key(&both).unwrap(), vec![-1, 1]);
     let chi = direct(&both, false, &s);
-    assert!((chi[0].value + 1.0).abs() < 1e-12 && (chi[1].value - 1.0).abs() < 1e-12, "{chi:?}");
+    assert!(
+        (chi[0].value + 1.0).abs() < 1e-12 && (chi[1].value - 1.0).abs() < 1e-12,
+        "{chi:?}"
+    );
 }
 
 /// D = 4: the cone over a 2-sphere in x4 = 0 is a 3-ball; a loop through it once has key ±1,
 /// equal to the quadrature χ.
 #[test]
 fn d4_keys_match_quadrature() {
-    let sphere = [Singularity::new(embed(&uv_sphere(1.0, 6, 8), |v| Point::<4>::new(v[0], v[1], v[2], 0.0))).unwrap()];
+    let sphere = [Singularity::new(embed(&uv_sphere(1.0, 6, 8), |v| {
+        Point::<4>::new(v[0], v[1], v[2], 0.0)
+    }))
+    .unwrap()];
     let keys = ClassKeys::new(&sphere, KeyOptions::default()).unwrap();
     let lp: Vec<Point<4>> = (0..=24)
         .map(|i| {
@@ -153,12 +233,18 @@ fn d4_keys_match_quadrature() {
     let key = keys.path_key(&lp).unwrap()[0];
     let chi = direct(&lp, false, &sphere)[0];
     assert_eq!(key.abs(), 1);
-    assert!((key as f64 - chi.value).abs() <= chi.error.max(1e-9), "key {key} vs {chi:?}");
+    assert!(
+        (key as f64 - chi.value).abs() <= chi.error.max(1e-9),
+        "key {key} vs {chi:?}"
+    );
     // Open half of it: potential + crossings against the direct integral.
     let half = &lp[..13];
     let by_keys = keys.path_chi(half).unwrap()[0];
     let by_integral = direct(half, false, &sphere)[0];
-    assert!((by_keys.value - by_integral.value).abs() <= by_keys.error + by_integral.error + 1e-9, "{by_keys:?} vs {by_integral:?}");
+    assert!(
+        (by_keys.value - by_integral.value).abs() <= by_keys.error + by_integral.error + 1e-9,
+        "{by_keys:?} vs {by_integral:?}"
+    );
 }
 
 #[test]
@@ -166,10 +252,29 @@ fn an_edge_through_the_singularity_is_an_error() {
     let s = [Singularity::closed_polyline(&ring(16, 1.0, [0.0; 3])).unwrap()];
     let keys = ClassKeys::new(&s, KeyOptions::default()).unwrap();
     // Through the vertex (1, 0, 0) of the ring.
-    let e = keys.crossings(&Point::<3>::new(1.0, 0.0, -1.0), &Point::<3>::new(1.0, 0.0, 1.0));
-    assert!(matches!(e, Err(ChiError::TouchesSingularity { component: 0, .. })), "{e:?}");
+    let e = keys.crossings(
+        &Point::<3>::new(1.0, 0.0, -1.0),
+        &Point::<3>::new(1.0, 0.0, 1.0),
+    );
+    assert!(
+        matches!(e, Err(ChiError::TouchesSingularity { component: 0, .. })),
+        "{e:?}"
+    );
     // Through the middle of an edge of the ring.
     let m = (ring(16, 1.0, [0.0; 3])[0] + ring(16, 1.0, [0.0; 3])[1]) / 2.0;
-    let e = keys.path_key(&[Point::<3>::new(0.0, 0.0, 3.0), m + Point::<3>::new(0.0, 0.0, 1.0), m - Point::<3>::new(0.0, 0.0, 1.0)]);
-    assert!(matches!(e, Err(ChiError::TouchesSingularity { chain_simplex: 1, .. })), "{e:?}");
+    let e = keys.path_key(&[
+        Point::<3>::new(0.0, 0.0, 3.0),
+        m + Point::<3>::new(0.0, 0.0, 1.0),
+        m - Point::<3>::new(0.0, 0.0, 1.0),
+    ]);
+    assert!(
+        matches!(
+            e,
+            Err(ChiError::TouchesSingularity {
+                chain_simplex: 1,
+                ..
+            })
+        ),
+        "{e:?}"
+    );
 }

@@ -17,19 +17,33 @@ fn torus() -> Singularity<5> {
 }
 
 fn sphere(radius: f64, x5: f64) -> Chain<5> {
-    Chain::new(embed(&uv_sphere(radius, 4, 8), |v| Point::<5>::from_column_slice(&[v[0], v[1], v[2], 0.0, x5]))).unwrap()
+    Chain::new(embed(&uv_sphere(radius, 4, 8), |v| {
+        Point::<5>::from_column_slice(&[v[0], v[1], v[2], 0.0, x5])
+    }))
+    .unwrap()
 }
 
 /// A total error target of 1e-5 is five orders of magnitude inside what telling integers
 /// apart needs, and keeps the 20 736 four-dimensional quadratures of each check quick.
 fn chi5(c: &Chain<5>) -> Estimate {
-    chi(c, &[torus()], &ChiOptions { abs_tol: 1e-5, ..ChiOptions::default() }).unwrap()[0]
+    chi(
+        c,
+        &[torus()],
+        &ChiOptions {
+            abs_tol: 1e-5,
+            ..ChiOptions::default()
+        },
+    )
+    .unwrap()[0]
 }
 
 #[test]
 fn paper_section_4_1_unit_sphere_links_once() {
     let v = chi5(&sphere(1.0, 0.0));
-    assert!((v.value.abs() - 1.0).abs() <= v.error.max(1e-9), "χ(ω(1.0)) = {v:?}");
+    assert!(
+        (v.value.abs() - 1.0).abs() <= v.error.max(1e-9),
+        "χ(ω(1.0)) = {v:?}"
+    );
     assert!(v.error < 1e-5, "{v:?}");
 }
 

@@ -3,10 +3,10 @@
 
 mod common;
 
-use chi_core::prelude::*;
 use chi_core::distance::simplex_distance;
-use chi_core::solid_angle::{segment_pair_3d, simplex_quadrature, triangle_3d};
+use chi_core::prelude::*;
 use chi_core::quadrature::QuadratureOptions;
+use chi_core::solid_angle::{segment_pair_3d, simplex_quadrature, triangle_3d};
 use common::{ring, xz_loop};
 use proptest::prelude::*;
 
@@ -39,7 +39,12 @@ fn clearance(pts: &[Point<3>], closed: bool, s: &[Singularity<3>]) -> f64 {
 }
 
 fn chi_of(pts: &[Point<3>], closed: bool, s: &[Singularity<3>]) -> Vec<Estimate> {
-    chi(&Chain::polyline(pts, closed).unwrap(), s, &ChiOptions::default()).unwrap()
+    chi(
+        &Chain::polyline(pts, closed).unwrap(),
+        s,
+        &ChiOptions::default(),
+    )
+    .unwrap()
 }
 
 proptest! {

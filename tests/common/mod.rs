@@ -1,5 +1,8 @@
 //! Shapes shared by the integration tests: rings, loops, and parametric triangulations.
-#![allow(dead_code, reason = "each test binary uses a different subset of the shapes")]
+#![allow(
+    dead_code,
+    reason = "each test binary uses a different subset of the shapes"
+)]
 
 use chi_core::prelude::*;
 use std::f64::consts::{PI, TAU};
@@ -38,7 +41,11 @@ pub fn uv_sphere(r: f64, bands: usize, sectors: usize) -> Vec<[[f64; 3]; 3]> {
         }
         let th = -PI / 2.0 + PI * i as f64 / bands as f64;
         let ph = TAU * (j % sectors) as f64 / sectors as f64;
-        [r * th.cos() * ph.cos(), r * th.cos() * ph.sin(), r * th.sin()]
+        [
+            r * th.cos() * ph.cos(),
+            r * th.cos() * ph.sin(),
+            r * th.sin(),
+        ]
     };
     let mut tris = Vec::new();
     for j in 0..sectors {
@@ -53,8 +60,13 @@ pub fn uv_sphere(r: f64, bands: usize, sectors: usize) -> Vec<[[f64; 3]; 3]> {
 }
 
 /// Embeds (x, y, z) triangles into R^D by a coordinate map.
-pub fn embed<const D: usize>(tris: &[[[f64; 3]; 3]], f: impl Fn([f64; 3]) -> Point<D>) -> Vec<Simplex<D>> {
-    tris.iter().map(|t| Simplex::new(t.iter().map(|v| f(*v)).collect())).collect()
+pub fn embed<const D: usize>(
+    tris: &[[[f64; 3]; 3]],
+    f: impl Fn([f64; 3]) -> Point<D>,
+) -> Vec<Simplex<D>> {
+    tris.iter()
+        .map(|t| Simplex::new(t.iter().map(|v| f(*v)).collect()))
+        .collect()
 }
 
 /// The paper's section 4.1 torus in R^5 (x1 = x2 = 0), triangulated on an n × n grid of
@@ -65,7 +77,13 @@ pub fn paper_torus(big_r: f64, r: f64, n: usize) -> Vec<Simplex<5>> {
         let th = TAU * (i % n) as f64 / n as f64;
         let ph = TAU * (j % n) as f64 / n as f64;
         let rho = big_r + r * ph.cos();
-        Point::<5>::from_column_slice(&[0.0, 0.0, rho * th.cos() - (big_r + r), rho * th.sin(), r * ph.sin()])
+        Point::<5>::from_column_slice(&[
+            0.0,
+            0.0,
+            rho * th.cos() - (big_r + r),
+            rho * th.sin(),
+            r * ph.sin(),
+        ])
     };
     let mut out = Vec::new();
     for i in 0..n {

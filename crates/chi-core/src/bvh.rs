@@ -46,9 +46,17 @@ impl<const D: usize> Bvh<D> {
         let mut order: Vec<u32> = (0..u32::try_from(boxes.len()).unwrap_or(u32::MAX)).collect();
         let centres: Vec<[f64; D]> = boxes
             .iter()
-            .map(|(lo, hi)| std::array::from_fn(|k| 0.5 * (lo[k].clamp(-1e300, 1e300) + hi[k].clamp(-1e300, 1e300))))
+            .map(|(lo, hi)| {
+                std::array::from_fn(|k| {
+                    0.5 * (lo[k].clamp(-1e300, 1e300) + hi[k].clamp(-1e300, 1e300))
+                })
+            })
             .collect();
-        let mut bvh = Self { nodes: Vec::new(), order: Vec::new(), boxes: boxes.to_vec() };
+        let mut bvh = Self {
+            nodes: Vec::new(),
+            order: Vec::new(),
+            boxes: boxes.to_vec(),
+        };
         if !boxes.is_empty() {
             bvh.build(&mut order, 0, &centres);
         }
@@ -68,7 +76,13 @@ impl<const D: usize> Bvh<D> {
         }
         let id = self.nodes.len();
         let to_u32 = |x: usize| u32::try_from(x).unwrap_or(u32::MAX);
-        self.nodes.push(Node { lo, hi, start: to_u32(start), count: to_u32(order.len()), right: 0 });
+        self.nodes.push(Node {
+            lo,
+            hi,
+            start: to_u32(start),
+            count: to_u32(order.len()),
+            right: 0,
+        });
         if order.len() <= LEAF {
             return id;
         }
@@ -81,8 +95,12 @@ impl<const D: usize> Bvh<D> {
                 chi[k] = chi[k].max(centres[i as usize][k]);
             }
         }
-        let axis = (0..D).max_by(|&a, &b| (chi[a] - clo[a]).total_cmp(&(chi[b] - clo[b]))).unwrap_or(0);
-        order.sort_unstable_by(|&a, &b| centres[a as usize][axis].total_cmp(&centres[b as usize][axis]));
+        let axis = (0..D)
+            .max_by(|&a, &b| (chi[a] - clo[a]).total_cmp(&(chi[b] - clo[b])))
+            .unwrap_or(0);
+        order.sort_unstable_by(|&a, &b| {
+            centres[a as usize][axis].total_cmp(&centres[b as usize][axis])
+        });
         let mid = order.len() / 2;
         let (left, right) = order.split_at_mut(mid);
         self.nodes[id].count = 0;

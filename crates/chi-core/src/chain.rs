@@ -28,13 +28,20 @@ impl<const D: usize> Chain<D> {
         for (i, s) in simplices.iter().enumerate() {
             s.validate(i)?;
             if s.dim() != k {
-                return Err(ChiError::MixedDimension { simplex: i, expected: k, found: s.dim() });
+                return Err(ChiError::MixedDimension {
+                    simplex: i,
+                    expected: k,
+                    found: s.dim(),
+                });
             }
         }
         if k >= D {
             return Err(ChiError::BadSimplex {
                 simplex: 0,
-                reason: format!("a chain in R^{D} has simplex dimension at most {}, not {k}", D - 1),
+                reason: format!(
+                    "a chain in R^{D} has simplex dimension at most {}, not {k}",
+                    D - 1
+                ),
             });
         }
         Ok(Self { simplices })
@@ -61,8 +68,10 @@ impl<const D: usize> Chain<D> {
         if closed && pts.len() >= 2 && pts.first() == pts.last() {
             pts.pop();
         }
-        let mut simplices: Vec<Simplex<D>> =
-            pts.windows(2).map(|w| Simplex::new(vec![w[0], w[1]])).collect();
+        let mut simplices: Vec<Simplex<D>> = pts
+            .windows(2)
+            .map(|w| Simplex::new(vec![w[0], w[1]]))
+            .collect();
         if closed && pts.len() >= 2 {
             simplices.push(Simplex::new(vec![pts[pts.len() - 1], pts[0]]));
         }

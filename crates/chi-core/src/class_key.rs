@@ -49,7 +49,14 @@ pub struct KeyOptions {
 
 impl Default for KeyOptions {
     fn default() -> Self {
-        Self { touch_tolerance: 1e-9, quadrature: QuadratureOptions { abs_tol: 1e-12, rel_tol: 1e-12, max_regions: 20_000 } }
+        Self {
+            touch_tolerance: 1e-9,
+            quadrature: QuadratureOptions {
+                abs_tol: 1e-12,
+                rel_tol: 1e-12,
+                max_regions: 20_000,
+            },
+        }
     }
 }
 
@@ -106,7 +113,11 @@ fn pluecker_coefficients<const D: usize>(rows: &[f64]) -> Vec<f64> {
                     }
                 }
             }
-            let v = if r == 0 { 1.0 } else { crate::predicates::exact_det_f64(&minor, r) };
+            let v = if r == 0 {
+                1.0
+            } else {
+                crate::predicates::exact_det_f64(&minor, r)
+            };
             out.push(if (j + k) % 2 == 0 { -v } else { v });
         }
     }
@@ -141,7 +152,7 @@ pub struct ClassKeys<const D: usize> {
 
 /// A fixed generic direction: irrational-looking, no zero coordinate, unit length.
 fn generic_direction<const D: usize>(attempt: usize) -> Point<D> {
-    let seeds = [0.577_215_664_9, 0.318_309_886_2, 0.707_106_781_2, 0.693_147_180_6, 0.367_879_441_2, 0.434_294_481_9, 0.301_029_995_7, 0.236_067_977_5];
+    let seeds = [0.577, 0.313, 0.727, 0.683, 0.367, 0.449, 0.311, 0.241];
     let v = Point::<D>::from_fn(|k, _| {
         let s = seeds[(k + attempt) % seeds.len()];
         (s * (k as f64 + 1.0) * (attempt as f64 * 0.731 + 1.0)).sin() + 0.1 * (k as f64 + 1.0)
@@ -176,8 +187,14 @@ impl<const D: usize> ClassKeys<D> {
             apexes.push(apex);
             cones.extend(built);
         }
-        let boxes: Vec<Aabb<D>> = cones.iter().map(|c| cone_box(c)).collect();
-        Ok(Self { bvh: Bvh::new(&boxes), cones, components: singularities.len(), opts, apexes })
+        let boxes: Vec<Aabb<D>> = cones.iter().map(cone_box).collect();
+        Ok(Self {
+            bvh: Bvh::new(&boxes),
+            cones,
+            components: singularities.len(),
+            opts,
+            apexes,
+        })
     }
 
     /// Number of components (the length of a class key).
@@ -204,10 +221,18 @@ impl<const D: usize> ClassKeys<D> {
     /// # Errors
     /// [`ChiError::TouchesSingularity`] when the edge meets S or comes within the touch
     /// tolerance (`chain_simplex` is 0: the caller knows which edge it asked about).
-    pub fn edge_crossings(&self, a: &Point<D>, b: &Point<D>, out: &mut Vec<Crossing>) -> Result<(), ChiError> {
+    pub fn edge_crossings(
+        &self,
+        a: &Point<D>,
+        b: &Point<D>,
+        out: &mut Vec<Crossing>,
+    ) -> Result<(), ChiError> {
         let (aa, bb) = (to_array(a), to_array(b));
         let t = self.opts.touch_tolerance;
-        let qbox: Aabb<D> = (std::array::from_fn(|k| aa[k].min(bb[k]) - t), std::array::from_fn(|k| aa[k].max(bb[k]) + t));
+        let qbox: Aabb<D> = (
+            std::array::from_fn(|k| aa[k].min(bb[k]) - t),
+            std::array::from_fn(|k| aa[k].max(bb[k]) + t),
+        );
         let mut err = None;
         let first = out.len();
         self.bvh.query(&qbox, |i| {
@@ -221,7 +246,10 @@ impl<const D: usize> ClassKeys<D> {
                     if let Some(e) = out[first..].iter_mut().find(|e| e.component == c) {
                         e.delta += delta;
                     } else {
-                        out.push(Crossing { component: c, delta });
+                        out.push(Crossing {
+                            component: c,
+                            delta,
+                        });
                     }
                 }
                 Err(e) => err = Some(e),
@@ -265,7 +293,8 @@ impl<const D: usize> ClassKeys<D> {
         let mut buf = Vec::new();
         for (i, w) in points.windows(2).enumerate() {
             buf.clear();
-            self.edge_crossings(&w[0], &w[1], &mut buf).map_err(|e| rename_edge(e, i))?;
+            self.edge_crossings(&w[0], &w[1], &mut buf)
+                .map_err(|e| rename_edge(e, i))?;
             for c in &buf {
                 key[c.component] += i64::from(c.delta);
             }
@@ -284,7 +313,10 @@ impl<const D: usize> ClassKeys<D> {
         for c in &self.cones {
             let side = c.plane.side(&xa);
             let omega = if side == 0 {
-                Estimate { value: on_plane_limit(c, x) * area, error: 0.0 }
+                Estimate {
+                    value: on_plane_limit(c, x) * area,
+                    error: 0.0,
+                }
             } else {
                 let w: Vec<Point<D>> = (0..D)
                     .map(|r| {
@@ -295,7 +327,10 @@ impl<const D: usize> ClassKeys<D> {
                     .collect();
                 simplex_solid_angle(&w, &self.opts.quadrature)
             };
-            phi[c.component] += Estimate { value: omega.value / area, error: omega.error / area } * f64::from(c.weight);
+            phi[c.component] += Estimate {
+                value: omega.value / area,
+                error: omega.error / area,
+            } * f64::from(c.weight);
         }
         phi
     }
@@ -311,11 +346,22 @@ impl<const D: usize> ClassKeys<D> {
         };
         let (a, b) = (self.potential(p), self.potential(q));
         Ok((0..self.components)
-            .map(|i| Estimate { value: b[i].value - a[i].value + key[i] as f64, error: a[i].error + b[i].error })
+            .map(|i| Estimate {
+                value: b[i].value - a[i].value + key[i] as f64,
+                error: a[i].error + b[i].error,
+            })
             .collect())
     }
 
-    fn cone_crossing(&self, c: &ConeSimplex<D>, a: &Point<D>, b: &Point<D>, aa: &[f64; D], bb: &[f64; D], qbox: &Aabb<D>) -> Result<i32, ChiError> {
+    fn cone_crossing(
+        &self,
+        c: &ConeSimplex<D>,
+        a: &Point<D>,
+        b: &Point<D>,
+        aa: &[f64; D],
+        bb: &[f64; D],
+        qbox: &Aabb<D>,
+    ) -> Result<i32, ChiError> {
         // Distance to S itself when the edge comes near σ.
         if (0..D).all(|k| c.sigma_box.0[k] <= qbox.1[k] && qbox.0[k] <= c.sigma_box.1[k]) {
             let d = simplex_distance(&[*a, *b], &c.sigma);
@@ -408,9 +454,19 @@ impl<const D: usize> ClassKeys<D> {
 
 fn rename_edge(e: ChiError, edge: usize) -> ChiError {
     match e {
-        ChiError::TouchesSingularity { component, singularity_simplex, distance, tolerance, .. } => {
-            ChiError::TouchesSingularity { chain_simplex: edge, component, singularity_simplex, distance, tolerance }
-        }
+        ChiError::TouchesSingularity {
+            component,
+            singularity_simplex,
+            distance,
+            tolerance,
+            ..
+        } => ChiError::TouchesSingularity {
+            chain_simplex: edge,
+            component,
+            singularity_simplex,
+            distance,
+            tolerance,
+        },
         other => other,
     }
 }
@@ -426,12 +482,26 @@ fn on_plane_limit<const D: usize>(c: &ConeSimplex<D>, x: &Point<D>) -> f64 {
             (Point::<D>::from_fn(|k, _| row[k]), row[D] != 0.0)
         })
         .collect();
-    let base = finite.iter().find(|(_, f)| *f).map_or_else(Point::<D>::zeros, |(p, _)| *p);
-    let cols: Vec<Point<D>> = finite.iter().filter(|(p, f)| !*f || *p != base).map(|(p, f)| if *f { p - base } else { *p }).collect();
+    let base = finite
+        .iter()
+        .find(|(_, f)| *f)
+        .map_or_else(Point::<D>::zeros, |(p, _)| *p);
+    let cols: Vec<Point<D>> = finite
+        .iter()
+        .filter(|(p, f)| !*f || *p != base)
+        .map(|(p, f)| if *f { p - base } else { *p })
+        .collect();
     let m = nalgebra::DMatrix::from_fn(D, cols.len(), |i, j| cols[j][i]);
     let rhs = nalgebra::DVector::from_fn(D, |i, _| x[i] - base[i]);
-    let Ok(sol) = m.clone().svd(true, true).solve(&rhs, 1e-14) else { return 0.0 };
-    let finite_sum: f64 = finite.iter().filter(|(p, f)| *f && *p != base).zip(sol.iter()).map(|(_, v)| *v).sum();
+    let Ok(sol) = m.clone().svd(true, true).solve(&rhs, 1e-14) else {
+        return 0.0;
+    };
+    let finite_sum: f64 = finite
+        .iter()
+        .filter(|(p, f)| *f && *p != base)
+        .zip(sol.iter())
+        .map(|(_, v)| *v)
+        .sum();
     let inside = sol.iter().all(|v| *v > 0.0) && finite_sum < 1.0;
     if !inside {
         return 0.0;
@@ -463,7 +533,10 @@ fn cone_box<const D: usize>(c: &ConeSimplex<D>) -> Aabb<D> {
 }
 
 /// The cone (or D = 2 ray) over one component, with a non-degenerate apex.
-fn build_cone<const D: usize>(ci: usize, s: &Singularity<D>) -> Result<(Point<D>, Vec<ConeSimplex<D>>), ChiError> {
+fn build_cone<const D: usize>(
+    ci: usize,
+    s: &Singularity<D>,
+) -> Result<(Point<D>, Vec<ConeSimplex<D>>), ChiError> {
     let verts: Vec<Point<D>> = s.vertices().copied().collect();
     let (lo, hi) = bounding_box(&verts);
     let diam = (hi - lo).norm().max(f64::MIN_POSITIVE);
@@ -471,7 +544,10 @@ fn build_cone<const D: usize>(ci: usize, s: &Singularity<D>) -> Result<(Point<D>
     for attempt in 0..16 {
         let dir = generic_direction::<D>(attempt);
         let (apex, apex_row): (Point<D>, Vec<f64>) = if D == 2 {
-            (dir, dir.iter().copied().chain(std::iter::once(0.0)).collect())
+            (
+                dir,
+                dir.iter().copied().chain(std::iter::once(0.0)).collect(),
+            )
         } else {
             let o = centroid + dir * (diam * 1e-3 * (attempt as f64 + 1.0));
             (o, o.iter().copied().chain(std::iter::once(1.0)).collect())
@@ -480,7 +556,12 @@ fn build_cone<const D: usize>(ci: usize, s: &Singularity<D>) -> Result<(Point<D>
         let mut ok = true;
         for (si, sigma) in s.simplices().iter().enumerate() {
             let mut rows: Vec<Vec<f64>> = vec![apex_row.clone()];
-            rows.extend(sigma.vertices().iter().map(|v| v.iter().copied().chain(std::iter::once(1.0)).collect()));
+            rows.extend(
+                sigma
+                    .vertices()
+                    .iter()
+                    .map(|v| v.iter().copied().chain(std::iter::once(1.0)).collect()),
+            );
             let plane = Hyperplane::<D>::new(&rows);
             if plane.is_degenerate() {
                 ok = false;
@@ -491,7 +572,10 @@ fn build_cone<const D: usize>(ci: usize, s: &Singularity<D>) -> Result<(Point<D>
             let n = D + 1;
             let mut pluecker = Vec::with_capacity(D * pair_count(D));
             for i in 0..D {
-                let others: Vec<f64> = (0..D).filter(|t| *t != i).flat_map(|t| flat[t * n..(t + 1) * n].iter().copied()).collect();
+                let others: Vec<f64> = (0..D)
+                    .filter(|t| *t != i)
+                    .flat_map(|t| flat[t * n..(t + 1) * n].iter().copied())
+                    .collect();
                 pluecker.extend(pluecker_coefficients::<D>(&others));
             }
             out.push(ConeSimplex {
@@ -509,7 +593,9 @@ fn build_cone<const D: usize>(ci: usize, s: &Singularity<D>) -> Result<(Point<D>
             return Ok((apex, out));
         }
     }
-    Err(ChiError::Unsupported(format!("could not place a non-degenerate cone apex for singularity {ci}")))
+    Err(ChiError::Unsupported(format!(
+        "could not place a non-degenerate cone apex for singularity {ci}"
+    )))
 }
 
 #[cfg(test)]
@@ -531,17 +617,33 @@ mod tests {
             for _ in 0..200 {
                 let a: [f64; D] = std::array::from_fn(|_| next());
                 let b: [f64; D] = std::array::from_fn(|_| next());
-                let rows: Vec<f64> = (0..D - 1).flat_map(|_| (0..D).map(|_| next()).chain(std::iter::once(1.0)).collect::<Vec<_>>()).collect();
+                let rows: Vec<f64> = (0..D - 1)
+                    .flat_map(|_| {
+                        (0..D)
+                            .map(|_| next())
+                            .chain(std::iter::once(1.0))
+                            .collect::<Vec<_>>()
+                    })
+                    .collect();
                 let k = pluecker_coefficients::<D>(&rows);
                 let pc = pair_count(D);
                 let (mut l, mut m) = (vec![0.0; pc], vec![0.0; pc]);
                 line_coordinates(&a, &b, &mut l, &mut m);
                 let g: f64 = l.iter().zip(&k).map(|(x, y)| x * y).sum();
                 let n = D + 1;
-                let mut full: Vec<f64> = a.iter().copied().chain([1.0]).chain(b.iter().copied()).chain([1.0]).collect();
+                let mut full: Vec<f64> = a
+                    .iter()
+                    .copied()
+                    .chain([1.0])
+                    .chain(b.iter().copied())
+                    .chain([1.0])
+                    .collect();
                 full.extend_from_slice(&rows);
                 let exact = crate::predicates::exact_det_f64(&full, n);
-                assert!((g - exact).abs() <= 1e-9 * exact.abs().max(1.0), "{g} vs {exact}");
+                assert!(
+                    (g - exact).abs() <= 1e-9 * exact.abs().max(1.0),
+                    "{g} vs {exact}"
+                );
             }
         }
         check::<3>(0x9e37_79b9_7f4a_7c15);

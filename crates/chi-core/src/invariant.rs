@@ -52,14 +52,25 @@ pub struct ChiOptions {
 
 impl Default for ChiOptions {
     fn default() -> Self {
-        Self { method: Method::Auto, abs_tol: 1e-8, rel_tol: 1e-10, max_regions: 400, rel_touch_tolerance: 1e-9, parallel_threshold: 512 }
+        Self {
+            method: Method::Auto,
+            abs_tol: 1e-8,
+            rel_tol: 1e-10,
+            max_regions: 400,
+            rel_touch_tolerance: 1e-9,
+            parallel_threshold: 512,
+        }
     }
 }
 
 /// The touch tolerance in force for these inputs: `rel_touch_tolerance` × the diagonal of the
 /// bounding box of all chain and singularity vertices.
 fn touch_tolerance<const D: usize>(chain: &Chain<D>, sings: &[Singularity<D>], rel: f64) -> f64 {
-    let mut pts: Vec<Point<D>> = chain.simplices().iter().flat_map(|s| s.vertices().iter().copied()).collect();
+    let mut pts: Vec<Point<D>> = chain
+        .simplices()
+        .iter()
+        .flat_map(|s| s.vertices().iter().copied())
+        .collect();
     for s in sings {
         pts.extend(s.vertices().copied());
     }
@@ -67,7 +78,11 @@ fn touch_tolerance<const D: usize>(chain: &Chain<D>, sings: &[Singularity<D>], r
     rel * (hi - lo).norm()
 }
 
-fn check_dims<const D: usize>(chain: &Chain<D>, s: &Singularity<D>, component: usize) -> Result<(), ChiError> {
+fn check_dims<const D: usize>(
+    chain: &Chain<D>,
+    s: &Singularity<D>,
+    component: usize,
+) -> Result<(), ChiError> {
     let p = chain.simplex_dim();
     let q = s.simplex_dim();
     if p + q + 1 != D {
@@ -118,7 +133,11 @@ fn chi_component_with<const D: usize>(
         rel_tol: opts.rel_tol,
         max_regions: opts.max_regions,
     };
-    let bounds: Vec<(Point<D>, f64)> = s.simplices().iter().map(|t| (t.centroid(), t.radius())).collect();
+    let bounds: Vec<(Point<D>, f64)> = s
+        .simplices()
+        .iter()
+        .map(|t| (t.centroid(), t.radius()))
+        .collect();
     // χ is undefined on S: check every pair first (bounding balls, then the exact distance).
     for (ei, e) in chain.simplices().iter().enumerate() {
         let (ec, er) = (e.centroid(), e.radius());
@@ -146,9 +165,17 @@ fn chi_component_with<const D: usize>(
         sum
     };
     let total = if pairs > opts.parallel_threshold {
-        chain.simplices().par_iter().map(per_edge).reduce(Estimate::default, |a, b| a + b)
+        chain
+            .simplices()
+            .par_iter()
+            .map(per_edge)
+            .reduce(Estimate::default, |a, b| a + b)
     } else {
-        chain.simplices().iter().map(per_edge).fold(Estimate::default(), |a, b| a + b)
+        chain
+            .simplices()
+            .iter()
+            .map(per_edge)
+            .fold(Estimate::default(), |a, b| a + b)
     };
     Ok(total * (s.sign() / sphere_area(D)))
 }
@@ -165,7 +192,10 @@ fn pair_solid_angle<const D: usize>(
     if D == 3 && a.len() == 2 && b.len() == 2 && method == Method::Auto {
         let p = |x: &Point<D>| Point::<3>::from_iterator(x.iter().copied());
         let value = segment_pair_3d(&p(&a[0]), &p(&a[1]), &p(&b[0]), &p(&b[1]));
-        return Estimate { value, error: 8.0 * f64::EPSILON * std::f64::consts::TAU };
+        return Estimate {
+            value,
+            error: 8.0 * f64::EPSILON * std::f64::consts::TAU,
+        };
     }
     let mut w = [Point::<D>::zeros(); D];
     let mut sum = Estimate::default();
@@ -188,9 +218,16 @@ fn pair_solid_angle<const D: usize>(
 ///
 /// # Errors
 /// As [`chi_component`]; the first failing component in input order is reported.
-pub fn chi<const D: usize>(chain: &Chain<D>, singularities: &[Singularity<D>], opts: &ChiOptions) -> Result<Vec<Estimate>, ChiError> {
+pub fn chi<const D: usize>(
+    chain: &Chain<D>,
+    singularities: &[Singularity<D>],
+    opts: &ChiOptions,
+) -> Result<Vec<Estimate>, ChiError> {
     let touch = touch_tolerance(chain, singularities, opts.rel_touch_tolerance);
-    let work: usize = singularities.iter().map(|s| s.simplices().len() * chain.simplices().len()).sum();
+    let work: usize = singularities
+        .iter()
+        .map(|s| s.simplices().len() * chain.simplices().len())
+        .sum();
     let eval = |(i, s): (usize, &Singularity<D>)| chi_component_with(chain, s, i, opts, touch);
     if work > opts.parallel_threshold && singularities.len() > 1 {
         singularities.par_iter().enumerate().map(eval).collect()

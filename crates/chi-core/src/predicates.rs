@@ -46,7 +46,11 @@ fn decompose(x: f64) -> (i64, i32) {
     let sign = if bits >> 63 == 0 { 1 } else { -1 };
     let exp = i32::try_from((bits >> 52) & 0x7ff).unwrap_or(0);
     let frac = i64::try_from(bits & 0x000f_ffff_ffff_ffff).unwrap_or(0);
-    let (m, e) = if exp == 0 { (frac, -1074) } else { (frac | (1 << 52), exp - 1075) };
+    let (m, e) = if exp == 0 {
+        (frac, -1074)
+    } else {
+        (frac | (1 << 52), exp - 1075)
+    };
     (sign * m, e)
 }
 
@@ -57,11 +61,20 @@ fn exact_det(a: &[f64], n: usize) -> (BigInt, i64) {
     let mut exp_total: i64 = 0;
     for r in 0..n {
         let parts: Vec<(i64, i32)> = (0..n).map(|c| decompose(a[r * n + c])).collect();
-        let emin = parts.iter().filter(|(mm, _)| *mm != 0).map(|(_, e)| *e).min().unwrap_or(0);
+        let emin = parts
+            .iter()
+            .filter(|(mm, _)| *mm != 0)
+            .map(|(_, e)| *e)
+            .min()
+            .unwrap_or(0);
         exp_total += i64::from(emin);
         for (mm, e) in parts {
             let v = BigInt::from(mm);
-            m.push(if mm == 0 { v } else { v << usize::try_from(e - emin).unwrap_or(0) });
+            m.push(if mm == 0 {
+                v
+            } else {
+                v << usize::try_from(e - emin).unwrap_or(0)
+            });
         }
     }
     let mut sign = 1;
@@ -82,7 +95,7 @@ fn exact_det(a: &[f64], n: usize) -> (BigInt, i64) {
                 m[i * n + j] = v;
             }
         }
-        prev = m[k * n + k].clone();
+        prev.clone_from(&m[k * n + k]);
     }
     let d = &m[n * n - 1] * sign;
     (d, exp_total)
@@ -186,11 +199,10 @@ impl<const D: usize> Hyperplane<D> {
                 }
             }
             let v = exact_det_f64(&minor, D);
-            let v = if (D + k) % 2 == 0 { v } else { -v };
-            if k < D {
-                n[k] = v;
-            } else {
-                c = v;
+            let v = if (D + k).is_multiple_of(2) { v } else { -v };
+            match n.get_mut(k) {
+                Some(slot) => *slot = v,
+                None => c = v,
             }
         }
         Self { rows: flat, n, c }
@@ -207,9 +219,9 @@ impl<const D: usize> Hyperplane<D> {
     pub fn side(&self, x: &[f64; D]) -> i8 {
         let mut f = self.c;
         let mut mag = self.c.abs();
-        for k in 0..D {
-            f += self.n[k] * x[k];
-            mag += (self.n[k] * x[k]).abs();
+        for (nk, xk) in self.n.iter().zip(x) {
+            f += nk * xk;
+            mag += (nk * xk).abs();
         }
         let bound = (2 * D + 8) as f64 * U * mag;
         if f.abs() > bound && mag.is_finite() && mag > 1e-290 {

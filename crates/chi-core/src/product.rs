@@ -33,10 +33,20 @@ pub fn staircase(q: usize, p: usize) -> Vec<Staircase> {
     out
 }
 
-fn walk(q: usize, p: usize, path: &mut Vec<(usize, usize)>, e_steps: usize, inversions: usize, out: &mut Vec<Staircase>) {
+fn walk(
+    q: usize,
+    p: usize,
+    path: &mut Vec<(usize, usize)>,
+    e_steps: usize,
+    inversions: usize,
+    out: &mut Vec<Staircase>,
+) {
     let &(i, j) = path.last().unwrap_or(&(0, 0));
     if i == q && j == p {
-        out.push(Staircase { vertices: path.clone(), sign: if inversions % 2 == 0 { 1 } else { -1 } });
+        out.push(Staircase {
+            vertices: path.clone(),
+            sign: if inversions.is_multiple_of(2) { 1 } else { -1 },
+        });
         return;
     }
     if i < q {

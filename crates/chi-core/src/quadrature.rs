@@ -26,7 +26,10 @@ pub struct Estimate {
 impl std::ops::Add for Estimate {
     type Output = Self;
     fn add(self, o: Self) -> Self {
-        Self { value: self.value + o.value, error: self.error + o.error }
+        Self {
+            value: self.value + o.value,
+            error: self.error + o.error,
+        }
     }
 }
 
@@ -40,7 +43,10 @@ impl std::ops::AddAssign for Estimate {
 impl std::ops::Mul<f64> for Estimate {
     type Output = Self;
     fn mul(self, s: f64) -> Self {
-        Self { value: self.value * s, error: self.error * s.abs() }
+        Self {
+            value: self.value * s,
+            error: self.error * s.abs(),
+        }
     }
 }
 
@@ -57,7 +63,11 @@ pub struct QuadratureOptions {
 
 impl Default for QuadratureOptions {
     fn default() -> Self {
-        Self { abs_tol: 1e-12, rel_tol: 1e-12, max_regions: 4096 }
+        Self {
+            abs_tol: 1e-12,
+            rel_tol: 1e-12,
+            max_regions: 4096,
+        }
     }
 }
 
@@ -79,7 +89,13 @@ pub fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
                 p0 = p1;
                 p1 = p2;
             }
-            let pn = if n == 0 { 1.0 } else if n == 1 { x } else { p1 };
+            let pn = if n == 0 {
+                1.0
+            } else if n == 1 {
+                x
+            } else {
+                p1
+            };
             let pm = if n == 1 { 1.0 } else { p0 };
             dp = n as f64 * (x * pn - pm) / (x * x - 1.0);
             let dx = pn / dp;
@@ -89,7 +105,7 @@ pub fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
             }
         }
         let w = 2.0 / ((1.0 - x * x) * dp * dp);
-        out.push(((1.0 + x) / 2.0, w / 2.0));
+        out.push((f64::midpoint(1.0, x), w / 2.0));
     }
     out
 }
@@ -129,7 +145,9 @@ fn simplex_rule(m: usize, k: usize) -> SimplexRule {
 fn rules(m: usize) -> &'static (SimplexRule, SimplexRule) {
     static CACHE: OnceLock<Vec<(SimplexRule, SimplexRule)>> = OnceLock::new();
     let cache = CACHE.get_or_init(|| {
-        (0..=MAX_DIM).map(|m| (simplex_rule(m, ORDER - 1), simplex_rule(m, ORDER))).collect()
+        (0..=MAX_DIM)
+            .map(|m| (simplex_rule(m, ORDER - 1), simplex_rule(m, ORDER)))
+            .collect()
     });
     &cache[m]
 }
@@ -190,7 +208,13 @@ fn estimate_region(vertices: Vec<Vec<f64>>, f: &mut impl FnMut(&[f64]) -> f64) -
     let (lo, hi) = rules(m);
     let a = apply_rule(lo, &vertices, f);
     let b = apply_rule(hi, &vertices, f);
-    Region { vertices, est: Estimate { value: b, error: (b - a).abs() } }
+    Region {
+        vertices,
+        est: Estimate {
+            value: b,
+            error: (b - a).abs(),
+        },
+    }
 }
 
 /// Bisects a simplex across its longest edge.
@@ -199,13 +223,21 @@ fn bisect(vertices: &[Vec<f64>]) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
     let (mut bi, mut bj, mut best) = (0, 1, -1.0);
     for i in 0..n {
         for j in (i + 1)..n {
-            let l: f64 = vertices[i].iter().zip(&vertices[j]).map(|(a, b)| (a - b) * (a - b)).sum();
+            let l: f64 = vertices[i]
+                .iter()
+                .zip(&vertices[j])
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum();
             if l > best {
                 (bi, bj, best) = (i, j, l);
             }
         }
     }
-    let mid: Vec<f64> = vertices[bi].iter().zip(&vertices[bj]).map(|(a, b)| 0.5 * (a + b)).collect();
+    let mid: Vec<f64> = vertices[bi]
+        .iter()
+        .zip(&vertices[bj])
+        .map(|(a, b)| f64::midpoint(*a, *b))
+        .collect();
     let mut a = vertices.to_vec();
     let mut b = vertices.to_vec();
     a[bi].clone_from(&mid);
@@ -217,6 +249,9 @@ fn bisect(vertices: &[Vec<f64>]) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
 ///
 /// Returns the value and the summed error estimate (see the module docs for what it means).
 /// With m = 0 the "simplex" is a point and the result is `f` there, exactly.
+///
+/// # Panics
+/// If m exceeds [`MAX_DIM`] (the rule tables stop there; D ≤ 8 for the solid angles).
 ///
 /// ```
 /// use chi_core::quadrature::{integrate_simplex, QuadratureOptions};
@@ -232,14 +267,19 @@ pub fn integrate_simplex(
 ) -> Estimate {
     let m = vertices.len().saturating_sub(1);
     if m == 0 {
-        return Estimate { value: f(&[]), error: 0.0 };
+        return Estimate {
+            value: f(&[]),
+            error: 0.0,
+        };
     }
     assert!(m <= MAX_DIM, "quadrature dimension {m} exceeds {MAX_DIM}");
     let first = estimate_region(vertices.to_vec(), &mut f);
     let mut total = first.est;
     let mut heap = BinaryHeap::new();
     heap.push(first);
-    while total.error > opts.abs_tol.max(opts.rel_tol * total.value.abs()) && heap.len() < opts.max_regions {
+    while total.error > opts.abs_tol.max(opts.rel_tol * total.value.abs())
+        && heap.len() < opts.max_regions
+    {
         let Some(worst) = heap.pop() else { break };
         let (a, b) = bisect(&worst.vertices);
         let ra = estimate_region(a, &mut f);

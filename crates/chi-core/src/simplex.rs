@@ -59,7 +59,10 @@ impl<const D: usize> Simplex<D> {
     #[must_use]
     pub fn radius(&self) -> f64 {
         let c = self.centroid();
-        self.vertices.iter().map(|v| (v - c).norm()).fold(0.0, f64::max)
+        self.vertices
+            .iter()
+            .map(|v| (v - c).norm())
+            .fold(0.0, f64::max)
     }
 
     /// Checks finiteness, the vertex count and non-degeneracy; `index` names the simplex in
@@ -72,7 +75,10 @@ impl<const D: usize> Simplex<D> {
     /// [`ChiError::NonFinite`], [`ChiError::BadSimplex`] or [`ChiError::DegenerateSimplex`].
     pub fn validate(&self, index: usize) -> Result<(), ChiError> {
         if self.vertices.is_empty() {
-            return Err(ChiError::BadSimplex { simplex: index, reason: "it has no vertices".into() });
+            return Err(ChiError::BadSimplex {
+                simplex: index,
+                reason: "it has no vertices".into(),
+            });
         }
         if self.vertices.len() > D + 1 {
             return Err(ChiError::BadSimplex {
@@ -86,7 +92,10 @@ impl<const D: usize> Simplex<D> {
         }
         for (vi, v) in self.vertices.iter().enumerate() {
             if v.iter().any(|x| !x.is_finite()) {
-                return Err(ChiError::NonFinite { simplex: index, vertex: vi });
+                return Err(ChiError::NonFinite {
+                    simplex: index,
+                    vertex: vi,
+                });
             }
         }
         let k = self.dim();
@@ -117,7 +126,9 @@ impl<const D: usize> Simplex<D> {
     /// 1 for an orthogonal corner, 0 for a flat simplex.
     fn flatness(&self) -> f64 {
         let k = self.dim();
-        let edges: Vec<Point<D>> = (1..=k).map(|i| self.vertices[i] - self.vertices[0]).collect();
+        let edges: Vec<Point<D>> = (1..=k)
+            .map(|i| self.vertices[i] - self.vertices[0])
+            .collect();
         let unit: Vec<Point<D>> = edges.iter().map(|e| e / e.norm()).collect();
         let gram = DMatrix::from_fn(k, k, |i, j| unit[i].dot(&unit[j]));
         let det = gram.determinant().max(0.0);
@@ -149,7 +160,9 @@ pub fn det_columns<const D: usize>(cols: &[Point<D>]) -> f64 {
     }
     let mut det = 1.0;
     for k in 0..D {
-        let p = (k..D).max_by(|&x, &y| a[x][k].abs().total_cmp(&a[y][k].abs())).unwrap_or(k);
+        let p = (k..D)
+            .max_by(|&x, &y| a[x][k].abs().total_cmp(&a[y][k].abs()))
+            .unwrap_or(k);
         if a[p][k] == 0.0 {
             return 0.0;
         }
@@ -158,10 +171,11 @@ pub fn det_columns<const D: usize>(cols: &[Point<D>]) -> f64 {
             det = -det;
         }
         det *= a[k][k];
-        for i in (k + 1)..D {
-            let f = a[i][k] / a[k][k];
-            for j in k..D {
-                a[i][j] -= f * a[k][j];
+        let pivot = a[k];
+        for row in a.iter_mut().skip(k + 1) {
+            let f = row[k] / pivot[k];
+            for (x, p) in row.iter_mut().zip(pivot.iter()).skip(k) {
+                *x -= f * p;
             }
         }
     }

@@ -52,6 +52,7 @@ impl<const D: usize> Singularity<D> {
     /// # Errors
     /// [`ChiError::NonFinite`] for a non-finite coordinate, [`ChiError::BadSimplex`] for a sign
     /// other than ±1.
+    #[expect(clippy::float_cmp, reason = "the sign must be exactly +1 or -1")]
     pub fn point(p: Point<D>, sign: f64) -> Result<Self, ChiError> {
         if sign != 1.0 && sign != -1.0 {
             return Err(ChiError::BadSimplex {
@@ -75,29 +76,43 @@ impl<const D: usize> Singularity<D> {
         if pts.len() < 3 {
             return Err(ChiError::DegenerateSimplex {
                 simplex: 0,
-                reason: format!("a closed polyline needs at least 3 distinct points, got {}", pts.len()),
+                reason: format!(
+                    "a closed polyline needs at least 3 distinct points, got {}",
+                    pts.len()
+                ),
             });
         }
         let n = pts.len();
-        let simplices = (0..n).map(|i| Simplex::new(vec![pts[i], pts[(i + 1) % n]])).collect();
+        let simplices = (0..n)
+            .map(|i| Simplex::new(vec![pts[i], pts[(i + 1) % n]]))
+            .collect();
         Self::new(simplices)
     }
 
     fn with_sign(simplices: Vec<Simplex<D>>, sign: f64) -> Result<Self, ChiError> {
         if simplices.is_empty() {
-            return Err(ChiError::Empty { what: "singularity" });
+            return Err(ChiError::Empty {
+                what: "singularity",
+            });
         }
         let k = simplices[0].dim();
         for (i, s) in simplices.iter().enumerate() {
             s.validate(i)?;
             if s.dim() != k {
-                return Err(ChiError::MixedDimension { simplex: i, expected: k, found: s.dim() });
+                return Err(ChiError::MixedDimension {
+                    simplex: i,
+                    expected: k,
+                    found: s.dim(),
+                });
             }
         }
         if k >= D {
             return Err(ChiError::BadSimplex {
                 simplex: 0,
-                reason: format!("a singularity in R^{D} has simplex dimension at most {}, not {k}", D - 1),
+                reason: format!(
+                    "a singularity in R^{D} has simplex dimension at most {}, not {k}",
+                    D - 1
+                ),
             });
         }
         if k == 0 {
@@ -134,9 +149,15 @@ impl<const D: usize> Singularity<D> {
     #[must_use]
     pub fn reversed(&self) -> Self {
         if self.simplex_dim() == 0 {
-            return Self { simplices: self.simplices.clone(), sign: -self.sign };
+            return Self {
+                simplices: self.simplices.clone(),
+                sign: -self.sign,
+            };
         }
-        Self { simplices: self.simplices.iter().map(Simplex::reversed).collect(), sign: self.sign }
+        Self {
+            simplices: self.simplices.iter().map(Simplex::reversed).collect(),
+            sign: self.sign,
+        }
     }
 
     /// All vertices (with repetition).
@@ -170,17 +191,19 @@ fn vertex_ids<const D: usize>(simplices: &[Simplex<D>]) -> Vec<Vec<usize>> {
         .collect()
 }
 
+/// Union-find root with path halving.
+fn find(p: &mut [usize], mut x: usize) -> usize {
+    while p[x] != x {
+        p[x] = p[p[x]];
+        x = p[x];
+    }
+    x
+}
+
 fn check_connected<const D: usize>(simplices: &[Simplex<D>]) -> Result<(), ChiError> {
     let ids = vertex_ids(simplices);
     let n = ids.iter().flatten().max().map_or(0, |m| m + 1);
     let mut parent: Vec<usize> = (0..n).collect();
-    fn find(p: &mut [usize], mut x: usize) -> usize {
-        while p[x] != x {
-            p[x] = p[p[x]];
-            x = p[x];
-        }
-        x
-    }
     for s in &ids {
         for w in s.windows(2) {
             let (a, b) = (find(&mut parent, w[0]), find(&mut parent, w[1]));
@@ -210,13 +233,21 @@ fn sort_with_parity(v: &mut [usize]) -> i64 {
     sign
 }
 
+/// Net orientation, first simplex holding the face, the vertex it drops, occurrences.
+type FaceTally = (i64, usize, usize, usize);
+
 fn check_boundary<const D: usize>(simplices: &[Simplex<D>]) -> Result<(), ChiError> {
     let ids = vertex_ids(simplices);
     // face (sorted vertex ids) -> (net orientation, first simplex, vertex coordinates)
-    let mut faces: HashMap<Vec<usize>, (i64, usize, usize, usize)> = HashMap::new();
+    let mut faces: HashMap<Vec<usize>, FaceTally> = HashMap::new();
     for (si, s) in ids.iter().enumerate() {
         for drop in 0..s.len() {
-            let mut face: Vec<usize> = s.iter().enumerate().filter(|(j, _)| *j != drop).map(|(_, v)| *v).collect();
+            let mut face: Vec<usize> = s
+                .iter()
+                .enumerate()
+                .filter(|(j, _)| *j != drop)
+                .map(|(_, v)| *v)
+                .collect();
             let parity = sort_with_parity(&mut face);
             let sign = if drop % 2 == 0 { parity } else { -parity };
             let e = faces.entry(face).or_insert((0, si, drop, 0));
@@ -224,8 +255,7 @@ fn check_boundary<const D: usize>(simplices: &[Simplex<D>]) -> Result<(), ChiErr
             e.3 += 1;
         }
     }
-    let mut bad: Vec<(&Vec<usize>, &(i64, usize, usize, usize))> =
-        faces.iter().filter(|(_, v)| v.0 != 0).collect();
+    let mut bad: Vec<(&Vec<usize>, &FaceTally)> = faces.iter().filter(|(_, v)| v.0 != 0).collect();
     bad.sort_by_key(|(_, v)| (v.1, v.2));
     if let Some(&(_, &(net, si, drop, _))) = bad.first() {
         let verts: Vec<String> = simplices[si]
@@ -235,7 +265,11 @@ fn check_boundary<const D: usize>(simplices: &[Simplex<D>]) -> Result<(), ChiErr
             .filter(|(j, _)| *j != drop)
             .map(|(_, v)| format_point(v))
             .collect();
-        return Err(ChiError::OpenBoundary { face: format!("[{}]", verts.join(", ")), net, simplex: si });
+        return Err(ChiError::OpenBoundary {
+            face: format!("[{}]", verts.join(", ")),
+            net,
+            simplex: si,
+        });
     }
     Ok(())
 }
@@ -253,7 +287,7 @@ impl<const D: usize> Singularity<D> {
     /// # Errors
     /// [`ChiError::OpenPolyline`] when `closed` is false, else as [`Singularity::closed_polyline`].
     pub fn polyline(points: &[Point<D>], closed: bool) -> Result<Self, ChiError> {
-        if !closed && !(points.len() >= 2 && points.first() == points.last()) {
+        if !closed && (points.len() < 2 || points.first() != points.last()) {
             let first = points.first().map_or_else(|| "()".into(), format_point);
             let last = points.last().map_or_else(|| "()".into(), format_point);
             return Err(ChiError::OpenPolyline { first, last });

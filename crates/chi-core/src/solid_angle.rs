@@ -19,7 +19,11 @@ pub fn sphere_area(d: usize) -> f64 {
     use std::f64::consts::PI;
     // A_{n} = 2π A_{n−2} / (n − 1) for the n-sphere, from A_0 = 2 and A_1 = 2π.
     let n = d.saturating_sub(1);
-    let (mut a, mut k) = if n % 2 == 0 { (2.0, 0) } else { (2.0 * PI, 1) };
+    let (mut a, mut k) = if n.is_multiple_of(2) {
+        (2.0, 0)
+    } else {
+        (2.0 * PI, 1)
+    };
     while k < n {
         k += 2;
         a *= 2.0 * PI / (k - 1) as f64;
@@ -127,13 +131,15 @@ fn line_integral<const D: usize>(c: &Point<D>, g: &Point<D>, len: f64) -> f64 {
         let mut sum = 0.0;
         for (x, w) in GL10 {
             for v in [mid - half * x, mid + half * x] {
-                sum += w * v.powi(i32::try_from(D - 2).unwrap_or(0)) * (1.0 + h * h * v * v).powf(-(D as f64) / 2.0);
+                sum += w
+                    * v.powi(i32::try_from(D - 2).unwrap_or(0))
+                    * (1.0 + h * h * v * v).powf(-(D as f64) / 2.0);
             }
         }
         return sum * half / a;
     }
     // ∫ cos^k needs θ itself only for even k (D even); skip the atan2 otherwise.
-    let even = D % 2 == 0;
+    let even = D.is_multiple_of(2);
     let ends = |u: f64| {
         let r = (u * u + h * h).sqrt();
         (if even { u.atan2(h) } else { 0.0 }, u / r, h / r)
@@ -144,11 +150,11 @@ fn line_integral<const D: usize>(c: &Point<D>, g: &Point<D>, len: f64) -> f64 {
 
 /// Positive nodes and weights of the 10-point Gauss–Legendre rule on [−1, 1].
 const GL10: [(f64, f64); 5] = [
-    (0.148_874_338_981_631_21, 0.295_524_224_714_752_87),
-    (0.433_395_394_129_247_19, 0.269_266_719_309_996_36),
-    (0.679_409_568_299_024_41, 0.219_086_362_515_982_04),
-    (0.865_063_366_688_984_51, 0.149_451_349_150_580_59),
-    (0.973_906_528_517_171_72, 0.066_671_344_308_688_14),
+    (0.148_874_338_981_631_2, 0.295_524_224_714_752_9),
+    (0.433_395_394_129_247_2, 0.269_266_719_309_996_4),
+    (0.679_409_568_299_024_4, 0.219_086_362_515_982),
+    (0.865_063_366_688_984_5, 0.149_451_349_150_580_6),
+    (0.973_906_528_517_171_7, 0.066_671_344_308_688_14),
 ];
 
 /// The signed solid angle of the simplex `w` (D vertices) seen from the origin, by the
@@ -172,10 +178,15 @@ pub fn simplex_quadrature<const D: usize>(w: &[Point<D>], opts: &QuadratureOptio
     let m = n - 1;
     // Outer coordinates y = (z_2, …, z_n); the region is the simplex with vertices
     // V_j = (0, …, 0, 1, …, 1) (j trailing ones).
-    let vertices: Vec<Vec<f64>> = (0..=m).map(|j| (0..m).map(|i| if i + j >= m { 1.0 } else { 0.0 }).collect()).collect();
+    let vertices: Vec<Vec<f64>> = (0..=m)
+        .map(|j| (0..m).map(|i| if i + j >= m { 1.0 } else { 0.0 }).collect())
+        .collect();
     let steps: Vec<Point<D>> = (2..=n).map(|j| w[n + 1 - j] - w[n - j]).collect();
     // Scale the tolerance into the units of the raw integral.
-    let scaled = QuadratureOptions { abs_tol: opts.abs_tol / det.abs(), ..*opts };
+    let scaled = QuadratureOptions {
+        abs_tol: opts.abs_tol / det.abs(),
+        ..*opts
+    };
     let est = integrate_simplex(&vertices, &scaled, |y| {
         let mut c = w[0];
         for (yj, s) in y.iter().zip(&steps) {
@@ -199,11 +210,17 @@ pub fn simplex_solid_angle<const D: usize>(w: &[Point<D>], opts: &QuadratureOpti
         2 => {
             let a = Point::<2>::from_iterator(w[0].iter().copied());
             let b = Point::<2>::from_iterator(w[1].iter().copied());
-            Estimate { value: angle_2d(&a, &b), error: ulp }
+            Estimate {
+                value: angle_2d(&a, &b),
+                error: ulp,
+            }
         }
         3 => {
             let p = |i: usize| Point::<3>::from_iterator(w[i].iter().copied());
-            Estimate { value: triangle_3d(&p(0), &p(1), &p(2)), error: ulp }
+            Estimate {
+                value: triangle_3d(&p(0), &p(1), &p(2)),
+                error: ulp,
+            }
         }
         _ => simplex_quadrature(w, opts),
     }

@@ -84,27 +84,58 @@ pub fn parse(text: &str) -> Result<ChiInput, InputError> {
 /// The ambient dimension D: the length of the first coordinate anywhere in the input.
 fn dimension(input: &ChiInput) -> Option<usize> {
     let first_sing = input.singularities.iter().find_map(|s| {
-        s.polyline.as_ref().and_then(|p| p.first()).or_else(|| s.points.as_ref().and_then(|p| p.first())).or_else(|| s.simplices.as_ref().and_then(|s| s.first()).and_then(|s| s.first()))
+        s.polyline
+            .as_ref()
+            .and_then(|p| p.first())
+            .or_else(|| s.points.as_ref().and_then(|p| p.first()))
+            .or_else(|| {
+                s.simplices
+                    .as_ref()
+                    .and_then(|s| s.first())
+                    .and_then(|s| s.first())
+            })
     });
     let first_chain = || {
-        input.chains.iter().find_map(|c| c.polyline.as_ref().and_then(|p| p.first()).or_else(|| c.simplices.as_ref().and_then(|s| s.first()).and_then(|s| s.first())))
+        input.chains.iter().find_map(|c| {
+            c.polyline.as_ref().and_then(|p| p.first()).or_else(|| {
+                c.simplices
+                    .as_ref()
+                    .and_then(|s| s.first())
+                    .and_then(|s| s.first())
+            })
+        })
     };
     first_sing.or_else(first_chain).map(Vec::len)
 }
 
 fn point<const D: usize>(v: &[f64], path: &str) -> Result<Point<D>, InputError> {
     if v.len() != D {
-        return Err(InputError::new(path, format!("expected {D} coordinates (D = {D} from the first point), found {}", v.len())));
+        return Err(InputError::new(
+            path,
+            format!(
+                "expected {D} coordinates (D = {D} from the first point), found {}",
+                v.len()
+            ),
+        ));
     }
     Ok(Point::<D>::from_column_slice(v))
 }
 
 fn points<const D: usize>(vs: &[Vec<f64>], path: &str) -> Result<Vec<Point<D>>, InputError> {
-    vs.iter().enumerate().map(|(i, v)| point::<D>(v, &format!("{path}[{i}]"))).collect()
+    vs.iter()
+        .enumerate()
+        .map(|(i, v)| point::<D>(v, &format!("{path}[{i}]")))
+        .collect()
 }
 
-fn simplices<const D: usize>(ss: &[Vec<Vec<f64>>], path: &str) -> Result<Vec<Simplex<D>>, InputError> {
-    ss.iter().enumerate().map(|(i, s)| Ok(Simplex::new(points::<D>(s, &format!("{path}[{i}]"))?))).collect()
+fn simplices<const D: usize>(
+    ss: &[Vec<Vec<f64>>],
+    path: &str,
+) -> Result<Vec<Simplex<D>>, InputError> {
+    ss.iter()
+        .enumerate()
+        .map(|(i, s)| Ok(Simplex::new(points::<D>(s, &format!("{path}[{i}]"))?)))
+        .collect()
 }
 
 fn exactly_one(path: &str, kinds: &[(&str, bool)]) -> Result<(), InputError> {
@@ -113,11 +144,32 @@ fn exactly_one(path: &str, kinds: &[(&str, bool)]) -> Result<(), InputError> {
         return Ok(());
     }
     let names: Vec<&str> = kinds.iter().map(|(k, _)| *k).collect();
-    Err(InputError::new(path, format!("give exactly one of {}, found {}", names.join(", "), if given.is_empty() { "none".into() } else { given.join(" and ") })))
+    Err(InputError::new(
+        path,
+        format!(
+            "give exactly one of {}, found {}",
+            names.join(", "),
+            if given.is_empty() {
+                "none".into()
+            } else {
+                given.join(" and ")
+            }
+        ),
+    ))
 }
 
-fn singularity<const D: usize>(e: &SingularityEntry, path: &str) -> Result<Singularity<D>, InputError> {
-    exactly_one(path, &[("polyline", e.polyline.is_some()), ("points", e.points.is_some()), ("simplices", e.simplices.is_some())])?;
+fn singularity<const D: usize>(
+    e: &SingularityEntry,
+    path: &str,
+) -> Result<Singularity<D>, InputError> {
+    exactly_one(
+        path,
+        &[
+            ("polyline", e.polyline.is_some()),
+            ("points", e.points.is_some()),
+            ("simplices", e.simplices.is_some()),
+        ],
+    )?;
     let wrap = |r: Result<Singularity<D>, ChiError>| r.map_err(|err| InputError::new(path, err));
     if let Some(p) = &e.polyline {
         let pts = points::<D>(p, &format!("{path}.polyline"))?;
@@ -126,29 +178,54 @@ fn singularity<const D: usize>(e: &SingularityEntry, path: &str) -> Result<Singu
     if let Some(p) = &e.points {
         let pts = points::<D>(p, &format!("{path}.points"))?;
         if pts.len() != 1 {
-            return Err(InputError::new(format!("{path}.points"), format!("a component is one connected cycle: give one point per entry, found {}", pts.len())));
+            return Err(InputError::new(
+                format!("{path}.points"),
+                format!(
+                    "a component is one connected cycle: give one point per entry, found {}",
+                    pts.len()
+                ),
+            ));
         }
         return wrap(Singularity::point(pts[0], e.sign.unwrap_or(1.0)));
     }
-    let s = simplices::<D>(e.simplices.as_deref().unwrap_or_default(), &format!("{path}.simplices"))?;
+    let s = simplices::<D>(
+        e.simplices.as_deref().unwrap_or_default(),
+        &format!("{path}.simplices"),
+    )?;
     wrap(Singularity::new(s))
 }
 
 fn chain<const D: usize>(e: &ChainEntry, path: &str) -> Result<Chain<D>, InputError> {
-    exactly_one(path, &[("polyline", e.polyline.is_some()), ("simplices", e.simplices.is_some())])?;
+    exactly_one(
+        path,
+        &[
+            ("polyline", e.polyline.is_some()),
+            ("simplices", e.simplices.is_some()),
+        ],
+    )?;
     let wrap = |r: Result<Chain<D>, ChiError>| r.map_err(|err| InputError::new(path, err));
     if let Some(p) = &e.polyline {
         let pts = points::<D>(p, &format!("{path}.polyline"))?;
         return wrap(Chain::polyline(&pts, e.closed.unwrap_or(false)));
     }
-    let s = simplices::<D>(e.simplices.as_deref().unwrap_or_default(), &format!("{path}.simplices"))?;
+    let s = simplices::<D>(
+        e.simplices.as_deref().unwrap_or_default(),
+        &format!("{path}.simplices"),
+    )?;
     wrap(Chain::new(s))
 }
 
 fn run_d<const D: usize>(input: &ChiInput, opts: &ChiOptions) -> Result<ChiOutput, InputError> {
-    let sings: Vec<Singularity<D>> =
-        input.singularities.iter().enumerate().map(|(i, e)| singularity::<D>(e, &format!("singularities[{i}]"))).collect::<Result<_, _>>()?;
-    let mut out = ChiOutput { chi: Vec::new(), error: Vec::new() };
+    let sings: Vec<Singularity<D>> = input
+        .singularities
+        .iter()
+        .enumerate()
+        .map(|(i, e)| singularity::<D>(e, &format!("singularities[{i}]")))
+        .collect::<Result<_, _>>()?;
+    let mut out = ChiOutput {
+        chi: Vec::new(),
+        error: Vec::new(),
+    };
     for (i, e) in input.chains.iter().enumerate() {
         let path = format!("chains[{i}]");
         let c = chain::<D>(e, &path)?;
@@ -166,7 +243,10 @@ fn run_d<const D: usize>(input: &ChiInput, opts: &ChiOptions) -> Result<ChiOutpu
 /// path for wrong lengths) and what is wrong with it.
 pub fn run(input: &ChiInput, opts: &ChiOptions) -> Result<ChiOutput, InputError> {
     if input.singularities.is_empty() {
-        return Err(InputError::new("singularities", "give at least one singularity component"));
+        return Err(InputError::new(
+            "singularities",
+            "give at least one singularity component",
+        ));
     }
     let d = dimension(input).ok_or_else(|| InputError::new("", "no coordinates found"))?;
     match d {
@@ -175,6 +255,9 @@ pub fn run(input: &ChiInput, opts: &ChiOptions) -> Result<ChiOutput, InputError>
         4 => run_d::<4>(input, opts),
         5 => run_d::<5>(input, opts),
         6 => run_d::<6>(input, opts),
-        _ => Err(InputError::new("", format!("points have {d} coordinates; D must be 2 … {MAX_D}"))),
+        _ => Err(InputError::new(
+            "",
+            format!("points have {d} coordinates; D must be 2 … {MAX_D}"),
+        )),
     }
 }

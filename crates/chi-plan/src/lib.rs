@@ -20,14 +20,21 @@ pub struct InputError {
 impl InputError {
     /// An error at `path`.
     pub fn new(path: impl Into<String>, message: impl fmt::Display) -> Self {
-        Self { path: path.into(), message: message.to_string() }
+        Self {
+            path: path.into(),
+            message: message.to_string(),
+        }
     }
 }
 
 impl fmt::Display for InputError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let msg = self.message.replace('\n', " ");
-        if self.path.is_empty() { write!(f, "{msg}") } else { write!(f, "{}: {msg}", self.path) }
+        if self.path.is_empty() {
+            write!(f, "{msg}")
+        } else {
+            write!(f, "{}: {msg}", self.path)
+        }
     }
 }
 

@@ -44,7 +44,9 @@ enum MethodArg {
 fn read_input(path: &PathBuf) -> Result<String, InputError> {
     if path.as_os_str() == "-" {
         let mut s = String::new();
-        std::io::stdin().read_to_string(&mut s).map_err(|e| InputError::new("<stdin>", e))?;
+        std::io::stdin()
+            .read_to_string(&mut s)
+            .map_err(|e| InputError::new("<stdin>", e))?;
         return Ok(s);
     }
     std::fs::read_to_string(path).map_err(|e| InputError::new(path.display().to_string(), e))
@@ -52,7 +54,12 @@ fn read_input(path: &PathBuf) -> Result<String, InputError> {
 
 fn run(cli: Cli) -> Result<String, InputError> {
     match cli.command {
-        Command::Chi { input, method, tolerance, pretty } => {
+        Command::Chi {
+            input,
+            method,
+            tolerance,
+            pretty,
+        } => {
             if !(tolerance.is_finite() && tolerance > 0.0) {
                 return Err(InputError::new("--tolerance", "must be a positive number"));
             }
@@ -67,7 +74,11 @@ fn run(cli: Cli) -> Result<String, InputError> {
                 ..ChiOptions::default()
             };
             let out = chi_command::run(&parsed, &opts)?;
-            let json = if pretty { serde_json::to_string_pretty(&out) } else { serde_json::to_string(&out) };
+            let json = if pretty {
+                serde_json::to_string_pretty(&out)
+            } else {
+                serde_json::to_string(&out)
+            };
             json.map_err(|e| InputError::new("output", e))
         }
     }

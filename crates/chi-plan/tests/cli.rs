@@ -18,12 +18,27 @@ fn run(args: &[&str], stdin: Option<&str>) -> (i32, String, String) {
         drop(child.stdin.take());
     }
     let out = child.wait_with_output().unwrap();
-    (out.status.code().unwrap_or(-1), String::from_utf8(out.stdout).unwrap(), String::from_utf8(out.stderr).unwrap())
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
 }
 
 fn chi_rows(stdout: &str) -> Vec<Vec<f64>> {
     let v: serde_json::Value = serde_json::from_str(stdout).unwrap();
-    v["chi"].as_array().unwrap().iter().map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()).collect()
+    v["chi"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            r.as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect()
+        })
+        .collect()
 }
 
 #[test]
@@ -40,7 +55,10 @@ fn linked_rings_give_linking_numbers() {
     // The open axial path from the centre: Ampère's z / (2 √(R² + z²)) for the unit ring, up
     // to the 96-gon's error (< (π/96)²).
     let z: f64 = 0.75;
-    assert!((rows[3][0] - z / (2.0 * (1.0 + z * z).sqrt())).abs() < (std::f64::consts::PI / 96.0).powi(2));
+    assert!(
+        (rows[3][0] - z / (2.0 * (1.0 + z * z).sqrt())).abs()
+            < (std::f64::consts::PI / 96.0).powi(2)
+    );
 }
 
 #[test]
@@ -48,7 +66,10 @@ fn two_dimensional_and_four_dimensional_inputs() {
     let (code, out, err) = run(&["chi", "examples/chi/winding_2d.json"], None);
     assert_eq!(code, 0, "{err}");
     let rows = chi_rows(&out);
-    assert!((rows[0][0] + 1.0).abs() < 1e-12 && (rows[0][1] - 1.0).abs() < 1e-12, "{rows:?}");
+    assert!(
+        (rows[0][0] + 1.0).abs() < 1e-12 && (rows[0][1] - 1.0).abs() < 1e-12,
+        "{rows:?}"
+    );
     assert!((rows[1][0] - 0.5).abs() < 1e-15, "{rows:?}");
     let (code, out, err) = run(&["chi", "examples/chi/sphere_4d.json"], None);
     assert_eq!(code, 0, "{err}");
@@ -58,7 +79,15 @@ fn two_dimensional_and_four_dimensional_inputs() {
 #[test]
 fn quadrature_method_agrees_with_closed_forms() {
     let (_, a, _) = run(&["chi", "examples/chi/linked_rings.json"], None);
-    let (code, b, err) = run(&["chi", "--method", "quadrature", "examples/chi/linked_rings.json"], None);
+    let (code, b, err) = run(
+        &[
+            "chi",
+            "--method",
+            "quadrature",
+            "examples/chi/linked_rings.json",
+        ],
+        None,
+    );
     assert_eq!(code, 0, "{err}");
     for (ra, rb) in chi_rows(&a).iter().zip(chi_rows(&b)) {
         for (x, y) in ra.iter().zip(rb) {
@@ -70,14 +99,38 @@ fn quadrature_method_agrees_with_closed_forms() {
 #[test]
 fn bad_input_is_one_line_on_stderr_and_a_failure_code() {
     let cases = [
-        (r#"{"singularities":[{"polyline":[[0,0,0],[1,0,0],[0,1,0]]}],"chains":[]}"#, "singularities[0]: an open polyline"),
-        (r#"{"singularities":[{"polyline":[[0,0,0],[1,0,0],[0,1]],"closed":true}],"chains":[]}"#, "singularities[0].polyline[2]"),
-        (r#"{"singularities":[{"polyline":[[0,0,0],[1,0,0],[0,1,0]],"closed":true,"colour":1}],"chains":[]}"#, "singularities[0].colour"),
-        (r#"{"singularities":[{"points":[[0,0]]}],"chains":[{"polyline":[[0,-1],[0,1]]}]}"#, "chains[0]: chain simplex 0 touches singularity 0"),
-        (r#"{"singularities":[{"points":[[0,0]],"polyline":[[1,1]]}],"chains":[]}"#, "give exactly one of"),
-        (r#"{"singularities":[{"points":[[0,0,0]]}],"chains":[{"polyline":[[1,0,0],[2,0,0]]}]}"#, "dimension mismatch"),
-        (r#"{"singularities":[{"simplices":[[[0,0,0],[1,0,0],[0,1,0]]]}],"chains":[]}"#, "not closed: face"),
-        (r#"{"singularities":[],"chains":[]}"#, "singularities: give at least one"),
+        (
+            r#"{"singularities":[{"polyline":[[0,0,0],[1,0,0],[0,1,0]]}],"chains":[]}"#,
+            "singularities[0]: an open polyline",
+        ),
+        (
+            r#"{"singularities":[{"polyline":[[0,0,0],[1,0,0],[0,1]],"closed":true}],"chains":[]}"#,
+            "singularities[0].polyline[2]",
+        ),
+        (
+            r#"{"singularities":[{"polyline":[[0,0,0],[1,0,0],[0,1,0]],"closed":true,"colour":1}],"chains":[]}"#,
+            "singularities[0].colour",
+        ),
+        (
+            r#"{"singularities":[{"points":[[0,0]]}],"chains":[{"polyline":[[0,-1],[0,1]]}]}"#,
+            "chains[0]: chain simplex 0 touches singularity 0",
+        ),
+        (
+            r#"{"singularities":[{"points":[[0,0]],"polyline":[[1,1]]}],"chains":[]}"#,
+            "give exactly one of",
+        ),
+        (
+            r#"{"singularities":[{"points":[[0,0,0]]}],"chains":[{"polyline":[[1,0,0],[2,0,0]]}]}"#,
+            "dimension mismatch",
+        ),
+        (
+            r#"{"singularities":[{"simplices":[[[0,0,0],[1,0,0],[0,1,0]]]}],"chains":[]}"#,
+            "not closed: face",
+        ),
+        (
+            r#"{"singularities":[],"chains":[]}"#,
+            "singularities: give at least one",
+        ),
         ("{not json", "key must be a string"),
     ];
     for (input, needle) in cases {
