@@ -278,3 +278,130 @@ fn an_edge_through_the_singularity_is_an_error() {
         "{e:?}"
     );
 }
+
+mod shared_faces {
+    //! An apex placed on purpose so that lattice points and edges lie exactly on the faces
+    //! shared by neighbouring cone simplices (and on the apex itself): the cases the symbolic
+    //! perturbation exists for. Every closed lattice walk's key must equal its χ.
+    use super::*;
+    use proptest::prelude::*;
+
+    fn square() -> Singularity<3> {
+        let sq = [[2.5, 2.5], [5.5, 2.5], [5.5, 5.5], [2.5, 5.5]]
+            .map(|[x, y]| Point::<3>::new(x, y, 2.5));
+        Singularity::closed_polyline(&sq).unwrap()
+    }
+
+    /// A closed lattice walk: random 26-neighbour steps from `start`, then straight back.
+    fn walk(start: [i32; 3], steps: &[(i32, i32, i32)]) -> Vec<Point<3>> {
+        let mut p = start;
+        let mut pts = vec![p];
+        for &(dx, dy, dz) in steps {
+            p = [
+                (p[0] + dx).clamp(0, 8),
+                (p[1] + dy).clamp(0, 8),
+                (p[2] + dz).clamp(0, 8),
+            ];
+            pts.push(p);
+        }
+        while p != start {
+            p = [
+                p[0] + (start[0] - p[0]).signum(),
+                p[1] + (start[1] - p[1]).signum(),
+                p[2] + (start[2] - p[2]).signum(),
+            ];
+            pts.push(p);
+        }
+        pts.into_iter()
+            .map(|[x, y, z]| {
+                Point::<3>::new(f64::from(x) + 0.5, f64::from(y) + 0.5, f64::from(z) + 0.5)
+            })
+            .collect()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+        #[test]
+        fn lattice_walks_through_shared_faces_and_the_apex(
+            start in (0..9i32, 0..9i32, 0..9i32),
+            steps in proptest::collection::vec((-1..=1i32, -1..=1i32, -1..=1i32), 1..24),
+            apex_kind in 0..3u8,
+        ) {
+            let s = [square()];
+            // (4, 4, 4): the face from the apex to corner (2.5, 2.5, 2.5) holds the cell centre
+            // (3.5, 3.5, 3.5). (4.5, 4.5, 4.5): the apex is itself a cell centre. (4, 4, 2.5):
+            // a flat cone, the square's own disk, on which a whole layer of cell centres lies.
+            let apex = match apex_kind {
+                0 => Point::<3>::new(4.0, 4.0, 4.0),
+                1 => Point::<3>::new(4.5, 4.5, 4.5),
+                _ => Point::<3>::new(4.0, 4.0, 2.5),
+            };
+            let keys = ClassKeys::with_apexes(&s, &[apex], KeyOptions::default()).unwrap();
+            let w = walk([start.0, start.1, start.2], &steps);
+            match keys.path_key(&w) {
+                Ok(key) => {
+                    let chi = direct(&w, false, &s)[0];
+                    prop_assert!((key[0] as f64 - chi.value).abs() < 1e-9, "key {key:?} χ {chi:?} walk {w:?}");
+                }
+                Err(ChiError::TouchesSingularity { .. }) => {
+                    // The walk meets the square itself; the direct integral must refuse too.
+                    prop_assert!(chi(&Chain::polyline(&w, false).unwrap(), &s, &ChiOptions::default()).is_err());
+                }
+                Err(e) => prop_assert!(false, "{e}"),
+            }
+        }
+    }
+
+    #[test]
+    fn walks_that_stop_on_the_spanning_chain() {
+        let s = [square()];
+        let p = |x: f64, y: f64, z: f64| Point::<3>::new(x, y, z);
+        // Down through the square, pausing on its disk (flat apex) and passing the cell centre
+        // on the apex-corner face (raised apex), then back up outside.
+        let threading = vec![
+            p(3.5, 3.5, 4.5),
+            p(3.5, 3.5, 3.5),
+            p(3.5, 3.5, 2.5),
+            p(4.5, 4.5, 2.5),
+            p(4.5, 4.5, 0.5),
+            p(8.5, 4.5, 0.5),
+            p(8.5, 4.5, 4.5),
+            p(3.5, 3.5, 4.5),
+        ];
+        // Onto the disk and back off on the same side: not linked.
+        let bouncing = vec![
+            p(4.5, 3.5, 4.5),
+            p(4.5, 3.5, 2.5),
+            p(3.5, 4.5, 2.5),
+            p(3.5, 4.5, 4.5),
+            p(4.5, 3.5, 4.5),
+        ];
+        for apex in [
+            p(4.0, 4.0, 4.0),
+            p(4.5, 4.5, 4.5),
+            p(4.0, 4.0, 2.5),
+            p(3.5, 3.5, 3.5),
+        ] {
+            let keys = ClassKeys::with_apexes(&s, &[apex], KeyOptions::default()).unwrap();
+            assert_eq!(
+                keys.path_key(&threading).unwrap()[0].abs(),
+                1,
+                "apex {apex:?}"
+            );
+            assert_eq!(keys.path_key(&bouncing).unwrap()[0], 0, "apex {apex:?}");
+            let chi = direct(&threading, false, &s)[0];
+            assert!((keys.path_key(&threading).unwrap()[0] as f64 - chi.value).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn a_degenerate_apex_is_refused() {
+        // On the line of the bottom edge the cone triangle over that edge collapses.
+        let e = ClassKeys::with_apexes(
+            &[square()],
+            &[Point::<3>::new(7.0, 2.5, 2.5)],
+            KeyOptions::default(),
+        );
+        assert!(matches!(e, Err(ChiError::Unsupported(_))), "{e:?}");
+    }
+}

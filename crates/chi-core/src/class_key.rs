@@ -170,6 +170,37 @@ impl<const D: usize> ClassKeys<D> {
     /// # Errors
     /// [`ChiError::Unsupported`] for D < 2 or components of another dimension.
     pub fn new(singularities: &[Singularity<D>], opts: KeyOptions) -> Result<Self, ChiError> {
+        Self::build(singularities, None, opts)
+    }
+
+    /// Like [`ClassKeys::new`] with the cone apex of each component given (for D = 2: the ray
+    /// direction). Any apex off the affine hull of every singularity simplex spans a valid C;
+    /// the keys of two paths with the same ends compare equal for every choice (the class does
+    /// not depend on C), while the key values themselves do.
+    ///
+    /// # Errors
+    /// As [`ClassKeys::new`]; [`ChiError::Unsupported`] when an apex makes a cone simplex
+    /// degenerate or the number of apexes differs from the number of components.
+    pub fn with_apexes(
+        singularities: &[Singularity<D>],
+        apexes: &[Point<D>],
+        opts: KeyOptions,
+    ) -> Result<Self, ChiError> {
+        if apexes.len() != singularities.len() {
+            return Err(ChiError::Unsupported(format!(
+                "{} apexes for {} components",
+                apexes.len(),
+                singularities.len()
+            )));
+        }
+        Self::build(singularities, Some(apexes), opts)
+    }
+
+    fn build(
+        singularities: &[Singularity<D>],
+        given: Option<&[Point<D>]>,
+        opts: KeyOptions,
+    ) -> Result<Self, ChiError> {
         if D < 2 {
             return Err(ChiError::Unsupported("class keys need D ≥ 2".into()));
         }
@@ -183,7 +214,7 @@ impl<const D: usize> ClassKeys<D> {
                     D - 2
                 )));
             }
-            let (apex, built) = build_cone(ci, s)?;
+            let (apex, built) = build_cone(ci, s, given.map(|g| g[ci]))?;
             apexes.push(apex);
             cones.extend(built);
         }
@@ -536,14 +567,19 @@ fn cone_box<const D: usize>(c: &ConeSimplex<D>) -> Aabb<D> {
 fn build_cone<const D: usize>(
     ci: usize,
     s: &Singularity<D>,
+    given: Option<Point<D>>,
 ) -> Result<(Point<D>, Vec<ConeSimplex<D>>), ChiError> {
     let verts: Vec<Point<D>> = s.vertices().copied().collect();
     let (lo, hi) = bounding_box(&verts);
     let diam = (hi - lo).norm().max(f64::MIN_POSITIVE);
     let centroid = verts.iter().fold(Point::<D>::zeros(), |acc, v| acc + v) / verts.len() as f64;
-    for attempt in 0..16 {
+    let attempts = if given.is_some() { 1 } else { 16 };
+    for attempt in 0..attempts {
         let dir = generic_direction::<D>(attempt);
-        let (apex, apex_row): (Point<D>, Vec<f64>) = if D == 2 {
+        let (apex, apex_row): (Point<D>, Vec<f64>) = if let Some(g) = given {
+            let w = if D == 2 { 0.0 } else { 1.0 };
+            (g, g.iter().copied().chain(std::iter::once(w)).collect())
+        } else if D == 2 {
             (
                 dir,
                 dir.iter().copied().chain(std::iter::once(0.0)).collect(),
@@ -593,9 +629,11 @@ fn build_cone<const D: usize>(
             return Ok((apex, out));
         }
     }
-    Err(ChiError::Unsupported(format!(
-        "could not place a non-degenerate cone apex for singularity {ci}"
-    )))
+    Err(ChiError::Unsupported(if given.is_some() {
+        format!("the given apex spans a degenerate cone simplex over singularity {ci}")
+    } else {
+        format!("could not place a non-degenerate cone apex for singularity {ci}")
+    }))
 }
 
 #[cfg(test)]
