@@ -3,7 +3,7 @@
 //! For vertices w_0 … w_{D−1} the signed solid angle is
 //! `Ω = det[w_0, …, w_{D−1}] · ∫_{Δ^{D−1}} du / |x(u)|^D` (x(u) the point with barycentric
 //! coordinates u), positive when the vertices are seen counter-clockwise from the origin in
-//! D = 2 and in general when det[w] > 0. Divided by [`sphere_area`] it is the fraction of the
+//! D = 2 and in general when `det[w] > 0`. Divided by [`sphere_area`] it is the fraction of the
 //! whole sphere of directions the simplex covers.
 
 use crate::quadrature::{Estimate, QuadratureOptions, integrate_simplex};
