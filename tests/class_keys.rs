@@ -405,3 +405,35 @@ mod shared_faces {
         assert!(matches!(e, Err(ChiError::Unsupported(_))), "{e:?}");
     }
 }
+
+/// The same linked pair at the scales of 1e9 and 1e-9: keys still equal χ, and the touch
+/// tolerance scales with the geometry (an edge passing at 1e-12 of the ring's size touches).
+#[test]
+fn keys_are_scale_free() {
+    for scale in [1e9, 1e-9] {
+        let r: Vec<Point<3>> = ring(48, 1.0, [0.0; 3]).iter().map(|p| p * scale).collect();
+        let s = [Singularity::closed_polyline(&r).unwrap()];
+        let keys = ClassKeys::new(&s, KeyOptions::default()).unwrap();
+        let lp: Vec<Point<3>> = closed(xz_loop(40, 1.0, 1.0))
+            .iter()
+            .map(|p| p * scale)
+            .collect();
+        let key = keys.path_key(&lp).unwrap()[0];
+        let chi = direct(&lp, false, &s)[0];
+        assert_eq!(key.abs(), 1, "scale {scale}");
+        assert!(
+            (key as f64 - chi.value).abs() < 1e-9,
+            "scale {scale}: {chi:?}"
+        );
+        assert!((keys.touch_tolerance() / (scale * 2.0 * 2f64.sqrt()) - 1e-9).abs() < 1e-12);
+        let graze = r[0] + Point::<3>::new(1e-12 * scale, 0.0, 0.0);
+        let e = keys.crossings(
+            &(graze - Point::<3>::z() * scale),
+            &(graze + Point::<3>::z() * scale),
+        );
+        assert!(
+            matches!(e, Err(ChiError::TouchesSingularity { .. })),
+            "scale {scale}: {e:?}"
+        );
+    }
+}

@@ -41,8 +41,10 @@ pub struct Crossing {
 /// Options for [`ClassKeys::new`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KeyOptions {
-    /// Absolute distance below which an edge counts as touching S (an error).
-    pub touch_tolerance: f64,
+    /// An edge closer than this fraction of the diagonal of the singularities' bounding box
+    /// to S counts as touching it (an error), as `rel_touch_tolerance` in
+    /// [`crate::invariant::ChiOptions`].
+    pub rel_touch_tolerance: f64,
     /// Quadrature settings for the potential Φ in D ≥ 4.
     pub quadrature: QuadratureOptions,
 }
@@ -50,7 +52,7 @@ pub struct KeyOptions {
 impl Default for KeyOptions {
     fn default() -> Self {
         Self {
-            touch_tolerance: 1e-9,
+            rel_touch_tolerance: 1e-9,
             quadrature: QuadratureOptions {
                 abs_tol: 1e-12,
                 rel_tol: 1e-12,
@@ -144,6 +146,8 @@ fn pluecker_coefficients<const D: usize>(rows: &[f64]) -> Vec<f64> {
 pub struct ClassKeys<const D: usize> {
     cones: Vec<ConeSimplex<D>>,
     bvh: Bvh<D>,
+    /// The absolute touch tolerance: `rel_touch_tolerance` × the bounding-box diagonal of S.
+    touch: f64,
     components: usize,
     opts: KeyOptions,
     /// Apex per component (finite, D ≥ 3) or the direction at infinity (D = 2).
@@ -219,9 +223,20 @@ impl<const D: usize> ClassKeys<D> {
             cones.extend(built);
         }
         let boxes: Vec<Aabb<D>> = cones.iter().map(cone_box).collect();
+        let all: Vec<Point<D>> = singularities
+            .iter()
+            .flat_map(|s| s.vertices().copied())
+            .collect();
+        let (lo, hi) = bounding_box(&all);
+        let touch = if all.is_empty() {
+            0.0
+        } else {
+            opts.rel_touch_tolerance * (hi - lo).norm()
+        };
         Ok(Self {
             bvh: Bvh::new(&boxes),
             cones,
+            touch,
             components: singularities.len(),
             opts,
             apexes,
@@ -238,6 +253,12 @@ impl<const D: usize> ClassKeys<D> {
     #[must_use]
     pub fn is_empty(&self) -> bool {
         self.components == 0
+    }
+
+    /// The absolute touch tolerance in force (see [`KeyOptions::rel_touch_tolerance`]).
+    #[must_use]
+    pub fn touch_tolerance(&self) -> f64 {
+        self.touch
     }
 
     /// The apex of each component's cone (for D = 2: the direction of its ray).
@@ -259,7 +280,7 @@ impl<const D: usize> ClassKeys<D> {
         out: &mut Vec<Crossing>,
     ) -> Result<(), ChiError> {
         let (aa, bb) = (to_array(a), to_array(b));
-        let t = self.opts.touch_tolerance;
+        let t = self.touch;
         let qbox: Aabb<D> = (
             std::array::from_fn(|k| aa[k].min(bb[k]) - t),
             std::array::from_fn(|k| aa[k].max(bb[k]) + t),
@@ -396,13 +417,13 @@ impl<const D: usize> ClassKeys<D> {
         // Distance to S itself when the edge comes near σ.
         if (0..D).all(|k| c.sigma_box.0[k] <= qbox.1[k] && qbox.0[k] <= c.sigma_box.1[k]) {
             let d = simplex_distance(&[*a, *b], &c.sigma);
-            if d <= self.opts.touch_tolerance {
+            if d <= self.touch {
                 return Err(ChiError::TouchesSingularity {
                     chain_simplex: 0,
                     component: c.component,
                     singularity_simplex: c.singularity_simplex,
                     distance: d,
-                    tolerance: self.opts.touch_tolerance,
+                    tolerance: self.touch,
                 });
             }
         }
@@ -476,7 +497,7 @@ impl<const D: usize> ClassKeys<D> {
                 component: c.component,
                 singularity_simplex: c.singularity_simplex,
                 distance: 0.0,
-                tolerance: self.opts.touch_tolerance,
+                tolerance: self.touch,
             });
         }
         Ok(i32::from(sa) * c.weight)
