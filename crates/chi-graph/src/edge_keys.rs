@@ -1,0 +1,153 @@
+//! Crossing deltas of the base graph's edges, memoised: the integer class-key change of each
+//! edge, from chi-core's exact crossing counts.
+//!
+//! Deltas are computed lazily, on first use, and kept: a search touches a fraction of the
+//! edges (about 9 k expansions of a 16³ scene's 86 k edges for k = 10), so an eager table
+//! would spend most of its time on edges no search reads. The reverse edge gets the negated
+//! delta at the same time. [`EdgeKeys::precompute`] fills the table in parallel (rayon) for
+//! callers that plan many queries on one scene.
+
+use chi_core::prelude::{ChiError, ClassKeys, Crossing};
+use rayon::prelude::*;
+
+use crate::graph::BaseGraph;
+
+/// What one edge does to a class key.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Delta<'a> {
+    /// No crossing (most edges).
+    Zero,
+    /// The edge meets a singularity: χ is undefined along it, so the search skips it.
+    Blocked,
+    /// Non-zero crossing counts, one entry per crossed component.
+    Crossings(&'a [Crossing], u32),
+}
+
+const UNKNOWN: u32 = 0;
+const ZERO: u32 = 1;
+const BLOCKED: u32 = 2;
+const FIRST: u32 = 3;
+
+/// The memo table: one `u32` per edge (unknown, zero, blocked, or an index into a pool of
+/// sparse deltas).
+#[derive(Debug, Clone, Default)]
+pub struct EdgeKeys {
+    slot: Vec<u32>,
+    pool: Vec<Box<[Crossing]>>,
+    blocked: usize,
+}
+
+impl EdgeKeys {
+    /// An empty table for `edges` edges.
+    #[must_use]
+    pub fn new(edges: usize) -> Self {
+        Self {
+            slot: vec![UNKNOWN; edges],
+            pool: Vec::new(),
+            blocked: 0,
+        }
+    }
+
+    /// Number of edges found to touch a singularity so far.
+    #[must_use]
+    pub fn blocked_edges(&self) -> usize {
+        self.blocked
+    }
+
+    /// Number of edges whose delta is known.
+    #[must_use]
+    pub fn known(&self) -> usize {
+        self.slot.iter().filter(|&&s| s != UNKNOWN).count()
+    }
+
+    /// The delta of edge `e` (leaving vertex `u`), computing and memoising it (and its
+    /// reverse) on first use.
+    pub fn get<const D: usize, G: BaseGraph<D>>(
+        &mut self,
+        g: &G,
+        keys: &ClassKeys<D>,
+        u: usize,
+        e: usize,
+    ) -> Delta<'_> {
+        if self.slot[e] == UNKNOWN {
+            let (s, r) = self.compute(g, keys, u, e);
+            self.slot[e] = s;
+            if let Some(rev) = g.reverse(e) {
+                self.slot[rev] = r;
+            }
+        }
+        self.view(e)
+    }
+
+    fn view(&self, e: usize) -> Delta<'_> {
+        match self.slot[e] {
+            ZERO => Delta::Zero,
+            BLOCKED => Delta::Blocked,
+            s => Delta::Crossings(&self.pool[(s - FIRST) as usize], s),
+        }
+    }
+
+    fn intern(&mut self, c: Vec<Crossing>) -> u32 {
+        self.pool.push(c.into_boxed_slice());
+        u32::try_from(self.pool.len() - 1).unwrap_or(u32::MAX - FIRST) + FIRST
+    }
+
+    fn compute<const D: usize, G: BaseGraph<D>>(
+        &mut self,
+        g: &G,
+        keys: &ClassKeys<D>,
+        u: usize,
+        e: usize,
+    ) -> (u32, u32) {
+        match edge_delta(g, keys, u, e) {
+            Ok(c) if c.is_empty() => (ZERO, ZERO),
+            Ok(c) => {
+                let neg: Vec<Crossing> = c
+                    .iter()
+                    .map(|x| Crossing {
+                        component: x.component,
+                        delta: -x.delta,
+                    })
+                    .collect();
+                (self.intern(c), self.intern(neg))
+            }
+            Err(_) => {
+                self.blocked += 1;
+                (BLOCKED, BLOCKED)
+            }
+        }
+    }
+
+    /// Computes every edge's delta in parallel and fills the table.
+    pub fn precompute<const D: usize, G: BaseGraph<D> + Sync>(
+        &mut self,
+        g: &G,
+        keys: &ClassKeys<D>,
+    ) {
+        let results: Vec<(usize, Result<Vec<Crossing>, ChiError>)> = (0..g.vertex_count())
+            .into_par_iter()
+            .flat_map_iter(|u| g.edges(u).map(move |e| (e, edge_delta(g, keys, u, e))))
+            .collect();
+        for (e, r) in results {
+            self.slot[e] = match r {
+                Ok(c) if c.is_empty() => ZERO,
+                Ok(c) => self.intern(c),
+                Err(_) => {
+                    self.blocked += 1;
+                    BLOCKED
+                }
+            };
+        }
+    }
+}
+
+fn edge_delta<const D: usize, G: BaseGraph<D>>(
+    g: &G,
+    keys: &ClassKeys<D>,
+    u: usize,
+    e: usize,
+) -> Result<Vec<Crossing>, ChiError> {
+    let mut out = Vec::new();
+    keys.edge_crossings(&g.position(u), &g.position(g.target(e)), &mut out)?;
+    Ok(out)
+}

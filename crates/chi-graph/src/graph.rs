@@ -1,0 +1,159 @@
+//! The base graph: dense vertex indices, weighted directed edges, and each edge's geometry.
+
+use chi_core::prelude::Point;
+
+/// A weighted directed graph embedded in R^D, with edges numbered densely so that per-edge
+/// data (crossing deltas) can live in plain arrays.
+///
+/// Every edge u → v is the straight segment between `position(u)` and `position(v)`; χ of a
+/// path is computed on those segments.
+pub trait BaseGraph<const D: usize> {
+    /// Number of vertices; vertices are `0..vertex_count()`.
+    fn vertex_count(&self) -> usize;
+    /// Number of edges; edges are `0..edge_count()`.
+    fn edge_count(&self) -> usize;
+    /// Where vertex v sits.
+    fn position(&self, v: usize) -> Point<D>;
+    /// The edges leaving v, as a range of edge indices.
+    fn edges(&self, v: usize) -> std::ops::Range<usize>;
+    /// The head of edge e.
+    fn target(&self, e: usize) -> usize;
+    /// The weight of edge e (positive).
+    fn weight(&self, e: usize) -> f64;
+    /// The edge v → u for the edge e = u → v, when the graph has it: its crossing deltas are
+    /// the negated ones, so they are computed once.
+    fn reverse(&self, e: usize) -> Option<usize>;
+    /// Calls `f(u, w)` for every edge u → v (for backward searches).
+    fn for_each_predecessor(&self, v: usize, f: &mut dyn FnMut(usize, f64));
+}
+
+/// A graph in compressed sparse row form, built from a successor closure in the spirit of
+/// `pathfinding`: `CsrGraph::from_successors(points, |v| vec![(w, cost), …])`.
+///
+/// ```
+/// use chi_graph::prelude::*;
+/// use chi_core::prelude::Point;
+/// let pts = vec![Point::<2>::new(0.0, 0.0), Point::<2>::new(1.0, 0.0), Point::<2>::new(1.0, 1.0)];
+/// let g = CsrGraph::from_successors(pts, |v| if v < 2 { vec![(v + 1, 1.0)] } else { vec![] });
+/// assert_eq!(g.edge_count(), 2);
+/// assert_eq!(g.target(g.edges(1).start), 2);
+/// ```
+#[derive(Debug, Clone)]
+pub struct CsrGraph<const D: usize> {
+    positions: Vec<Point<D>>,
+    starts: Vec<u32>,
+    targets: Vec<u32>,
+    weights: Vec<f64>,
+    reverse: Vec<u32>,
+    pred_starts: Vec<u32>,
+    pred: Vec<(u32, f64)>,
+}
+
+const NONE: u32 = u32::MAX;
+
+fn to_u32(x: usize) -> u32 {
+    u32::try_from(x).unwrap_or(NONE)
+}
+
+impl<const D: usize> CsrGraph<D> {
+    /// Builds the graph from vertex positions and a successor function.
+    ///
+    /// # Panics
+    /// If a successor index is out of range or there are 2³² or more edges.
+    pub fn from_successors<I>(
+        positions: Vec<Point<D>>,
+        mut successors: impl FnMut(usize) -> I,
+    ) -> Self
+    where
+        I: IntoIterator<Item = (usize, f64)>,
+    {
+        let n = positions.len();
+        let mut starts = Vec::with_capacity(n + 1);
+        let mut targets = Vec::new();
+        let mut weights = Vec::new();
+        for v in 0..n {
+            starts.push(to_u32(targets.len()));
+            for (w, c) in successors(v) {
+                assert!(w < n, "successor {w} of {v} is out of range");
+                targets.push(to_u32(w));
+                weights.push(c);
+            }
+        }
+        starts.push(to_u32(targets.len()));
+        assert!(targets.len() < NONE as usize, "too many edges");
+        let mut g = Self {
+            positions,
+            starts,
+            targets,
+            weights,
+            reverse: Vec::new(),
+            pred_starts: Vec::new(),
+            pred: Vec::new(),
+        };
+        g.index_reverse();
+        g
+    }
+
+    fn index_reverse(&mut self) {
+        let n = self.positions.len();
+        let mut count = vec![0u32; n + 1];
+        for &t in &self.targets {
+            count[t as usize + 1] += 1;
+        }
+        for i in 0..n {
+            count[i + 1] += count[i];
+        }
+        let mut fill = count.clone();
+        let mut pred = vec![(0u32, 0.0); self.targets.len()];
+        for u in 0..n {
+            for e in self.edges(u) {
+                let t = self.targets[e] as usize;
+                pred[fill[t] as usize] = (to_u32(u), self.weights[e]);
+                fill[t] += 1;
+            }
+        }
+        self.pred_starts = count;
+        self.pred = pred;
+        // Reverse edge: search v's (short) edge list for u.
+        let mut reverse = vec![NONE; self.targets.len()];
+        for u in 0..n {
+            for e in self.edges(u) {
+                let v = self.targets[e] as usize;
+                if let Some(r) = self.edges(v).find(|&r| self.targets[r] as usize == u) {
+                    reverse[e] = to_u32(r);
+                }
+            }
+        }
+        self.reverse = reverse;
+    }
+}
+
+impl<const D: usize> BaseGraph<D> for CsrGraph<D> {
+    fn vertex_count(&self) -> usize {
+        self.positions.len()
+    }
+    fn edge_count(&self) -> usize {
+        self.targets.len()
+    }
+    fn position(&self, v: usize) -> Point<D> {
+        self.positions[v]
+    }
+    fn edges(&self, v: usize) -> std::ops::Range<usize> {
+        self.starts[v] as usize..self.starts[v + 1] as usize
+    }
+    fn target(&self, e: usize) -> usize {
+        self.targets[e] as usize
+    }
+    fn weight(&self, e: usize) -> f64 {
+        self.weights[e]
+    }
+    fn reverse(&self, e: usize) -> Option<usize> {
+        let r = self.reverse[e];
+        (r != NONE).then_some(r as usize)
+    }
+    fn for_each_predecessor(&self, v: usize, f: &mut dyn FnMut(usize, f64)) {
+        for &(u, w) in &self.pred[self.pred_starts[v] as usize..self.pred_starts[v + 1] as usize] {
+            f(u as usize, w);
+        }
+    }
+}

@@ -1,0 +1,357 @@
+//! The enumerator against independent answers: a brute-force enumeration of all walks up to a
+//! cost bound grouped by class, `pathfinding`'s Dijkstra, and the stated guarantees (order,
+//! distinct classes, constraints, the ε bound).
+
+use std::collections::HashMap;
+
+use chi_core::prelude::*;
+use chi_graph::prelude::*;
+use ordered_float::OrderedFloat;
+
+/// A 6 × 6 grid (axis or full) with two blocked cells holding point singularities.
+fn scene(conn: Connectivity) -> (Lattice<2>, ClassKeys<2>, usize, usize) {
+    let holes = [Point::<2>::new(1.5, 3.5), Point::<2>::new(3.5, 1.5)];
+    let lat = Lattice::<2>::new(
+        Point::<2>::zeros(),
+        Point::<2>::new(6.0, 6.0),
+        [6, 6],
+        conn,
+        |c| holes.iter().all(|h| (c - h).norm() > 0.1),
+    );
+    let sings: Vec<Singularity<2>> = holes
+        .iter()
+        .map(|h| Singularity::point(*h, 1.0).unwrap())
+        .collect();
+    let keys = ClassKeys::new(&sings, KeyOptions::default()).unwrap();
+    let s = lat.locate(&Point::<2>::new(0.5, 0.5)).unwrap();
+    let g = lat.locate(&Point::<2>::new(5.5, 5.5)).unwrap();
+    (lat, keys, s, g)
+}
+
+/// Least cost per class over all walks from s to g of cost ≤ bound (depth-first, exhaustive).
+fn brute_force(
+    lat: &Lattice<2>,
+    keys: &ClassKeys<2>,
+    s: usize,
+    g: usize,
+    bound: f64,
+) -> HashMap<ClassKey, f64> {
+    let mut best: HashMap<ClassKey, f64> = HashMap::new();
+    let m = keys.len();
+    let mut stack = vec![(s, 0.0, vec![0i64; m])];
+    while let Some((v, c, key)) = stack.pop() {
+        if v == g {
+            let e = best.entry(key.clone()).or_insert(f64::INFINITY);
+            *e = e.min(c);
+        }
+        for e in lat.edges(v) {
+            let w = lat.target(e);
+            let nc = c + lat.weight(e);
+            if nc <= bound + 1e-9 {
+                let d = keys.crossings(&lat.position(v), &lat.position(w)).unwrap();
+                let nk: Vec<i64> = key.iter().zip(&d).map(|(a, b)| a + i64::from(*b)).collect();
+                stack.push((w, nc, nk));
+            }
+        }
+    }
+    best
+}
+
+fn enumerate(
+    lat: &Lattice<2>,
+    keys: &ClassKeys<2>,
+    s: usize,
+    g: usize,
+    q: &Query,
+) -> (Vec<PathClass>, SearchStats) {
+    let mut memo = EdgeKeys::new(lat.edge_count());
+    let mut it = ClassEnumerator::new(lat, keys, &mut memo, s, g, q);
+    let out: Vec<PathClass> = it.by_ref().collect();
+    let stats = it.stats();
+    (out, stats)
+}
+
+#[test]
+fn first_classes_match_brute_force() {
+    for (conn, bound) in [(Connectivity::Axis, 14.0), (Connectivity::Full, 9.5)] {
+        let (lat, keys, s, g) = scene(conn);
+        let brute = brute_force(&lat, &keys, s, g, bound);
+        let mut expect: Vec<f64> = brute.values().copied().collect();
+        expect.sort_by(f64::total_cmp);
+        let (found, stats) = enumerate(
+            &lat,
+            &keys,
+            s,
+            g,
+            &Query {
+                k: 100,
+                max_cost: bound,
+                ..Query::default()
+            },
+        );
+        assert_eq!(stats.stop, StopReason::MaxCost);
+        assert_eq!(
+            found.len(),
+            expect.len(),
+            "{conn:?}: {found:?} vs {expect:?}"
+        );
+        for (f, e) in found.iter().zip(&expect) {
+            assert!((f.cost - e).abs() < 1e-9, "{conn:?}: {} vs {e}", f.cost);
+            assert!(
+                (brute[&f.class] - f.cost).abs() < 1e-9,
+                "class {:?} cost {} vs brute {}",
+                f.class,
+                f.cost,
+                brute[&f.class]
+            );
+        }
+        eprintln!("{conn:?}: {} classes within {bound}", found.len());
+        assert!(
+            found.len() >= 3,
+            "{conn:?}: the bound should admit several classes"
+        );
+    }
+}
+
+#[test]
+fn k1_equals_dijkstra_and_paths_are_real() {
+    for conn in [Connectivity::Axis, Connectivity::Full] {
+        let (lat, keys, s, g) = scene(conn);
+        let (found, _) = enumerate(
+            &lat,
+            &keys,
+            s,
+            g,
+            &Query {
+                k: 1,
+                ..Query::default()
+            },
+        );
+        let succ = |v: &usize| {
+            lat.edges(*v)
+                .map(|e| (lat.target(e), OrderedFloat(lat.weight(e))))
+                .collect::<Vec<_>>()
+        };
+        let (_, cost) = pathfinding::prelude::dijkstra(&s, succ, |v| *v == g).unwrap();
+        assert!((found[0].cost - cost.0).abs() < 1e-12);
+        // The path is a walk of the graph from s to g whose weights sum to the cost, and its
+        // key and χ agree with chi-core's own evaluation of the polyline.
+        let p = &found[0].vertices;
+        assert_eq!((p[0], *p.last().unwrap()), (s, g));
+        let mut total = 0.0;
+        for w in p.windows(2) {
+            let e = lat
+                .edges(w[0])
+                .find(|&e| lat.target(e) == w[1])
+                .expect("consecutive vertices are joined by an edge");
+            total += lat.weight(e);
+        }
+        assert!((total - found[0].cost).abs() < 1e-12);
+        let pts: Vec<Point<2>> = p.iter().map(|&v| lat.position(v)).collect();
+        assert_eq!(keys.path_key(&pts).unwrap(), found[0].class);
+        let chi = keys.path_chi(&pts).unwrap();
+        for (a, b) in chi.iter().zip(&found[0].chi) {
+            assert!((a.value - b).abs() < 1e-12);
+        }
+    }
+}
+
+#[test]
+fn costs_nondecreasing_classes_distinct() {
+    let (lat, keys, s, g) = scene(Connectivity::Full);
+    let (found, stats) = enumerate(
+        &lat,
+        &keys,
+        s,
+        g,
+        &Query {
+            k: 25,
+            ..Query::default()
+        },
+    );
+    assert_eq!(found.len(), 25);
+    assert_eq!(stats.stop, StopReason::FoundK);
+    for w in found.windows(2) {
+        assert!(w[0].cost <= w[1].cost + 1e-12);
+    }
+    let mut classes: Vec<&ClassKey> = found.iter().map(|c| &c.class).collect();
+    classes.sort();
+    classes.dedup();
+    assert_eq!(classes.len(), 25);
+}
+
+#[test]
+fn weighted_astar_is_within_epsilon_of_each_class_optimum() {
+    let (lat, keys, s, g) = scene(Connectivity::Full);
+    let brute = brute_force(&lat, &keys, s, g, 9.5);
+    for eps in [1.5, 3.0] {
+        let (found, _) = enumerate(
+            &lat,
+            &keys,
+            s,
+            g,
+            &Query {
+                k: 50,
+                epsilon: eps,
+                max_cost: 9.5,
+                heuristic: Heuristic::Euclidean,
+                ..Query::default()
+            },
+        );
+        assert!(!found.is_empty());
+        for f in &found {
+            let opt = brute[&f.class];
+            assert!(
+                f.cost <= eps * opt + 1e-9,
+                "ε = {eps}: {} > ε × {opt}",
+                f.cost
+            );
+        }
+    }
+}
+
+#[test]
+fn constraints_are_honoured() {
+    let (lat, keys, s, g) = scene(Connectivity::Full);
+    let (all, _) = enumerate(
+        &lat,
+        &keys,
+        s,
+        g,
+        &Query {
+            k: 6,
+            ..Query::default()
+        },
+    );
+    // Target: exactly that class, at its optimum.
+    let t = all[4].class.clone();
+    let (only, stats) = enumerate(
+        &lat,
+        &keys,
+        s,
+        g,
+        &Query {
+            k: 10,
+            target: Some(t.clone()),
+            ..Query::default()
+        },
+    );
+    assert_eq!(only.len(), 1);
+    assert_eq!(only[0].class, t);
+    assert!((only[0].cost - all[4].cost).abs() < 1e-12);
+    assert_eq!(stats.stop, StopReason::FoundK);
+    // Forbidden: the two cheapest never appear, the rest keep their order.
+    let (rest, _) = enumerate(
+        &lat,
+        &keys,
+        s,
+        g,
+        &Query {
+            k: 4,
+            forbidden: vec![all[0].class.clone(), all[1].class.clone()],
+            ..Query::default()
+        },
+    );
+    assert_eq!(
+        rest.iter().map(|c| c.class.clone()).collect::<Vec<_>>(),
+        all[2..6]
+            .iter()
+            .map(|c| c.class.clone())
+            .collect::<Vec<_>>()
+    );
+    // Allowed set.
+    let allowed = vec![all[3].class.clone(), all[5].class.clone()];
+    let (some, _) = enumerate(
+        &lat,
+        &keys,
+        s,
+        g,
+        &Query {
+            k: 10,
+            allowed: Some(allowed.clone()),
+            max_cost: all[5].cost + 1.0,
+            ..Query::default()
+        },
+    );
+    assert_eq!(
+        some.iter().map(|c| c.class.clone()).collect::<Vec<_>>(),
+        allowed
+    );
+    // |χ| bound: nothing returned winds more than once around either hole.
+    let (tame, _) = enumerate(
+        &lat,
+        &keys,
+        s,
+        g,
+        &Query {
+            k: 8,
+            max_abs_chi: Some(vec![1.0, 1.0]),
+            max_cost: 30.0,
+            ..Query::default()
+        },
+    );
+    assert!(!tame.is_empty() && tame.iter().all(|c| c.chi.iter().all(|x| x.abs() <= 1.0)));
+    // Same class as a reference path (the third class's own path).
+    let pts: Vec<Point<2>> = all[2].vertices.iter().map(|&v| lat.position(v)).collect();
+    let mut memo = EdgeKeys::new(lat.edge_count());
+    let again: Vec<PathClass> =
+        ClassEnumerator::new(&lat, &keys, &mut memo, s, g, &Query::default())
+            .same_class_as(&pts)
+            .unwrap()
+            .collect();
+    assert_eq!(again.len(), 1);
+    assert_eq!(again[0].class, all[2].class);
+}
+
+#[test]
+fn limits_stop_the_search_with_a_reason() {
+    let (lat, keys, s, g) = scene(Connectivity::Full);
+    let (_, st) = enumerate(
+        &lat,
+        &keys,
+        s,
+        g,
+        &Query {
+            k: 1000,
+            max_expansions: 500,
+            ..Query::default()
+        },
+    );
+    assert_eq!(st.stop, StopReason::MaxExpansions);
+    assert_eq!(st.expansions, 500);
+    let (_, st) = enumerate(
+        &lat,
+        &keys,
+        s,
+        g,
+        &Query {
+            k: 1000,
+            max_states: 300,
+            ..Query::default()
+        },
+    );
+    assert_eq!(st.stop, StopReason::MemoryCap);
+    assert!(st.states <= 300);
+    // An enclosed goal: no path at all, a fast exhausted answer.
+    let lat2 = Lattice::<2>::new(
+        Point::<2>::zeros(),
+        Point::<2>::new(6.0, 6.0),
+        [6, 6],
+        Connectivity::Full,
+        |c| {
+            !((c.x - 4.5).abs() < 1.2 && (c.y - 4.5).abs() < 1.2)
+                || (c.x - 4.5).abs() < 0.1 && (c.y - 4.5).abs() < 0.1
+        },
+    );
+    let g2 = lat2.locate(&Point::<2>::new(4.5, 4.5)).unwrap();
+    let (none, st) = enumerate(
+        &lat2,
+        &keys,
+        lat2.locate(&Point::<2>::new(0.5, 0.5)).unwrap(),
+        g2,
+        &Query::default(),
+    );
+    assert!(none.is_empty());
+    assert_eq!(st.stop, StopReason::Exhausted);
+    assert_eq!(st.expansions, 0);
+}
