@@ -1,0 +1,17 @@
+//! # obstacles — geometry for chi: collision predicates and skeletons
+//!
+//! Turns obstacle shapes into what the planner needs: a cell-centre collision predicate
+//! ([`ObstacleSet::blocked`]: a point is blocked iff it lies inside an obstacle grown by the
+//! robot radius) and closed chi-core singularities ([`ObstacleSet::skeletons`]: curves inside
+//! the obstacles, or outside the workspace, carrying each hole the obstacles make).
+//!
+//! Shapes are evaluated with parry (`parry3d-f64`, so collision and χ agree in f64): balls,
+//! boxes and capsules directly, tubes as chains of capsules; the torus, which parry lacks, by
+//! its exact distance to the core circle. Two-dimensional scenes use the same shapes in the
+//! plane z = 0 (discs, rectangles, capsules).
+
+pub mod shape;
+pub mod skeleton;
+
+pub use shape::{Obstacle, ObstacleSet, Shape};
+pub use skeleton::{SkeletonError, Workspace};

@@ -1,0 +1,211 @@
+//! Obstacle shapes and the cell-centre collision predicate.
+
+use parry3d_f64::math::{Pose, Vector};
+use parry3d_f64::query::PointQuery;
+use parry3d_f64::shape::{Ball, Capsule, Cuboid};
+
+/// One obstacle primitive, in world coordinates (3-D; 2-D scenes use z = 0).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Shape {
+    /// A ball (a disc in 2-D).
+    Ball {
+        /// Centre.
+        center: [f64; 3],
+        /// Radius.
+        radius: f64,
+    },
+    /// A box: centre, half extents, and a rotation as an axis-angle vector (radians; in 2-D a
+    /// rotation about z).
+    Box {
+        /// Centre.
+        center: [f64; 3],
+        /// Half extents along the box's own axes.
+        half_extents: [f64; 3],
+        /// Axis-angle rotation (direction = axis, length = angle).
+        rotation: [f64; 3],
+    },
+    /// A capsule: the segment a–b grown by `radius`.
+    Capsule {
+        /// One end of the axis.
+        a: [f64; 3],
+        /// The other end.
+        b: [f64; 3],
+        /// Radius.
+        radius: f64,
+    },
+    /// A torus: the circle of radius `major` about `axis` through `center`, grown by `minor`.
+    Torus {
+        /// Centre.
+        center: [f64; 3],
+        /// Unit axis (normalised on construction).
+        axis: [f64; 3],
+        /// Major radius (of the core circle).
+        major: f64,
+        /// Minor radius (of the tube), smaller than `major`.
+        minor: f64,
+    },
+    /// A tube of `radius` along a polyline, closed (a loop) or open.
+    Tube {
+        /// The polyline's vertices.
+        points: Vec<[f64; 3]>,
+        /// Radius.
+        radius: f64,
+        /// Whether the last point joins the first.
+        closed: bool,
+    },
+}
+
+fn v(p: [f64; 3]) -> Vector {
+    Vector::new(p[0], p[1], p[2])
+}
+
+/// An obstacle ready for queries.
+#[derive(Debug, Clone)]
+pub struct Obstacle {
+    shape: Shape,
+    /// Parry parts: the shape itself, or the capsules of a tube (a torus has none: it is
+    /// queried analytically).
+    parts: Vec<Part>,
+}
+
+#[derive(Debug, Clone)]
+enum Part {
+    Ball(Pose, Ball),
+    Cuboid(Pose, Cuboid),
+    Capsule(Capsule),
+}
+
+impl Part {
+    fn distance(&self, p: Vector) -> f64 {
+        match self {
+            Part::Ball(pose, b) => b.distance_to_point(pose, p, true),
+            Part::Cuboid(pose, c) => c.distance_to_point(pose, p, true),
+            Part::Capsule(c) => c.distance_to_point(&Pose::identity(), p, true),
+        }
+    }
+}
+
+impl Obstacle {
+    /// Prepares a shape for queries.
+    #[must_use]
+    pub fn new(shape: Shape) -> Self {
+        let parts = match &shape {
+            Shape::Ball { center, radius } => vec![Part::Ball(
+                Pose::from_translation(v(*center)),
+                Ball::new(*radius),
+            )],
+            Shape::Box {
+                center,
+                half_extents,
+                rotation,
+            } => vec![Part::Cuboid(
+                Pose::new(v(*center), v(*rotation)),
+                Cuboid::new(v(*half_extents)),
+            )],
+            Shape::Capsule { a, b, radius } => {
+                vec![Part::Capsule(Capsule::new(v(*a), v(*b), *radius))]
+            }
+            Shape::Torus { .. } => Vec::new(),
+            Shape::Tube {
+                points,
+                radius,
+                closed,
+            } => {
+                let n = points.len();
+                let segs = if *closed { n } else { n.saturating_sub(1) };
+                (0..segs)
+                    .map(|i| {
+                        Part::Capsule(Capsule::new(v(points[i]), v(points[(i + 1) % n]), *radius))
+                    })
+                    .collect()
+            }
+        };
+        Self { shape, parts }
+    }
+
+    /// The shape.
+    #[must_use]
+    pub fn shape(&self) -> &Shape {
+        &self.shape
+    }
+
+    /// Distance from `p` to the obstacle (0 inside).
+    #[must_use]
+    pub fn distance(&self, p: [f64; 3]) -> f64 {
+        if let Shape::Torus {
+            center,
+            axis,
+            major,
+            minor,
+        } = &self.shape
+        {
+            let d = [p[0] - center[0], p[1] - center[1], p[2] - center[2]];
+            let along = d[0] * axis[0] + d[1] * axis[1] + d[2] * axis[2];
+            let radial = [
+                d[0] - along * axis[0],
+                d[1] - along * axis[1],
+                d[2] - along * axis[2],
+            ];
+            let rho =
+                (radial[0] * radial[0] + radial[1] * radial[1] + radial[2] * radial[2]).sqrt();
+            return ((rho - major).hypot(along) - minor).max(0.0);
+        }
+        self.parts
+            .iter()
+            .map(|part| part.distance(v(p)))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Cell-centre semantics: `p` is blocked iff it lies inside the obstacle grown by `grow`
+    /// (closed: distance ≤ grow).
+    #[must_use]
+    pub fn contains(&self, p: [f64; 3], grow: f64) -> bool {
+        self.distance(p) <= grow
+    }
+}
+
+/// The obstacles of a scene and the robot radius they are grown by.
+#[derive(Debug, Clone)]
+pub struct ObstacleSet {
+    obstacles: Vec<Obstacle>,
+    robot_radius: f64,
+}
+
+impl ObstacleSet {
+    /// A set of obstacles grown by `robot_radius`.
+    #[must_use]
+    pub fn new(shapes: Vec<Shape>, robot_radius: f64) -> Self {
+        Self {
+            obstacles: shapes.into_iter().map(Obstacle::new).collect(),
+            robot_radius,
+        }
+    }
+
+    /// The obstacles.
+    #[must_use]
+    pub fn obstacles(&self) -> &[Obstacle] {
+        &self.obstacles
+    }
+
+    /// The robot radius.
+    #[must_use]
+    pub fn robot_radius(&self) -> f64 {
+        self.robot_radius
+    }
+
+    /// Whether `p` is blocked by any obstacle (cell-centre semantics).
+    #[must_use]
+    pub fn blocked(&self, p: [f64; 3]) -> bool {
+        self.obstacles
+            .iter()
+            .any(|o| o.contains(p, self.robot_radius))
+    }
+
+    /// Index of the first obstacle blocking `p`.
+    #[must_use]
+    pub fn blocking(&self, p: [f64; 3]) -> Option<usize> {
+        self.obstacles
+            .iter()
+            .position(|o| o.contains(p, self.robot_radius))
+    }
+}

@@ -1,0 +1,507 @@
+//! Skeletons: closed singularities inside the obstacles (or outside the workspace) that carry
+//! the holes the obstacles make in free space.
+//!
+//! * 3-D: a torus yields its core circle (a polygon fine enough to stay inside the tube); a
+//!   closed tube its polyline; a ball, box, capsule or open tube nothing — unless it touches
+//!   the workspace boundary in two separate patches (a pillar from floor to ceiling), when the
+//!   chord between the patches inside the obstacle is closed through the outside: out through
+//!   each patch, then along a sphere around the workspace.
+//! * 2-D: every obstacle is a hole: its centre (a capsule's midpoint) is a point singularity.
+//!
+//! Overlapping obstacles can make loops no single primitive has (an arch of three boxes). The
+//! union of two intersecting convex sets is contractible (nerve theorem), so an isolated
+//! overlapping pair of convex primitives is accepted; anything more tangled is reported as
+//! [`SkeletonError::Overlap`] until the general skeletoniser exists.
+
+use chi_core::prelude::{Point, Singularity};
+use parry3d_f64::math::Pose;
+
+use crate::shape::{Obstacle, ObstacleSet, Shape};
+
+/// Why skeletons could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SkeletonError {
+    /// Overlapping obstacles whose union may hold loops the primitives do not.
+    #[error(
+        "obstacles {a} and {b} overlap{why}; such unions need the general skeletoniser (not available yet): separate them"
+    )]
+    Overlap {
+        /// One obstacle.
+        a: usize,
+        /// Another.
+        b: usize,
+        /// What makes the overlap unsafe.
+        why: String,
+    },
+    /// An obstacle touches the workspace boundary in a way that cannot be closed yet.
+    #[error(
+        "obstacle {obstacle} touches the workspace boundary in {patches} separate places{why}; this cannot be closed through the outside yet"
+    )]
+    Boundary {
+        /// The obstacle.
+        obstacle: usize,
+        /// Number of separate contact patches.
+        patches: usize,
+        /// Detail.
+        why: String,
+    },
+    /// A shape that has no skeleton in this dimension.
+    #[error("obstacle {obstacle}: {why}")]
+    Unsupported {
+        /// The obstacle.
+        obstacle: usize,
+        /// Detail.
+        why: String,
+    },
+    /// The skeleton failed chi-core's validation (a degenerate polyline, …).
+    #[error("obstacle {obstacle}: its skeleton is invalid: {why}")]
+    Invalid {
+        /// The obstacle.
+        obstacle: usize,
+        /// chi-core's message.
+        why: String,
+    },
+}
+
+/// An axis-aligned workspace box.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Workspace {
+    /// Lower corner.
+    pub min: [f64; 3],
+    /// Upper corner.
+    pub max: [f64; 3],
+}
+
+fn is_convex(s: &Shape) -> bool {
+    matches!(
+        s,
+        Shape::Ball { .. } | Shape::Box { .. } | Shape::Capsule { .. }
+    )
+}
+
+/// Points sampling the tube around a torus' core circle, for distances to other shapes.
+fn core_circle(center: [f64; 3], axis: [f64; 3], major: f64, n: usize) -> Vec<[f64; 3]> {
+    let a = Point::<3>::from(axis).normalize();
+    let helper = if a.x.abs() < 0.9 {
+        Point::<3>::x()
+    } else {
+        Point::<3>::y()
+    };
+    let u = a.cross(&helper).normalize();
+    let w = a.cross(&u);
+    (0..n)
+        .map(|i| {
+            let t = i as f64 / n as f64 * std::f64::consts::TAU;
+            let p = Point::<3>::from(center) + (u * t.cos() + w * t.sin()) * major;
+            [p.x, p.y, p.z]
+        })
+        .collect()
+}
+
+/// A lower bound on the distance between two obstacles (0 if they intersect).
+fn obstacle_distance(a: &Obstacle, b: &Obstacle) -> f64 {
+    // Sample the thinner description densely: tori by their core circle, everything else by
+    // parry's exact shape-shape distance on the parts.
+    if let Shape::Torus {
+        center,
+        axis,
+        major,
+        minor,
+    } = a.shape()
+    {
+        let n = 512;
+        let sag = major * (1.0 - (std::f64::consts::PI / n as f64).cos());
+        let step = major * std::f64::consts::TAU / n as f64;
+        return core_circle(*center, *axis, *major, n)
+            .iter()
+            .map(|p| b.distance(*p))
+            .fold(f64::INFINITY, f64::min)
+            - minor
+            - sag
+            - step;
+    }
+    if matches!(b.shape(), Shape::Torus { .. }) {
+        return obstacle_distance(b, a);
+    }
+    let (pa, pb) = (a.parry_parts(), b.parry_parts());
+    let mut best = f64::INFINITY;
+    for (pose1, s1) in &pa {
+        for (pose2, s2) in &pb {
+            let d = parry3d_f64::query::distance(pose1, s1.as_ref(), pose2, s2.as_ref())
+                .map_or(0.0, |r| r.distance);
+            best = best.min(d);
+        }
+    }
+    best
+}
+
+impl Obstacle {
+    fn parry_parts(&self) -> Vec<(Pose, Box<dyn parry3d_f64::shape::Shape>)> {
+        use parry3d_f64::math::Vector;
+        use parry3d_f64::shape::{Ball, Capsule, Cuboid};
+        let v = |p: [f64; 3]| Vector::new(p[0], p[1], p[2]);
+        match self.shape() {
+            Shape::Ball { center, radius } => vec![(
+                Pose::from_translation(v(*center)),
+                Box::new(Ball::new(*radius)),
+            )],
+            Shape::Box {
+                center,
+                half_extents,
+                rotation,
+            } => vec![(
+                Pose::new(v(*center), v(*rotation)),
+                Box::new(Cuboid::new(v(*half_extents))),
+            )],
+            Shape::Capsule { a, b, radius } => vec![(
+                Pose::identity(),
+                Box::new(Capsule::new(v(*a), v(*b), *radius)),
+            )],
+            Shape::Tube {
+                points,
+                radius,
+                closed,
+            } => {
+                let n = points.len();
+                let segs = if *closed { n } else { n.saturating_sub(1) };
+                (0..segs)
+                    .map(|i| {
+                        (
+                            Pose::identity(),
+                            Box::new(Capsule::new(v(points[i]), v(points[(i + 1) % n]), *radius))
+                                as Box<dyn parry3d_f64::shape::Shape>,
+                        )
+                    })
+                    .collect()
+            }
+            Shape::Torus { .. } => Vec::new(),
+        }
+    }
+}
+
+/// Samples of the workspace boundary: points on each face at spacing ≤ `step`, with the face's
+/// outward normal.
+fn boundary_samples(ws: &Workspace, step: f64) -> Vec<([f64; 3], [f64; 3])> {
+    let mut out = Vec::new();
+    for axis in 0..3 {
+        let (u, w) = ((axis + 1) % 3, (axis + 2) % 3);
+        #[expect(
+            clippy::cast_possible_truncation,
+            clippy::cast_sign_loss,
+            reason = "positive and small"
+        )]
+        let count = |k: usize| (((ws.max[k] - ws.min[k]) / step).ceil() as usize).max(1);
+        let (nu, nw) = (count(u), count(w));
+        for (side, value) in [(-1.0, ws.min[axis]), (1.0, ws.max[axis])] {
+            for i in 0..=nu {
+                for j in 0..=nw {
+                    let mut p = [0.0; 3];
+                    p[axis] = value;
+                    p[u] = ws.min[u] + (ws.max[u] - ws.min[u]) * i as f64 / nu as f64;
+                    p[w] = ws.min[w] + (ws.max[w] - ws.min[w]) * j as f64 / nw as f64;
+                    let mut n = [0.0; 3];
+                    n[axis] = side;
+                    out.push((p, n));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Connected patches of the boundary samples inside obstacle `o` (grown by `grow`).
+fn contact_patches(
+    o: &Obstacle,
+    samples: &[([f64; 3], [f64; 3])],
+    step: f64,
+    grow: f64,
+) -> Vec<Vec<usize>> {
+    let inside: Vec<usize> = (0..samples.len())
+        .filter(|&i| o.contains(samples[i].0, grow))
+        .collect();
+    let mut parent: Vec<usize> = (0..inside.len()).collect();
+    fn find(p: &mut [usize], mut x: usize) -> usize {
+        while p[x] != x {
+            p[x] = p[p[x]];
+            x = p[x];
+        }
+        x
+    }
+    let lim = 1.5 * step;
+    for i in 0..inside.len() {
+        for j in (i + 1)..inside.len() {
+            let (a, b) = (samples[inside[i]].0, samples[inside[j]].0);
+            let d2: f64 = (0..3).map(|k| (a[k] - b[k]).powi(2)).sum();
+            if d2 <= lim * lim {
+                let (ra, rb) = (find(&mut parent, i), find(&mut parent, j));
+                parent[ra] = rb;
+            }
+        }
+    }
+    let mut groups: std::collections::BTreeMap<usize, Vec<usize>> =
+        std::collections::BTreeMap::new();
+    for i in 0..inside.len() {
+        let r = find(&mut parent, i);
+        groups.entry(r).or_default().push(inside[i]);
+    }
+    groups.into_values().collect()
+}
+
+impl ObstacleSet {
+    /// Checks overlaps: see the module docs for what is accepted.
+    ///
+    /// # Errors
+    /// [`SkeletonError::Overlap`] naming a pair.
+    pub fn check_overlaps(&self, boundary_touching: &[bool]) -> Result<(), SkeletonError> {
+        let obs = self.obstacles();
+        let n = obs.len();
+        let mut degree = vec![0usize; n];
+        let mut pairs = Vec::new();
+        for i in 0..n {
+            for j in (i + 1)..n {
+                if obstacle_distance(&obs[i], &obs[j]) <= 2.0 * self.robot_radius() {
+                    degree[i] += 1;
+                    degree[j] += 1;
+                    pairs.push((i, j));
+                }
+            }
+        }
+        for &(a, b) in &pairs {
+            let why = if !is_convex(obs[a].shape()) || !is_convex(obs[b].shape()) {
+                " and one of them is not convex (a torus or tube)"
+            } else if degree[a] > 1 || degree[b] > 1 {
+                " and one of them overlaps a third obstacle (an arch, a ring of pieces)"
+            } else if boundary_touching[a] || boundary_touching[b] {
+                " and they touch the workspace boundary (a loop through the outside)"
+            } else {
+                continue;
+            };
+            return Err(SkeletonError::Overlap {
+                a,
+                b,
+                why: why.into(),
+            });
+        }
+        Ok(())
+    }
+
+    /// The skeletons of a 3-D scene: (obstacle index, closed singularity) pairs.
+    ///
+    /// `step` is the boundary sampling resolution for contact patches (the lattice's cell
+    /// size is a good choice: a contact smaller than a cell blocks no cell anyway).
+    ///
+    /// # Errors
+    /// [`SkeletonError`] as the module docs describe.
+    pub fn skeletons_3d(
+        &self,
+        ws: &Workspace,
+        step: f64,
+    ) -> Result<Vec<(usize, Singularity<3>)>, SkeletonError> {
+        let samples = boundary_samples(ws, step / 2.0);
+        let grow = self.robot_radius();
+        let patches: Vec<Vec<Vec<usize>>> = self
+            .obstacles()
+            .iter()
+            .map(|o| contact_patches(o, &samples, step / 2.0, grow))
+            .collect();
+        let touching: Vec<bool> = patches.iter().map(|p| !p.is_empty()).collect();
+        self.check_overlaps(&touching)?;
+        let mut out = Vec::new();
+        for (i, o) in self.obstacles().iter().enumerate() {
+            let pts: Vec<Point<3>> = match o.shape() {
+                Shape::Torus {
+                    center,
+                    axis,
+                    major,
+                    minor,
+                } => {
+                    if minor >= major {
+                        return Err(SkeletonError::Unsupported {
+                            obstacle: i,
+                            why: "a torus needs minor_radius < major_radius".into(),
+                        });
+                    }
+                    // Chord sagitta R (1 − cos(π/n)) ≤ minor/2 keeps the polygon in the tube.
+                    #[expect(
+                        clippy::cast_possible_truncation,
+                        clippy::cast_sign_loss,
+                        reason = "positive and small"
+                    )]
+                    let n = ((std::f64::consts::PI / (1.0 - minor / (2.0 * major)).acos()).ceil()
+                        as usize)
+                        .max(16);
+                    core_circle(*center, *axis, *major, n)
+                        .into_iter()
+                        .map(Point::<3>::from)
+                        .collect()
+                }
+                Shape::Tube {
+                    points,
+                    closed: true,
+                    ..
+                } => points.iter().map(|p| Point::<3>::from(*p)).collect(),
+                _ => Vec::new(),
+            };
+            if !pts.is_empty() {
+                if touching[i] {
+                    return Err(SkeletonError::Boundary {
+                        obstacle: i,
+                        patches: patches[i].len(),
+                        why: " and has a hole of its own".into(),
+                    });
+                }
+                let s = Singularity::closed_polyline(&pts).map_err(|e| SkeletonError::Invalid {
+                    obstacle: i,
+                    why: e.to_string(),
+                })?;
+                out.push((i, s));
+                continue;
+            }
+            match patches[i].len() {
+                0 | 1 => {}
+                2 if is_convex(o.shape()) => {
+                    let s = close_through_outside(o, ws, &samples, &patches[i]).map_err(|why| {
+                        SkeletonError::Boundary {
+                            obstacle: i,
+                            patches: 2,
+                            why,
+                        }
+                    })?;
+                    let s =
+                        Singularity::closed_polyline(&s).map_err(|e| SkeletonError::Invalid {
+                            obstacle: i,
+                            why: e.to_string(),
+                        })?;
+                    out.push((i, s));
+                }
+                k => {
+                    return Err(SkeletonError::Boundary {
+                        obstacle: i,
+                        patches: k,
+                        why: if is_convex(o.shape()) {
+                            String::new()
+                        } else {
+                            " and is not convex".into()
+                        },
+                    });
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// The skeletons of a 2-D scene: one signed point per obstacle, at its centre.
+    ///
+    /// # Errors
+    /// [`SkeletonError::Unsupported`] for tori and tubes.
+    pub fn skeletons_2d(&self) -> Result<Vec<(usize, Singularity<2>)>, SkeletonError> {
+        let mut out = Vec::new();
+        for (i, o) in self.obstacles().iter().enumerate() {
+            let c = match o.shape() {
+                Shape::Ball { center, .. } | Shape::Box { center, .. } => *center,
+                Shape::Capsule { a, b, .. } => {
+                    [f64::midpoint(a[0], b[0]), f64::midpoint(a[1], b[1]), 0.0]
+                }
+                _ => {
+                    return Err(SkeletonError::Unsupported {
+                        obstacle: i,
+                        why: "2-D scenes take balls, boxes and capsules".into(),
+                    });
+                }
+            };
+            let s = Singularity::point(Point::<2>::new(c[0], c[1]), 1.0).map_err(|e| {
+                SkeletonError::Invalid {
+                    obstacle: i,
+                    why: e.to_string(),
+                }
+            })?;
+            out.push((i, s));
+        }
+        Ok(out)
+    }
+}
+
+/// The loop through a convex obstacle touching the boundary in two patches: the chord between
+/// the patches (inside the obstacle by convexity), out through each patch along its face
+/// normal, and around a sphere enclosing the workspace.
+fn close_through_outside(
+    o: &Obstacle,
+    ws: &Workspace,
+    samples: &[([f64; 3], [f64; 3])],
+    patches: &[Vec<usize>],
+) -> Result<Vec<Point<3>>, String> {
+    // Per patch, the contact sample deepest inside the obstacle proper.
+    let pick = |patch: &[usize]| -> Result<(Point<3>, Point<3>), String> {
+        let best = patch
+            .iter()
+            .copied()
+            .filter(|&i| o.contains(samples[i].0, 0.0))
+            .min_by(|&a, &b| {
+                let (pa, pb) = (
+                    Point::<3>::from(samples[a].0),
+                    Point::<3>::from(samples[b].0),
+                );
+                let c = centroid(patch, samples);
+                (pa - c).norm().total_cmp(&(pb - c).norm())
+            })
+            .ok_or_else(|| " (only the grown obstacle reaches it)".to_string())?;
+        Ok((
+            Point::<3>::from(samples[best].0),
+            Point::<3>::from(samples[best].1),
+        ))
+    };
+    let (a, na) = pick(&patches[0])?;
+    let (b, nb) = pick(&patches[1])?;
+    let lo = Point::<3>::from(ws.min);
+    let hi = Point::<3>::from(ws.max);
+    let centre = (lo + hi) / 2.0;
+    let half_diag = (hi - lo).norm() / 2.0;
+    let radius = 1.5 * half_diag;
+    let margin = 0.05 * half_diag;
+    let (a_out, b_out) = (a + na * margin, b + nb * margin);
+    let on_sphere = |p: Point<3>| centre + (p - centre).normalize() * radius;
+    let (sa, sb) = (on_sphere(a_out), on_sphere(b_out));
+    // Great-circle arc from sb back to sa in steps of ≤ 10° (chords stay outside the box:
+    // radius · cos 5° > half diagonal). Antipodal ends take a detour through a third point.
+    let (ua, ub) = ((sa - centre).normalize(), (sb - centre).normalize());
+    let mut arc = Vec::new();
+    let mut way = vec![ub];
+    if ua.dot(&ub) < -0.99 {
+        let helper = if ua.x.abs() < 0.9 {
+            Point::<3>::x()
+        } else {
+            Point::<3>::y()
+        };
+        way.push(ua.cross(&helper).normalize());
+    }
+    way.push(ua);
+    for w in way.windows(2) {
+        let angle = w[0].dot(&w[1]).clamp(-1.0, 1.0).acos();
+        #[expect(
+            clippy::cast_possible_truncation,
+            clippy::cast_sign_loss,
+            reason = "positive and small"
+        )]
+        let steps = ((angle / 10f64.to_radians()).ceil() as usize).max(1);
+        for s in 1..steps {
+            let t = s as f64 / steps as f64;
+            let p = (w[0] * (1.0 - t) + w[1] * t).normalize();
+            arc.push(centre + p * radius);
+        }
+        arc.push(centre + w[1] * radius);
+    }
+    arc.pop();
+    let mut loop_pts = vec![a, b, b_out, sb];
+    loop_pts.extend(arc);
+    loop_pts.push(sa);
+    loop_pts.push(a_out);
+    Ok(loop_pts)
+}
+
+fn centroid(patch: &[usize], samples: &[([f64; 3], [f64; 3])]) -> Point<3> {
+    let mut c = Point::<3>::zeros();
+    for &i in patch {
+        c += Point::<3>::from(samples[i].0);
+    }
+    c / patch.len() as f64
+}
