@@ -1,10 +1,12 @@
 //! # chi-plan — the facade of chi
 //!
 //! Reads the JSON inputs of the `chi-plan` command-line tool, runs chi-core on them and
-//! writes JSON results. This face is [`chi_command`]: χ of chains against
-//! singularities (`chi-plan chi INPUT.json`).
+//! writes JSON results: [`chi_command`] (χ of chains against singularities, `chi-plan chi`)
+//! and [`planner`] with [`scene`] (the k cheapest classes on a lattice, `chi-plan plan`).
 
 pub mod chi_command;
+pub mod planner;
+pub mod scene;
 
 use std::fmt;
 

@@ -5,7 +5,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use chi_core::prelude::*;
-use chi_plan::{InputError, chi_command};
+use chi_plan::planner::Planner;
+use chi_plan::{InputError, chi_command, scene};
 use clap::{Parser, Subcommand, ValueEnum};
 
 /// Homotopy-aware path planning with the χ invariant.
@@ -29,6 +30,21 @@ enum Command {
         /// Target for the summed quadrature error estimate of each χ value.
         #[arg(long, default_value_t = 1e-8)]
         tolerance: f64,
+        /// Pretty-print the JSON output.
+        #[arg(long)]
+        pretty: bool,
+    },
+    /// The k cheapest homotopy classes of paths from start to goal in a scene: reads a scene
+    /// file (or - for stdin), prints JSON {"classes": [...], "stats": {...}}.
+    Plan {
+        /// The scene file (see README: workspace, grid, obstacles, start, goal, query).
+        scene: PathBuf,
+        /// Number of classes (overrides query.k).
+        #[arg(long)]
+        k: Option<usize>,
+        /// Weighted A* inflation ε ≥ 1 (overrides query.epsilon).
+        #[arg(long)]
+        epsilon: Option<f64>,
         /// Pretty-print the JSON output.
         #[arg(long)]
         pretty: bool,
@@ -74,6 +90,37 @@ fn run(cli: Cli) -> Result<String, InputError> {
                 ..ChiOptions::default()
             };
             let out = chi_command::run(&parsed, &opts)?;
+            let json = if pretty {
+                serde_json::to_string_pretty(&out)
+            } else {
+                serde_json::to_string(&out)
+            };
+            json.map_err(|e| InputError::new("output", e))
+        }
+        Command::Plan {
+            scene,
+            k,
+            epsilon,
+            pretty,
+        } => {
+            let text = read_input(&scene)?;
+            let mut spec = scene::parse(&text)?;
+            if k.is_some() {
+                spec.query.k = k;
+            }
+            if epsilon.is_some() {
+                spec.query.epsilon = epsilon;
+            }
+            let out = match spec.workspace.min.len() {
+                2 => Planner::<2>::new(&spec)?.plan(&spec.start, &spec.goal, &spec.query)?,
+                3 => Planner::<3>::new(&spec)?.plan(&spec.start, &spec.goal, &spec.query)?,
+                d => {
+                    return Err(InputError::new(
+                        "workspace.min",
+                        format!("has {d} coordinates; scenes are 2-D or 3-D"),
+                    ));
+                }
+            };
             let json = if pretty {
                 serde_json::to_string_pretty(&out)
             } else {

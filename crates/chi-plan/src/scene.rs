@@ -1,0 +1,165 @@
+//! Scene files: the workspace, lattice, obstacles, start, goal and query of a planning job.
+//!
+//! ```json
+//! { "workspace": {"min": [0,0,0], "max": [16,16,16]},
+//!   "grid": {"cells": [16,16,16], "connectivity": "full"},
+//!   "robot_radius": 0.0,
+//!   "obstacles": [ {"type": "torus", "center": [8,8,8], "axis": [0,0,1], "major_radius": 3.6, "minor_radius": 0.9} ],
+//!   "start": [1.5,1.5,1.5], "goal": [14.5,14.5,14.5],
+//!   "query": {"k": 10, "epsilon": 1.0} }
+//! ```
+
+use serde::Deserialize;
+
+use crate::InputError;
+
+/// The workspace box.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WorkspaceSpec {
+    /// Lower corner; its length is D (2 or 3).
+    pub min: Vec<f64>,
+    /// Upper corner.
+    pub max: Vec<f64>,
+}
+
+/// The lattice.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GridSpec {
+    /// Cells per axis.
+    pub cells: Vec<usize>,
+    /// `full` (3^D − 1 neighbours, the default) or `axis` (2D).
+    #[serde(default)]
+    pub connectivity: ConnectivitySpec,
+}
+
+/// Lattice connectivity.
+#[derive(Debug, Clone, Copy, Deserialize, Default, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum ConnectivitySpec {
+    /// All neighbours sharing a corner.
+    #[default]
+    Full,
+    /// Face neighbours only.
+    Axis,
+}
+
+/// One obstacle.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "type", rename_all = "lowercase", deny_unknown_fields)]
+pub enum ObstacleSpec {
+    /// A ball (disc in 2-D).
+    Ball {
+        /// Centre.
+        center: Vec<f64>,
+        /// Radius.
+        radius: f64,
+    },
+    /// A box (rectangle in 2-D).
+    Box {
+        /// Centre.
+        center: Vec<f64>,
+        /// Half extents.
+        half_extents: Vec<f64>,
+        /// Rotation: an axis-angle vector in 3-D (radians), an angle about z in 2-D.
+        #[serde(default)]
+        rotation: Option<serde_json::Value>,
+    },
+    /// A capsule.
+    Capsule {
+        /// One end.
+        a: Vec<f64>,
+        /// The other end.
+        b: Vec<f64>,
+        /// Radius.
+        radius: f64,
+    },
+    /// A torus (3-D).
+    Torus {
+        /// Centre.
+        center: Vec<f64>,
+        /// Axis direction.
+        axis: Vec<f64>,
+        /// Radius of the core circle.
+        major_radius: f64,
+        /// Radius of the tube.
+        minor_radius: f64,
+    },
+    /// A tube along a polyline (3-D).
+    Tube {
+        /// Vertices.
+        points: Vec<Vec<f64>>,
+        /// Radius.
+        radius: f64,
+        /// Whether it closes into a loop.
+        #[serde(default)]
+        closed: bool,
+    },
+}
+
+/// Query options as written in the scene (all optional).
+#[derive(Debug, Clone, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct QuerySpec {
+    /// Number of classes (default 10).
+    pub k: Option<usize>,
+    /// Weighted A* inflation ε ≥ 1 (default 1).
+    pub epsilon: Option<f64>,
+    /// Cost limit.
+    pub max_cost: Option<f64>,
+    /// Expansion limit (default 10 000 000).
+    pub max_expansions: Option<usize>,
+    /// State cap (default 20 000 000).
+    pub max_states: Option<usize>,
+    /// `exact` (default), `euclidean` or `zero`.
+    pub heuristic: Option<String>,
+    /// Only this class key.
+    pub target: Option<Vec<i64>>,
+    /// Never these class keys.
+    pub forbidden: Option<Vec<Vec<i64>>>,
+    /// Only these class keys.
+    pub allowed: Option<Vec<Vec<i64>>>,
+    /// Per component, the largest admitted |χ|.
+    pub max_abs_chi: Option<Vec<f64>>,
+    /// Only the class of this path (points from start to goal).
+    pub same_class_as: Option<Vec<Vec<f64>>>,
+}
+
+/// A whole scene.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneSpec {
+    /// The workspace box.
+    pub workspace: WorkspaceSpec,
+    /// The lattice.
+    pub grid: GridSpec,
+    /// The robot's radius: obstacles are grown by it (default 0).
+    #[serde(default)]
+    pub robot_radius: f64,
+    /// The obstacles.
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleSpec>,
+    /// Start point.
+    pub start: Vec<f64>,
+    /// Goal point.
+    pub goal: Vec<f64>,
+    /// Query options.
+    #[serde(default)]
+    pub query: QuerySpec,
+}
+
+/// Parses a scene, reporting the JSON path of a type error or unknown field.
+///
+/// # Errors
+/// An [`InputError`] at the offending path.
+pub fn parse(text: &str) -> Result<SceneSpec, InputError> {
+    let de = &mut serde_json::Deserializer::from_str(text);
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        InputError::new(
+            if path == "." { String::new() } else { path },
+            e.into_inner(),
+        )
+    })
+}
