@@ -62,6 +62,7 @@ impl EdgeKeys {
 
     /// The delta of edge `e` (leaving vertex `u`), computing and memoising it (and its
     /// reverse) on first use.
+    #[inline]
     pub fn get<const D: usize, G: BaseGraph<D>>(
         &mut self,
         g: &G,
@@ -69,16 +70,31 @@ impl EdgeKeys {
         u: usize,
         e: usize,
     ) -> Delta<'_> {
-        if self.slot[e] == UNKNOWN {
-            let (s, r) = self.compute(g, keys, u, e);
-            self.slot[e] = s;
-            if let Some(rev) = g.reverse(e) {
-                self.slot[rev] = r;
-            }
+        match self.slot[e] {
+            ZERO => return Delta::Zero,
+            UNKNOWN => self.fill(g, keys, u, e),
+            _ => {}
         }
         self.view(e)
     }
 
+    #[cold]
+    #[inline(never)]
+    fn fill<const D: usize, G: BaseGraph<D>>(
+        &mut self,
+        g: &G,
+        keys: &ClassKeys<D>,
+        u: usize,
+        e: usize,
+    ) {
+        let (s, r) = self.compute(g, keys, u, e);
+        self.slot[e] = s;
+        if let Some(rev) = g.reverse(e) {
+            self.slot[rev] = r;
+        }
+    }
+
+    #[inline]
     fn view(&self, e: usize) -> Delta<'_> {
         match self.slot[e] {
             ZERO => Delta::Zero,

@@ -25,7 +25,7 @@ use chi_core::prelude::{ClassKeys, Point};
 
 use crate::edge_keys::{Delta, EdgeKeys};
 use crate::graph::BaseGraph;
-use crate::heuristic::{Cost, Heuristic, heuristic_table};
+use crate::heuristic::{Heuristic, heuristic_table};
 
 /// A class key: signed crossing counts, one per singularity component.
 pub type ClassKey = Vec<i64>;
@@ -154,7 +154,7 @@ pub struct ClassEnumerator<'a, const D: usize, G: BaseGraph<D>> {
     memo: &'a mut EdgeKeys,
     query: Query,
     goal: usize,
-    h: Vec<f64>,
+    h: std::sync::Arc<[f64]>,
     chi_offset: Vec<f64>,
     key_table: Vec<Box<[i32]>>,
     key_ids: HashMap<Box<[i32]>, u32>,
@@ -165,7 +165,9 @@ pub struct ClassEnumerator<'a, const D: usize, G: BaseGraph<D>> {
     vertex: Vec<u32>,
     key: Vec<u32>,
     closed: Vec<bool>,
-    heap: BinaryHeap<(std::cmp::Reverse<Cost>, Cost, u32)>,
+    /// (f, g, state) with f and g as their IEEE bit patterns: both are ≥ 0, where the bits
+    /// order like the values, so the heap compares integers. Ties in f go to the larger g.
+    heap: BinaryHeap<(std::cmp::Reverse<u64>, u64, u32)>,
     stats: SearchStats,
     target: Option<ClassKey>,
     forbidden: HashSet<ClassKey>,
@@ -184,7 +186,30 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         goal: usize,
         query: &Query,
     ) -> Self {
-        let h = heuristic_table(graph, goal, query.heuristic);
+        let h: std::sync::Arc<[f64]> = heuristic_table(graph, goal, query.heuristic).into();
+        Self::with_heuristic(graph, keys, memo, start, goal, query, h)
+    }
+
+    /// Like [`ClassEnumerator::new`] with the heuristic table given: `h[v]` must be a
+    /// consistent lower bound on the cost from v to `goal` (e.g.
+    /// [`crate::heuristic::heuristic_table`] for this goal, kept across queries).
+    ///
+    /// # Panics
+    /// If `h` does not have one entry per vertex.
+    pub fn with_heuristic(
+        graph: &'a G,
+        keys: &'a ClassKeys<D>,
+        memo: &'a mut EdgeKeys,
+        start: usize,
+        goal: usize,
+        query: &Query,
+        h: std::sync::Arc<[f64]>,
+    ) -> Self {
+        assert_eq!(
+            h.len(),
+            graph.vertex_count(),
+            "one heuristic value per vertex"
+        );
         let (ps, pg) = (
             keys.potential(&graph.position(start)),
             keys.potential(&graph.position(goal)),
@@ -281,7 +306,8 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
     fn push(&mut self, s: u32) {
         let g = self.g[s as usize];
         let f = g + self.query.epsilon * self.h[self.vertex[s as usize] as usize];
-        self.heap.push((std::cmp::Reverse(Cost(f)), Cost(g), s));
+        self.heap
+            .push((std::cmp::Reverse(f.to_bits()), g.to_bits(), s));
     }
 
     fn next_key(&mut self, key: u32, slot: u32, crossings: &[chi_core::prelude::Crossing]) -> u32 {
@@ -307,10 +333,10 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         if self.allowed.as_ref().is_some_and(|a| !a.contains(class)) {
             return false;
         }
-        if let Some(b) = &self.query.max_abs_chi {
-            if chi.iter().zip(b).any(|(x, lim)| x.abs() > *lim) {
-                return false;
-            }
+        if let Some(b) = &self.query.max_abs_chi
+            && chi.iter().zip(b).any(|(x, lim)| x.abs() > *lim)
+        {
+            return false;
         }
         true
     }
@@ -334,7 +360,8 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             self.stats.stop = StopReason::FoundK;
             return None;
         }
-        while let Some((_, Cost(g), s)) = self.heap.pop() {
+        while let Some((_, g_bits, s)) = self.heap.pop() {
+            let g = f64::from_bits(g_bits);
             let si = s as usize;
             if self.closed[si] || g > self.g[si] {
                 continue;

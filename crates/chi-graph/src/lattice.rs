@@ -108,7 +108,7 @@ impl<const D: usize> Lattice<D> {
         }
         let offsets = neighbour_offsets::<D>(connectivity);
         // For each offset, the cells of its box other than the origin (no corner cutting).
-        let boxes: Vec<Vec<[i64; D]>> = offsets.iter().map(|o| box_cells(o)).collect();
+        let boxes: Vec<Vec<[i64; D]>> = offsets.iter().map(box_cells).collect();
         let weights: Vec<f64> = offsets
             .iter()
             .map(|o| {
@@ -134,7 +134,8 @@ impl<const D: usize> Lattice<D> {
             Some(flat)
         };
         let graph = CsrGraph::from_successors(positions, |v| {
-            let base = unflatten(cell_of[v] as usize, &cells).map(|x| x as i64);
+            let base = unflatten(cell_of[v] as usize, &cells)
+                .map(|x| i64::try_from(x).unwrap_or(i64::MAX));
             let mut out = Vec::with_capacity(offsets.len());
             'next: for (oi, o) in offsets.iter().enumerate() {
                 for b in &boxes[oi] {

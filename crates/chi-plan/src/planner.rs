@@ -16,6 +16,9 @@ pub struct Planner<const D: usize> {
     memo: EdgeKeys,
     /// The obstacle each singularity component came from.
     owners: Vec<usize>,
+    /// The heuristic table of the last (goal, heuristic) asked for: repeated queries to one
+    /// goal skip the backward Dijkstra.
+    heuristic: Option<(usize, Heuristic, std::sync::Arc<[f64]>)>,
 }
 
 /// One returned class, as written to the output.
@@ -96,6 +99,10 @@ fn positive(x: f64, path: &str) -> Result<f64, InputError> {
     }
 }
 
+#[expect(
+    clippy::too_many_lines,
+    reason = "one arm per obstacle type, each validating its own fields"
+)]
 fn shape<const D: usize>(o: &ObstacleSpec, path: &str) -> Result<Shape, InputError> {
     let p3 = |v: &[f64], field: &str| -> Result<[f64; 3], InputError> {
         Ok(lift(&arr::<D>(v, &format!("{path}.{field}"))?))
@@ -232,7 +239,7 @@ impl<const D: usize> Planner<D> {
                 "max must exceed min on every axis",
             ));
         }
-        if spec.grid.cells.len() != D || spec.grid.cells.iter().any(|&c| c == 0) {
+        if spec.grid.cells.len() != D || spec.grid.cells.contains(&0) {
             return Err(InputError::new(
                 "grid.cells",
                 format!("give {D} positive cell counts"),
@@ -300,6 +307,7 @@ impl<const D: usize> Planner<D> {
             keys,
             memo,
             owners,
+            heuristic: None,
         })
     }
 
@@ -337,7 +345,24 @@ impl<const D: usize> Planner<D> {
                     .collect::<Result<_, _>>()?,
             ),
         };
-        let mut it = ClassEnumerator::new(&self.lattice, &self.keys, &mut self.memo, s, g, &query);
+        let h = match &self.heuristic {
+            Some((goal, kind, table)) if *goal == g && *kind == query.heuristic => table.clone(),
+            _ => {
+                let table: std::sync::Arc<[f64]> =
+                    chi_graph::heuristic::heuristic_table(&self.lattice, g, query.heuristic).into();
+                self.heuristic = Some((g, query.heuristic, table.clone()));
+                table
+            }
+        };
+        let mut it = ClassEnumerator::with_heuristic(
+            &self.lattice,
+            &self.keys,
+            &mut self.memo,
+            s,
+            g,
+            &query,
+            h,
+        );
         if let Some(r) = reference {
             it = it
                 .same_class_as(&r)

@@ -2,6 +2,7 @@
 //! pathfinding's A*), the pillar's two sides, scene errors with JSON paths.
 
 use chi_core::prelude::*;
+use chi_graph::prelude::BaseGraph;
 use chi_plan::planner::Planner;
 use chi_plan::scene;
 use ordered_float::OrderedFloat;
@@ -26,7 +27,8 @@ fn linked_tori_classes_are_consistent_with_direct_integrals() {
     ]
     .iter()
     .map(|(c, a)| {
-        let n = 16.max((std::f64::consts::PI / (1.0f64 - 0.9 / 7.2).acos()).ceil() as usize);
+        // The obstacles crate's rule: ⌈π / acos(1 − minor / (2 major))⌉ = 7 sides, at least 16.
+        let n: i32 = 16;
         let a = Point::<3>::from(*a);
         let helper = if a.x.abs() < 0.9 {
             Point::<3>::x()
@@ -37,7 +39,7 @@ fn linked_tori_classes_are_consistent_with_direct_integrals() {
         let w = a.cross(&u);
         let pts: Vec<Point<3>> = (0..n)
             .map(|i| {
-                let t = i as f64 / n as f64 * std::f64::consts::TAU;
+                let t = f64::from(i) / f64::from(n) * std::f64::consts::TAU;
                 Point::<3>::from(*c) + (u * t.cos() + w * t.sin()) * 3.6
             })
             .collect();
@@ -80,7 +82,6 @@ fn linked_tori_classes_are_consistent_with_direct_integrals() {
     }
     // k = 1 is the base graph's optimum (pathfinding's A* on the same lattice).
     let lat = planner.lattice();
-    use chi_graph::prelude::BaseGraph;
     let s = lat
         .locate(&Point::<3>::from_column_slice(&spec.start))
         .unwrap();
@@ -125,7 +126,7 @@ fn a_pillar_gives_two_classes_on_opposite_sides() {
             .unwrap()
             .signum()
     };
-    assert_eq!(side(&out.classes[0]) * side(&out.classes[1]), -1.0);
+    assert!((side(&out.classes[0]) > 0.0) != (side(&out.classes[1]) > 0.0));
     // Without the pillar touching the ceiling, both sides are one class (k = 2 finds the
     // second only by a winding, which costs much more).
     let low = scene::parse(&text.replace(

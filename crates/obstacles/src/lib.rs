@@ -2,7 +2,7 @@
 //!
 //! Turns obstacle shapes into what the planner needs: a cell-centre collision predicate
 //! ([`ObstacleSet::blocked`]: a point is blocked iff it lies inside an obstacle grown by the
-//! robot radius) and closed chi-core singularities ([`ObstacleSet::skeletons`]: curves inside
+//! robot radius) and closed chi-core singularities ([`ObstacleSet::skeletons_3d`], [`ObstacleSet::skeletons_2d`]: curves inside
 //! the obstacles, or outside the workspace, carrying each hole the obstacles make).
 //!
 //! Shapes are evaluated with parry (`parry3d-f64`, so collision and χ agree in f64): balls,

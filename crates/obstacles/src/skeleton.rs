@@ -209,6 +209,15 @@ fn boundary_samples(ws: &Workspace, step: f64) -> Vec<([f64; 3], [f64; 3])> {
     out
 }
 
+/// Union-find root with path halving.
+fn find(p: &mut [usize], mut x: usize) -> usize {
+    while p[x] != x {
+        p[x] = p[p[x]];
+        x = p[x];
+    }
+    x
+}
+
 /// Connected patches of the boundary samples inside obstacle `o` (grown by `grow`).
 fn contact_patches(
     o: &Obstacle,
@@ -220,13 +229,6 @@ fn contact_patches(
         .filter(|&i| o.contains(samples[i].0, grow))
         .collect();
     let mut parent: Vec<usize> = (0..inside.len()).collect();
-    fn find(p: &mut [usize], mut x: usize) -> usize {
-        while p[x] != x {
-            p[x] = p[p[x]];
-            x = p[x];
-        }
-        x
-    }
     let lim = 1.5 * step;
     for i in 0..inside.len() {
         for j in (i + 1)..inside.len() {
@@ -240,9 +242,9 @@ fn contact_patches(
     }
     let mut groups: std::collections::BTreeMap<usize, Vec<usize>> =
         std::collections::BTreeMap::new();
-    for i in 0..inside.len() {
+    for (i, &sample) in inside.iter().enumerate() {
         let r = find(&mut parent, i);
-        groups.entry(r).or_default().push(inside[i]);
+        groups.entry(r).or_default().push(sample);
     }
     groups.into_values().collect()
 }

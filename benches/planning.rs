@@ -1,0 +1,81 @@
+//! The first headline job: k = 10 classes on the shipped 16³ linked-tori scene. Run:
+//! `cargo bench --bench planning`. Reports, in one run:
+//! * one `pathfinding::astar` query for a single path on the same base graph (the baseline);
+//! * the k = 10 enumeration with a warm edge memo (a planner answering repeated queries);
+//! * the k = 10 enumeration from a cold memo (first query on a scene);
+//! * end to end: scene text in, 10 paths out (parse, lattice, skeletons, keys, search).
+
+use chi_core::prelude::Point;
+use chi_graph::prelude::*;
+use chi_plan::planner::Planner;
+use chi_plan::scene;
+use criterion::{Criterion, criterion_group, criterion_main};
+use ordered_float::OrderedFloat;
+use std::hint::black_box;
+
+const SCENE: &str = include_str!("../examples/scenes/linked_tori.json");
+
+fn planning(c: &mut Criterion) {
+    let spec = scene::parse(SCENE).unwrap();
+    let mut planner = Planner::<3>::new(&spec).unwrap();
+    let lat = planner.lattice().clone();
+    let s = lat
+        .locate(&Point::<3>::from_column_slice(&spec.start))
+        .unwrap();
+    let g = lat
+        .locate(&Point::<3>::from_column_slice(&spec.goal))
+        .unwrap();
+    let goal = lat.position(g);
+    let mut group = c.benchmark_group("linked_tori_16cubed");
+    group.bench_function("pathfinding_astar_one_path", |b| {
+        b.iter(|| {
+            black_box(pathfinding::prelude::astar(
+                &s,
+                |v| {
+                    lat.edges(*v)
+                        .map(|e| (lat.target(e), OrderedFloat(lat.weight(e))))
+                        .collect::<Vec<_>>()
+                },
+                |v| OrderedFloat((lat.position(*v) - goal).norm()),
+                |v| *v == g,
+            ))
+        });
+    });
+    let out = planner.plan(&spec.start, &spec.goal, &spec.query).unwrap();
+    eprintln!(
+        "k = 10: {} classes, {} expansions, {} states, {} bytes",
+        out.classes.len(),
+        out.stats.expansions,
+        out.stats.states,
+        out.stats.bytes
+    );
+    group.bench_function("k10_warm_memo", |b| {
+        b.iter(|| black_box(planner.plan(&spec.start, &spec.goal, &spec.query).unwrap()));
+    });
+    group.bench_function("k10_cold_memo", |b| {
+        b.iter_batched(
+            || Planner::<3>::new(&spec).unwrap(),
+            |mut p| black_box(p.plan(&spec.start, &spec.goal, &spec.query).unwrap()),
+            criterion::BatchSize::LargeInput,
+        );
+    });
+    group.bench_function("end_to_end_scene_to_10_paths", |b| {
+        b.iter(|| {
+            let spec = scene::parse(SCENE).unwrap();
+            black_box(
+                Planner::<3>::new(&spec)
+                    .unwrap()
+                    .plan(&spec.start, &spec.goal, &spec.query)
+                    .unwrap(),
+            )
+        });
+    });
+    group.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(20).warm_up_time(std::time::Duration::from_secs(1)).measurement_time(std::time::Duration::from_secs(3));
+    targets = planning
+}
+criterion_main!(benches);
