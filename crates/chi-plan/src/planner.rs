@@ -16,6 +16,8 @@ pub struct Planner<const D: usize> {
     memo: EdgeKeys,
     /// The obstacle each singularity component came from.
     owners: Vec<usize>,
+    /// The singularity components (the obstacles' skeletons), in key order.
+    singularities: Vec<Singularity<D>>,
     /// The heuristic table of the last (goal, heuristic) asked for: repeated queries to one
     /// goal skip the backward Dijkstra.
     heuristic: Option<(usize, Heuristic, std::sync::Arc<[f64]>)>,
@@ -307,8 +309,15 @@ impl<const D: usize> Planner<D> {
             keys,
             memo,
             owners,
+            singularities: sings,
             heuristic: None,
         })
+    }
+
+    /// The singularity components (skeletons), one per χ component, in key order.
+    #[must_use]
+    pub fn singularities(&self) -> &[Singularity<D>] {
+        &self.singularities
     }
 
     /// The lattice.

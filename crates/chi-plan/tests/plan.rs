@@ -20,32 +20,10 @@ fn linked_tori_classes_are_consistent_with_direct_integrals() {
     let out = planner.plan(&spec.start, &spec.goal, &spec.query).unwrap();
     assert_eq!(out.classes.len(), 10);
     assert_eq!(out.stats.stop, "found_k");
-    // The two tori's core polygons, as the planner built them, evaluated directly.
-    let sings: Vec<Singularity<3>> = [
-        ([6.2, 8.0, 8.0], [0.0, 0.0, 1.0]),
-        ([9.8, 8.0, 8.0], [0.0, 1.0, 0.0]),
-    ]
-    .iter()
-    .map(|(c, a)| {
-        // The obstacles crate's rule: ⌈π / acos(1 − minor / (2 major))⌉ = 7 sides, at least 16.
-        let n: i32 = 16;
-        let a = Point::<3>::from(*a);
-        let helper = if a.x.abs() < 0.9 {
-            Point::<3>::x()
-        } else {
-            Point::<3>::y()
-        };
-        let u = a.cross(&helper).normalize();
-        let w = a.cross(&u);
-        let pts: Vec<Point<3>> = (0..n)
-            .map(|i| {
-                let t = f64::from(i) / f64::from(n) * std::f64::consts::TAU;
-                Point::<3>::from(*c) + (u * t.cos() + w * t.sin()) * 3.6
-            })
-            .collect();
-        Singularity::closed_polyline(&pts).unwrap()
-    })
-    .collect();
+    // The planner's own skeletons, evaluated by chi-core's direct integral: an independent
+    // method against the planner's keys-and-potential χ.
+    let sings: Vec<Singularity<3>> = planner.singularities().to_vec();
+    assert_eq!(sings.len(), 2);
     let mut seen = std::collections::HashSet::new();
     let mut last = 0.0;
     for c in &out.classes {

@@ -1,7 +1,6 @@
 //! Obstacle shapes and the cell-centre collision predicate.
 
 use parry3d_f64::math::{Pose, Vector};
-use parry3d_f64::query::PointQuery;
 use parry3d_f64::shape::{Ball, Capsule, Cuboid};
 
 /// One obstacle primitive, in world coordinates (3-D; 2-D scenes use z = 0).
@@ -77,10 +76,16 @@ enum Part {
 
 impl Part {
     fn distance(&self, p: Vector) -> f64 {
+        let (pose, shape) = self.parry();
+        shape.distance_to_point(&pose, p, true)
+    }
+
+    /// The part as a parry shape and its pose.
+    fn parry(&self) -> (Pose, &dyn parry3d_f64::shape::Shape) {
         match self {
-            Part::Ball(pose, b) => b.distance_to_point(pose, p, true),
-            Part::Cuboid(pose, c) => c.distance_to_point(pose, p, true),
-            Part::Capsule(c) => c.distance_to_point(&Pose::identity(), p, true),
+            Part::Ball(pose, b) => (*pose, b),
+            Part::Cuboid(pose, c) => (*pose, c),
+            Part::Capsule(c) => (Pose::identity(), c),
         }
     }
 }
@@ -121,6 +126,13 @@ impl Obstacle {
             }
         };
         Self { shape, parts }
+    }
+
+    /// The parry parts (none for a torus, which is queried analytically).
+    pub(crate) fn parry_parts(
+        &self,
+    ) -> impl Iterator<Item = (Pose, &dyn parry3d_f64::shape::Shape)> {
+        self.parts.iter().map(Part::parry)
     }
 
     /// The shape.

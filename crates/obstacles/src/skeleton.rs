@@ -14,7 +14,6 @@
 //! [`SkeletonError::Overlap`] until the general skeletoniser exists.
 
 use chi_core::prelude::{Point, Singularity};
-use parry3d_f64::math::Pose;
 
 use crate::shape::{Obstacle, ObstacleSet, Shape};
 
@@ -123,60 +122,15 @@ fn obstacle_distance(a: &Obstacle, b: &Obstacle) -> f64 {
     if matches!(b.shape(), Shape::Torus { .. }) {
         return obstacle_distance(b, a);
     }
-    let (pa, pb) = (a.parry_parts(), b.parry_parts());
     let mut best = f64::INFINITY;
-    for (pose1, s1) in &pa {
-        for (pose2, s2) in &pb {
-            let d = parry3d_f64::query::distance(pose1, s1.as_ref(), pose2, s2.as_ref())
-                .map_or(0.0, |r| r.distance);
+    for (pose1, s1) in a.parry_parts() {
+        for (pose2, s2) in b.parry_parts() {
+            let d =
+                parry3d_f64::query::distance(&pose1, s1, &pose2, s2).map_or(0.0, |r| r.distance);
             best = best.min(d);
         }
     }
     best
-}
-
-impl Obstacle {
-    fn parry_parts(&self) -> Vec<(Pose, Box<dyn parry3d_f64::shape::Shape>)> {
-        use parry3d_f64::math::Vector;
-        use parry3d_f64::shape::{Ball, Capsule, Cuboid};
-        let v = |p: [f64; 3]| Vector::new(p[0], p[1], p[2]);
-        match self.shape() {
-            Shape::Ball { center, radius } => vec![(
-                Pose::from_translation(v(*center)),
-                Box::new(Ball::new(*radius)),
-            )],
-            Shape::Box {
-                center,
-                half_extents,
-                rotation,
-            } => vec![(
-                Pose::new(v(*center), v(*rotation)),
-                Box::new(Cuboid::new(v(*half_extents))),
-            )],
-            Shape::Capsule { a, b, radius } => vec![(
-                Pose::identity(),
-                Box::new(Capsule::new(v(*a), v(*b), *radius)),
-            )],
-            Shape::Tube {
-                points,
-                radius,
-                closed,
-            } => {
-                let n = points.len();
-                let segs = if *closed { n } else { n.saturating_sub(1) };
-                (0..segs)
-                    .map(|i| {
-                        (
-                            Pose::identity(),
-                            Box::new(Capsule::new(v(points[i]), v(points[(i + 1) % n]), *radius))
-                                as Box<dyn parry3d_f64::shape::Shape>,
-                        )
-                    })
-                    .collect()
-            }
-            Shape::Torus { .. } => Vec::new(),
-        }
-    }
 }
 
 /// Samples of the workspace boundary: points on each face at spacing ≤ `step`, with the face's
