@@ -3,6 +3,7 @@
 //! * one `pathfinding::astar` query for a single path on the same base graph (the baseline);
 //! * the k = 10 enumeration with a warm edge memo (a planner answering repeated queries);
 //! * the k = 10 enumeration from a cold memo (first query on a scene);
+//! * filling the whole edge-key table up front in parallel (the alternative to the lazy memo);
 //! * end to end: scene text in, 10 paths out (parse, lattice, skeletons, keys, search).
 
 use chi_core::prelude::Point;
@@ -58,6 +59,14 @@ fn planning(c: &mut Criterion) {
             |mut p| black_box(p.plan(&spec.start, &spec.goal, &spec.query).unwrap()),
             criterion::BatchSize::LargeInput,
         );
+    });
+    // The alternative to the lazy memo: every edge's crossing delta up front, in parallel.
+    group.bench_function("precompute_all_edge_keys_rayon", |b| {
+        b.iter(|| {
+            let mut memo = EdgeKeys::new(lat.edge_count());
+            memo.precompute(&lat, planner.keys());
+            black_box(memo.known())
+        });
     });
     group.bench_function("end_to_end_scene_to_10_paths", |b| {
         b.iter(|| {

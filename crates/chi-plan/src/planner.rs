@@ -314,6 +314,12 @@ impl<const D: usize> Planner<D> {
         })
     }
 
+    /// The class keys (spanning chains of the singularities).
+    #[must_use]
+    pub fn keys(&self) -> &ClassKeys<D> {
+        &self.keys
+    }
+
     /// The singularity components (skeletons), one per χ component, in key order.
     #[must_use]
     pub fn singularities(&self) -> &[Singularity<D>] {
