@@ -30,7 +30,7 @@ use crate::singularity::Singularity;
 use crate::solid_angle::{simplex_solid_angle, sphere_area};
 
 /// A non-zero signed crossing count of one edge with one component's spanning chain.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct Crossing {
     /// The component index.
     pub component: usize,

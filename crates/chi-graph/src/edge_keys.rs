@@ -35,7 +35,10 @@ const FIRST: u32 = 3;
 #[derive(Debug, Clone, Default)]
 pub struct EdgeKeys {
     slot: Vec<u32>,
+    /// Distinct non-zero deltas; edges with equal deltas share an entry, so a search can
+    /// cache "key + delta" per entry.
     pool: Vec<Box<[Crossing]>>,
+    pool_ids: std::collections::HashMap<Box<[Crossing]>, u32>,
     blocked: usize,
 }
 
@@ -46,6 +49,7 @@ impl EdgeKeys {
         Self {
             slot: vec![UNKNOWN; edges],
             pool: Vec::new(),
+            pool_ids: std::collections::HashMap::new(),
             blocked: 0,
         }
     }
@@ -106,8 +110,14 @@ impl EdgeKeys {
     }
 
     fn intern(&mut self, c: Vec<Crossing>) -> u32 {
-        self.pool.push(c.into_boxed_slice());
-        u32::try_from(self.pool.len() - 1).unwrap_or(u32::MAX - FIRST) + FIRST
+        let c = c.into_boxed_slice();
+        if let Some(&id) = self.pool_ids.get(&c) {
+            return id;
+        }
+        self.pool.push(c.clone());
+        let id = u32::try_from(self.pool.len() - 1).unwrap_or(u32::MAX - FIRST) + FIRST;
+        self.pool_ids.insert(c, id);
+        id
     }
 
     fn compute<const D: usize, G: BaseGraph<D>>(

@@ -131,6 +131,13 @@ pub struct SearchStats {
 
 const NONE: u32 = u32::MAX;
 
+/// The heap entry for a state: see [`ClassEnumerator`]'s `heap` field.
+fn pack(f: f64, g: f64, s: u32) -> u128 {
+    (u128::from(f.to_bits()) << 64)
+        | (u128::from(!(g.to_bits() >> 32) & 0xffff_ffff) << 32)
+        | u128::from(s)
+}
+
 /// The streaming enumerator: an iterator of [`PathClass`] in nondecreasing cost (ε = 1).
 ///
 /// ```
@@ -165,9 +172,10 @@ pub struct ClassEnumerator<'a, const D: usize, G: BaseGraph<D>> {
     vertex: Vec<u32>,
     key: Vec<u32>,
     closed: Vec<bool>,
-    /// (f, g, state) with f and g as their IEEE bit patterns: both are ≥ 0, where the bits
-    /// order like the values, so the heap compares integers. Ties in f go to the larger g.
-    heap: BinaryHeap<(std::cmp::Reverse<u64>, u64, u32)>,
+    /// Min-heap of packed entries: f's IEEE bits (f ≥ 0, where bits order like values), then
+    /// the complement of g's upper 32 bits (ties in f go to the larger g, i.e. deeper states),
+    /// then the state id. One u128 compare per comparison, 16 bytes per entry.
+    heap: BinaryHeap<std::cmp::Reverse<u128>>,
     stats: SearchStats,
     target: Option<ClassKey>,
     forbidden: HashSet<ClassKey>,
@@ -306,8 +314,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
     fn push(&mut self, s: u32) {
         let g = self.g[s as usize];
         let f = g + self.query.epsilon * self.h[self.vertex[s as usize] as usize];
-        self.heap
-            .push((std::cmp::Reverse(f.to_bits()), g.to_bits(), s));
+        self.heap.push(std::cmp::Reverse(pack(f, g, s)));
     }
 
     fn next_key(&mut self, key: u32, slot: u32, crossings: &[chi_core::prelude::Crossing]) -> u32 {
@@ -360,10 +367,15 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             self.stats.stop = StopReason::FoundK;
             return None;
         }
-        while let Some((_, g_bits, s)) = self.heap.pop() {
-            let g = f64::from_bits(g_bits);
+        while let Some(std::cmp::Reverse(entry)) = self.heap.pop() {
+            #[expect(
+                clippy::cast_possible_truncation,
+                reason = "the low 32 bits hold the state id"
+            )]
+            let s = entry as u32;
+            let g = self.g[s as usize];
             let si = s as usize;
-            if self.closed[si] || g > self.g[si] {
+            if self.closed[si] {
                 continue;
             }
             if self.stats.expansions >= self.query.max_expansions {
