@@ -338,6 +338,8 @@ mod shared_faces {
             };
             let keys = ClassKeys::with_apexes(&s, &[apex], KeyOptions::default()).unwrap();
             let w = walk([start.0, start.1, start.2], &steps);
+            // Steps clamped at the box can leave the walk where it started: no path to test.
+            prop_assume!(w.windows(2).any(|p| p[0] != p[1]));
             match keys.path_key(&w) {
                 Ok(key) => {
                     let chi = direct(&w, false, &s)[0];

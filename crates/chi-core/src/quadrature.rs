@@ -1,13 +1,19 @@
 //! Adaptive Gauss–Legendre quadrature over simplices, with an error estimate.
 //!
-//! A region is an m-simplex. On each region the integrand is integrated by the collapsed
-//! (Duffy / Stroud conical product) tensor Gauss–Legendre rule of order `k` per axis and of
-//! order `k − 1`; the difference of the two is the region's error estimate, and the order-k
-//! value is kept. Globally the region with the largest estimate is bisected across its longest
-//! edge until the summed estimate falls below the tolerance or the region budget runs out. The
-//! estimate is the usual a-posteriori one: it is not a rigorous bound, but for integrands that
-//! are smooth on the simplex it overestimates the true error of the order-k rule by orders of
-//! magnitude (tests compare it with closed forms).
+//! A region is an m-simplex, integrated by the collapsed (Duffy / Stroud conical product)
+//! tensor Gauss–Legendre rule of order 5 per axis. Its error estimate compares the rule on
+//! the whole region with the rule on its two halves (bisection across the longest edge); the
+//! halves' sum is kept as the value. Globally the region with the largest estimate is split
+//! (its halves, already evaluated, become the new regions) until the summed estimate falls
+//! below the tolerance or the region budget runs out. Integrands with a known nearby
+//! singularity can force splits before an estimate is trusted
+//! ([`integrate_simplex_separated`]).
+//!
+//! The estimate is a-posteriori, not a rigorous bound. Measured on 20 000 random D = 3 solid
+//! angles against the closed form (tolerance 1e-11): an order-4 vs order-5 estimate fell
+//! short on 51 cases by up to 185× (both rules wrong alike); this refinement estimate, times
+//! a safety factor of 4, fell short on 1 case, by 2.5×. The property test checks true error
+//! ≤ 5 × estimate.
 
 use std::collections::BinaryHeap;
 use std::sync::OnceLock;
@@ -71,8 +77,13 @@ impl Default for QuadratureOptions {
     }
 }
 
-/// Order of the kept rule per axis.
+/// Order of the rule per axis.
 const ORDER: usize = 5;
+
+/// The refinement difference is multiplied by this. Calibration (20 000 random D = 3 solid
+/// angles from the distribution of the closed-form cross-check test, tolerance 1e-11): with
+/// 4 the true error exceeded the estimate in 1 case, by 2.5× (with 2: 3 cases, up to 4.4×).
+const SAFETY: f64 = 4.0;
 
 /// Gauss–Legendre nodes and weights on [0, 1] of order `n` (Newton on P_n).
 #[must_use]
@@ -141,14 +152,10 @@ fn simplex_rule(m: usize, k: usize) -> SimplexRule {
     SimplexRule { points, weights }
 }
 
-/// The (order − 1, order) rule pair for dimension m, built once.
-fn rules(m: usize) -> &'static (SimplexRule, SimplexRule) {
-    static CACHE: OnceLock<Vec<(SimplexRule, SimplexRule)>> = OnceLock::new();
-    let cache = CACHE.get_or_init(|| {
-        (0..=MAX_DIM)
-            .map(|m| (simplex_rule(m, ORDER - 1), simplex_rule(m, ORDER)))
-            .collect()
-    });
+/// The rule for dimension m, built once.
+fn rule(m: usize) -> &'static SimplexRule {
+    static CACHE: OnceLock<Vec<SimplexRule>> = OnceLock::new();
+    let cache = CACHE.get_or_init(|| (0..=MAX_DIM).map(|m| simplex_rule(m, ORDER)).collect());
     &cache[m]
 }
 
@@ -156,13 +163,17 @@ fn rules(m: usize) -> &'static (SimplexRule, SimplexRule) {
 pub const MAX_DIM: usize = 6;
 
 struct Region {
-    vertices: Vec<Vec<f64>>,
+    /// The region's two halves (its bisection) and the order-5 value on each.
+    halves: [(Vec<Vec<f64>>, f64); 2],
+    /// Value (the halves' sum) and error (its difference from the whole-region value).
     est: Estimate,
+    /// Priority: the error estimate, or +∞ while the region must be split regardless.
+    priority: f64,
 }
 
 impl PartialEq for Region {
     fn eq(&self, o: &Self) -> bool {
-        self.est.error == o.est.error
+        self.priority.total_cmp(&o.priority).is_eq()
     }
 }
 impl Eq for Region {}
@@ -173,7 +184,7 @@ impl PartialOrd for Region {
 }
 impl Ord for Region {
     fn cmp(&self, o: &Self) -> std::cmp::Ordering {
-        self.est.error.total_cmp(&o.est.error)
+        self.priority.total_cmp(&o.priority)
     }
 }
 
@@ -203,18 +214,46 @@ fn apply_rule(rule: &SimplexRule, vertices: &[Vec<f64>], f: &mut impl FnMut(&[f6
     sum * volume_factor(vertices)
 }
 
-fn estimate_region(vertices: Vec<Vec<f64>>, f: &mut impl FnMut(&[f64]) -> f64) -> Region {
-    let m = vertices.len() - 1;
-    let (lo, hi) = rules(m);
-    let a = apply_rule(lo, &vertices, f);
-    let b = apply_rule(hi, &vertices, f);
+/// Estimates a region whose order-5 value `whole` is known: the rule on its two halves, the
+/// halves' sum as the value and its difference from `whole` as the error.
+fn estimate_region(
+    vertices: &[Vec<f64>],
+    whole: f64,
+    f: &mut impl FnMut(&[f64]) -> f64,
+    must_split: &mut impl FnMut(&[Vec<f64>]) -> bool,
+    depth_ok: bool,
+) -> Region {
+    let rule = rule(vertices.len() - 1);
+    let (a, b) = bisect(vertices);
+    let (qa, qb) = (apply_rule(rule, &a, f), apply_rule(rule, &b, f));
+    let value = qa + qb;
+    let error = SAFETY * (value - whole).abs();
+    let priority = if depth_ok && must_split(vertices) {
+        f64::INFINITY
+    } else {
+        error
+    };
     Region {
-        vertices,
-        est: Estimate {
-            value: b,
-            error: (b - a).abs(),
-        },
+        halves: [(a, qa), (b, qb)],
+        est: Estimate { value, error },
+        priority,
     }
+}
+
+fn diameter(vertices: &[Vec<f64>]) -> f64 {
+    let mut d: f64 = 0.0;
+    for (i, a) in vertices.iter().enumerate() {
+        for b in &vertices[i + 1..] {
+            d = d.max(
+                a.iter()
+                    .zip(b)
+                    .map(|(x, y)| (x - y) * (x - y))
+                    .sum::<f64>()
+                    .sqrt(),
+            );
+        }
+    }
+    d
 }
 
 /// Bisects a simplex across its longest edge.
@@ -263,7 +302,24 @@ fn bisect(vertices: &[Vec<f64>]) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
 pub fn integrate_simplex(
     vertices: &[Vec<f64>],
     opts: &QuadratureOptions,
+    f: impl FnMut(&[f64]) -> f64,
+) -> Estimate {
+    integrate_simplex_separated(vertices, opts, f, |_| false)
+}
+
+/// [`integrate_simplex`] for integrands with a known nearby singularity: a region for which
+/// `must_split(vertices)` holds is bisected before its error estimate is trusted (down to
+/// 2⁻³⁰ of the initial diameter). Callers say "too close to the singularity for the rule
+/// pair to see it" — where the order-4/order-5 difference can miss a peak that both rules
+/// miss alike.
+///
+/// # Panics
+/// As [`integrate_simplex`].
+pub fn integrate_simplex_separated(
+    vertices: &[Vec<f64>],
+    opts: &QuadratureOptions,
     mut f: impl FnMut(&[f64]) -> f64,
+    mut must_split: impl FnMut(&[Vec<f64>]) -> bool,
 ) -> Estimate {
     let m = vertices.len().saturating_sub(1);
     if m == 0 {
@@ -273,17 +329,26 @@ pub fn integrate_simplex(
         };
     }
     assert!(m <= MAX_DIM, "quadrature dimension {m} exceeds {MAX_DIM}");
-    let first = estimate_region(vertices.to_vec(), &mut f);
+    let floor = diameter(vertices) * 2f64.powi(-30);
+    let rule = rule(m);
+    let whole = apply_rule(rule, vertices, &mut f);
+    let first = estimate_region(vertices, whole, &mut f, &mut must_split, true);
     let mut total = first.est;
+    let mut forced = usize::from(first.priority.is_infinite());
     let mut heap = BinaryHeap::new();
     heap.push(first);
-    while total.error > opts.abs_tol.max(opts.rel_tol * total.value.abs())
+    while (forced > 0 || total.error > opts.abs_tol.max(opts.rel_tol * total.value.abs()))
         && heap.len() < opts.max_regions
     {
         let Some(worst) = heap.pop() else { break };
-        let (a, b) = bisect(&worst.vertices);
-        let ra = estimate_region(a, &mut f);
-        let rb = estimate_region(b, &mut f);
+        if worst.priority.is_infinite() {
+            forced -= 1;
+        }
+        let [(a, qa), (b, qb)] = worst.halves;
+        let depth_ok = diameter(&a) > floor;
+        let ra = estimate_region(&a, qa, &mut f, &mut must_split, depth_ok);
+        let rb = estimate_region(&b, qb, &mut f, &mut must_split, depth_ok);
+        forced += usize::from(ra.priority.is_infinite()) + usize::from(rb.priority.is_infinite());
         total.value += ra.est.value + rb.est.value - worst.est.value;
         total.error += ra.est.error + rb.est.error - worst.est.error;
         heap.push(ra);

@@ -6,7 +6,7 @@
 //! D = 2 and in general when `det[w] > 0`. Divided by [`sphere_area`] it is the fraction of the
 //! whole sphere of directions the simplex covers.
 
-use crate::quadrature::{Estimate, QuadratureOptions, integrate_simplex};
+use crate::quadrature::{Estimate, QuadratureOptions, integrate_simplex_separated};
 use crate::simplex::Point;
 
 /// The area A_{D−1} = D π^{D/2} / Γ(D/2 + 1) of the unit (D − 1)-sphere in R^D.
@@ -187,17 +187,42 @@ pub fn simplex_quadrature<const D: usize>(w: &[Point<D>], opts: &QuadratureOptio
         abs_tol: opts.abs_tol / det.abs(),
         ..*opts
     };
-    let est = integrate_simplex(&vertices, &scaled, |y| {
-        let mut c = w[0];
-        for (yj, s) in y.iter().zip(&steps) {
-            c += s * *yj;
-        }
-        let len = if m == 0 { 1.0 } else { y[0] };
-        if len <= 0.0 {
-            return 0.0;
-        }
-        line_integral(&c, &g, len)
-    });
+    // The inner integral is analytic along g, so the outer integrand is singular only where an
+    // inner line passes through the origin: seen across g (projected on the plane ⊥ g), a
+    // region's lines fill the hull of its vertices' projections. Until that hull lies at least
+    // its own radius from the origin, the region is split before its estimate is trusted.
+    let gh = g / g.norm();
+    let slab_too_close = |region: &[Vec<f64>]| {
+        let pts: Vec<Point<D>> = region
+            .iter()
+            .map(|y| {
+                let mut c = w[0];
+                for (yj, s) in y.iter().zip(&steps) {
+                    c += s * *yj;
+                }
+                c - gh * c.dot(&gh)
+            })
+            .collect();
+        let centre = pts.iter().fold(Point::<D>::zeros(), |a, p| a + p) / pts.len() as f64;
+        let radius = pts.iter().map(|p| (p - centre).norm()).fold(0.0, f64::max);
+        centre.norm() < 2.0 * radius
+    };
+    let est = integrate_simplex_separated(
+        &vertices,
+        &scaled,
+        |y| {
+            let mut c = w[0];
+            for (yj, s) in y.iter().zip(&steps) {
+                c += s * *yj;
+            }
+            let len = if m == 0 { 1.0 } else { y[0] };
+            if len <= 0.0 {
+                return 0.0;
+            }
+            line_integral(&c, &g, len)
+        },
+        slab_too_close,
+    );
     est * det
 }
 
