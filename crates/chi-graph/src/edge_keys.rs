@@ -4,8 +4,8 @@
 //! Deltas are computed lazily, on first use, and kept: a search touches a fraction of the
 //! edges (9,252 expansions of the 16³ linked-tori scene's 86,256 edges for k = 10), so an
 //! eager table spends most of its time on edges no search reads. Measured in one run of
-//! `cargo bench --bench planning` (2 shared cores): the lazy memo adds 4.0 ms to the first
-//! query (cold 11.6 ms vs warm 7.6 ms), filling the whole table in parallel takes 5.3 ms. The
+//! `cargo bench` (2 cores): the lazy memo adds 2.28 ms to the first query (cold 5.55 ms vs
+//! warm 3.27 ms), filling the whole table in parallel takes 2.52 ms. The
 //! reverse edge gets the negated delta at the same time. [`EdgeKeys::precompute`] fills the
 //! table in parallel (rayon) for callers that want no first-query cost.
 
