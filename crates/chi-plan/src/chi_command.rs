@@ -71,14 +71,7 @@ pub struct ChiOutput {
 /// # Errors
 /// An [`InputError`] whose path names the offending field.
 pub fn parse(text: &str) -> Result<ChiInput, InputError> {
-    let de = &mut serde_json::Deserializer::from_str(text);
-    serde_path_to_error::deserialize(de).map_err(|e| {
-        let path = e.path().to_string();
-        let inner = e.into_inner();
-        let msg = inner.to_string();
-        // serde_json appends " at line L column C"; keep it, it helps in long files.
-        InputError::new(if path == "." { String::new() } else { path }, msg)
-    })
+    crate::parse_json(text)
 }
 
 /// The ambient dimension D: the length of the first coordinate anywhere in the input.
@@ -109,16 +102,7 @@ fn dimension(input: &ChiInput) -> Option<usize> {
 }
 
 fn point<const D: usize>(v: &[f64], path: &str) -> Result<Point<D>, InputError> {
-    if v.len() != D {
-        return Err(InputError::new(
-            path,
-            format!(
-                "expected {D} coordinates (D = {D} from the first point), found {}",
-                v.len()
-            ),
-        ));
-    }
-    Ok(Point::<D>::from_column_slice(v))
+    crate::point::<D>(v, path, "the first point")
 }
 
 fn points<const D: usize>(vs: &[Vec<f64>], path: &str) -> Result<Vec<Point<D>>, InputError> {

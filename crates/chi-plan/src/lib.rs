@@ -41,3 +41,44 @@ impl fmt::Display for InputError {
 }
 
 impl std::error::Error for InputError {}
+
+/// Parses JSON into `T`, reporting the JSON path of a type error or unknown field
+/// (e.g. `obstacles[2].type`), with serde_json's line and column.
+///
+/// # Errors
+/// An [`InputError`] at the offending path.
+pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, InputError> {
+    let de = &mut serde_json::Deserializer::from_str(text);
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        InputError::new(
+            if path == "." { String::new() } else { path },
+            e.into_inner(),
+        )
+    })
+}
+
+/// A point of R^D from a JSON coordinate list at `path`; `d_from` says where D was read
+/// (for the message).
+///
+/// # Errors
+/// An [`InputError`] for a wrong length or a non-finite coordinate.
+pub fn point<const D: usize>(
+    v: &[f64],
+    path: &str,
+    d_from: &str,
+) -> Result<chi_core::prelude::Point<D>, InputError> {
+    if v.len() != D {
+        return Err(InputError::new(
+            path,
+            format!(
+                "expected {D} coordinates (D = {D} from {d_from}), found {}",
+                v.len()
+            ),
+        ));
+    }
+    if v.iter().any(|x| !x.is_finite()) {
+        return Err(InputError::new(path, "coordinates must be finite"));
+    }
+    Ok(chi_core::prelude::Point::<D>::from_column_slice(v))
+}

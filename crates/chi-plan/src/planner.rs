@@ -71,19 +71,7 @@ pub struct PlanOut {
 }
 
 fn arr<const D: usize>(v: &[f64], path: &str) -> Result<Point<D>, InputError> {
-    if v.len() != D {
-        return Err(InputError::new(
-            path,
-            format!(
-                "expected {D} coordinates (D = {D} from workspace.min), found {}",
-                v.len()
-            ),
-        ));
-    }
-    if v.iter().any(|x| !x.is_finite()) {
-        return Err(InputError::new(path, "coordinates must be finite"));
-    }
-    Ok(Point::<D>::from_column_slice(v))
+    crate::point::<D>(v, path, "workspace.min")
 }
 
 fn lift<const D: usize>(p: &Point<D>) -> [f64; 3] {

@@ -154,12 +154,5 @@ pub struct SceneSpec {
 /// # Errors
 /// An [`InputError`] at the offending path.
 pub fn parse(text: &str) -> Result<SceneSpec, InputError> {
-    let de = &mut serde_json::Deserializer::from_str(text);
-    serde_path_to_error::deserialize(de).map_err(|e| {
-        let path = e.path().to_string();
-        InputError::new(
-            if path == "." { String::new() } else { path },
-            e.into_inner(),
-        )
-    })
+    crate::parse_json(text)
 }
