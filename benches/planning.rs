@@ -27,6 +27,24 @@ fn planning(c: &mut Criterion) {
         .locate(&Point::<3>::from_column_slice(&spec.goal))
         .unwrap();
     let goal = lat.position(g);
+    // How much work the baseline does: successor calls = expansions of pathfinding's A*.
+    let calls = std::cell::Cell::new(0usize);
+    let one = pathfinding::prelude::astar(
+        &s,
+        |v| {
+            calls.set(calls.get() + 1);
+            lat.edges(*v)
+                .map(|e| (lat.target(e), OrderedFloat(lat.weight(e))))
+                .collect::<Vec<_>>()
+        },
+        |v| OrderedFloat((lat.position(*v) - goal).norm()),
+        |v| *v == g,
+    );
+    eprintln!(
+        "pathfinding::astar: cost {:.4}, {} expansions",
+        one.map_or(f64::NAN, |(_, c)| c.0),
+        calls.get()
+    );
     let mut group = c.benchmark_group("linked_tori_16cubed");
     group.bench_function("pathfinding_astar_one_path", |b| {
         b.iter(|| {

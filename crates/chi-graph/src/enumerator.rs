@@ -19,6 +19,7 @@
 //! crosses a spanning chain (rare), when a small transition table maps (key, delta) to the
 //! next key.
 
+use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap, HashSet};
 
 use chi_core::prelude::{ClassKeys, Point};
@@ -75,8 +76,9 @@ impl Default for Query {
     }
 }
 
-/// Bytes one stored state takes (g, parent, vertex, key, closed flag, slot).
-pub const BYTES_PER_STATE: usize = 8 + 4 + 4 + 4 + 1 + 4;
+/// Bytes one stored state takes (parent, vertex, key). Each class key seen also holds a cost
+/// and a state slot per base vertex (12 bytes × vertices), counted in [`SearchStats::bytes`].
+pub const BYTES_PER_STATE: usize = std::mem::size_of::<State>();
 
 /// One returned class.
 #[derive(Debug, Clone, PartialEq)]
@@ -131,6 +133,61 @@ pub struct SearchStats {
 
 const NONE: u32 = u32::MAX;
 
+/// One search state (vertex, class key) with its best cost so far.
+#[derive(Debug, Clone, Copy)]
+struct State {
+    parent: u32,
+    vertex: u32,
+    key: u32,
+}
+
+/// Class keys interned to dense ids, with the memoised "key + edge delta" transitions.
+#[derive(Debug, Default)]
+struct KeySpace {
+    table: Vec<Box<[i32]>>,
+    ids: HashMap<Box<[i32]>, u32>,
+    transitions: HashMap<(u32, u32), u32>,
+}
+
+impl KeySpace {
+    fn intern(&mut self, k: Box<[i32]>) -> u32 {
+        if let Some(&id) = self.ids.get(&k) {
+            return id;
+        }
+        let id = u32::try_from(self.table.len()).unwrap_or(NONE);
+        self.table.push(k.clone());
+        self.ids.insert(k, id);
+        id
+    }
+
+    /// The key reached from `key` over an edge whose delta is pool entry `slot`.
+    #[cold]
+    fn next(&mut self, key: u32, slot: u32, crossings: &[chi_core::prelude::Crossing]) -> u32 {
+        if let Some(&k) = self.transitions.get(&(key, slot)) {
+            return k;
+        }
+        let mut k = self.table[key as usize].clone();
+        for c in crossings {
+            k[c.component] += c.delta;
+        }
+        let id = self.intern(k);
+        self.transitions.insert((key, slot), id);
+        id
+    }
+}
+
+/// Gives every interned key its row of state slots and costs.
+fn grow(slots: &mut Vec<u32>, costs: &mut Vec<f64>, space: &KeySpace, nv: usize) {
+    let n = space.table.len() * nv;
+    if slots.len() < n {
+        slots.resize(n, NONE);
+        costs.resize(n, f64::INFINITY);
+    }
+}
+
+/// The g value of a closed state in the per-key cost arrays: no relaxation can beat it.
+const CLOSED: f64 = f64::NEG_INFINITY;
+
 /// The heap entry for a state: see [`ClassEnumerator`]'s `heap` field.
 fn pack(f: f64, g: f64, s: u32) -> u128 {
     (u128::from(f.to_bits()) << 64)
@@ -163,19 +220,20 @@ pub struct ClassEnumerator<'a, const D: usize, G: BaseGraph<D>> {
     goal: usize,
     h: std::sync::Arc<[f64]>,
     chi_offset: Vec<f64>,
-    key_table: Vec<Box<[i32]>>,
-    key_ids: HashMap<Box<[i32]>, u32>,
-    transitions: HashMap<(u32, u32), u32>,
-    slots: Vec<Box<[u32]>>,
-    g: Vec<f64>,
-    parent: Vec<u32>,
-    vertex: Vec<u32>,
-    key: Vec<u32>,
-    closed: Vec<bool>,
-    /// Min-heap of packed entries: f's IEEE bits (f ≥ 0, where bits order like values), then
+    space: KeySpace,
+    /// Per key id, per vertex (index key · V + v): the state id (or `NONE`).
+    slots: Vec<u32>,
+    /// Per key id, per vertex (same index): the best g so far (∞ if no state, [`CLOSED`] once expanded), so
+    /// that the common relaxation — a neighbour already as cheap or closed — reads one value
+    /// next to its neighbours'.
+    costs: Vec<f64>,
+    states: Vec<State>,
+    /// Open list of packed entries: f's IEEE bits (f ≥ 0, where bits order like values), then
     /// the complement of g's upper 32 bits (ties in f go to the larger g, i.e. deeper states),
-    /// then the state id. One u128 compare per comparison, 16 bytes per entry.
-    heap: BinaryHeap<std::cmp::Reverse<u128>>,
+    /// then the state id. One u128 compare per comparison, 16 bytes per entry. (A radix heap
+    /// for the monotone ε = 1 case measured 7% slower here: the heap holds a few thousand
+    /// entries, and redistributing 96-bit keys costs more than the sifts it saves.)
+    heap: BinaryHeap<Reverse<u128>>,
     stats: SearchStats,
     target: Option<ClassKey>,
     forbidden: HashSet<ClassKey>,
@@ -232,15 +290,10 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             goal,
             h,
             chi_offset,
-            key_table: Vec::new(),
-            key_ids: HashMap::new(),
-            transitions: HashMap::new(),
+            space: KeySpace::default(),
             slots: Vec::new(),
-            g: Vec::new(),
-            parent: Vec::new(),
-            vertex: Vec::new(),
-            key: Vec::new(),
-            closed: Vec::new(),
+            costs: Vec::new(),
+            states: Vec::new(),
             heap: BinaryHeap::new(),
             stats: SearchStats {
                 expansions: 0,
@@ -260,7 +313,8 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         let zero = e.intern(vec![0; m].into_boxed_slice());
         if e.h[start].is_finite() && e.h[start] <= e.query.max_cost {
             let s = e.new_state(start, zero, 0.0, NONE);
-            e.push(s);
+            let h = e.h[start];
+            e.push(s, 0.0, h);
         }
         e
     }
@@ -279,55 +333,42 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
     #[must_use]
     pub fn stats(&self) -> SearchStats {
         let mut s = self.stats;
-        s.states = self.g.len();
-        s.keys = self.key_table.len();
+        s.states = self.states.len();
+        s.keys = self.space.table.len();
         s.blocked_edges = self.memo.blocked_edges();
-        s.bytes = self.g.len() * BYTES_PER_STATE
-            + self.slots.len() * self.graph.vertex_count() * 4
-            + self.heap.len() * 24;
+        s.bytes =
+            self.states.len() * BYTES_PER_STATE + self.slots.len() * (4 + 8) + self.heap.len() * 16;
         s
     }
 
     fn intern(&mut self, k: Box<[i32]>) -> u32 {
-        if let Some(&id) = self.key_ids.get(&k) {
-            return id;
-        }
-        let id = u32::try_from(self.key_table.len()).unwrap_or(NONE);
-        self.key_table.push(k.clone());
-        self.key_ids.insert(k, id);
-        self.slots
-            .push(vec![NONE; self.graph.vertex_count()].into_boxed_slice());
+        let id = self.space.intern(k);
+        grow(
+            &mut self.slots,
+            &mut self.costs,
+            &self.space,
+            self.graph.vertex_count(),
+        );
         id
     }
 
     fn new_state(&mut self, v: usize, key: u32, g: f64, parent: u32) -> u32 {
-        let id = u32::try_from(self.g.len()).unwrap_or(NONE);
-        self.g.push(g);
-        self.parent.push(parent);
-        self.vertex.push(u32::try_from(v).unwrap_or(NONE));
-        self.key.push(key);
-        self.closed.push(false);
-        self.slots[key as usize][v] = id;
+        let id = u32::try_from(self.states.len()).unwrap_or(NONE);
+        self.states.push(State {
+            parent,
+            vertex: u32::try_from(v).unwrap_or(NONE),
+            key,
+        });
+        let i = key as usize * self.graph.vertex_count() + v;
+        self.slots[i] = id;
+        self.costs[i] = g;
         id
     }
 
-    fn push(&mut self, s: u32) {
-        let g = self.g[s as usize];
-        let f = g + self.query.epsilon * self.h[self.vertex[s as usize] as usize];
-        self.heap.push(std::cmp::Reverse(pack(f, g, s)));
-    }
-
-    fn next_key(&mut self, key: u32, slot: u32, crossings: &[chi_core::prelude::Crossing]) -> u32 {
-        if let Some(&k) = self.transitions.get(&(key, slot)) {
-            return k;
-        }
-        let mut k = self.key_table[key as usize].clone();
-        for c in crossings {
-            k[c.component] += c.delta;
-        }
-        let id = self.intern(k);
-        self.transitions.insert((key, slot), id);
-        id
+    #[inline]
+    fn push(&mut self, s: u32, g: f64, h: f64) {
+        let f = g + self.query.epsilon * h;
+        self.heap.push(Reverse(pack(f, g, s)));
     }
 
     fn admitted(&self, class: &ClassKey, chi: &[f64]) -> bool {
@@ -351,11 +392,87 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
     fn path(&self, mut s: u32) -> Vec<usize> {
         let mut out = Vec::new();
         while s != NONE {
-            out.push(self.vertex[s as usize] as usize);
-            s = self.parent[s as usize];
+            let st = &self.states[s as usize];
+            out.push(st.vertex as usize);
+            s = st.parent;
         }
         out.reverse();
         out
+    }
+
+    /// Relaxes every edge out of state `s` = (v, key) at cost g: the hot loop. The fields are
+    /// borrowed apart so that the loop keeps them in registers.
+    #[inline]
+    fn relax_all(&mut self, s: u32, v: usize, key: u32, g: f64) -> Result<(), StopReason> {
+        let Self {
+            graph,
+            keys,
+            memo,
+            query,
+            h,
+            space,
+            slots,
+            costs,
+            states,
+            heap,
+            pruned_by_cost,
+            ..
+        } = self;
+        let graph: &G = graph;
+        let h: &[f64] = h;
+        let nv = graph.vertex_count();
+        let (eps, max_cost, max_states) = (query.epsilon, query.max_cost, query.max_states);
+        let row = key as usize * nv;
+        for e in graph.edges(v) {
+            let w = graph.target(e);
+            let hw = h[w];
+            if !hw.is_finite() {
+                continue; // the goal is unreachable from w
+            }
+            let ng = g + graph.weight(e);
+            if ng + hw > max_cost {
+                *pruned_by_cost = true;
+                continue;
+            }
+            let nrow = match memo.get(graph, keys, v, e) {
+                Delta::Zero => row,
+                Delta::Blocked => continue,
+                Delta::Crossings(c, slot) => {
+                    let nk = space.next(key, slot, c);
+                    grow(slots, costs, space, nv);
+                    nk as usize * nv
+                }
+            };
+            let i = nrow + w;
+            let old = costs[i];
+            if ng >= old {
+                continue; // closed (−∞) or already as cheap
+            }
+            let t = if old == f64::INFINITY {
+                if states.len() >= max_states {
+                    return Err(StopReason::MemoryCap);
+                }
+                let t = u32::try_from(states.len()).unwrap_or(NONE);
+                #[expect(
+                    clippy::cast_possible_truncation,
+                    reason = "vertex and key ids are below u32::MAX by construction"
+                )]
+                states.push(State {
+                    parent: s,
+                    vertex: w as u32,
+                    key: (nrow / nv) as u32,
+                });
+                slots[i] = t;
+                t
+            } else {
+                let t = slots[i];
+                states[t as usize].parent = s;
+                t
+            };
+            costs[i] = ng;
+            heap.push(Reverse(pack(ng + eps * hw, ng, t)));
+        }
+        Ok(())
     }
 
     /// Expands states until the next admitted goal state; `None` when stopped.
@@ -367,60 +484,33 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             self.stats.stop = StopReason::FoundK;
             return None;
         }
-        while let Some(std::cmp::Reverse(entry)) = self.heap.pop() {
+        while let Some(Reverse(entry)) = self.heap.pop() {
             #[expect(
                 clippy::cast_possible_truncation,
                 reason = "the low 32 bits hold the state id"
             )]
             let s = entry as u32;
-            let g = self.g[s as usize];
             let si = s as usize;
-            if self.closed[si] {
-                continue;
+            let st = self.states[si];
+            let (v, key) = (st.vertex as usize, st.key);
+            let nv = self.graph.vertex_count();
+            let g = self.costs[key as usize * nv + v];
+            if g == CLOSED {
+                continue; // a stale entry: the state was expanded at a lower cost
             }
             if self.stats.expansions >= self.query.max_expansions {
                 self.stats.stop = StopReason::MaxExpansions;
                 return None;
             }
-            self.closed[si] = true;
+            self.costs[key as usize * nv + v] = CLOSED;
             self.stats.expansions += 1;
-            let v = self.vertex[si] as usize;
-            let key = self.key[si];
-            for e in self.graph.edges(v) {
-                let w = self.graph.target(e);
-                let ng = g + self.graph.weight(e);
-                if !self.h[w].is_finite() {
-                    continue;
-                }
-                if ng + self.h[w] > self.query.max_cost {
-                    self.pruned_by_cost = true;
-                    continue;
-                }
-                let nk = match self.memo.get(self.graph, self.keys, v, e) {
-                    Delta::Zero => key,
-                    Delta::Blocked => continue,
-                    Delta::Crossings(c, slot) => {
-                        let c = c.to_vec();
-                        self.next_key(key, slot, &c)
-                    }
-                };
-                let t = self.slots[nk as usize][w];
-                if t == NONE {
-                    if self.g.len() >= self.query.max_states {
-                        self.stats.stop = StopReason::MemoryCap;
-                        return None;
-                    }
-                    let t = self.new_state(w, nk, ng, s);
-                    self.push(t);
-                } else if !self.closed[t as usize] && ng < self.g[t as usize] {
-                    self.g[t as usize] = ng;
-                    self.parent[t as usize] = s;
-                    self.push(t);
-                }
+            if let Err(stop) = self.relax_all(s, v, key, g) {
+                self.stats.stop = stop;
+                return None;
             }
             if v == self.goal {
                 self.stats.goal_states += 1;
-                let class: ClassKey = self.key_table[key as usize]
+                let class: ClassKey = self.space.table[key as usize]
                     .iter()
                     .map(|&x| i64::from(x))
                     .collect();
