@@ -100,9 +100,36 @@ fn planning(c: &mut Criterion) {
     group.finish();
 }
 
+const ROTATING: &str = include_str!("../examples/scenes/rotating_loop_4d.json");
+
+/// The second headline job: 3-D space + time around a rotating loop (10³ cells × 20 steps).
+fn space_time(c: &mut Criterion) {
+    let spec = scene::parse(ROTATING).unwrap();
+    let mut group = c.benchmark_group("rotating_loop_4d");
+    group.bench_function("build_planner", |b| {
+        b.iter(|| black_box(Planner::<4>::new(&spec).unwrap()));
+    });
+    let mut planner = Planner::<4>::new(&spec).unwrap();
+    group.bench_function("plan_k3_warm", |b| {
+        b.iter(|| black_box(planner.plan(&spec.start, &spec.goal, &spec.query).unwrap()));
+    });
+    group.bench_function("end_to_end_scene_to_3_paths", |b| {
+        b.iter(|| {
+            let spec = scene::parse(ROTATING).unwrap();
+            black_box(
+                Planner::<4>::new(&spec)
+                    .unwrap()
+                    .plan(&spec.start, &spec.goal, &spec.query)
+                    .unwrap(),
+            )
+        });
+    });
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20).warm_up_time(std::time::Duration::from_secs(1)).measurement_time(std::time::Duration::from_secs(3));
-    targets = planning
+    targets = planning, space_time
 }
 criterion_main!(benches);

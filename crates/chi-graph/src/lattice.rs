@@ -95,6 +95,77 @@ impl<const D: usize> Lattice<D> {
         connectivity: Connectivity,
         mask: &[bool],
     ) -> Self {
+        let offsets = neighbour_offsets::<D>(connectivity);
+        Self::build(min, max, cells, &offsets, &[1.0; D], mask)
+    }
+
+    /// A space-time lattice: axes 0 … D − 2 are space, axis D − 1 is time, with one cell per
+    /// time step (give `min`/`max` of the time axis as t₀ − dt/2 and t_last + dt/2, so the
+    /// cell centres are the lattice times). Every edge advances one time step, to the same
+    /// cell (wait) or to a spatial neighbour (`spatial`: `Full` or `Axis` in the D − 1 spatial
+    /// dimensions), and exists iff every cell of the space-time box it spans is free — the
+    /// spatial move box at both steps. Its weight is √(|Δx|² + (time_weight · dt)²).
+    /// `free(centre)` sees the centre's time as its last coordinate.
+    ///
+    /// ```
+    /// use chi_graph::prelude::*;
+    /// use chi_core::prelude::Point;
+    /// // 3 cells on [0, 3] over times 0, 1, 2, 3 (dt = 1).
+    /// let lat = Lattice::<2>::space_time(Point::<2>::new(0.0, -0.5), Point::<2>::new(3.0, 3.5),
+    ///     [3, 4], Connectivity::Full, 1.0, |_| true);
+    /// // Per step: the end cells wait or move inwards (2 edges), the middle one has 3.
+    /// assert_eq!(lat.edge_count(), 3 * (2 + 3 + 2));
+    /// // Time only goes forward: the last step has no edges.
+    /// let last = lat.locate(&Point::<2>::new(1.5, 3.0)).unwrap();
+    /// assert_eq!(lat.edges(last).len(), 0);
+    /// ```
+    ///
+    /// # Panics
+    /// As [`Lattice::new`].
+    pub fn space_time(
+        min: Point<D>,
+        max: Point<D>,
+        cells: [usize; D],
+        spatial: Connectivity,
+        time_weight: f64,
+        free: impl Fn(&Point<D>) -> bool + Sync,
+    ) -> Self {
+        let total: usize = cells.iter().product();
+        assert!(
+            total > 0 && total < NONE as usize,
+            "lattice size {total} out of range"
+        );
+        let h = Point::<D>::from_fn(|k, _| (max[k] - min[k]) / cells[k] as f64);
+        let mask: Vec<bool> = (0..total)
+            .into_par_iter()
+            .map(|c| {
+                let idx = unflatten(c, &cells);
+                free(&Point::<D>::from_fn(|k, _| {
+                    min[k] + (idx[k] as f64 + 0.5) * h[k]
+                }))
+            })
+            .collect();
+        let mut offsets: Vec<[i64; D]> = neighbour_offsets::<D>(spatial)
+            .into_iter()
+            .filter(|o| o[D - 1] == 0)
+            .collect();
+        offsets.push([0; D]);
+        for o in &mut offsets {
+            o[D - 1] = 1;
+        }
+        let mut metric = [1.0; D];
+        metric[D - 1] = time_weight;
+        Self::build(min, max, cells, &offsets, &metric, &mask)
+    }
+
+    fn build(
+        min: Point<D>,
+        max: Point<D>,
+        cells: [usize; D],
+        offsets: &[[i64; D]],
+        metric: &[f64; D],
+        mask: &[bool],
+    ) -> Self {
         let total: usize = cells.iter().product();
         assert_eq!(mask.len(), total, "mask length");
         let h = Point::<D>::from_fn(|k, _| (max[k] - min[k]) / cells[k] as f64);
@@ -106,14 +177,13 @@ impl<const D: usize> Lattice<D> {
                 cell_of.push(u32::try_from(c).unwrap_or(NONE));
             }
         }
-        let offsets = neighbour_offsets::<D>(connectivity);
         // For each offset, the cells of its box other than the origin (no corner cutting).
         let boxes: Vec<Vec<[i64; D]>> = offsets.iter().map(box_cells).collect();
         let weights: Vec<f64> = offsets
             .iter()
             .map(|o| {
                 (0..D)
-                    .map(|k| (o[k] as f64 * h[k]).powi(2))
+                    .map(|k| (o[k] as f64 * h[k] * metric[k]).powi(2))
                     .sum::<f64>()
                     .sqrt()
             })

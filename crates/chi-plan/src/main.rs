@@ -111,10 +111,14 @@ fn run(cli: Cli) -> Result<String, InputError> {
             if epsilon.is_some() {
                 spec.query.epsilon = epsilon;
             }
-            let out = match spec.workspace.min.len() {
+            let out = match spec.workspace.min.len() + usize::from(spec.time.is_some()) {
                 2 => Planner::<2>::new(&spec)?.plan(&spec.start, &spec.goal, &spec.query)?,
                 3 => Planner::<3>::new(&spec)?.plan(&spec.start, &spec.goal, &spec.query)?,
-                d => {
+                4 if spec.workspace.min.len() == 3 => {
+                    Planner::<4>::new(&spec)?.plan(&spec.start, &spec.goal, &spec.query)?
+                }
+                _ => {
+                    let d = spec.workspace.min.len();
                     return Err(InputError::new(
                         "workspace.min",
                         format!("has {d} coordinates; scenes are 2-D or 3-D"),

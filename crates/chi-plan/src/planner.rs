@@ -3,11 +3,12 @@
 
 use chi_core::prelude::{ClassKeys, KeyOptions, Point, Singularity};
 use chi_graph::prelude::*;
-use obstacles::{ObstacleSet, Shape, Workspace};
+use obstacles::space_time::TimeSpan;
+use obstacles::{Motion, ObstacleSet, Rotation, Shape, Workspace};
 use serde::Serialize;
 
 use crate::InputError;
-use crate::scene::{ConnectivitySpec, ObstacleSpec, QuerySpec, SceneSpec};
+use crate::scene::{ConnectivitySpec, MotionSpec, ObstacleSpec, QuerySpec, SceneSpec};
 
 /// A planner for one scene in R^D (D = 2 or 3).
 pub struct Planner<const D: usize> {
@@ -21,6 +22,9 @@ pub struct Planner<const D: usize> {
     /// The heuristic table of the last (goal, heuristic) asked for: repeated queries to one
     /// goal skip the backward Dijkstra.
     heuristic: Option<(usize, Heuristic, std::sync::Arc<[f64]>)>,
+    /// Space-time scenes: the lattice times (start at the first, goal at the last) and the
+    /// time weight.
+    time: Option<(TimeSpan, f64)>,
 }
 
 /// One returned class, as written to the output.
@@ -74,8 +78,68 @@ fn arr<const D: usize>(v: &[f64], path: &str) -> Result<Point<D>, InputError> {
     crate::point::<D>(v, path, "workspace.min")
 }
 
-fn lift<const D: usize>(p: &Point<D>) -> [f64; 3] {
-    std::array::from_fn(|k| if k < D { p[k] } else { 0.0 })
+/// The spatial part (first `sd` coordinates) of a lattice point, in 3-D (z = 0 in 2-D).
+fn lift<const D: usize>(p: &Point<D>, sd: usize) -> [f64; 3] {
+    std::array::from_fn(|k| if k < sd { p[k] } else { 0.0 })
+}
+
+/// A spatial vector of `sd` coordinates, in 3-D (z = 0 in 2-D).
+fn vec3(v: &[f64], sd: usize, path: &str) -> Result<[f64; 3], InputError> {
+    if v.len() != sd {
+        return Err(InputError::new(
+            path,
+            format!(
+                "expected {sd} coordinates (the length of workspace.min), found {}",
+                v.len()
+            ),
+        ));
+    }
+    if v.iter().any(|x| !x.is_finite()) {
+        return Err(InputError::new(path, "coordinates must be finite"));
+    }
+    Ok(std::array::from_fn(|k| v.get(k).copied().unwrap_or(0.0)))
+}
+
+fn motion(m: Option<&MotionSpec>, sd: usize, path: &str) -> Result<Motion, InputError> {
+    let Some(m) = m else {
+        return Ok(Motion::default());
+    };
+    let velocity = match &m.velocity {
+        None => [0.0; 3],
+        Some(v) => vec3(v, sd, &format!("{path}.velocity"))?,
+    };
+    let rotation = match &m.rotation {
+        None => None,
+        Some(r) => {
+            let rp = format!("{path}.rotation");
+            let axis = match (&r.axis, sd) {
+                (None, 2) => [0.0, 0.0, 1.0],
+                (Some(_), 2) => {
+                    return Err(InputError::new(
+                        format!("{rp}.axis"),
+                        "in 2-D a rotation is about z: give no axis",
+                    ));
+                }
+                (None, _) => {
+                    return Err(InputError::new(
+                        format!("{rp}.axis"),
+                        "a 3-D rotation needs an axis",
+                    ));
+                }
+                (Some(a), _) => vec3(a, 3, &format!("{rp}.axis"))?,
+            };
+            let center = vec3(&r.center, sd, &format!("{rp}.center"))?;
+            Some(
+                Rotation::new(axis, center, r.angular_velocity).ok_or_else(|| {
+                    InputError::new(
+                        rp.clone(),
+                        "needs a non-zero axis and a finite angular_velocity",
+                    )
+                })?,
+            )
+        }
+    };
+    Ok(Motion { rotation, velocity })
 }
 
 fn positive(x: f64, path: &str) -> Result<f64, InputError> {
@@ -93,12 +157,10 @@ fn positive(x: f64, path: &str) -> Result<f64, InputError> {
     clippy::too_many_lines,
     reason = "one arm per obstacle type, each validating its own fields"
 )]
-fn shape<const D: usize>(o: &ObstacleSpec, path: &str) -> Result<Shape, InputError> {
-    let p3 = |v: &[f64], field: &str| -> Result<[f64; 3], InputError> {
-        Ok(lift(&arr::<D>(v, &format!("{path}.{field}"))?))
-    };
+fn shape(o: &ObstacleSpec, sd: usize, path: &str) -> Result<Shape, InputError> {
+    let p3 = |v: &[f64], field: &str| vec3(v, sd, &format!("{path}.{field}"));
     Ok(match o {
-        ObstacleSpec::Ball { center, radius } => Shape::Ball {
+        ObstacleSpec::Ball { center, radius, .. } => Shape::Ball {
             center: p3(center, "center")?,
             radius: positive(*radius, &format!("{path}.radius"))?,
         },
@@ -106,18 +168,19 @@ fn shape<const D: usize>(o: &ObstacleSpec, path: &str) -> Result<Shape, InputErr
             center,
             half_extents,
             rotation,
+            ..
         } => {
             let he = p3(half_extents, "half_extents")?;
             let mut he3 = he;
-            if D == 2 {
+            if sd == 2 {
                 he3[2] = 1.0;
             }
-            for (k, h) in he3.iter().enumerate().take(D) {
+            for (k, h) in he3.iter().enumerate().take(sd) {
                 positive(*h, &format!("{path}.half_extents[{k}]"))?;
             }
             let rot = match rotation {
                 None => [0.0; 3],
-                Some(v) if D == 2 => [
+                Some(v) if sd == 2 => [
                     0.0,
                     0.0,
                     v.as_f64().ok_or_else(|| {
@@ -148,7 +211,7 @@ fn shape<const D: usize>(o: &ObstacleSpec, path: &str) -> Result<Shape, InputErr
                 rotation: rot,
             }
         }
-        ObstacleSpec::Capsule { a, b, radius } => Shape::Capsule {
+        ObstacleSpec::Capsule { a, b, radius, .. } => Shape::Capsule {
             a: p3(a, "a")?,
             b: p3(b, "b")?,
             radius: positive(*radius, &format!("{path}.radius"))?,
@@ -158,8 +221,9 @@ fn shape<const D: usize>(o: &ObstacleSpec, path: &str) -> Result<Shape, InputErr
             axis,
             major_radius,
             minor_radius,
+            ..
         } => {
-            if D != 3 {
+            if sd != 3 {
                 return Err(InputError::new(
                     format!("{path}.type"),
                     "a torus needs a 3-D workspace",
@@ -191,8 +255,9 @@ fn shape<const D: usize>(o: &ObstacleSpec, path: &str) -> Result<Shape, InputErr
             points,
             radius,
             closed,
+            ..
         } => {
-            if D != 3 {
+            if sd != 3 {
                 return Err(InputError::new(
                     format!("{path}.type"),
                     "a tube needs a 3-D workspace",
@@ -215,31 +280,119 @@ fn shape<const D: usize>(o: &ObstacleSpec, path: &str) -> Result<Shape, InputErr
     })
 }
 
+/// The lattice times of a space-time scene, its time weight and step count.
+fn time_span(spec: &SceneSpec) -> Result<Option<(TimeSpan, f64, usize)>, InputError> {
+    Ok(match &spec.time {
+        None => None,
+        Some(t) => {
+            if t.steps < 2 {
+                return Err(InputError::new("time.steps", "must be at least 2"));
+            }
+            let dt = positive(t.dt, "time.dt")?;
+            let weight = positive(t.weight, "time.weight")?;
+            Some((
+                TimeSpan {
+                    first: 0.0,
+                    last: (t.steps - 1) as f64 * dt,
+                    dt,
+                },
+                weight,
+                t.steps,
+            ))
+        }
+    })
+}
+
+/// Each obstacle's motion (none without a time block, where a motion is an error).
+fn motions(spec: &SceneSpec, sd: usize) -> Result<Vec<Motion>, InputError> {
+    spec.obstacles
+        .iter()
+        .enumerate()
+        .map(|(i, o)| {
+            let path = format!("obstacles[{i}].motion");
+            if o.motion().is_some() && spec.time.is_none() {
+                return Err(InputError::new(
+                    path,
+                    "a moving obstacle needs a space-time scene (add a \"time\" block)",
+                ));
+            }
+            motion(o.motion(), sd, &path)
+        })
+        .collect()
+}
+
+/// The lattice over the free cells (space-time: over free (cell, step) pairs).
+fn build_lattice<const D: usize>(
+    spec: &SceneSpec,
+    set: &ObstacleSet,
+    span: Option<&(TimeSpan, f64, usize)>,
+    (smin, smax): ([f64; 3], [f64; 3]),
+) -> Lattice<D> {
+    let sd = spec.workspace.min.len();
+    let conn = match spec.grid.connectivity {
+        ConnectivitySpec::Full => Connectivity::Full,
+        ConnectivitySpec::Axis => Connectivity::Axis,
+    };
+    let mut min = Point::<D>::zeros();
+    let mut max = Point::<D>::zeros();
+    let mut cells = [0usize; D];
+    for k in 0..sd {
+        (min[k], max[k], cells[k]) = (smin[k], smax[k], spec.grid.cells[k]);
+    }
+    match span {
+        None => Lattice::new(min, max, cells, conn, |c| !set.blocked(lift(c, sd))),
+        Some((ts, weight, steps)) => {
+            // Time cells centred on the lattice times.
+            (min[sd], max[sd], cells[sd]) = (ts.first - ts.dt / 2.0, ts.last + ts.dt / 2.0, *steps);
+            Lattice::space_time(min, max, cells, conn, *weight, |c| {
+                !set.blocked_at(lift(c, sd), c[sd])
+            })
+        }
+    }
+}
+
 impl<const D: usize> Planner<D> {
     /// Builds the lattice, skeletons and class keys of a scene.
     ///
     /// # Errors
     /// An [`InputError`] naming the offending field.
     pub fn new(spec: &SceneSpec) -> Result<Self, InputError> {
-        let min = arr::<D>(&spec.workspace.min, "workspace.min")?;
-        let max = arr::<D>(&spec.workspace.max, "workspace.max")?;
-        if (0..D).any(|k| max[k] <= min[k]) {
+        let sd = spec.workspace.min.len();
+        let with_time = usize::from(spec.time.is_some());
+        if !(2..=3).contains(&sd) || sd + with_time != D {
+            return Err(InputError::new(
+                "workspace.min",
+                format!(
+                    "has {sd} coordinates; this planner is for {D}-D {}",
+                    if with_time == 1 {
+                        "space-time scenes"
+                    } else {
+                        "scenes"
+                    }
+                ),
+            ));
+        }
+        let smin = vec3(&spec.workspace.min, sd, "workspace.min")?;
+        let smax = vec3(&spec.workspace.max, sd, "workspace.max")?;
+        if (0..sd).any(|k| smax[k] <= smin[k]) {
             return Err(InputError::new(
                 "workspace",
                 "max must exceed min on every axis",
             ));
         }
-        if spec.grid.cells.len() != D || spec.grid.cells.contains(&0) {
+        if spec.grid.cells.len() != sd || spec.grid.cells.contains(&0) {
             return Err(InputError::new(
                 "grid.cells",
-                format!("give {D} positive cell counts"),
+                format!("give {sd} positive cell counts"),
             ));
         }
-        let total: usize = spec.grid.cells.iter().product();
+        let span = time_span(spec)?;
+        let total: usize =
+            spec.grid.cells.iter().product::<usize>() * span.as_ref().map_or(1, |s| s.2);
         if total > 50_000_000 {
             return Err(InputError::new(
                 "grid.cells",
-                format!("{total} cells is more than the 50 000 000 supported"),
+                format!("{total} lattice cells is more than the 50 000 000 supported"),
             ));
         }
         if !(spec.robot_radius.is_finite() && spec.robot_radius >= 0.0) {
@@ -252,45 +405,31 @@ impl<const D: usize> Planner<D> {
             .obstacles
             .iter()
             .enumerate()
-            .map(|(i, o)| shape::<D>(o, &format!("obstacles[{i}]")))
+            .map(|(i, o)| shape(o, sd, &format!("obstacles[{i}]")))
             .collect::<Result<_, _>>()?;
-        let set = ObstacleSet::new(shapes, spec.robot_radius);
-        let cells: [usize; D] = std::array::from_fn(|k| spec.grid.cells[k]);
-        let h = (0..D)
-            .map(|k| (max[k] - min[k]) / cells[k] as f64)
+        let motions = motions(spec, sd)?;
+        let set = ObstacleSet::with_motions(shapes, motions, spec.robot_radius);
+        let h = (0..sd)
+            .map(|k| (smax[k] - smin[k]) / spec.grid.cells[k] as f64)
             .fold(f64::INFINITY, f64::min);
-        let (owners, sings): (Vec<usize>, Vec<Singularity<D>>) = if D == 2 {
-            let s = set
-                .skeletons_2d()
-                .map_err(|e| InputError::new("obstacles", e))?;
-            s.into_iter()
-                .map(|(i, s)| reembed::<2, D>(&s).map(|s| (i, s)))
-                .collect::<Result<Vec<_>, _>>()
-                .map_err(|e| InputError::new("obstacles", e))?
-                .into_iter()
-                .unzip()
-        } else {
-            let ws = Workspace {
-                min: lift(&min),
-                max: lift(&max),
-            };
-            let s = set
-                .skeletons_3d(&ws, h)
-                .map_err(|e| InputError::new("obstacles", e))?;
-            s.into_iter()
-                .map(|(i, s)| reembed::<3, D>(&s).map(|s| (i, s)))
-                .collect::<Result<Vec<_>, _>>()
-                .map_err(|e| InputError::new("obstacles", e))?
-                .into_iter()
-                .unzip()
+        let ws = Workspace {
+            min: smin,
+            max: smax,
+        };
+        let err = |e| InputError::new("obstacles", e);
+        let (owners, sings): (Vec<usize>, Vec<Singularity<D>>) = match (sd, &span) {
+            (2, None) => reembed_all::<2, D>(set.skeletons_2d(&ws, h).map_err(err)?)?,
+            (_, None) => reembed_all::<3, D>(set.skeletons_3d(&ws, h).map_err(err)?)?,
+            (2, Some((ts, ..))) => {
+                reembed_all::<3, D>(set.skeletons_space_time_2d(&ws, h, ts).map_err(err)?)?
+            }
+            (_, Some((ts, ..))) => {
+                reembed_all::<4, D>(set.skeletons_space_time_3d(&ws, h, ts).map_err(err)?)?
+            }
         };
         let keys = ClassKeys::new(&sings, KeyOptions::default())
             .map_err(|e| InputError::new("obstacles", e))?;
-        let conn = match spec.grid.connectivity {
-            ConnectivitySpec::Full => Connectivity::Full,
-            ConnectivitySpec::Axis => Connectivity::Axis,
-        };
-        let lattice = Lattice::new(min, max, cells, conn, |c| !set.blocked(lift(c)));
+        let lattice = build_lattice::<D>(spec, &set, span.as_ref(), (smin, smax));
         let memo = EdgeKeys::new(lattice.edge_count());
         Ok(Self {
             lattice,
@@ -299,6 +438,7 @@ impl<const D: usize> Planner<D> {
             owners,
             singularities: sings,
             heuristic: None,
+            time: span.map(|(ts, w, _)| (ts, w)),
         })
     }
 
@@ -331,14 +471,37 @@ impl<const D: usize> Planner<D> {
         goal: &[f64],
         q: &QuerySpec,
     ) -> Result<PlanOut, InputError> {
-        let locate = |p: &[f64], name: &str| -> Result<usize, InputError> {
-            let pt = arr::<D>(p, name)?;
-            self.lattice
-                .locate(&pt)
-                .map_err(|e| InputError::new(name, e))
+        let locate = |p: &[f64], name: &str, t: Option<f64>| -> Result<usize, InputError> {
+            let pt = match t {
+                None => arr::<D>(p, name)?,
+                Some(t) => {
+                    let sp = vec3(p, D - 1, name)?;
+                    Point::<D>::from_fn(|k, _| if k < D - 1 { sp[k] } else { t })
+                }
+            };
+            self.lattice.locate(&pt).map_err(|e| match (e, t) {
+                (LocateError::Blocked(at), Some(t)) => InputError::new(
+                    name,
+                    format!("{at} is blocked at time t = {t} (an obstacle occupies the cell then)"),
+                ),
+                (e, _) => InputError::new(name, e),
+            })
         };
-        let (s, g) = (locate(start, "start")?, locate(goal, "goal")?);
+        let (t0, t1) = match &self.time {
+            None => (None, None),
+            Some((ts, _)) => (Some(ts.first), Some(ts.last)),
+        };
+        let (s, g) = (locate(start, "start", t0)?, locate(goal, "goal", t1)?);
         let query = to_query(q)?;
+        if let Some((_, w)) = &self.time
+            && query.heuristic == Heuristic::Euclidean
+            && *w < 1.0
+        {
+            return Err(InputError::new(
+                "query.heuristic",
+                "the euclidean heuristic overestimates when time.weight < 1: use \"exact\"",
+            ));
+        }
         let reference: Option<Vec<Point<D>>> = match &q.same_class_as {
             None => None,
             Some(pts) => Some(
@@ -386,31 +549,7 @@ impl<const D: usize> Planner<D> {
                     .collect(),
             })
             .collect();
-        let (stop, reason) = match st.stop {
-            StopReason::FoundK | StopReason::Running => (
-                "found_k",
-                "the requested number of classes was found".to_string(),
-            ),
-            StopReason::Exhausted => (
-                "exhausted",
-                "no further classes exist (every reachable state was expanded)".to_string(),
-            ),
-            StopReason::MaxCost => (
-                "max_cost",
-                format!("no further classes cost at most {}", query.max_cost),
-            ),
-            StopReason::MaxExpansions => (
-                "max_expansions",
-                format!(
-                    "the expansion limit of {} was reached",
-                    query.max_expansions
-                ),
-            ),
-            StopReason::MemoryCap => (
-                "memory_cap",
-                format!("the state cap of {} was reached", query.max_states),
-            ),
-        };
+        let (stop, reason) = describe_stop(st.stop, &query);
         Ok(PlanOut {
             classes,
             stats: StatsOut {
@@ -427,6 +566,46 @@ impl<const D: usize> Planner<D> {
             },
         })
     }
+}
+
+/// The stop reason's name and a sentence for the output.
+fn describe_stop(stop: StopReason, query: &Query) -> (&'static str, String) {
+    match stop {
+        StopReason::FoundK | StopReason::Running => (
+            "found_k",
+            "the requested number of classes was found".to_string(),
+        ),
+        StopReason::Exhausted => (
+            "exhausted",
+            "no further classes exist (every reachable state was expanded)".to_string(),
+        ),
+        StopReason::MaxCost => (
+            "max_cost",
+            format!("no further classes cost at most {}", query.max_cost),
+        ),
+        StopReason::MaxExpansions => (
+            "max_expansions",
+            format!(
+                "the expansion limit of {} was reached",
+                query.max_expansions
+            ),
+        ),
+        StopReason::MemoryCap => (
+            "memory_cap",
+            format!("the state cap of {} was reached", query.max_states),
+        ),
+    }
+}
+
+/// Skeletons built in R^A as singularities of R^D, with their owners.
+fn reembed_all<const A: usize, const D: usize>(
+    sk: Vec<(usize, Singularity<A>)>,
+) -> Result<(Vec<usize>, Vec<Singularity<D>>), InputError> {
+    sk.into_iter()
+        .map(|(i, s)| reembed::<A, D>(&s).map(|s| (i, s)))
+        .collect::<Result<Vec<_>, _>>()
+        .map(|v| v.into_iter().unzip())
+        .map_err(|e| InputError::new("obstacles", e))
 }
 
 /// A singularity built in R^A (A = B: the scene's D picked the branch) as one of R^B.

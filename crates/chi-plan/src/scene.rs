@@ -55,6 +55,9 @@ pub enum ObstacleSpec {
         center: Vec<f64>,
         /// Radius.
         radius: f64,
+        /// How it moves (space-time scenes).
+        #[serde(default)]
+        motion: Option<MotionSpec>,
     },
     /// A box (rectangle in 2-D).
     Box {
@@ -65,6 +68,9 @@ pub enum ObstacleSpec {
         /// Rotation: an axis-angle vector in 3-D (radians), an angle about z in 2-D.
         #[serde(default)]
         rotation: Option<serde_json::Value>,
+        /// How it moves (space-time scenes).
+        #[serde(default)]
+        motion: Option<MotionSpec>,
     },
     /// A capsule.
     Capsule {
@@ -74,6 +80,9 @@ pub enum ObstacleSpec {
         b: Vec<f64>,
         /// Radius.
         radius: f64,
+        /// How it moves (space-time scenes).
+        #[serde(default)]
+        motion: Option<MotionSpec>,
     },
     /// A torus (3-D).
     Torus {
@@ -85,6 +94,9 @@ pub enum ObstacleSpec {
         major_radius: f64,
         /// Radius of the tube.
         minor_radius: f64,
+        /// How it moves (space-time scenes).
+        #[serde(default)]
+        motion: Option<MotionSpec>,
     },
     /// A tube along a polyline (3-D).
     Tube {
@@ -95,6 +107,9 @@ pub enum ObstacleSpec {
         /// Whether it closes into a loop.
         #[serde(default)]
         closed: bool,
+        /// How it moves (space-time scenes).
+        #[serde(default)]
+        motion: Option<MotionSpec>,
     },
 }
 
@@ -147,6 +162,67 @@ pub struct SceneSpec {
     /// Query options.
     #[serde(default)]
     pub query: QuerySpec,
+    /// Present in space-time scenes: the lattice's time axis.
+    #[serde(default)]
+    pub time: Option<TimeSpec>,
+}
+
+/// The time axis of a space-time scene: lattice times t_j = j·dt, j = 0 … steps − 1.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeSpec {
+    /// Number of time steps (≥ 2).
+    pub steps: usize,
+    /// Time between steps (default 1).
+    #[serde(default = "one")]
+    pub dt: f64,
+    /// Cost weight of time: an edge costs √(|Δx|² + (weight·dt)²) (default 1).
+    #[serde(default = "one")]
+    pub weight: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// An obstacle's motion: its pose at time t is its given pose rotated by ω·t about the
+/// rotation axis, then translated by velocity·t.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotionSpec {
+    /// A rotation about a fixed axis.
+    #[serde(default)]
+    pub rotation: Option<RotationSpec>,
+    /// A constant velocity (one entry per spatial axis).
+    #[serde(default)]
+    pub velocity: Option<Vec<f64>>,
+}
+
+/// A rotation at constant angular velocity.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RotationSpec {
+    /// Axis direction (3-D; omitted in 2-D, where the rotation is about z).
+    #[serde(default)]
+    pub axis: Option<Vec<f64>>,
+    /// A point of the axis.
+    pub center: Vec<f64>,
+    /// Radians per time unit, right-hand rule about the axis.
+    pub angular_velocity: f64,
+}
+
+impl ObstacleSpec {
+    /// The obstacle's motion, if it has one.
+    #[must_use]
+    pub fn motion(&self) -> Option<&MotionSpec> {
+        match self {
+            ObstacleSpec::Ball { motion, .. }
+            | ObstacleSpec::Box { motion, .. }
+            | ObstacleSpec::Capsule { motion, .. }
+            | ObstacleSpec::Torus { motion, .. }
+            | ObstacleSpec::Tube { motion, .. } => motion.as_ref(),
+        }
+    }
 }
 
 /// Parses a scene, reporting the JSON path of a type error or unknown field.

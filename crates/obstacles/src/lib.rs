@@ -10,8 +10,11 @@
 //! its exact distance to the core circle. Two-dimensional scenes use the same shapes in the
 //! plane z = 0 (discs, rectangles, capsules).
 
+pub mod motion;
 pub mod shape;
 pub mod skeleton;
+pub mod space_time;
 
+pub use motion::{Motion, Rotation};
 pub use shape::{Obstacle, ObstacleSet, Shape};
 pub use skeleton::{SkeletonError, Workspace};

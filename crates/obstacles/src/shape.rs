@@ -3,6 +3,8 @@
 use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::shape::{Ball, Capsule, Cuboid};
 
+use crate::motion::Motion;
+
 /// One obstacle primitive, in world coordinates (3-D; 2-D scenes use z = 0).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Shape {
@@ -52,6 +54,60 @@ pub enum Shape {
         /// Whether the last point joins the first.
         closed: bool,
     },
+}
+
+impl Shape {
+    /// The shape in its pose at time t under `motion`.
+    #[must_use]
+    pub fn moved(&self, motion: &Motion, t: f64) -> Shape {
+        let at = |p: &[f64; 3]| motion.apply(*p, t);
+        match self {
+            Shape::Ball { center, radius } => Shape::Ball {
+                center: at(center),
+                radius: *radius,
+            },
+            Shape::Box {
+                center,
+                half_extents,
+                rotation,
+            } => {
+                let q = |r: [f64; 3]| {
+                    nalgebra::UnitQuaternion::from_scaled_axis(nalgebra::Vector3::from(r))
+                };
+                let r = (q(motion.rotation_vector(t)) * q(*rotation)).scaled_axis();
+                Shape::Box {
+                    center: at(center),
+                    half_extents: *half_extents,
+                    rotation: [r.x, r.y, r.z],
+                }
+            }
+            Shape::Capsule { a, b, radius } => Shape::Capsule {
+                a: at(a),
+                b: at(b),
+                radius: *radius,
+            },
+            Shape::Torus {
+                center,
+                axis,
+                major,
+                minor,
+            } => Shape::Torus {
+                center: at(center),
+                axis: motion.turn(*axis, t),
+                major: *major,
+                minor: *minor,
+            },
+            Shape::Tube {
+                points,
+                radius,
+                closed,
+            } => Shape::Tube {
+                points: points.iter().map(at).collect(),
+                radius: *radius,
+                closed: *closed,
+            },
+        }
+    }
 }
 
 fn v(p: [f64; 3]) -> Vector {
@@ -180,6 +236,7 @@ impl Obstacle {
 #[derive(Debug, Clone)]
 pub struct ObstacleSet {
     obstacles: Vec<Obstacle>,
+    motions: Vec<Motion>,
     robot_radius: f64,
 }
 
@@ -187,10 +244,38 @@ impl ObstacleSet {
     /// A set of obstacles grown by `robot_radius`.
     #[must_use]
     pub fn new(shapes: Vec<Shape>, robot_radius: f64) -> Self {
+        let motions = vec![Motion::default(); shapes.len()];
+        Self::with_motions(shapes, motions, robot_radius)
+    }
+
+    /// A set of moving obstacles: `shapes[i]` is the base pose (at t = 0) of obstacle i, which
+    /// moves by `motions[i]`.
+    ///
+    /// # Panics
+    /// If the two lists differ in length.
+    #[must_use]
+    pub fn with_motions(shapes: Vec<Shape>, motions: Vec<Motion>, robot_radius: f64) -> Self {
+        assert_eq!(shapes.len(), motions.len(), "one motion per shape");
         Self {
             obstacles: shapes.into_iter().map(Obstacle::new).collect(),
+            motions,
             robot_radius,
         }
+    }
+
+    /// The motion of obstacle `i`.
+    #[must_use]
+    pub fn motion(&self, i: usize) -> &Motion {
+        &self.motions[i]
+    }
+
+    /// Whether `p` is blocked at time `t` by any obstacle in its pose at `t`.
+    #[must_use]
+    pub fn blocked_at(&self, p: [f64; 3], t: f64) -> bool {
+        self.obstacles
+            .iter()
+            .zip(&self.motions)
+            .any(|(o, m)| o.contains(m.invert(p, t), self.robot_radius))
     }
 
     /// The obstacles.

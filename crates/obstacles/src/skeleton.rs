@@ -6,7 +6,9 @@
 //!   the workspace boundary in two separate patches (a pillar from floor to ceiling), when the
 //!   chord between the patches inside the obstacle is closed through the outside: out through
 //!   each patch, then along a sphere around the workspace.
-//! * 2-D: every obstacle is a hole: its centre (a capsule's midpoint) is a point singularity.
+//! * 2-D: every obstacle not touching the workspace boundary is a hole: its centre (a
+//!   capsule's midpoint) is a point singularity; one touching the boundary is joined to the
+//!   outside and carries none.
 //!
 //! Overlapping obstacles can make loops no single primitive has (an arch of three boxes). The
 //! union of two intersecting convex sets is contractible (nerve theorem), so an isolated
@@ -346,25 +348,25 @@ impl ObstacleSet {
         Ok(out)
     }
 
-    /// The skeletons of a 2-D scene: one signed point per obstacle, at its centre.
+    /// The skeletons of a 2-D scene: one signed point per obstacle that does not touch the
+    /// workspace boundary, at its centre. An obstacle touching the boundary is joined to the
+    /// outside: no path can wind around it, so it carries no hole (`step` is the boundary
+    /// sampling resolution, as in [`ObstacleSet::skeletons_3d`]).
     ///
     /// # Errors
     /// [`SkeletonError::Unsupported`] for tori and tubes.
-    pub fn skeletons_2d(&self) -> Result<Vec<(usize, Singularity<2>)>, SkeletonError> {
+    pub fn skeletons_2d(
+        &self,
+        ws: &Workspace,
+        step: f64,
+    ) -> Result<Vec<(usize, Singularity<2>)>, SkeletonError> {
         let mut out = Vec::new();
-        for (i, o) in self.obstacles().iter().enumerate() {
-            let c = match o.shape() {
-                Shape::Ball { center, .. } | Shape::Box { center, .. } => *center,
-                Shape::Capsule { a, b, .. } => {
-                    [f64::midpoint(a[0], b[0]), f64::midpoint(a[1], b[1]), 0.0]
-                }
-                _ => {
-                    return Err(SkeletonError::Unsupported {
-                        obstacle: i,
-                        why: "2-D scenes take balls, boxes and capsules".into(),
-                    });
-                }
-            };
+        let touching = self.touching_2d(ws, step);
+        for (i, &touches) in touching.iter().enumerate() {
+            let c = self.centre_2d(i)?;
+            if touches {
+                continue;
+            }
             let s = Singularity::point(Point::<2>::new(c[0], c[1]), 1.0).map_err(|e| {
                 SkeletonError::Invalid {
                     obstacle: i,
@@ -374,6 +376,49 @@ impl ObstacleSet {
             out.push((i, s));
         }
         Ok(out)
+    }
+}
+
+impl ObstacleSet {
+    /// A 2-D obstacle's representative point: its centre (a capsule's midpoint).
+    pub(crate) fn centre_2d(&self, i: usize) -> Result<[f64; 3], SkeletonError> {
+        match self.obstacles()[i].shape() {
+            Shape::Ball { center, .. } | Shape::Box { center, .. } => Ok(*center),
+            Shape::Capsule { a, b, .. } => {
+                Ok([f64::midpoint(a[0], b[0]), f64::midpoint(a[1], b[1]), 0.0])
+            }
+            _ => Err(SkeletonError::Unsupported {
+                obstacle: i,
+                why: "2-D scenes take balls, boxes and capsules".into(),
+            }),
+        }
+    }
+
+    /// Per obstacle, whether it (grown by the robot radius) touches the boundary of the 2-D
+    /// workspace rectangle, sampled every `step / 2`.
+    pub(crate) fn touching_2d(&self, ws: &Workspace, step: f64) -> Vec<bool> {
+        let mut samples = Vec::new();
+        for axis in 0..2 {
+            let u = 1 - axis;
+            #[expect(
+                clippy::cast_possible_truncation,
+                clippy::cast_sign_loss,
+                reason = "positive and small"
+            )]
+            let n = (((ws.max[u] - ws.min[u]) / (step / 2.0)).ceil() as usize).max(1);
+            for value in [ws.min[axis], ws.max[axis]] {
+                for i in 0..=n {
+                    let mut p = [0.0; 3];
+                    p[axis] = value;
+                    p[u] = ws.min[u] + (ws.max[u] - ws.min[u]) * i as f64 / n as f64;
+                    samples.push(p);
+                }
+            }
+        }
+        self.obstacles()
+            .iter()
+            .map(|o| samples.iter().any(|&p| o.contains(p, self.robot_radius())))
+            .collect()
     }
 }
 
