@@ -20,6 +20,8 @@
 //! simplex over it; the rule is a function of the point alone, so counts stay additive along
 //! paths. Edges are also tested against S with a distance tolerance, like [`crate::invariant`].
 
+use rayon::prelude::*;
+
 use crate::bvh::{Aabb, Bvh};
 use crate::distance::simplex_distance;
 use crate::error::ChiError;
@@ -359,10 +361,9 @@ impl<const D: usize> ClassKeys<D> {
     /// that agrees with the crossing convention is returned.
     #[must_use]
     pub fn potential(&self, x: &Point<D>) -> Vec<Estimate> {
-        let mut phi = vec![Estimate::default(); self.components];
         let xa = to_array(x);
         let area = sphere_area(D);
-        for c in &self.cones {
+        let one = |c: &ConeSimplex<D>| -> (usize, Estimate) {
             let side = c.plane.side(&xa);
             let omega = if side == 0 {
                 Estimate {
@@ -379,10 +380,23 @@ impl<const D: usize> ClassKeys<D> {
                     .collect();
                 simplex_solid_angle(&w, &self.opts.quadrature)
             };
-            phi[c.component] += Estimate {
-                value: omega.value / area,
-                error: omega.error / area,
-            } * f64::from(c.weight);
+            (
+                c.component,
+                Estimate {
+                    value: omega.value / area,
+                    error: omega.error / area,
+                } * f64::from(c.weight),
+            )
+        };
+        let mut phi = vec![Estimate::default(); self.components];
+        // Closed forms are cheap; quadrature (D ≥ 4) is worth spreading over the cores.
+        let terms: Vec<(usize, Estimate)> = if D >= 4 {
+            self.cones.par_iter().map(one).collect()
+        } else {
+            self.cones.iter().map(one).collect()
+        };
+        for (k, e) in terms {
+            phi[k] += e;
         }
         phi
     }

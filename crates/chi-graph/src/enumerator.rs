@@ -14,10 +14,11 @@
 //! The augmented graph is infinite (a path can wind around a loop any number of times), so the
 //! search is always bounded: by k, a cost limit, an expansion limit and a cap on stored states.
 //!
-//! Storage is dense: class keys are interned to small ids, and each key id owns an array of
-//! state slots indexed by vertex, so a relaxation costs two array reads unless the edge
-//! crosses a spanning chain (rare), when a small transition table maps (key, delta) to the
-//! next key.
+//! Storage is dense: class keys are interned to small ids, and each key id owns a row of best
+//! costs and a row of state slots indexed by vertex. A closed state's cost reads −∞, so the
+//! common relaxation (a neighbour already closed or as cheap) is one array read next to the
+//! neighbours' entries. An edge that crosses a spanning chain (rare) maps (key, delta) to the
+//! next key through a small transition table.
 
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap, HashSet};

@@ -114,14 +114,32 @@ impl<const D: usize> CsrGraph<D> {
         }
         self.pred_starts = count;
         self.pred = pred;
-        // Reverse edge: search v's (short) edge list for u.
-        let mut reverse = vec![NONE; self.targets.len()];
+        // Reverse edges in O(E): per vertex v, mark its out-edges by target in a scratch
+        // array, then each edge u → v into v finds v → u with one lookup.
+        let mut source = vec![0u32; self.targets.len()];
         for u in 0..n {
             for e in self.edges(u) {
-                let v = self.targets[e] as usize;
-                if let Some(r) = self.edges(v).find(|&r| self.targets[r] as usize == u) {
-                    reverse[e] = to_u32(r);
-                }
+                source[e] = to_u32(u);
+            }
+        }
+        let mut incoming = vec![0u32; self.targets.len()];
+        let mut fill = self.pred_starts.clone();
+        for (e, &t) in self.targets.iter().enumerate() {
+            incoming[fill[t as usize] as usize] = to_u32(e);
+            fill[t as usize] += 1;
+        }
+        let mut scratch = vec![NONE; n];
+        let mut reverse = vec![NONE; self.targets.len()];
+        for v in 0..n {
+            for r in self.edges(v) {
+                scratch[self.targets[r] as usize] = to_u32(r);
+            }
+            let ins = self.pred_starts[v] as usize..self.pred_starts[v + 1] as usize;
+            for &e in &incoming[ins] {
+                reverse[e as usize] = scratch[source[e as usize] as usize];
+            }
+            for r in self.edges(v) {
+                scratch[self.targets[r] as usize] = NONE;
             }
         }
         self.reverse = reverse;
@@ -154,6 +172,42 @@ impl<const D: usize> BaseGraph<D> for CsrGraph<D> {
     fn for_each_predecessor(&self, v: usize, f: &mut dyn FnMut(usize, f64)) {
         for &(u, w) in &self.pred[self.pred_starts[v] as usize..self.pred_starts[v + 1] as usize] {
             f(u as usize, w);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Reverse edges against a brute-force search, on a graph with one-way edges.
+    #[test]
+    fn reverse_edges_match_brute_force() {
+        let n = 40;
+        let g = CsrGraph::<1>::from_successors(
+            (0..n).map(|i| Point::<1>::new(f64::from(i))).collect(),
+            |v| {
+                let v32 = u32::try_from(v).unwrap();
+                // Two-way neighbours, plus one-way jumps forward.
+                let mut out = Vec::new();
+                if v > 0 {
+                    out.push((v - 1, 1.0));
+                }
+                if v + 1 < 40 {
+                    out.push((v + 1, 1.0));
+                }
+                if (v32 * 7) % 5 == 0 && v + 3 < 40 {
+                    out.push((v + 3, 3.0));
+                }
+                out
+            },
+        );
+        for u in 0..g.vertex_count() {
+            for e in g.edges(u) {
+                let v = g.target(e);
+                let brute = g.edges(v).find(|&r| g.target(r) == u);
+                assert_eq!(g.reverse(e), brute, "edge {u} -> {v}");
+            }
         }
     }
 }

@@ -203,20 +203,34 @@ impl<const D: usize> Lattice<D> {
             }
             Some(flat)
         };
+        // Flat index offsets of each box's cells: once the far corner is in bounds, the whole
+        // box is, so the inner loop is one mask read per cell.
+        let stride: [i64; D] = std::array::from_fn(|k| {
+            cells[..k]
+                .iter()
+                .map(|&c| i64::try_from(c).unwrap_or(i64::MAX))
+                .product()
+        });
+        let flat_boxes: Vec<Vec<i64>> = boxes
+            .iter()
+            .map(|b| {
+                b.iter()
+                    .map(|c| (0..D).map(|k| c[k] * stride[k]).sum())
+                    .collect()
+            })
+            .collect();
         let graph = CsrGraph::from_successors(positions, |v| {
-            let base = unflatten(cell_of[v] as usize, &cells)
-                .map(|x| i64::try_from(x).unwrap_or(i64::MAX));
+            let flat = cell_of[v] as usize;
+            let base = unflatten(flat, &cells).map(|x| i64::try_from(x).unwrap_or(i64::MAX));
+            let flat = i64::try_from(flat).unwrap_or(i64::MAX);
             let mut out = Vec::with_capacity(offsets.len());
-            'next: for (oi, o) in offsets.iter().enumerate() {
-                for b in &boxes[oi] {
-                    let idx: [i64; D] = std::array::from_fn(|k| base[k] + b[k]);
-                    match lookup(&idx) {
-                        Some(c) if mask[c] => {}
-                        _ => continue 'next,
-                    }
-                }
+            for (oi, o) in offsets.iter().enumerate() {
                 let t: [i64; D] = std::array::from_fn(|k| base[k] + o[k]);
-                if let Some(c) = lookup(&t) {
+                let Some(c) = lookup(&t) else { continue };
+                let free = flat_boxes[oi]
+                    .iter()
+                    .all(|&d| usize::try_from(flat + d).is_ok_and(|i| mask[i]));
+                if free {
                     out.push((vertex_of[c] as usize, weights[oi]));
                 }
             }

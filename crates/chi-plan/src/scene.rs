@@ -8,6 +8,10 @@
 //!   "start": [1.5,1.5,1.5], "goal": [14.5,14.5,14.5],
 //!   "query": {"k": 10, "epsilon": 1.0} }
 //! ```
+//!
+//! A `"time": {"steps": 20, "dt": 1.0, "weight": 1.0}` block makes it a space-time scene
+//! (D = spatial dims + 1), where any obstacle may carry a `"motion"` (a rotation about an
+//! axis, then a velocity). README.md states the exact semantics.
 
 use serde::Deserialize;
 

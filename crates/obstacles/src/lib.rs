@@ -5,6 +5,10 @@
 //! robot radius) and closed chi-core singularities ([`ObstacleSet::skeletons_3d`], [`ObstacleSet::skeletons_2d`]: curves inside
 //! the obstacles, or outside the workspace, carrying each hole the obstacles make).
 //!
+//! Moving obstacles ([`Motion`]: a rotation about a fixed axis, then a translation) are
+//! tested by mapping the query point back to the base pose ([`ObstacleSet::blocked_at`]);
+//! [`space_time`] sweeps their skeletons into closed singularities of space + time.
+//!
 //! Shapes are evaluated with parry (`parry3d-f64`, so collision and χ agree in f64): balls,
 //! boxes and capsules directly, tubes as chains of capsules; the torus, which parry lacks, by
 //! its exact distance to the core circle. Two-dimensional scenes use the same shapes in the
