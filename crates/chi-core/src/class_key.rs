@@ -47,7 +47,10 @@ pub struct KeyOptions {
     /// to S counts as touching it (an error), as `rel_touch_tolerance` in
     /// [`crate::invariant::ChiOptions`].
     pub rel_touch_tolerance: f64,
-    /// Quadrature settings for the potential Φ in D ≥ 4.
+    /// Quadrature settings for the potential Φ in D ≥ 4, per cone simplex (default abs and
+    /// rel tolerance 1e-9 on each solid angle; Φ sums n of them divided by the sphere area,
+    /// and returns the summed error estimate). Class keys do not depend on it: it only
+    /// affects the real-valued χ reported with a path.
     pub quadrature: QuadratureOptions,
 }
 
@@ -56,8 +59,8 @@ impl Default for KeyOptions {
         Self {
             rel_touch_tolerance: 1e-9,
             quadrature: QuadratureOptions {
-                abs_tol: 1e-12,
-                rel_tol: 1e-12,
+                abs_tol: 1e-9,
+                rel_tol: 1e-9,
                 max_regions: 20_000,
             },
         }
@@ -101,10 +104,16 @@ fn line_coordinates<const D: usize>(a: &[f64; D], b: &[f64; D], l: &mut [f64], m
 
 /// K_jk = (−1)^{j+k+1} det(rows without columns j, k), from the generalised Laplace expansion
 /// of det[A, B, rows] along its first two rows.
+///
+/// Each comes with a bound on its absolute error (floating-point minors, [`det_with_error`]):
+/// the returned vector holds the values, then the bounds.
+///
+/// [`det_with_error`]: crate::predicates::det_with_error
 fn pluecker_coefficients<const D: usize>(rows: &[f64]) -> Vec<f64> {
     let n = D + 1;
     let r = rows.len() / n; // D − 1 rows
-    let mut out = Vec::with_capacity(pair_count(D));
+    let mut out = Vec::with_capacity(2 * pair_count(D));
+    let mut errs = Vec::with_capacity(pair_count(D));
     let mut minor = vec![0.0; r * r];
     for j in 0..n {
         for k in (j + 1)..n {
@@ -117,14 +126,16 @@ fn pluecker_coefficients<const D: usize>(rows: &[f64]) -> Vec<f64> {
                     }
                 }
             }
-            let v = if r == 0 {
-                1.0
+            let (v, e) = if r == 0 {
+                (1.0, 0.0)
             } else {
-                crate::predicates::exact_det_f64(&minor, r)
+                crate::predicates::det_with_error(&minor, r)
             };
             out.push(if (j + k) % 2 == 0 { -v } else { v });
+            errs.push(e);
         }
     }
+    out.extend(errs);
     out
 }
 
@@ -460,13 +471,18 @@ impl<const D: usize> ClassKeys<D> {
         let mut signs = 0i8;
         let mut zero = false;
         for i in 0..D {
-            let k = &c.pluecker[i * pc..(i + 1) * pc];
-            let (mut g, mut mag) = (0.0, 0.0);
+            let k = &c.pluecker[2 * i * pc..(2 * i + 1) * pc];
+            let ke = &c.pluecker[(2 * i + 1) * pc..(2 * i + 2) * pc];
+            let (mut g, mut mag, mut coef) = (0.0, 0.0, 0.0);
             for t in 0..pc {
                 g += l[t] * k[t];
                 mag += lmag[t] * k[t].abs();
+                coef += lmag[t] * ke[t];
             }
-            let bound = (2 * pc + 10) as f64 * f64::EPSILON * 0.5 * mag;
+            // Rounding of the form, plus the coefficients' own errors times |L| ≤ lmag (1 + 2u),
+            // with a margin for the rounding of that accumulation.
+            let u = f64::EPSILON * 0.5;
+            let bound = (2 * pc + 10) as f64 * u * mag + coef * (1.0 + 4.0 * (pc + 2) as f64 * u);
             let mut g = if g.abs() > bound && mag.is_finite() && mag > 1e-290 {
                 if g > 0.0 { 1 } else { -1 }
             } else {
@@ -641,7 +657,7 @@ fn build_cone<const D: usize>(
             let (slo, shi) = bounding_box(sigma.vertices());
             let flat: Vec<f64> = rows.iter().flatten().copied().collect();
             let n = D + 1;
-            let mut pluecker = Vec::with_capacity(D * pair_count(D));
+            let mut pluecker = Vec::with_capacity(2 * D * pair_count(D));
             for i in 0..D {
                 let others: Vec<f64> = (0..D)
                     .filter(|t| *t != i)
@@ -703,6 +719,12 @@ mod tests {
                 let (mut l, mut m) = (vec![0.0; pc], vec![0.0; pc]);
                 line_coordinates(&a, &b, &mut l, &mut m);
                 let g: f64 = l.iter().zip(&k).map(|(x, y)| x * y).sum();
+                // The error bound the crossing test relies on.
+                let u = f64::EPSILON * 0.5;
+                let mag: f64 = m.iter().zip(&k).map(|(x, y)| x * y.abs()).sum();
+                let coef: f64 = m.iter().zip(&k[pc..]).map(|(x, e)| x * e).sum();
+                let bound =
+                    (2 * pc + 10) as f64 * u * mag + coef * (1.0 + 4.0 * (pc + 2) as f64 * u);
                 let n = D + 1;
                 let mut full: Vec<f64> = a
                     .iter()
@@ -716,6 +738,11 @@ mod tests {
                 assert!(
                     (g - exact).abs() <= 1e-9 * exact.abs().max(1.0),
                     "{g} vs {exact}"
+                );
+                // exact is itself rounded (2u relative).
+                assert!(
+                    (g - exact).abs() <= bound + 2.0 * u * exact.abs(),
+                    "|{g} − {exact}| > bound {bound}"
                 );
             }
         }

@@ -135,6 +135,25 @@ pub fn exact_sign(a: &[f64], n: usize) -> i8 {
     }
 }
 
+/// The determinant in floating point with a bound on its absolute error: (value, bound),
+/// |value − det| ≤ bound. The bound is twice the one [`det_sign`] certifies signs with
+/// (2n²u × the permanent), for margin.
+#[must_use]
+pub fn det_with_error(a: &[f64], n: usize) -> (f64, f64) {
+    debug_assert_eq!(a.len(), n * n);
+    if n == 0 {
+        return (1.0, 0.0);
+    }
+    let (det, perm) = laplace(a, n, 0, (1u32 << n) - 1);
+    let bound = 4.0 * (n * n) as f64 * U * perm;
+    if perm.is_finite() && perm > 1e-290 {
+        (det, bound)
+    } else {
+        // Out of the range where the bound means anything: round the exact value.
+        (exact_det_f64(a, n), 2.0 * U * exact_det_f64(a, n).abs())
+    }
+}
+
 /// The exact determinant rounded to f64 with relative error at most 2u (0 when exactly 0;
 /// ±∞ or 0 if the magnitude is outside the f64 range).
 #[must_use]
@@ -167,15 +186,19 @@ pub fn exact_det_f64(a: &[f64], n: usize) -> f64 {
 /// `orient(x) = det[[t_0, w_0]; …; [t_{D−1}, w_{D−1}]; [x, 1]] = n·x + c`, where a finite
 /// point has homogeneous weight w = 1 and a direction (a point at infinity) w = 0.
 ///
-/// `n` and `c` are the exact cofactors rounded to f64 (relative error ≤ 2u each), so
-/// [`Hyperplane::side`] can certify most signs with D + 1 multiplications and falls back to
-/// the exact determinant only within its proven error bound of zero.
+/// `n` and `c` are the cofactors in floating point, each with a bound on its absolute error
+/// ([`det_with_error`]), so [`Hyperplane::side`] can certify most signs with D + 1
+/// multiplications and falls back to the exact determinant only within its proven error
+/// bound of zero. (Building a hyperplane costs no big-integer arithmetic.)
 #[derive(Debug, Clone)]
 pub struct Hyperplane<const D: usize> {
     /// Homogeneous rows of the defining points, D × (D + 1), row-major.
     rows: Vec<f64>,
     n: [f64; D],
     c: f64,
+    /// Absolute error bounds of `n` and `c`.
+    en: [f64; D],
+    ec: f64,
 }
 
 impl<const D: usize> Hyperplane<D> {
@@ -186,6 +209,8 @@ impl<const D: usize> Hyperplane<D> {
         let flat: Vec<f64> = rows.iter().flat_map(|r| r.iter().copied()).collect();
         let mut n = [0.0; D];
         let mut c = 0.0;
+        let mut en = [0.0; D];
+        let mut ec = 0.0;
         // Cofactor of column k in the last row: (−1)^{D+k} · minor(D, k).
         let mut minor = vec![0.0; D * D];
         for k in 0..=D {
@@ -198,20 +223,43 @@ impl<const D: usize> Hyperplane<D> {
                     }
                 }
             }
-            let v = exact_det_f64(&minor, D);
+            let (v, e) = det_with_error(&minor, D);
             let v = if (D + k).is_multiple_of(2) { v } else { -v };
-            match n.get_mut(k) {
-                Some(slot) => *slot = v,
-                None => c = v,
+            if k < D {
+                (n[k], en[k]) = (v, e);
+            } else {
+                (c, ec) = (v, e);
             }
         }
-        Self { rows: flat, n, c }
+        Self {
+            rows: flat,
+            n,
+            c,
+            en,
+            ec,
+        }
     }
 
-    /// True when all cofactors vanish: the defining points do not span a hyperplane.
+    /// True when all cofactors vanish exactly: the defining points do not span a hyperplane.
     #[must_use]
     pub fn is_degenerate(&self) -> bool {
-        self.n.iter().all(|x| *x == 0.0) && self.c == 0.0
+        // One cofactor certified non-zero settles it; otherwise ask the exact arithmetic.
+        if self.c.abs() > self.ec || self.n.iter().zip(&self.en).any(|(v, e)| v.abs() > *e) {
+            return false;
+        }
+        let mut minor = vec![0.0; D * D];
+        (0..=D).all(|k| {
+            for r in 0..D {
+                let mut cc = 0;
+                for col in 0..=D {
+                    if col != k {
+                        minor[r * D + cc] = self.rows[r * (D + 1) + col];
+                        cc += 1;
+                    }
+                }
+            }
+            exact_sign(&minor, D) == 0
+        })
     }
 
     /// The exact sign of `orient(x)`.
@@ -219,11 +267,16 @@ impl<const D: usize> Hyperplane<D> {
     pub fn side(&self, x: &[f64; D]) -> i8 {
         let mut f = self.c;
         let mut mag = self.c.abs();
-        for (nk, xk) in self.n.iter().zip(x) {
+        // The coefficients' own errors, propagated: Σ e_k |x_k| + e_c.
+        let mut coef = self.ec;
+        for ((nk, ek), xk) in self.n.iter().zip(&self.en).zip(x) {
             f += nk * xk;
             mag += (nk * xk).abs();
+            coef += ek * xk.abs();
         }
-        let bound = (2 * D + 8) as f64 * U * mag;
+        // Rounding of the sum (as for coefficients exact to 2u) plus the coefficients' errors,
+        // the latter with a margin for the rounding of their own accumulation.
+        let bound = (2 * D + 8) as f64 * U * mag + coef * (1.0 + 4.0 * (D + 2) as f64 * U);
         if f.abs() > bound && mag.is_finite() && mag > 1e-290 {
             return if f > 0.0 { 1 } else { -1 };
         }
@@ -263,4 +316,78 @@ pub(crate) fn perturbed_sign(m: &mut [f64], n: usize, row: usize) -> i8 {
         }
     }
     0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rng(seed: u64) -> impl FnMut() -> f64 {
+        let mut x = seed;
+        move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x % 2_000_001) as f64 / 1_000_000.0 - 1.0
+        }
+    }
+
+    /// `Hyperplane::side` (filtered, with floating-point cofactors) against the exact sign
+    /// of the full determinant, on random, nearly coplanar and exactly coplanar points at
+    /// scales 1e-9 … 1e9, in D = 3 and 4.
+    #[test]
+    fn hyperplane_side_matches_exact_sign() {
+        fn check<const D: usize>(seed: u64) {
+            let mut next = rng(seed);
+            let mut zeros = 0;
+            for case in 0..3000 {
+                let scale = [1e-9, 1.0, 1e9][case % 3];
+                let rows: Vec<Vec<f64>> = (0..D)
+                    .map(|_| {
+                        (0..D)
+                            .map(|_| next() * scale)
+                            .chain(std::iter::once(1.0))
+                            .collect()
+                    })
+                    .collect();
+                let plane = Hyperplane::<D>::new(&rows);
+                assert!(!plane.is_degenerate());
+                // x: random, or an affine combination of the rows (on the plane up to
+                // rounding, often exactly), or nudged off it by one ulp.
+                let w: Vec<f64> = (0..D).map(|_| next()).collect();
+                let sum: f64 = w.iter().sum();
+                let mut x: [f64; D] =
+                    std::array::from_fn(|k| (0..D).map(|r| rows[r][k] * w[r]).sum::<f64>() / sum);
+                match case % 4 {
+                    0 => x = std::array::from_fn(|_| next() * scale),
+                    1 => x[0] = x[0].next_up(),
+                    2 => x = std::array::from_fn(|k| rows[0][k]),
+                    _ => {}
+                }
+                let mut full: Vec<f64> = rows.iter().flatten().copied().collect();
+                full.extend_from_slice(&x);
+                full.push(1.0);
+                let exact = exact_sign(&full, D + 1);
+                assert_eq!(plane.side(&x), exact, "case {case}");
+                zeros += usize::from(exact == 0);
+            }
+            assert!(zeros > 500, "exactly coplanar cases exercised: {zeros}");
+        }
+        check::<3>(0x9e37_79b9_7f4a_7c15);
+        check::<4>(0xd1b5_4a32_d192_ed03);
+    }
+
+    /// Degenerate defining points (a repeated point) are recognised exactly.
+    #[test]
+    fn degenerate_hyperplane_is_recognised() {
+        let p = vec![0.1, 0.7, 0.3, 1.0];
+        let q = vec![0.9, 0.2, 0.4, 1.0];
+        assert!(Hyperplane::<3>::new(&[p.clone(), p.clone(), q.clone()]).is_degenerate());
+        // Three collinear points with exactly representable coordinates.
+        let a = vec![1.0, 2.0, 3.0, 1.0];
+        let b = vec![2.0, 4.0, 6.0, 1.0];
+        let c = vec![3.0, 6.0, 9.0, 1.0];
+        assert!(Hyperplane::<3>::new(&[a, b, c]).is_degenerate());
+        assert!(!Hyperplane::<3>::new(&[p, q, vec![0.0, 0.0, 1.0, 1.0]]).is_degenerate());
+    }
 }
