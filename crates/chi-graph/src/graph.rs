@@ -94,6 +94,60 @@ impl<const D: usize> CsrGraph<D> {
         g
     }
 
+    /// Like [`CsrGraph::from_successors`], with the successor function evaluated in parallel
+    /// (rayon) over blocks of vertices: for large lattices.
+    ///
+    /// # Panics
+    /// As [`CsrGraph::from_successors`].
+    pub fn from_successors_par(
+        positions: Vec<Point<D>>,
+        successors: impl Fn(usize, &mut Vec<(usize, f64)>) + Sync,
+    ) -> Self {
+        use rayon::prelude::*;
+        let n = positions.len();
+        const BLOCK: usize = 1024;
+        // Per block: the edges and each vertex's edge count.
+        let blocks: Vec<(Vec<(usize, f64)>, Vec<u32>)> = (0..n.div_ceil(BLOCK))
+            .into_par_iter()
+            .map(|b| {
+                let (mut edges, mut counts) = (Vec::new(), Vec::new());
+                for v in b * BLOCK..((b + 1) * BLOCK).min(n) {
+                    let before = edges.len();
+                    successors(v, &mut edges);
+                    counts.push(to_u32(edges.len() - before));
+                }
+                (edges, counts)
+            })
+            .collect();
+        let total: usize = blocks.iter().map(|b| b.0.len()).sum();
+        assert!(total < NONE as usize, "too many edges");
+        let mut starts = Vec::with_capacity(n + 1);
+        let mut at = 0u32;
+        for &c in blocks.iter().flat_map(|b| &b.1) {
+            starts.push(at);
+            at += c;
+        }
+        starts.push(at);
+        let mut targets = Vec::with_capacity(total);
+        let mut weights = Vec::with_capacity(total);
+        for &(w, c) in blocks.iter().flat_map(|b| &b.0) {
+            assert!(w < n, "successor {w} is out of range");
+            targets.push(to_u32(w));
+            weights.push(c);
+        }
+        let mut g = Self {
+            positions,
+            starts,
+            targets,
+            weights,
+            reverse: Vec::new(),
+            pred_starts: Vec::new(),
+            pred: Vec::new(),
+        };
+        g.index_reverse();
+        g
+    }
+
     fn index_reverse(&mut self) {
         let n = self.positions.len();
         let mut count = vec![0u32; n + 1];

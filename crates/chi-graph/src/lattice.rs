@@ -219,11 +219,10 @@ impl<const D: usize> Lattice<D> {
                     .collect()
             })
             .collect();
-        let graph = CsrGraph::from_successors(positions, |v| {
+        let graph = CsrGraph::from_successors_par(positions, |v, out| {
             let flat = cell_of[v] as usize;
             let base = unflatten(flat, &cells).map(|x| i64::try_from(x).unwrap_or(i64::MAX));
             let flat = i64::try_from(flat).unwrap_or(i64::MAX);
-            let mut out = Vec::with_capacity(offsets.len());
             for (oi, o) in offsets.iter().enumerate() {
                 let t: [i64; D] = std::array::from_fn(|k| base[k] + o[k]);
                 let Some(c) = lookup(&t) else { continue };
@@ -234,7 +233,6 @@ impl<const D: usize> Lattice<D> {
                     out.push((vertex_of[c] as usize, weights[oi]));
                 }
             }
-            out
         });
         Self {
             graph,
