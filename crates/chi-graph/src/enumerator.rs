@@ -240,7 +240,14 @@ pub struct ClassEnumerator<'a, const D: usize, G: BaseGraph<D>> {
     forbidden: HashSet<ClassKey>,
     allowed: Option<HashSet<ClassKey>>,
     pruned_by_cost: bool,
+    progress: Option<ProgressFn<'a>>,
 }
+
+/// A progress callback.
+type ProgressFn<'a> = Box<dyn FnMut(&SearchStats) + 'a>;
+
+/// Expansions between two progress reports.
+pub const PROGRESS_EVERY: usize = 1 << 16;
 
 impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
     /// Starts an enumeration from `start` to `goal`. `memo` holds edge deltas across queries
@@ -310,6 +317,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             forbidden: query.forbidden.iter().cloned().collect(),
             allowed: query.allowed.as_ref().map(|a| a.iter().cloned().collect()),
             pruned_by_cost: false,
+            progress: None,
         };
         let zero = e.intern(vec![0; m].into_boxed_slice());
         if e.h[start].is_finite() && e.h[start] <= e.query.max_cost {
@@ -328,6 +336,14 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
     pub fn same_class_as(mut self, path: &[Point<D>]) -> Result<Self, chi_core::prelude::ChiError> {
         self.target = Some(self.keys.path_key(path)?);
         Ok(self)
+    }
+
+    /// Calls `f` with the statistics every [`PROGRESS_EVERY`] expansions (for a progress
+    /// display on long searches).
+    #[must_use]
+    pub fn on_progress(mut self, f: impl FnMut(&SearchStats) + 'a) -> Self {
+        self.progress = Some(Box::new(f));
+        self
     }
 
     /// The statistics so far.
@@ -505,6 +521,12 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             }
             self.costs[key as usize * nv + v] = CLOSED;
             self.stats.expansions += 1;
+            if self.stats.expansions.is_multiple_of(PROGRESS_EVERY)
+                && let Some(mut f) = self.progress.take()
+            {
+                f(&self.stats());
+                self.progress = Some(f);
+            }
             if let Err(stop) = self.relax_all(s, v, key, g) {
                 self.stats.stop = stop;
                 return None;

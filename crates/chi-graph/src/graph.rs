@@ -104,10 +104,12 @@ impl<const D: usize> CsrGraph<D> {
         successors: impl Fn(usize, &mut Vec<(usize, f64)>) + Sync,
     ) -> Self {
         use rayon::prelude::*;
-        let n = positions.len();
+        /// Vertices per parallel block.
         const BLOCK: usize = 1024;
-        // Per block: the edges and each vertex's edge count.
-        let blocks: Vec<(Vec<(usize, f64)>, Vec<u32>)> = (0..n.div_ceil(BLOCK))
+        /// A block's edges and each of its vertices' edge count.
+        type Block = (Vec<(usize, f64)>, Vec<u32>);
+        let n = positions.len();
+        let blocks: Vec<Block> = (0..n.div_ceil(BLOCK))
             .into_par_iter()
             .map(|b| {
                 let (mut edges, mut counts) = (Vec::new(), Vec::new());

@@ -5,7 +5,11 @@
 //! and [`planner`] with [`scene`] (the k cheapest classes on a lattice, `chi-plan plan`).
 
 pub mod chi_command;
+pub mod cli;
+pub mod output;
 pub mod planner;
+pub mod progress;
+pub mod render;
 pub mod scene;
 
 use std::fmt;

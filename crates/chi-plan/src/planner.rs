@@ -28,7 +28,7 @@ pub struct Planner<const D: usize> {
 }
 
 /// One returned class, as written to the output.
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, serde::Deserialize, PartialEq)]
 pub struct ClassOut {
     /// Path cost.
     pub cost: f64,
@@ -303,6 +303,31 @@ fn time_span(spec: &SceneSpec) -> Result<Option<(TimeSpan, f64, usize)>, InputEr
     })
 }
 
+/// The scene's obstacles (shapes in their base pose and their motions), validated.
+///
+/// # Errors
+/// An [`InputError`] naming the offending field.
+pub fn obstacle_set(spec: &SceneSpec) -> Result<ObstacleSet, InputError> {
+    let sd = spec.workspace.min.len();
+    if !(2..=3).contains(&sd) {
+        return Err(InputError::new(
+            "workspace.min",
+            format!("has {sd} coordinates; scenes are 2-D or 3-D"),
+        ));
+    }
+    let shapes: Vec<Shape> = spec
+        .obstacles
+        .iter()
+        .enumerate()
+        .map(|(i, o)| shape(o, sd, &format!("obstacles[{i}]")))
+        .collect::<Result<_, _>>()?;
+    Ok(ObstacleSet::with_motions(
+        shapes,
+        motions(spec, sd)?,
+        spec.robot_radius,
+    ))
+}
+
 /// Each obstacle's motion (none without a time block, where a motion is an error).
 fn motions(spec: &SceneSpec, sd: usize) -> Result<Vec<Motion>, InputError> {
     spec.obstacles
@@ -357,6 +382,18 @@ impl<const D: usize> Planner<D> {
     /// # Errors
     /// An [`InputError`] naming the offending field.
     pub fn new(spec: &SceneSpec) -> Result<Self, InputError> {
+        Self::new_with_progress(spec, &mut |_| {})
+    }
+
+    /// Like [`Planner::new`], naming each phase to `progress` as it starts (for a progress
+    /// display: skeletons, class keys, lattice).
+    ///
+    /// # Errors
+    /// An [`InputError`] naming the offending field.
+    pub fn new_with_progress(
+        spec: &SceneSpec,
+        progress: &mut dyn FnMut(&str),
+    ) -> Result<Self, InputError> {
         let sd = spec.workspace.min.len();
         let with_time = usize::from(spec.time.is_some());
         if !(2..=3).contains(&sd) || sd + with_time != D {
@@ -401,14 +438,7 @@ impl<const D: usize> Planner<D> {
                 "must be a non-negative number",
             ));
         }
-        let shapes: Vec<Shape> = spec
-            .obstacles
-            .iter()
-            .enumerate()
-            .map(|(i, o)| shape(o, sd, &format!("obstacles[{i}]")))
-            .collect::<Result<_, _>>()?;
-        let motions = motions(spec, sd)?;
-        let set = ObstacleSet::with_motions(shapes, motions, spec.robot_radius);
+        let set = obstacle_set(spec)?;
         let h = (0..sd)
             .map(|k| (smax[k] - smin[k]) / spec.grid.cells[k] as f64)
             .fold(f64::INFINITY, f64::min);
@@ -417,6 +447,7 @@ impl<const D: usize> Planner<D> {
             max: smax,
         };
         let err = |e| InputError::new("obstacles", e);
+        progress("skeletons");
         let (owners, sings): (Vec<usize>, Vec<Singularity<D>>) = match (sd, &span) {
             (2, None) => reembed_all::<2, D>(set.skeletons_2d(&ws, h).map_err(err)?)?,
             (_, None) => reembed_all::<3, D>(set.skeletons_3d(&ws, h).map_err(err)?)?,
@@ -427,8 +458,10 @@ impl<const D: usize> Planner<D> {
                 reembed_all::<4, D>(set.skeletons_space_time_3d(&ws, h, ts).map_err(err)?)?
             }
         };
+        progress("class keys");
         let keys = ClassKeys::new(&sings, KeyOptions::default())
             .map_err(|e| InputError::new("obstacles", e))?;
+        progress("lattice");
         let lattice = build_lattice::<D>(spec, &set, span.as_ref(), (smin, smax));
         let memo = EdgeKeys::new(lattice.edge_count());
         Ok(Self {
@@ -470,6 +503,21 @@ impl<const D: usize> Planner<D> {
         start: &[f64],
         goal: &[f64],
         q: &QuerySpec,
+    ) -> Result<PlanOut, InputError> {
+        self.plan_with_progress(start, goal, q, &mut |_, _| {})
+    }
+
+    /// Like [`Planner::plan`], reporting (search statistics, classes found so far) to
+    /// `progress` every [`chi_graph::enumerator::PROGRESS_EVERY`] expansions.
+    ///
+    /// # Errors
+    /// As [`Planner::plan`].
+    pub fn plan_with_progress(
+        &mut self,
+        start: &[f64],
+        goal: &[f64],
+        q: &QuerySpec,
+        progress: &mut dyn FnMut(&SearchStats, usize),
     ) -> Result<PlanOut, InputError> {
         let locate = |p: &[f64], name: &str, t: Option<f64>| -> Result<usize, InputError> {
             let pt = match t {
@@ -534,6 +582,7 @@ impl<const D: usize> Planner<D> {
                 .same_class_as(&r)
                 .map_err(|e| InputError::new("query.same_class_as", e))?;
         }
+        let mut it = it.on_progress(|st| progress(st, st.returned));
         let found: Vec<PathClass> = it.by_ref().collect();
         let st = it.stats();
         let classes = found

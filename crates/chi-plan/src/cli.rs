@@ -1,0 +1,332 @@
+//! The `chi-plan` command line (the binary is the workspace root's `src/bin/chi-plan.rs`).
+//! See `chi-plan --help`.
+
+use std::io::Read;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use std::fmt::Write;
+
+use chi_core::prelude::*;
+
+use crate::planner::{ClassOut, PlanOut, Planner};
+use crate::{InputError, chi_command, output, progress, render, scene};
+use clap::{Parser, Subcommand, ValueEnum};
+
+/// Homotopy-aware path planning with the χ invariant: the k cheapest paths in distinct
+/// homotopy classes around obstacles. With no subcommand, plans the embedded default scene (the
+/// 16³ two-linked-tori scene, k = 10), prints a table and writes pictures to `out/`.
+#[derive(Parser)]
+#[command(name = "chi-plan", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+    /// No progress display on stderr (it is shown only on a terminal, and only for work that
+    /// takes more than half a second).
+    #[arg(long, global = true)]
+    quiet: bool,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// χ of chains against singularities: reads JSON (a file, or - for stdin), prints JSON
+    /// `{"chi": [[…]], "error": [[…]]}` with one row per chain and one column per component.
+    Chi {
+        /// The input file ({"singularities": [...], "chains": [...]}), or - for stdin.
+        input: PathBuf,
+        /// closed forms where they exist (D = 2, 3) or the general quadrature everywhere.
+        #[arg(long, value_enum, default_value_t = MethodArg::Auto)]
+        method: MethodArg,
+        /// Target for the summed quadrature error estimate of each χ value.
+        #[arg(long, default_value_t = 1e-8)]
+        tolerance: f64,
+        /// Pretty-print the JSON output.
+        #[arg(long)]
+        pretty: bool,
+    },
+    /// The k cheapest homotopy classes of paths from start to goal in a scene: reads a scene
+    /// file (or - for stdin), prints {"classes": [...], "stats": {...}} (or CSV, poses, a
+    /// table) and optionally draws the classes.
+    Plan {
+        /// The scene file (see README: workspace, grid, obstacles, start, goal, query, time).
+        scene: PathBuf,
+        /// Number of classes (overrides query.k).
+        #[arg(long)]
+        k: Option<usize>,
+        /// Weighted A* inflation ε ≥ 1 (overrides query.epsilon).
+        #[arg(long)]
+        epsilon: Option<f64>,
+        /// Output format on stdout.
+        #[arg(long, value_enum, default_value_t = Format::Json)]
+        format: Format,
+        /// Shorthand for --format csv.
+        #[arg(long)]
+        csv: bool,
+        /// Pretty-print JSON output.
+        #[arg(long)]
+        pretty: bool,
+        /// Also draw the classes to this SVG file.
+        #[arg(long)]
+        svg: Option<PathBuf>,
+        /// Also draw the classes to this PNG file.
+        #[arg(long)]
+        png: Option<PathBuf>,
+        /// Poses format: the frame id.
+        #[arg(long, default_value = "map")]
+        frame_id: String,
+        /// Poses format, static scenes: the speed (world units per second) that times a path.
+        #[arg(long, default_value_t = 1.0)]
+        speed: f64,
+    },
+    /// Draws a saved plan result (the JSON `plan` prints) on its scene.
+    Render {
+        /// The scene the result was planned on.
+        scene: PathBuf,
+        /// The result JSON, or - for stdin.
+        result: PathBuf,
+        /// Draw to this SVG file.
+        #[arg(long)]
+        svg: Option<PathBuf>,
+        /// Draw to this PNG file.
+        #[arg(long)]
+        png: Option<PathBuf>,
+    },
+}
+
+/// Output formats of `plan`.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Format {
+    /// {"classes": [...], "stats": {...}}.
+    Json,
+    /// One row per path point: rank,cost,class,step,coordinates.
+    Csv,
+    /// Stamped poses per class (the shape of nav_msgs/Path), JSON.
+    Poses,
+    /// A human-readable table.
+    Table,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum MethodArg {
+    Auto,
+    Quadrature,
+}
+
+fn read_input(path: &PathBuf) -> Result<String, InputError> {
+    if path.as_os_str() == "-" {
+        let mut s = String::new();
+        std::io::stdin()
+            .read_to_string(&mut s)
+            .map_err(|e| InputError::new("<stdin>", e))?;
+        return Ok(s);
+    }
+    std::fs::read_to_string(path).map_err(|e| InputError::new(path.display().to_string(), e))
+}
+
+fn run(cli: Cli) -> Result<String, InputError> {
+    let quiet = cli.quiet;
+    let Some(command) = cli.command else {
+        return default_job(quiet);
+    };
+    match command {
+        Command::Chi {
+            input,
+            method,
+            tolerance,
+            pretty,
+        } => {
+            if !(tolerance.is_finite() && tolerance > 0.0) {
+                return Err(InputError::new("--tolerance", "must be a positive number"));
+            }
+            let text = read_input(&input)?;
+            let parsed = chi_command::parse(&text)?;
+            let opts = ChiOptions {
+                method: match method {
+                    MethodArg::Auto => Method::Auto,
+                    MethodArg::Quadrature => Method::Quadrature,
+                },
+                abs_tol: tolerance,
+                ..ChiOptions::default()
+            };
+            let out = chi_command::run(&parsed, &opts)?;
+            let json = if pretty {
+                serde_json::to_string_pretty(&out)
+            } else {
+                serde_json::to_string(&out)
+            };
+            json.map_err(|e| InputError::new("output", e))
+        }
+        Command::Plan {
+            scene,
+            k,
+            epsilon,
+            format,
+            csv,
+            pretty,
+            svg,
+            png,
+            frame_id,
+            speed,
+        } => {
+            let text = read_input(&scene)?;
+            let mut spec = scene::parse(&text)?;
+            if k.is_some() {
+                spec.query.k = k;
+            }
+            if epsilon.is_some() {
+                spec.query.epsilon = epsilon;
+            }
+            if !(speed.is_finite() && speed > 0.0) {
+                return Err(InputError::new("--speed", "must be a positive number"));
+            }
+            let out = plan(&spec, quiet)?;
+            for file in svg.iter().chain(png.iter()) {
+                render::render(&spec, &out.classes, file)?;
+            }
+            let format = if csv { Format::Csv } else { format };
+            format_plan(&spec, &out, format, pretty, &frame_id, speed)
+        }
+        Command::Render {
+            scene,
+            result,
+            svg,
+            png,
+        } => {
+            let spec = scene::parse(&read_input(&scene)?)?;
+            let saved: SavedPlan = crate::parse_json(&read_input(&result)?)?;
+            if svg.is_none() && png.is_none() {
+                return Err(InputError::new(
+                    "render",
+                    "give --svg FILE and/or --png FILE",
+                ));
+            }
+            for file in svg.iter().chain(png.iter()) {
+                render::render(&spec, &saved.classes, file)?;
+            }
+            Ok(String::new())
+        }
+    }
+}
+
+/// The part of a saved plan result that `render` reads.
+#[derive(serde::Deserialize)]
+struct SavedPlan {
+    classes: Vec<ClassOut>,
+}
+
+/// The embedded default scene: two linked tori on a 16³ lattice, k = 10.
+const DEFAULT_SCENE: &str = include_str!("../../../examples/scenes/linked_tori.json");
+
+/// The main job: plan the default scene, print the table, draw `out/linked_tori.{svg,png}`.
+fn default_job(quiet: bool) -> Result<String, InputError> {
+    let spec = scene::parse(DEFAULT_SCENE)?;
+    let out = plan(&spec, quiet)?;
+    std::fs::create_dir_all("out").map_err(|e| InputError::new("out", e))?;
+    let mut table = output::table(&out, 3);
+    for file in ["out/linked_tori.svg", "out/linked_tori.png"] {
+        render::render(&spec, &out.classes, std::path::Path::new(file))?;
+        let _ = writeln!(table, "wrote {file}");
+    }
+    Ok(table.trim_end().to_string())
+}
+
+fn format_plan(
+    spec: &scene::SceneSpec,
+    out: &PlanOut,
+    format: Format,
+    pretty: bool,
+    frame_id: &str,
+    speed: f64,
+) -> Result<String, InputError> {
+    let sd = spec.workspace.min.len();
+    let json = |v: &dyn erased::Json| v.to_json(pretty);
+    match format {
+        Format::Json => json(out),
+        Format::Table => Ok(output::table(out, sd).trim_end().to_string()),
+        Format::Csv => {
+            let mut coords: Vec<&str> = ["x", "y", "z"][..sd].to_vec();
+            if spec.time.is_some() {
+                coords.push("t");
+            }
+            Ok(output::csv(out, &coords).trim_end().to_string())
+        }
+        Format::Poses => json(&output::poses(
+            out,
+            sd,
+            spec.time.is_some(),
+            speed,
+            frame_id,
+        )),
+    }
+}
+
+/// JSON output of either a plan or poses, through one function.
+mod erased {
+    use crate::InputError;
+
+    pub trait Json {
+        fn to_json(&self, pretty: bool) -> Result<String, InputError>;
+    }
+
+    impl<T: serde::Serialize> Json for T {
+        fn to_json(&self, pretty: bool) -> Result<String, InputError> {
+            let s = if pretty {
+                serde_json::to_string_pretty(self)
+            } else {
+                serde_json::to_string(self)
+            };
+            s.map_err(|e| InputError::new("output", e))
+        }
+    }
+}
+
+/// Builds the planner for the scene's dimension and plans, with a progress display.
+fn plan(spec: &scene::SceneSpec, quiet: bool) -> Result<PlanOut, InputError> {
+    let mut bar = progress::Progress::new(quiet);
+    let sd = spec.workspace.min.len();
+    let out = match sd + usize::from(spec.time.is_some()) {
+        2 => run_planner::<2>(spec, &mut bar),
+        3 => run_planner::<3>(spec, &mut bar),
+        4 if sd == 3 => run_planner::<4>(spec, &mut bar),
+        _ => Err(InputError::new(
+            "workspace.min",
+            format!("has {sd} coordinates; scenes are 2-D or 3-D"),
+        )),
+    };
+    bar.finish();
+    out
+}
+
+fn run_planner<const D: usize>(
+    spec: &scene::SceneSpec,
+    bar: &mut progress::Progress,
+) -> Result<PlanOut, InputError> {
+    let mut planner = Planner::<D>::new_with_progress(spec, &mut |phase| bar.phase(phase))?;
+    bar.phase("search");
+    planner.plan_with_progress(&spec.start, &spec.goal, &spec.query, &mut |st, found| {
+        bar.search(st.expansions, found);
+    })
+}
+
+/// Runs the command line on the process's arguments: the binary's whole `main`.
+#[must_use]
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    // Nothing user-facing may panic; should an internal bug do so, say it in one line.
+    std::panic::set_hook(Box::new(|info| {
+        eprintln!("chi-plan: internal error: {info}");
+    }));
+    match std::panic::catch_unwind(|| run(cli)) {
+        Ok(Ok(text)) => {
+            if !text.is_empty() {
+                println!("{text}");
+            }
+            ExitCode::SUCCESS
+        }
+        Ok(Err(e)) => {
+            eprintln!("chi-plan: {e}");
+            ExitCode::FAILURE
+        }
+        Err(_) => ExitCode::from(101),
+    }
+}

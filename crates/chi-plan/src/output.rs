@@ -1,0 +1,224 @@
+//! Output formats of a plan besides its JSON: a summary table, CSV of the paths, and poses
+//! with time stamps (the shape of a ROS `nav_msgs/Path`).
+
+use std::fmt::Write;
+
+use serde::Serialize;
+
+use crate::planner::{ClassOut, PlanOut};
+
+/// Spatial length of a path (time excluded when `time` is set).
+fn length(c: &ClassOut, sd: usize) -> f64 {
+    c.path
+        .windows(2)
+        .map(|w| {
+            (0..sd)
+                .map(|k| (w[1][k] - w[0][k]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        })
+        .sum()
+}
+
+fn key(c: &ClassOut, sep: &str) -> String {
+    let k: Vec<String> = c.class.iter().map(ToString::to_string).collect();
+    k.join(sep)
+}
+
+/// A short human-readable table: rank, cost, class key, χ, spatial length, steps, then the
+/// stop reason. `sd` is the number of spatial coordinates.
+#[must_use]
+pub fn table(out: &PlanOut, sd: usize) -> String {
+    let rows: Vec<[String; 6]> = out
+        .classes
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let chi: Vec<String> = c.chi.iter().map(|x| format!("{x:.3}")).collect();
+            [
+                (i + 1).to_string(),
+                format!("{:.4}", c.cost),
+                format!("[{}]", key(c, ", ")),
+                format!("[{}]", chi.join(", ")),
+                format!("{:.3}", length(c, sd)),
+                c.path.len().saturating_sub(1).to_string(),
+            ]
+        })
+        .collect();
+    let head = ["rank", "cost", "class", "chi", "length", "steps"];
+    let width: Vec<usize> = (0..6)
+        .map(|k| {
+            rows.iter()
+                .map(|r| r[k].chars().count())
+                .chain(std::iter::once(head[k].len()))
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    let mut s = String::new();
+    let line = |s: &mut String, cells: [&str; 6]| {
+        for (k, c) in cells.iter().enumerate() {
+            // Text columns (class, chi) align left, numbers right.
+            if k == 2 || k == 3 {
+                let _ = write!(s, "{c:<w$}  ", w = width[k]);
+            } else {
+                let _ = write!(s, "{c:>w$}  ", w = width[k]);
+            }
+        }
+        let trimmed = s.trim_end().len();
+        s.truncate(trimmed);
+        s.push('\n');
+    };
+    line(&mut s, head);
+    for r in &rows {
+        line(&mut s, [&r[0], &r[1], &r[2], &r[3], &r[4], &r[5]]);
+    }
+    let _ = writeln!(
+        s,
+        "{} classes; {} ({} expansions)",
+        out.classes.len(),
+        out.stats.reason,
+        out.stats.expansions
+    );
+    s
+}
+
+/// CSV of the paths: `rank,cost,class,step,x,y[,z][,t]`, one row per path point; the class
+/// key's entries are separated by `;`.
+#[must_use]
+pub fn csv(out: &PlanOut, coords: &[&str]) -> String {
+    let mut s = format!("rank,cost,class,step,{}\n", coords.join(","));
+    for (i, c) in out.classes.iter().enumerate() {
+        for (j, p) in c.path.iter().enumerate() {
+            let xs: Vec<String> = p.iter().map(ToString::to_string).collect();
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{}",
+                i + 1,
+                c.cost,
+                key(c, ";"),
+                j,
+                xs.join(",")
+            );
+        }
+    }
+    s
+}
+
+/// A position.
+#[derive(Debug, Serialize)]
+pub struct Position {
+    /// x.
+    pub x: f64,
+    /// y.
+    pub y: f64,
+    /// z (0 in 2-D).
+    pub z: f64,
+}
+
+/// A unit quaternion.
+#[derive(Debug, Serialize)]
+pub struct Orientation {
+    /// x.
+    pub x: f64,
+    /// y.
+    pub y: f64,
+    /// z.
+    pub z: f64,
+    /// w.
+    pub w: f64,
+}
+
+/// One stamped pose.
+#[derive(Debug, Serialize)]
+pub struct Pose {
+    /// Seconds from the start.
+    pub stamp: f64,
+    /// Where.
+    pub position: Position,
+    /// Heading: the yaw of the next move (of the last move at the end; identity if none).
+    pub orientation: Orientation,
+}
+
+/// One class as a path of stamped poses.
+#[derive(Debug, Serialize)]
+pub struct PosePath {
+    /// 1-based rank.
+    pub rank: usize,
+    /// Cost.
+    pub cost: f64,
+    /// Class key.
+    pub class: Vec<i64>,
+    /// The poses.
+    pub poses: Vec<Pose>,
+}
+
+/// All classes as stamped pose paths in one frame.
+#[derive(Debug, Serialize)]
+pub struct Poses {
+    /// The frame the positions are in.
+    pub frame_id: String,
+    /// The classes, cheapest first.
+    pub classes: Vec<PosePath>,
+}
+
+/// Poses with time stamps: in a space-time scene the stamp is each point's time; otherwise the
+/// path is timed at `speed` world units per second along its length. The heading is the yaw of
+/// the next move in the x–y plane.
+#[must_use]
+pub fn poses(out: &PlanOut, sd: usize, time: bool, speed: f64, frame_id: &str) -> Poses {
+    let classes = out
+        .classes
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let n = c.path.len();
+            let mut travelled = 0.0;
+            let poses = (0..n)
+                .map(|j| {
+                    let p = &c.path[j];
+                    if j > 0 {
+                        let q = &c.path[j - 1];
+                        travelled += (0..sd).map(|k| (p[k] - q[k]).powi(2)).sum::<f64>().sqrt();
+                    }
+                    let (a, b) = if j + 1 < n {
+                        (j, j + 1)
+                    } else {
+                        (j.saturating_sub(1), j)
+                    };
+                    let (dx, dy) = (c.path[b][0] - c.path[a][0], c.path[b][1] - c.path[a][1]);
+                    let yaw = if dx == 0.0 && dy == 0.0 {
+                        0.0
+                    } else {
+                        dy.atan2(dx)
+                    };
+                    let (s, co) = (yaw / 2.0).sin_cos();
+                    Pose {
+                        stamp: if time { p[sd] } else { travelled / speed },
+                        position: Position {
+                            x: p[0],
+                            y: p[1],
+                            z: if sd == 3 { p[2] } else { 0.0 },
+                        },
+                        orientation: Orientation {
+                            x: 0.0,
+                            y: 0.0,
+                            z: s,
+                            w: co,
+                        },
+                    }
+                })
+                .collect();
+            PosePath {
+                rank: i + 1,
+                cost: c.cost,
+                class: c.class.clone(),
+                poses,
+            }
+        })
+        .collect();
+    Poses {
+        frame_id: frame_id.into(),
+        classes,
+    }
+}
