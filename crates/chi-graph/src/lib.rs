@@ -7,6 +7,25 @@
 //! * [`heuristic`]: Euclidean and exact (backward Dijkstra) heuristics;
 //! * [`enumerator`]: weighted A* over (vertex, class key) states, yielding classes in cost
 //!   order with bounds on cost, expansions and memory.
+//!
+//! ```
+//! use chi_core::prelude::*;
+//! use chi_graph::prelude::*;
+//! // A 9 × 9 grid with a blocked centre cell holding a puncture (a point singularity).
+//! let hole = Point::<2>::new(4.5, 4.5);
+//! let lat = Lattice::<2>::new(Point::<2>::zeros(), Point::<2>::new(9.0, 9.0), [9, 9],
+//!     Connectivity::Full, |c| (c - hole).norm() > 0.6);
+//! let keys = ClassKeys::new(&[Singularity::point(hole, 1.0).unwrap()], KeyOptions::default()).unwrap();
+//! let (s, g) = (lat.locate(&Point::<2>::new(0.5, 4.5)).unwrap(), lat.locate(&Point::<2>::new(8.5, 4.5)).unwrap());
+//! let mut memo = EdgeKeys::new(lat.edge_count());
+//! let q = Query { k: 4, ..Query::default() };
+//! let classes: Vec<PathClass> = ClassEnumerator::new(&lat, &keys, &mut memo, s, g, &q).collect();
+//! // Above, below, and once around in each direction: winding numbers differ by integers.
+//! assert_eq!(classes.len(), 4);
+//! for c in &classes {
+//!     assert!(((c.chi[0] - classes[0].chi[0]) - (c.class[0] - classes[0].class[0]) as f64).abs() < 1e-12);
+//! }
+//! ```
 
 pub mod edge_keys;
 pub mod enumerator;

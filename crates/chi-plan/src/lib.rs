@@ -1,8 +1,22 @@
 //! # chi-plan — the facade of chi
 //!
-//! Reads the JSON inputs of the `chi-plan` command-line tool, runs chi-core on them and
-//! writes JSON results: [`chi_command`] (χ of chains against singularities, `chi-plan chi`)
-//! and [`planner`] with [`scene`] (the k cheapest classes on a lattice, `chi-plan plan`).
+//! Wires the crates together for a scene file: [`scene`] (the JSON format), [`planner`] (a
+//! scene → lattice, skeletons, class keys; repeated queries), [`render`] (pictures),
+//! [`output`] (table, CSV, stamped poses), [`chi_command`] (χ of given chains) and [`cli`]
+//! (the `chi-plan` command line, with [`progress`]).
+//!
+//! ```
+//! use chi_plan::{planner::Planner, scene};
+//! let spec = scene::parse(r#"{
+//!     "workspace": {"min": [0, 0], "max": [10, 10]}, "grid": {"cells": [20, 20]},
+//!     "obstacles": [{"type": "ball", "center": [5.25, 5.25], "radius": 1.5}],
+//!     "start": [1, 5], "goal": [9, 5], "query": {"k": 2} }"#).unwrap();
+//! let out = Planner::<2>::new(&spec).unwrap().plan(&spec.start, &spec.goal, &spec.query).unwrap();
+//! // Above or below the disc: two classes, equally expensive by symmetry, keys one apart.
+//! assert_eq!(out.classes.len(), 2);
+//! assert!((out.classes[0].cost - out.classes[1].cost).abs() < 1e-9);
+//! assert_eq!((out.classes[0].class[0] - out.classes[1].class[0]).abs(), 1);
+//! ```
 
 pub mod chi_command;
 pub mod cli;

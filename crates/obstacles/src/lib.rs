@@ -14,6 +14,21 @@
 //! its exact distance to the core circle. Two-dimensional scenes use the same shapes in the
 //! plane z = 0 (discs, rectangles, capsules).
 
+//!
+//! ```
+//! use obstacles::{ObstacleSet, Shape, Workspace};
+//! let set = ObstacleSet::new(vec![
+//!     Shape::Torus { center: [5.0, 5.0, 5.0], axis: [0.0, 0.0, 1.0], major: 3.0, minor: 0.8 },
+//!     Shape::Ball { center: [2.0, 2.0, 8.0], radius: 1.0 },
+//! ], 0.0);
+//! assert!(set.blocked([8.0, 5.0, 5.0]) && !set.blocked([5.0, 5.0, 5.0]));
+//! let ws = Workspace { min: [0.0; 3], max: [10.0; 3] };
+//! // One hole (the torus's core loop); the ball has none.
+//! let sk = set.skeletons_3d(&ws, 1.0).unwrap();
+//! assert_eq!(sk.len(), 1);
+//! assert_eq!(sk[0].0, 0);
+//! ```
+
 pub mod motion;
 pub mod shape;
 pub mod skeleton;
