@@ -17,7 +17,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 /// homotopy classes around obstacles. With no subcommand, plans the embedded default scene (the
 /// 16³ two-linked-tori scene, k = 10), prints a table and writes pictures to `out/`.
 #[derive(Parser)]
-#[command(name = "chi-plan", version, about, long_about = None)]
+#[command(name = "chi-plan", version)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
