@@ -46,7 +46,8 @@ pub struct CsrGraph<const D: usize> {
     weights: Vec<f64>,
     reverse: Vec<u32>,
     pred_starts: Vec<u32>,
-    pred: Vec<(u32, f64)>,
+    /// Incoming edges grouped by target: (source, edge id).
+    pred: Vec<(u32, u32)>,
 }
 
 const NONE: u32 = u32::MAX;
@@ -106,36 +107,41 @@ impl<const D: usize> CsrGraph<D> {
         use rayon::prelude::*;
         /// Vertices per parallel block.
         const BLOCK: usize = 1024;
-        /// A block's edges and each of its vertices' edge count.
-        type Block = (Vec<(usize, f64)>, Vec<u32>);
+        /// A block's targets, weights and each of its vertices' edge count.
+        type Block = (Vec<u32>, Vec<f64>, Vec<u32>);
         let n = positions.len();
         let blocks: Vec<Block> = (0..n.div_ceil(BLOCK))
             .into_par_iter()
             .map(|b| {
-                let (mut edges, mut counts) = (Vec::new(), Vec::new());
+                let mut scratch = Vec::new();
+                let (mut targets, mut weights, mut counts) = (Vec::new(), Vec::new(), Vec::new());
                 for v in b * BLOCK..((b + 1) * BLOCK).min(n) {
-                    let before = edges.len();
-                    successors(v, &mut edges);
-                    counts.push(to_u32(edges.len() - before));
+                    scratch.clear();
+                    successors(v, &mut scratch);
+                    for &(w, c) in &scratch {
+                        assert!(w < n, "successor {w} of {v} is out of range");
+                        targets.push(to_u32(w));
+                        weights.push(c);
+                    }
+                    counts.push(to_u32(scratch.len()));
                 }
-                (edges, counts)
+                (targets, weights, counts)
             })
             .collect();
         let total: usize = blocks.iter().map(|b| b.0.len()).sum();
         assert!(total < NONE as usize, "too many edges");
         let mut starts = Vec::with_capacity(n + 1);
         let mut at = 0u32;
-        for &c in blocks.iter().flat_map(|b| &b.1) {
+        for &c in blocks.iter().flat_map(|b| &b.2) {
             starts.push(at);
             at += c;
         }
         starts.push(at);
         let mut targets = Vec::with_capacity(total);
         let mut weights = Vec::with_capacity(total);
-        for &(w, c) in blocks.iter().flat_map(|b| &b.0) {
-            assert!(w < n, "successor {w} is out of range");
-            targets.push(to_u32(w));
-            weights.push(c);
+        for b in &blocks {
+            targets.extend_from_slice(&b.0);
+            weights.extend_from_slice(&b.1);
         }
         let mut g = Self {
             positions,
@@ -159,45 +165,33 @@ impl<const D: usize> CsrGraph<D> {
         for i in 0..n {
             count[i + 1] += count[i];
         }
+        // Incoming edges grouped by target: (source, edge id); the weight is read by edge.
         let mut fill = count.clone();
-        let mut pred = vec![(0u32, 0.0); self.targets.len()];
+        let mut pred = vec![(0u32, 0u32); self.targets.len()];
         for u in 0..n {
             for e in self.edges(u) {
                 let t = self.targets[e] as usize;
-                pred[fill[t] as usize] = (to_u32(u), self.weights[e]);
+                pred[fill[t] as usize] = (to_u32(u), to_u32(e));
                 fill[t] += 1;
             }
         }
-        self.pred_starts = count;
-        self.pred = pred;
         // Reverse edges in O(E): per vertex v, mark its out-edges by target in a scratch
         // array, then each edge u → v into v finds v → u with one lookup.
-        let mut source = vec![0u32; self.targets.len()];
-        for u in 0..n {
-            for e in self.edges(u) {
-                source[e] = to_u32(u);
-            }
-        }
-        let mut incoming = vec![0u32; self.targets.len()];
-        let mut fill = self.pred_starts.clone();
-        for (e, &t) in self.targets.iter().enumerate() {
-            incoming[fill[t as usize] as usize] = to_u32(e);
-            fill[t as usize] += 1;
-        }
         let mut scratch = vec![NONE; n];
         let mut reverse = vec![NONE; self.targets.len()];
         for v in 0..n {
             for r in self.edges(v) {
                 scratch[self.targets[r] as usize] = to_u32(r);
             }
-            let ins = self.pred_starts[v] as usize..self.pred_starts[v + 1] as usize;
-            for &e in &incoming[ins] {
-                reverse[e as usize] = scratch[source[e as usize] as usize];
+            for &(u, e) in &pred[count[v] as usize..count[v + 1] as usize] {
+                reverse[e as usize] = scratch[u as usize];
             }
             for r in self.edges(v) {
                 scratch[self.targets[r] as usize] = NONE;
             }
         }
+        self.pred_starts = count;
+        self.pred = pred;
         self.reverse = reverse;
     }
 }
@@ -226,8 +220,8 @@ impl<const D: usize> BaseGraph<D> for CsrGraph<D> {
         (r != NONE).then_some(r as usize)
     }
     fn for_each_predecessor(&self, v: usize, f: &mut dyn FnMut(usize, f64)) {
-        for &(u, w) in &self.pred[self.pred_starts[v] as usize..self.pred_starts[v + 1] as usize] {
-            f(u as usize, w);
+        for &(u, e) in &self.pred[self.pred_starts[v] as usize..self.pred_starts[v + 1] as usize] {
+            f(u as usize, self.weights[e as usize]);
         }
     }
 }

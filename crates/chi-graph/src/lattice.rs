@@ -177,8 +177,6 @@ impl<const D: usize> Lattice<D> {
                 cell_of.push(u32::try_from(c).unwrap_or(NONE));
             }
         }
-        // For each offset, the cells of its box other than the origin (no corner cutting).
-        let boxes: Vec<Vec<[i64; D]>> = offsets.iter().map(box_cells).collect();
         let weights: Vec<f64> = offsets
             .iter()
             .map(|o| {
@@ -195,42 +193,52 @@ impl<const D: usize> Lattice<D> {
                 Point::<D>::from_fn(|k, _| min[k] + (idx[k] as f64 + 0.5) * h[k])
             })
             .collect();
-        let lookup = |idx: &[i64; D]| -> Option<usize> {
-            let mut flat = 0usize;
-            for k in (0..D).rev() {
-                let i = usize::try_from(idx[k]).ok().filter(|&i| i < cells[k])?;
-                flat = flat * cells[k] + i;
-            }
-            Some(flat)
-        };
-        // Flat index offsets of each box's cells: once the far corner is in bounds, the whole
-        // box is, so the inner loop is one mask read per cell.
-        let stride: [i64; D] = std::array::from_fn(|k| {
-            cells[..k]
-                .iter()
-                .map(|&c| i64::try_from(c).unwrap_or(i64::MAX))
-                .product()
-        });
-        let flat_boxes: Vec<Vec<i64>> = boxes
+        let stride: [usize; D] = std::array::from_fn(|k| cells[..k].iter().product());
+        let blocks = block_masks(mask, &cells, &stride);
+        // Per offset: which block pattern its box is (bit k: it moves along axis k), and the
+        // flat shift from the cell to the box's lowest corner.
+        let shapes: Vec<(usize, i64)> = offsets
             .iter()
-            .map(|b| {
-                b.iter()
-                    .map(|c| (0..D).map(|k| c[k] * stride[k]).sum())
-                    .collect()
+            .map(|o| {
+                let pattern = (0..D).filter(|&k| o[k] != 0).map(|k| 1 << k).sum();
+                let low = (0..D)
+                    .filter(|&k| o[k] < 0)
+                    .map(|k| o[k] * i64::try_from(stride[k]).unwrap_or(i64::MAX))
+                    .sum();
+                (pattern, low)
+            })
+            .collect();
+        // Per offset: the flat shift to the target.
+        let shift: Vec<i64> = offsets
+            .iter()
+            .map(|o| {
+                (0..D)
+                    .map(|k| o[k] * i64::try_from(stride[k]).unwrap_or(i64::MAX))
+                    .sum()
             })
             .collect();
         let graph = CsrGraph::from_successors_par(positions, |v, out| {
             let flat = cell_of[v] as usize;
-            let base = unflatten(flat, &cells).map(|x| i64::try_from(x).unwrap_or(i64::MAX));
+            let base = unflatten(flat, &cells);
             let flat = i64::try_from(flat).unwrap_or(i64::MAX);
             for (oi, o) in offsets.iter().enumerate() {
-                let t: [i64; D] = std::array::from_fn(|k| base[k] + o[k]);
-                let Some(c) = lookup(&t) else { continue };
-                let free = flat_boxes[oi]
-                    .iter()
-                    .all(|&d| usize::try_from(flat + d).is_ok_and(|i| mask[i]));
-                if free {
-                    out.push((vertex_of[c] as usize, weights[oi]));
+                let inside = (0..D).all(|k| match o[k] {
+                    -1 => base[k] > 0,
+                    1 => base[k] + 1 < cells[k],
+                    _ => true,
+                });
+                if !inside {
+                    continue;
+                }
+                // The target is in range, so the whole box is: one read decides it.
+                let (pattern, low) = shapes[oi];
+                let (corner, target) = (flat + low, flat + shift[oi]);
+                let (Ok(corner), Ok(target)) = (usize::try_from(corner), usize::try_from(target))
+                else {
+                    continue;
+                };
+                if blocks[pattern][corner] {
+                    out.push((vertex_of[target] as usize, weights[oi]));
                 }
             }
         });
@@ -335,16 +343,29 @@ fn neighbour_offsets<const D: usize>(c: Connectivity) -> Vec<[i64; D]> {
     out
 }
 
-/// The cells of the box spanned by the origin and `o`, except the origin.
-fn box_cells<const D: usize>(o: &[i64; D]) -> Vec<[i64; D]> {
-    let mut out = Vec::new();
-    for mask in 1usize..(1 << D) {
-        let c: [i64; D] = std::array::from_fn(|k| if mask & (1 << k) != 0 { o[k] } else { 0 });
-        if (0..D).all(|k| mask & (1 << k) == 0 || o[k] != 0) {
-            out.push(c);
-        }
+/// Block masks for the no-corner-cutting rule: `blocks[p][c]` is true iff every cell of the
+/// box with lowest corner c and extent 2 along the axes in bit set p (1 along the others) is
+/// free. Each is one AND of a smaller block with its shift, so an edge test is one read.
+fn block_masks<const D: usize>(
+    mask: &[bool],
+    cells: &[usize; D],
+    stride: &[usize; D],
+) -> Vec<Vec<bool>> {
+    let total = mask.len();
+    let mut blocks: Vec<Vec<bool>> = vec![mask.to_vec()];
+    for p in 1usize..(1 << D) {
+        let k = p.trailing_zeros() as usize;
+        let prev = &blocks[p & !(1 << k)];
+        let next: Vec<bool> = (0..total)
+            .map(|c| {
+                // The neighbour along axis k must exist (not past the last cell).
+                let i = (c / stride[k]) % cells[k];
+                prev[c] && i + 1 < cells[k] && prev[c + stride[k]]
+            })
+            .collect();
+        blocks.push(next);
     }
-    out
+    blocks
 }
 
 impl<const D: usize> BaseGraph<D> for Lattice<D> {
@@ -371,5 +392,84 @@ impl<const D: usize> BaseGraph<D> for Lattice<D> {
     }
     fn for_each_predecessor(&self, v: usize, f: &mut dyn FnMut(usize, f64)) {
         self.graph.for_each_predecessor(v, f);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Edges against the definition, by brute force: u → v exists iff every cell of the box
+    /// they span is free — on random masks, for full, axis and space-time connectivity.
+    #[test]
+    #[expect(
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss,
+        clippy::cast_possible_wrap,
+        reason = "small non-negative cell indices"
+    )]
+    fn edges_follow_the_no_corner_cutting_rule() {
+        let mut x = 0x2545_f491_4f6c_dd1d_u64;
+        let mut coin = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x % 10 < 7
+        };
+        let cells = [5, 4, 6];
+        let total: usize = cells.iter().product();
+        for round in 0..6 {
+            let mask: Vec<bool> = (0..total).map(|_| coin()).collect();
+            let (min, max) = (Point::<3>::zeros(), Point::<3>::new(5.0, 4.0, 6.0));
+            let lat = match round % 3 {
+                0 => Lattice::from_mask(min, max, cells, Connectivity::Full, &mask),
+                1 => Lattice::from_mask(min, max, cells, Connectivity::Axis, &mask),
+                _ => Lattice::space_time(min, max, cells, Connectivity::Full, 1.0, |c| {
+                    let i: [usize; 3] = std::array::from_fn(|k| c[k].floor() as usize);
+                    mask[(i[2] * cells[1] + i[1]) * cells[0] + i[0]]
+                }),
+            };
+            let idx = |c: usize| unflatten(c, &cells).map(|v| v as i64);
+            let flat = |i: [i64; 3]| -> Option<usize> {
+                (0..3)
+                    .all(|k| (0..cells[k] as i64).contains(&i[k]))
+                    .then(|| {
+                        ((i[2] as usize * cells[1]) + i[1] as usize) * cells[0] + i[0] as usize
+                    })
+            };
+            for u in 0..lat.vertex_count() {
+                let a = idx(lat.cell(u));
+                let mut expect = Vec::new();
+                for o in neighbour_offsets::<3>(Connectivity::Full) {
+                    let moves = o.iter().filter(|&&d| d != 0).count();
+                    let allowed = match round % 3 {
+                        0 => true,
+                        1 => moves == 1,
+                        // Space-time: one step forward in time, waiting (0, 0, 1) included.
+                        _ => o[2] == 1,
+                    };
+                    if !allowed {
+                        continue;
+                    }
+                    let b: [i64; 3] = std::array::from_fn(|k| a[k] + o[k]);
+                    if flat(b).is_none() {
+                        continue;
+                    }
+                    // Every corner of the box spanned by a and b.
+                    let free = (0..8).all(|m: usize| {
+                        let c: [i64; 3] =
+                            std::array::from_fn(|k| if m & (1 << k) != 0 { b[k] } else { a[k] });
+                        flat(c).is_some_and(|f| mask[f])
+                    });
+                    if free {
+                        expect.push(flat(b).unwrap());
+                    }
+                }
+                let mut got: Vec<usize> = lat.edges(u).map(|e| lat.cell(lat.target(e))).collect();
+                expect.sort_unstable();
+                got.sort_unstable();
+                assert_eq!(got, expect, "round {round}, cell {a:?}");
+            }
+        }
     }
 }
