@@ -3,7 +3,8 @@
 //! Wires the crates together for a scene file: [`scene`] (the JSON format), [`planner`] (a
 //! scene → lattice, skeletons, class keys; repeated queries), [`render`] (pictures),
 //! [`output`] (table, CSV, stamped poses), [`chi_command`] (χ of given chains) and [`cli`]
-//! (the `chi-plan` command line, with [`progress`]).
+//! (the `chi-plan` command line, with [`progress`]). The last three need the default `cli`
+//! feature (plotters, indicatif, clap).
 //!
 //! ```
 //! use chi_plan::{planner::Planner, scene};
@@ -19,10 +20,13 @@
 //! ```
 
 pub mod chi_command;
+#[cfg(feature = "cli")]
 pub mod cli;
 pub mod output;
 pub mod planner;
+#[cfg(feature = "cli")]
 pub mod progress;
+#[cfg(feature = "cli")]
 pub mod render;
 pub mod scene;
 

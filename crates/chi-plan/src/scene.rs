@@ -236,3 +236,110 @@ impl ObstacleSpec {
 pub fn parse(text: &str) -> Result<SceneSpec, InputError> {
     crate::parse_json(text)
 }
+
+impl SceneSpec {
+    /// The scene with obstacle `index` moved rigidly: rotated by the axis-angle vector
+    /// `rotation` (radians; in 2-D only its z entry counts) about its reference point (its
+    /// centre; a capsule's midpoint; a tube's vertex centroid), then translated by
+    /// `translation` (one entry per spatial axis). For replanning after an obstacle moved.
+    ///
+    /// # Errors
+    /// An [`InputError`] for an index out of range or vectors of the wrong length.
+    pub fn with_obstacle_pose(
+        &self,
+        index: usize,
+        translation: &[f64],
+        rotation: [f64; 3],
+    ) -> Result<SceneSpec, InputError> {
+        let sd = self.workspace.min.len();
+        let path = format!("obstacles[{index}]");
+        if translation.len() != sd || translation.iter().any(|x| !x.is_finite()) {
+            return Err(InputError::new(
+                "translation",
+                format!("give {sd} finite numbers"),
+            ));
+        }
+        if rotation.iter().any(|x| !x.is_finite()) {
+            return Err(InputError::new("rotation", "give finite numbers"));
+        }
+        let rotation = if sd == 2 {
+            [0.0, 0.0, rotation[2]]
+        } else {
+            rotation
+        };
+        let mut out = self.clone();
+        let o = out
+            .obstacles
+            .get_mut(index)
+            .ok_or_else(|| InputError::new(path, "no such obstacle"))?;
+        let q = nalgebra::UnitQuaternion::from_scaled_axis(nalgebra::Vector3::from(rotation));
+        let three =
+            |v: &[f64]| nalgebra::Vector3::new(v[0], v[1], v.get(2).copied().unwrap_or(0.0));
+        let reference: nalgebra::Vector3<f64> = match o {
+            ObstacleSpec::Ball { center, .. }
+            | ObstacleSpec::Box { center, .. }
+            | ObstacleSpec::Torus { center, .. } => three(center),
+            ObstacleSpec::Capsule { a, b, .. } => (three(a) + three(b)) / 2.0,
+            ObstacleSpec::Tube { points, .. } => {
+                points
+                    .iter()
+                    .map(|p| three(p))
+                    .sum::<nalgebra::Vector3<f64>>()
+                    / points.len().max(1) as f64
+            }
+        };
+        let t = three(translation);
+        let moved = |p: &mut Vec<f64>| {
+            let r = q * (three(p) - reference) + reference + t;
+            for (k, x) in p.iter_mut().enumerate() {
+                *x = r[k];
+            }
+        };
+        match o {
+            ObstacleSpec::Ball { center, .. } => moved(center),
+            ObstacleSpec::Box {
+                center,
+                rotation: r,
+                ..
+            } => {
+                moved(center);
+                let own = match r.as_ref() {
+                    None => nalgebra::Vector3::zeros(),
+                    Some(v) if sd == 2 => {
+                        nalgebra::Vector3::new(0.0, 0.0, v.as_f64().unwrap_or(0.0))
+                    }
+                    Some(v) => {
+                        let a: Vec<f64> = v
+                            .as_array()
+                            .map(|a| a.iter().filter_map(serde_json::Value::as_f64).collect())
+                            .unwrap_or_default();
+                        if a.len() == 3 {
+                            nalgebra::Vector3::new(a[0], a[1], a[2])
+                        } else {
+                            nalgebra::Vector3::zeros()
+                        }
+                    }
+                };
+                let composed = (q * nalgebra::UnitQuaternion::from_scaled_axis(own)).scaled_axis();
+                *r = Some(if sd == 2 {
+                    serde_json::json!(composed.z)
+                } else {
+                    serde_json::json!([composed.x, composed.y, composed.z])
+                });
+            }
+            ObstacleSpec::Capsule { a, b, .. } => {
+                moved(a);
+                moved(b);
+            }
+            ObstacleSpec::Torus { center, axis, .. } => {
+                moved(center);
+                let turned = q * three(axis);
+                for (k, x) in axis.iter_mut().enumerate() {
+                    *x = turned[k];
+                }
+            }
+            ObstacleSpec::Tube { points, .. } => points.iter_mut().for_each(moved),
+        }
+        Ok(out)
+    }
+}

@@ -1,0 +1,309 @@
+//! The C ABI called directly: bad input through every entry point is a status and a message,
+//! never a crash; results match the Rust API; χ of given polylines is the linking number.
+#![expect(
+    clippy::undocumented_unsafe_blocks,
+    reason = "every call here passes live handles and arrays as long as their counts say"
+)]
+
+use std::ffi::{CStr, CString};
+use std::ptr;
+
+use chi_ffi::*;
+
+fn message(e: *mut ChiError) -> String {
+    // SAFETY: e is from the library (or NULL).
+    let m = unsafe { CStr::from_ptr(chi_error_message(e)) }
+        .to_string_lossy()
+        .into_owned();
+    // SAFETY: freed once.
+    unsafe { chi_error_free(e) };
+    m
+}
+
+const SCENE: &str = r#"{ "workspace": {"min": [0, 0], "max": [10, 10]}, "grid": {"cells": [20, 20]},
+    "obstacles": [{"type": "ball", "center": [5.25, 5.25], "radius": 1.5}],
+    "start": [1, 5], "goal": [9, 5] }"#;
+
+fn planner() -> *mut ChiPlanner {
+    let text = CString::new(SCENE).unwrap();
+    let mut err = ptr::null_mut();
+    // SAFETY: valid string and out-pointer.
+    let p = unsafe { chi_planner_new_from_json(text.as_ptr(), &raw mut err) };
+    assert!(!p.is_null() && err.is_null());
+    p
+}
+
+#[test]
+#[expect(clippy::too_many_lines, reason = "one case per entry point, in sequence")]
+fn bad_input_is_an_error_code_with_a_message() {
+    let mut err = ptr::null_mut();
+    // Malformed JSON, NULL JSON.
+    let bad = CString::new("{\"workspace\": ").unwrap();
+    // SAFETY: valid arguments.
+    let p = unsafe { chi_planner_new_from_json(bad.as_ptr(), &raw mut err) };
+    assert!(p.is_null());
+    // SAFETY: err is live.
+    assert_eq!(unsafe { chi_error_status(err) }, ChiStatus::InvalidInput);
+    assert!(message(err).contains("EOF"));
+    // SAFETY: NULL is allowed and reported.
+    let p = unsafe { chi_planner_new_from_json(ptr::null(), &raw mut err) };
+    assert!(p.is_null());
+    assert_eq!(message(err), "scene_json is NULL");
+
+    let p = planner();
+    let (start, goal) = ([1.0, 5.0], [9.0, 5.0]);
+    let mut out = ptr::null_mut();
+    // NaN start.
+    let nan = [f64::NAN, 5.0];
+    // SAFETY: valid pointers (q NULL means the default query).
+    let s = unsafe {
+        chi_plan(
+            p,
+            nan.as_ptr(),
+            goal.as_ptr(),
+            ptr::null(),
+            &raw mut out,
+            &raw mut err,
+        )
+    };
+    assert_eq!(s, ChiStatus::InvalidInput);
+    assert!(out.is_null());
+    assert!(message(err).starts_with("start"));
+    // Null handle, null goal, null out.
+    // SAFETY: NULLs are reported, not dereferenced.
+    let s = unsafe {
+        chi_plan(
+            ptr::null_mut(),
+            start.as_ptr(),
+            goal.as_ptr(),
+            ptr::null(),
+            &raw mut out,
+            &raw mut err,
+        )
+    };
+    assert_eq!(s, ChiStatus::NullPointer);
+    assert_eq!(message(err), "planner is NULL");
+    // SAFETY: as above.
+    let s = unsafe {
+        chi_plan(
+            p,
+            start.as_ptr(),
+            ptr::null(),
+            ptr::null(),
+            &raw mut out,
+            &raw mut err,
+        )
+    };
+    assert_eq!(s, ChiStatus::NullPointer);
+    assert_eq!(message(err), "goal is NULL");
+    // SAFETY: as above; err NULL is allowed too.
+    let s = unsafe {
+        chi_plan(
+            p,
+            start.as_ptr(),
+            goal.as_ptr(),
+            ptr::null(),
+            ptr::null_mut(),
+            ptr::null_mut(),
+        )
+    };
+    assert_eq!(s, ChiStatus::NullPointer);
+    // k = 0.
+    let mut q = chi_query_default();
+    q.k = 0;
+    // SAFETY: valid pointers.
+    let s = unsafe {
+        chi_plan(
+            p,
+            start.as_ptr(),
+            goal.as_ptr(),
+            &raw const q,
+            &raw mut out,
+            &raw mut err,
+        )
+    };
+    assert_eq!(s, ChiStatus::InvalidInput);
+    assert_eq!(message(err), "query.k: must be at least 1");
+    // Accessors on NULL and out of range; a too-small buffer.
+    // SAFETY: NULL handles are allowed.
+    assert_eq!(unsafe { chi_result_count(ptr::null()) }, 0);
+    let mut cost = 0.0;
+    // SAFETY: NULL result is reported.
+    assert_eq!(
+        unsafe { chi_result_cost(ptr::null(), 0, &raw mut cost) },
+        ChiStatus::NullPointer
+    );
+    q.k = 2;
+    // SAFETY: valid pointers.
+    let s = unsafe {
+        chi_plan(
+            p,
+            start.as_ptr(),
+            goal.as_ptr(),
+            &raw const q,
+            &raw mut out,
+            &raw mut err,
+        )
+    };
+    assert_eq!(s, ChiStatus::Ok);
+    // SAFETY: out is live.
+    assert_eq!(
+        unsafe { chi_result_cost(out, 2, &raw mut cost) },
+        ChiStatus::OutOfRange
+    );
+    let mut tiny = [0.0; 3];
+    // SAFETY: the capacity says 3.
+    assert_eq!(
+        unsafe { chi_result_path_points(out, 0, tiny.as_mut_ptr(), 3) },
+        ChiStatus::OutOfRange
+    );
+    // Moving an obstacle that does not exist; a translation of the wrong length.
+    // SAFETY: valid pointers.
+    let s = unsafe {
+        chi_planner_set_obstacle_pose(p, 7, [1.0, 0.0].as_ptr(), 2, ptr::null(), &raw mut err)
+    };
+    assert_eq!(s, ChiStatus::OutOfRange);
+    assert!(message(err).contains("obstacle 7 of 1"));
+    // SAFETY: valid pointers.
+    let s = unsafe {
+        chi_planner_set_obstacle_pose(p, 0, [1.0].as_ptr(), 1, ptr::null(), &raw mut err)
+    };
+    assert_eq!(s, ChiStatus::InvalidInput);
+    assert!(message(err).starts_with("translation"));
+    // SAFETY: freed once; NULL frees are no-ops.
+    unsafe {
+        chi_result_free(out);
+        chi_result_free(ptr::null_mut());
+        chi_planner_free(p);
+        chi_planner_free(ptr::null_mut());
+        chi_error_free(ptr::null_mut());
+    }
+}
+
+/// Two classes around the disc, symmetric; after moving the disc up, the classes still differ
+/// by one winding and the costs change.
+#[test]
+fn plan_and_move_an_obstacle() {
+    let p = planner();
+    let (start, goal) = ([1.0, 5.0], [9.0, 5.0]);
+    let mut q = chi_query_default();
+    q.k = 2;
+    let (mut out, mut err) = (ptr::null_mut(), ptr::null_mut());
+    // SAFETY: valid pointers throughout; each result freed once.
+    unsafe {
+        assert_eq!(
+            chi_plan(
+                p,
+                start.as_ptr(),
+                goal.as_ptr(),
+                &raw const q,
+                &raw mut out,
+                &raw mut err
+            ),
+            ChiStatus::Ok
+        );
+        assert_eq!(chi_result_count(out), 2);
+        assert_eq!((chi_result_components(out), chi_result_dim(out)), (1, 2));
+        let (mut a, mut b) = (0.0, 0.0);
+        chi_result_cost(out, 0, &raw mut a);
+        chi_result_cost(out, 1, &raw mut b);
+        assert!((a - b).abs() < 1e-9, "symmetric: {a} vs {b}");
+        let (mut ka, mut kb) = ([0i64], [0i64]);
+        chi_result_class_key(out, 0, ka.as_mut_ptr(), 1);
+        chi_result_class_key(out, 1, kb.as_mut_ptr(), 1);
+        assert_eq!((ka[0] - kb[0]).abs(), 1);
+        chi_result_free(out);
+        // Move the disc up by 1.5: passing below is now cheaper than above.
+        assert_eq!(
+            chi_planner_set_obstacle_pose(p, 0, [0.0, 1.5].as_ptr(), 2, ptr::null(), &raw mut err),
+            ChiStatus::Ok
+        );
+        assert_eq!(
+            chi_plan(
+                p,
+                start.as_ptr(),
+                goal.as_ptr(),
+                &raw const q,
+                &raw mut out,
+                &raw mut err
+            ),
+            ChiStatus::Ok
+        );
+        chi_result_cost(out, 0, &raw mut a);
+        chi_result_cost(out, 1, &raw mut b);
+        assert!(b > a + 0.5, "asymmetric now: {a} vs {b}");
+        chi_result_free(out);
+        chi_planner_free(p);
+    }
+}
+
+/// χ of a loop through a ring, by chi_chi: ±1 (a linking number), in the loop's direction.
+#[test]
+fn chi_of_given_polylines() {
+    let ring: Vec<f64> = (0..64)
+        .flat_map(|i| {
+            let a = f64::from(i) / 64.0 * std::f64::consts::TAU;
+            [a.cos(), a.sin(), 0.0]
+        })
+        .collect();
+    let through: Vec<f64> = (0..=64)
+        .flat_map(|i| {
+            let a = f64::from(i) / 64.0 * std::f64::consts::TAU;
+            [1.0 + a.cos(), 0.0, a.sin()]
+        })
+        .collect();
+    let far: Vec<f64> = vec![5.0, 5.0, 0.0, 6.0, 5.0, 0.0, 6.0, 6.0, 0.0, 5.0, 5.0, 0.0];
+    let chains: Vec<f64> = through.iter().chain(&far).copied().collect();
+    let mut out = [0.0; 2];
+    let mut err = ptr::null_mut();
+    // SAFETY: the counts match the arrays.
+    let s = unsafe {
+        chi_chi(
+            3,
+            ring.as_ptr(),
+            [64usize].as_ptr(),
+            1,
+            chains.as_ptr(),
+            [65usize, 4].as_ptr(),
+            2,
+            out.as_mut_ptr(),
+            &raw mut err,
+        )
+    };
+    assert_eq!(s, ChiStatus::Ok);
+    assert!((out[0].abs() - 1.0).abs() < 1e-9, "{out:?}");
+    assert!(out[1].abs() < 1e-9);
+    // Dimension 7 is refused; a singularity of 2 points is degenerate.
+    // SAFETY: as above.
+    let s = unsafe {
+        chi_chi(
+            7,
+            ring.as_ptr(),
+            [1usize].as_ptr(),
+            1,
+            chains.as_ptr(),
+            [1usize].as_ptr(),
+            1,
+            out.as_mut_ptr(),
+            &raw mut err,
+        )
+    };
+    assert_eq!(s, ChiStatus::InvalidInput);
+    assert!(message(err).starts_with("dim"));
+    // SAFETY: as above.
+    let s = unsafe {
+        chi_chi(
+            3,
+            ring.as_ptr(),
+            [2usize].as_ptr(),
+            1,
+            chains.as_ptr(),
+            [65usize].as_ptr(),
+            1,
+            out.as_mut_ptr(),
+            &raw mut err,
+        )
+    };
+    assert_eq!(s, ChiStatus::InvalidInput);
+    assert!(message(err).starts_with("singularity 0"));
+}
