@@ -24,7 +24,7 @@ use std::ptr;
 
 use chi_core::prelude::*;
 use chi_plan::InputError;
-use chi_plan::planner::{PlanOut, Planner};
+use chi_plan::planner::{AnyPlanner, PlanOut};
 use chi_plan::scene::{QuerySpec, SceneSpec};
 
 /// Outcome of a call.
@@ -52,13 +52,7 @@ pub struct ChiError {
 /// A planner for one scene: lattice, skeletons and class keys built once, reused by queries.
 pub struct ChiPlanner {
     spec: SceneSpec,
-    inner: Inner,
-}
-
-enum Inner {
-    D2(Planner<2>),
-    D3(Planner<3>),
-    D4(Planner<4>),
+    inner: AnyPlanner,
 }
 
 /// The classes one query returned.
@@ -167,37 +161,8 @@ unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], Chi
 }
 
 fn build(spec: SceneSpec) -> Result<ChiPlanner, ChiError> {
-    let sd = spec.workspace.min.len();
-    let inner = match sd + usize::from(spec.time.is_some()) {
-        2 => Inner::D2(Planner::new(&spec).map_err(|e| input(&e))?),
-        3 => Inner::D3(Planner::new(&spec).map_err(|e| input(&e))?),
-        4 if sd == 3 => Inner::D4(Planner::new(&spec).map_err(|e| input(&e))?),
-        _ => {
-            return Err(error(
-                ChiStatus::InvalidInput,
-                &format!("workspace.min: has {sd} coordinates; scenes are 2-D or 3-D"),
-            ));
-        }
-    };
+    let inner = AnyPlanner::new(&spec).map_err(|e| input(&e))?;
     Ok(ChiPlanner { spec, inner })
-}
-
-impl ChiPlanner {
-    fn dim(&self) -> usize {
-        match self.inner {
-            Inner::D2(_) => 2,
-            Inner::D3(_) => 3,
-            Inner::D4(_) => 4,
-        }
-    }
-
-    fn components(&self) -> usize {
-        match &self.inner {
-            Inner::D2(p) => p.keys().len(),
-            Inner::D3(p) => p.keys().len(),
-            Inner::D4(p) => p.keys().len(),
-        }
-    }
 }
 
 /// A planner from a scene in the JSON format of `chi-plan plan` (see README.md). Returns NULL
@@ -376,7 +341,7 @@ pub unsafe extern "C" fn chi_plan(
         if !forbidden.is_empty() {
             spec.forbidden = Some(forbidden.chunks(q.key_len).map(<[i64]>::to_vec).collect());
         }
-        let dim = p.dim();
+        let dim = p.inner.dim();
         // SAFETY: same_class_as_points × dim doubles by contract.
         let reference = unsafe {
             slice(
@@ -388,15 +353,10 @@ pub unsafe extern "C" fn chi_plan(
         if !reference.is_empty() {
             spec.same_class_as = Some(reference.chunks(dim).map(<[f64]>::to_vec).collect());
         }
-        let result = match &mut p.inner {
-            Inner::D2(pl) => pl.plan(s, g, &spec),
-            Inner::D3(pl) => pl.plan(s, g, &spec),
-            Inner::D4(pl) => pl.plan(s, g, &spec),
-        }
-        .map_err(|e| input(&e))?;
+        let result = p.inner.plan(s, g, &spec).map_err(|e| input(&e))?;
         let r = ChiResult {
             out: result,
-            components: p.components(),
+            components: p.inner.components(),
             dim,
         };
         // SAFETY: valid by contract.

@@ -34,7 +34,10 @@ fn planner() -> *mut ChiPlanner {
 }
 
 #[test]
-#[expect(clippy::too_many_lines, reason = "one case per entry point, in sequence")]
+#[expect(
+    clippy::too_many_lines,
+    reason = "one case per entry point, in sequence"
+)]
 fn bad_input_is_an_error_code_with_a_message() {
     let mut err = ptr::null_mut();
     // Malformed JSON, NULL JSON.

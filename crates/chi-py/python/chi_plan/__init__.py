@@ -1,0 +1,186 @@
+"""chi_plan — homotopy-aware path planning from Python.
+
+The k cheapest paths in distinct homotopy classes around obstacles (the χ invariant of
+Bhattacharya, Likhachev and Kumar), computed by the chi Rust library.
+
+    >>> import chi_plan
+    >>> classes = chi_plan.plan("examples/scenes/linked_tori.json", k=3)   # doctest: +SKIP
+    >>> classes[0].cost, classes[0].class_key, classes[0].path.shape       # doctest: +SKIP
+    (23.295..., array([1, 1]), (15, 3))
+
+Scenes are the JSON format of `chi-plan plan` (README.md of the repository): a dict, a JSON
+string, or a path to a file. Errors raise :class:`ChiError` with the command line's message.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _native
+from ._native import ChiError
+
+__all__ = ["ChiError", "PathClass", "Plan", "Planner", "plan", "chi"]
+
+Scene = Union[Dict[str, Any], str, "os.PathLike[str]"]
+
+
+def _scene_json(scene: Scene) -> str:
+    """A scene as JSON text: a dict, JSON text, or a path to a file."""
+    if isinstance(scene, dict):
+        return json.dumps(scene)
+    if isinstance(scene, os.PathLike):
+        with open(scene, encoding="utf-8") as f:
+            return f.read()
+    if isinstance(scene, str):
+        if scene.lstrip().startswith("{"):
+            return scene
+        with open(scene, encoding="utf-8") as f:
+            return f.read()
+    raise TypeError(f"a scene is a dict, a JSON string or a path, not {type(scene).__name__}")
+
+
+@dataclass(frozen=True)
+class PathClass:
+    """One homotopy class: its cheapest path found."""
+
+    cost: float
+    """Path cost (sum of edge weights)."""
+    chi: np.ndarray
+    """χ of the path, one float per singularity component."""
+    class_key: np.ndarray
+    """The integer class key (int64), one entry per component."""
+    path: np.ndarray
+    """The path's points, an (n, D) float array (space-time scenes: the last column is t)."""
+
+
+@dataclass(frozen=True)
+class Plan:
+    """The classes of one query, cheapest first, and the search statistics."""
+
+    classes: List[PathClass]
+    stats: Dict[str, Any] = field(default_factory=dict)
+
+    def __len__(self) -> int:
+        return len(self.classes)
+
+    def __getitem__(self, i: int) -> PathClass:
+        return self.classes[i]
+
+    def __iter__(self):
+        return iter(self.classes)
+
+
+def _query(**options: Any) -> Optional[str]:
+    q: Dict[str, Any] = {}
+    for name, value in options.items():
+        if value is None:
+            continue
+        if name == "same_class_as":
+            value = np.asarray(value, dtype=float).tolist()
+        elif name in ("target",):
+            value = [int(x) for x in value]
+        elif name in ("forbidden", "allowed"):
+            value = [[int(x) for x in key] for key in value]
+        q[name] = value
+    return json.dumps(q) if q else None
+
+
+def _plan_from_json(text: str) -> Plan:
+    out = json.loads(text)
+    classes = [
+        PathClass(
+            cost=float(c["cost"]),
+            chi=np.asarray(c["chi"], dtype=float),
+            class_key=np.asarray(c["class"], dtype=np.int64),
+            path=np.asarray(c["path"], dtype=float),
+        )
+        for c in out["classes"]
+    ]
+    return Plan(classes=classes, stats=out["stats"])
+
+
+class Planner:
+    """A planner for one scene: lattice, skeletons and class keys built once, then reused by
+    every query (edge keys and the heuristic are cached between queries). Use one planner
+    from one thread at a time; distinct planners may run in parallel."""
+
+    def __init__(self, scene: Scene) -> None:
+        self._p = _native._Planner(_scene_json(scene))
+
+    @property
+    def dim(self) -> int:
+        """Coordinates of a path point (space, plus t in space-time scenes)."""
+        return self._p.dim
+
+    def plan(
+        self,
+        start: Optional[Sequence[float]] = None,
+        goal: Optional[Sequence[float]] = None,
+        *,
+        k: Optional[int] = None,
+        epsilon: Optional[float] = None,
+        max_cost: Optional[float] = None,
+        max_expansions: Optional[int] = None,
+        target: Optional[Sequence[int]] = None,
+        forbidden: Optional[Sequence[Sequence[int]]] = None,
+        allowed: Optional[Sequence[Sequence[int]]] = None,
+        same_class_as: Optional[Any] = None,
+    ) -> Plan:
+        """The k cheapest classes from `start` to `goal` (default: the scene's). Options
+        override the scene's query; `same_class_as` (an (n, D) array, e.g. the rest of the
+        path being followed) keeps the class of that path."""
+        q = _query(
+            k=k,
+            epsilon=epsilon,
+            max_cost=max_cost,
+            max_expansions=max_expansions,
+            target=target,
+            forbidden=forbidden,
+            allowed=allowed,
+            same_class_as=same_class_as,
+        )
+        s = None if start is None else [float(x) for x in start]
+        g = None if goal is None else [float(x) for x in goal]
+        return _plan_from_json(self._p.plan(s, g, q))
+
+    def set_obstacle_pose(
+        self,
+        index: int,
+        translation: Sequence[float],
+        rotation: Optional[Sequence[float]] = None,
+    ) -> None:
+        """Moves obstacle `index` relative to its pose in the scene: rotated by the
+        axis-angle vector `rotation` (radians; 2-D: its z entry) about its centre, then
+        translated. The next query plans around the moved obstacle."""
+        r = [0.0, 0.0, 0.0] if rotation is None else [float(x) for x in rotation]
+        if len(r) != 3:
+            raise ChiError("rotation: give an axis-angle vector of 3 numbers")
+        self._p.set_obstacle_pose(int(index), [float(x) for x in translation], r)
+
+
+def plan(scene: Scene, k: Optional[int] = None, **options: Any) -> Plan:
+    """The k cheapest homotopy classes of a scene (a dict, JSON text or a path). Options as
+    :meth:`Planner.plan` (start, goal, epsilon, max_cost, …)."""
+    return Planner(scene).plan(k=k, **options)
+
+
+def chi(singularities: Sequence[Any], chains: Sequence[Any]) -> np.ndarray:
+    """χ of polylines: an array of shape (len(chains), len(singularities)).
+
+    Each singularity is a closed polyline (an (n, D) array; the last point joins the first)
+    or, in D = 2, a single point (shape (D,)); each chain is an open polyline (an (n, D)
+    array). D is 2 … 6. A closed chain's χ is an integer (a winding or linking number)."""
+    sings = []
+    for s in singularities:
+        a = np.asarray(s, dtype=float)
+        sings.append(
+            {"points": [a.tolist()]} if a.ndim == 1 else {"polyline": a.tolist(), "closed": True}
+        )
+    chs = [{"polyline": np.asarray(c, dtype=float).tolist()} for c in chains]
+    out = json.loads(_native.chi_json(json.dumps({"singularities": sings, "chains": chs})))
+    return np.asarray(out["chi"], dtype=float).reshape(len(chs), len(sings))

@@ -1,0 +1,52 @@
+"""Type stubs for chi_plan."""
+
+import os
+from typing import Any, Dict, Iterator, List, Optional, Sequence, Union
+
+import numpy as np
+
+Scene = Union[Dict[str, Any], str, os.PathLike[str]]
+
+class ChiError(ValueError):
+    """Bad input: the message is the chi-plan command line's (`path: what is wrong`)."""
+
+class PathClass:
+    cost: float
+    chi: np.ndarray
+    class_key: np.ndarray
+    path: np.ndarray
+
+class Plan:
+    classes: List[PathClass]
+    stats: Dict[str, Any]
+    def __len__(self) -> int: ...
+    def __getitem__(self, i: int) -> PathClass: ...
+    def __iter__(self) -> Iterator[PathClass]: ...
+
+class Planner:
+    def __init__(self, scene: Scene) -> None: ...
+    @property
+    def dim(self) -> int: ...
+    def plan(
+        self,
+        start: Optional[Sequence[float]] = ...,
+        goal: Optional[Sequence[float]] = ...,
+        *,
+        k: Optional[int] = ...,
+        epsilon: Optional[float] = ...,
+        max_cost: Optional[float] = ...,
+        max_expansions: Optional[int] = ...,
+        target: Optional[Sequence[int]] = ...,
+        forbidden: Optional[Sequence[Sequence[int]]] = ...,
+        allowed: Optional[Sequence[Sequence[int]]] = ...,
+        same_class_as: Optional[Any] = ...,
+    ) -> Plan: ...
+    def set_obstacle_pose(
+        self,
+        index: int,
+        translation: Sequence[float],
+        rotation: Optional[Sequence[float]] = ...,
+    ) -> None: ...
+
+def plan(scene: Scene, k: Optional[int] = ..., **options: Any) -> Plan: ...
+def chi(singularities: Sequence[Any], chains: Sequence[Any]) -> np.ndarray: ...

@@ -1,0 +1,133 @@
+//! The native half of the `chi_plan` Python package (`chi_plan._native`): a thin layer over
+//! chi-plan that speaks JSON strings, so the Python half (`python/chi_plan/__init__.py`) can
+//! build numpy arrays and keep this crate free of numpy bindings.
+
+use chi_plan::InputError;
+use chi_plan::planner::AnyPlanner;
+use chi_plan::scene::{QuerySpec, SceneSpec};
+use pyo3::create_exception;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+create_exception!(
+    _native,
+    ChiError,
+    PyValueError,
+    "Bad input to chi: the message is the chi-plan command line's (`path: what is wrong`)."
+);
+
+fn err(e: &InputError) -> PyErr {
+    ChiError::new_err(e.to_string())
+}
+
+/// A planner for one scene (JSON text), reused across queries.
+#[pyclass(name = "_Planner", module = "chi_plan._native")]
+struct Planner {
+    spec: SceneSpec,
+    inner: AnyPlanner,
+}
+
+#[pymethods]
+impl Planner {
+    #[new]
+    fn new(scene_json: &str) -> PyResult<Self> {
+        let spec = chi_plan::scene::parse(scene_json).map_err(|e| err(&e))?;
+        let inner = AnyPlanner::new(&spec).map_err(|e| err(&e))?;
+        Ok(Self { spec, inner })
+    }
+
+    /// Plans; `start`/`goal` default to the scene's; `query_json` overrides the scene's query
+    /// fields it names. Returns the plan as JSON.
+    #[pyo3(signature = (start=None, goal=None, query_json=None))]
+    fn plan(
+        &mut self,
+        start: Option<Vec<f64>>,
+        goal: Option<Vec<f64>>,
+        query_json: Option<&str>,
+    ) -> PyResult<String> {
+        let mut q: QuerySpec = self.spec.query.clone();
+        if let Some(text) = query_json {
+            let over: QuerySpec = chi_plan::parse_json(text).map_err(|e| {
+                err(&InputError::new(
+                    format!("query.{}", e.path).trim_end_matches('.'),
+                    e.message,
+                ))
+            })?;
+            macro_rules! take {
+                ($($f:ident),*) => { $( if over.$f.is_some() { q.$f = over.$f; } )* };
+            }
+            take!(
+                k,
+                epsilon,
+                max_cost,
+                max_expansions,
+                max_states,
+                heuristic,
+                target,
+                forbidden,
+                allowed,
+                max_abs_chi,
+                same_class_as
+            );
+        }
+        let start = start.unwrap_or_else(|| self.spec.start.clone());
+        let goal = goal.unwrap_or_else(|| self.spec.goal.clone());
+        let out = self.inner.plan(&start, &goal, &q).map_err(|e| err(&e))?;
+        serde_json::to_string(&out).map_err(|e| err(&InputError::new("output", e)))
+    }
+
+    /// Moves obstacle `index` (see `chi_plan.Planner.set_obstacle_pose`) and rebuilds.
+    #[expect(
+        clippy::needless_pass_by_value,
+        reason = "PyO3 extracts Python sequences into owned vectors"
+    )]
+    fn set_obstacle_pose(
+        &mut self,
+        index: usize,
+        translation: Vec<f64>,
+        rotation: [f64; 3],
+    ) -> PyResult<()> {
+        if index >= self.spec.obstacles.len() {
+            return Err(err(&InputError::new(
+                "index",
+                format!("obstacle {index} of {}", self.spec.obstacles.len()),
+            )));
+        }
+        let moved = self
+            .spec
+            .with_obstacle_pose(index, &translation, rotation)
+            .map_err(|e| err(&e))?;
+        self.inner = AnyPlanner::new(&moved).map_err(|e| err(&e))?;
+        self.spec = moved;
+        Ok(())
+    }
+
+    /// Coordinates of a path point (space, plus time in space-time scenes).
+    #[getter]
+    fn dim(&self) -> usize {
+        self.inner.dim()
+    }
+
+    /// Coordinates of a start or goal point (space only).
+    #[getter]
+    fn point_dim(&self) -> usize {
+        self.spec.workspace.min.len()
+    }
+}
+
+/// χ of chains against singularities: the `chi-plan chi` input as JSON in, its output out.
+#[pyfunction]
+fn chi_json(input_json: &str) -> PyResult<String> {
+    let input = chi_plan::chi_command::parse(input_json).map_err(|e| err(&e))?;
+    let out = chi_plan::chi_command::run(&input, &chi_core::prelude::ChiOptions::default())
+        .map_err(|e| err(&e))?;
+    serde_json::to_string(&out).map_err(|e| err(&InputError::new("output", e)))
+}
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Planner>()?;
+    m.add_function(wrap_pyfunction!(chi_json, m)?)?;
+    m.add("ChiError", m.py().get_type::<ChiError>())?;
+    Ok(())
+}
