@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import json
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Dict, List, Optional, Sequence, Union
 
 import numpy as np
@@ -58,21 +58,18 @@ class PathClass:
     """The path's points, an (n, D) float array (space-time scenes: the last column is t)."""
 
 
-@dataclass(frozen=True)
-class Plan:
-    """The classes of one query, cheapest first, and the search statistics."""
+class Plan(list):
+    """The classes of one query, cheapest first (a list of :class:`PathClass`), with the
+    search statistics in :attr:`stats` (``stop``, ``reason``, ``expansions``, …)."""
 
-    classes: List[PathClass]
-    stats: Dict[str, Any] = field(default_factory=dict)
+    def __init__(self, classes: List[PathClass], stats: Dict[str, Any]) -> None:
+        super().__init__(classes)
+        self.stats = stats
 
-    def __len__(self) -> int:
-        return len(self.classes)
-
-    def __getitem__(self, i: int) -> PathClass:
-        return self.classes[i]
-
-    def __iter__(self):
-        return iter(self.classes)
+    @property
+    def classes(self) -> List[PathClass]:
+        """The classes as a plain list."""
+        return list(self)
 
 
 def _query(**options: Any) -> Optional[str]:

@@ -1,7 +1,7 @@
 """Type stubs for chi_plan."""
 
 import os
-from typing import Any, Dict, Iterator, List, Optional, Sequence, Union
+from typing import Any, Dict, List, Optional, Sequence, Union
 
 import numpy as np
 
@@ -16,12 +16,10 @@ class PathClass:
     class_key: np.ndarray
     path: np.ndarray
 
-class Plan:
-    classes: List[PathClass]
+class Plan(List[PathClass]):
     stats: Dict[str, Any]
-    def __len__(self) -> int: ...
-    def __getitem__(self, i: int) -> PathClass: ...
-    def __iter__(self) -> Iterator[PathClass]: ...
+    @property
+    def classes(self) -> List[PathClass]: ...
 
 class Planner:
     def __init__(self, scene: Scene) -> None: ...
