@@ -11,16 +11,20 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// The directory holding libchi_ffi.so (the test binary lives in its deps/).
+/// The directory holding libchi_ffi.so: `cargo test` leaves it in deps/ (beside this test
+/// binary); `cargo build` also copies it one level up.
 fn lib_dir() -> PathBuf {
     let exe = std::env::current_exe().unwrap();
-    let dir = exe.parent().unwrap().parent().unwrap().to_path_buf();
-    assert!(
-        dir.join("libchi_ffi.so").exists(),
-        "libchi_ffi.so not built in {}",
-        dir.display()
-    );
-    dir
+    let deps = exe.parent().unwrap().to_path_buf();
+    [deps.clone(), deps.parent().unwrap().to_path_buf()]
+        .into_iter()
+        .find(|d| d.join("libchi_ffi.so").exists())
+        .unwrap_or_else(|| {
+            panic!(
+                "libchi_ffi.so not built in {} or its parent",
+                deps.display()
+            )
+        })
 }
 
 fn compile(compiler: &str, source: &str, extra: &[&str]) -> PathBuf {
