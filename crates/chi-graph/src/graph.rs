@@ -82,17 +82,7 @@ impl<const D: usize> CsrGraph<D> {
         }
         starts.push(to_u32(targets.len()));
         assert!(targets.len() < NONE as usize, "too many edges");
-        let mut g = Self {
-            positions,
-            starts,
-            targets,
-            weights,
-            reverse: Vec::new(),
-            pred_starts: Vec::new(),
-            pred: Vec::new(),
-        };
-        g.index_reverse();
-        g
+        Self::assemble(positions, starts, targets, weights)
     }
 
     /// Like [`CsrGraph::from_successors`], with the successor function evaluated in parallel
@@ -143,6 +133,16 @@ impl<const D: usize> CsrGraph<D> {
             targets.extend_from_slice(&b.0);
             weights.extend_from_slice(&b.1);
         }
+        Self::assemble(positions, starts, targets, weights)
+    }
+
+    /// The graph from its CSR arrays, with the predecessor and reverse-edge indices built.
+    fn assemble(
+        positions: Vec<Point<D>>,
+        starts: Vec<u32>,
+        targets: Vec<u32>,
+        weights: Vec<f64>,
+    ) -> Self {
         let mut g = Self {
             positions,
             starts,

@@ -66,20 +66,7 @@ impl<const D: usize> Lattice<D> {
         connectivity: Connectivity,
         free: impl Fn(&Point<D>) -> bool + Sync,
     ) -> Self {
-        let total: usize = cells.iter().product();
-        assert!(
-            total > 0 && total < NONE as usize,
-            "lattice size {total} out of range"
-        );
-        let h = Point::<D>::from_fn(|k, _| (max[k] - min[k]) / cells[k] as f64);
-        let centre = |flat: usize| {
-            let idx = unflatten(flat, &cells);
-            Point::<D>::from_fn(|k, _| min[k] + (idx[k] as f64 + 0.5) * h[k])
-        };
-        let mask: Vec<bool> = (0..total)
-            .into_par_iter()
-            .map(|c| free(&centre(c)))
-            .collect();
+        let mask = free_mask(&min, &max, &cells, free);
         Self::from_mask(min, max, cells, connectivity, &mask)
     }
 
@@ -130,21 +117,7 @@ impl<const D: usize> Lattice<D> {
         time_weight: f64,
         free: impl Fn(&Point<D>) -> bool + Sync,
     ) -> Self {
-        let total: usize = cells.iter().product();
-        assert!(
-            total > 0 && total < NONE as usize,
-            "lattice size {total} out of range"
-        );
-        let h = Point::<D>::from_fn(|k, _| (max[k] - min[k]) / cells[k] as f64);
-        let mask: Vec<bool> = (0..total)
-            .into_par_iter()
-            .map(|c| {
-                let idx = unflatten(c, &cells);
-                free(&Point::<D>::from_fn(|k, _| {
-                    min[k] + (idx[k] as f64 + 0.5) * h[k]
-                }))
-            })
-            .collect();
+        let mask = free_mask(&min, &max, &cells, free);
         let mut offsets: Vec<[i64; D]> = neighbour_offsets::<D>(spatial)
             .into_iter()
             .filter(|o| o[D - 1] == 0)
@@ -302,6 +275,33 @@ impl<const D: usize> Lattice<D> {
     pub fn graph(&self) -> &CsrGraph<D> {
         &self.graph
     }
+}
+
+/// `free(centre)` of every cell, in flat order, evaluated in parallel.
+///
+/// # Panics
+/// If a cell count is zero or there are 2³² cells or more.
+fn free_mask<const D: usize>(
+    min: &Point<D>,
+    max: &Point<D>,
+    cells: &[usize; D],
+    free: impl Fn(&Point<D>) -> bool + Sync,
+) -> Vec<bool> {
+    let total: usize = cells.iter().product();
+    assert!(
+        total > 0 && total < NONE as usize,
+        "lattice size {total} out of range"
+    );
+    let h = Point::<D>::from_fn(|k, _| (max[k] - min[k]) / cells[k] as f64);
+    (0..total)
+        .into_par_iter()
+        .map(|c| {
+            let idx = unflatten(c, cells);
+            free(&Point::<D>::from_fn(|k, _| {
+                min[k] + (idx[k] as f64 + 0.5) * h[k]
+            }))
+        })
+        .collect()
 }
 
 fn unflatten<const D: usize>(mut flat: usize, cells: &[usize; D]) -> [usize; D] {
