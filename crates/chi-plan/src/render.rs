@@ -192,16 +192,9 @@ fn wireframe(shape: &Shape, sd: usize) -> Vec<Vec<[f64; 3]>> {
             }
             out
         }
-        Shape::Tube {
-            points,
-            radius,
-            closed,
-        } => {
-            let n = points.len();
-            let segs = if *closed { n } else { n.saturating_sub(1) };
+        Shape::Tube { radius, .. } => {
             let mut out = Vec::new();
-            for i in 0..segs {
-                let (a, b) = (points[i], points[(i + 1) % n]);
+            for (a, b) in shape.tube_segments() {
                 let d: [f64; 3] = std::array::from_fn(|k| b[k] - a[k]);
                 let (u, v) = frame(d);
                 out.push(circle(a, u, v, *radius, 16));

@@ -57,6 +57,18 @@ pub enum Shape {
 }
 
 impl Shape {
+    /// A tube's axis segments (the last joins the first when it is closed); none for other
+    /// shapes.
+    pub fn tube_segments(&self) -> impl Iterator<Item = ([f64; 3], [f64; 3])> + '_ {
+        let (points, closed): (&[[f64; 3]], bool) = match self {
+            Shape::Tube { points, closed, .. } => (points, *closed),
+            _ => (&[], false),
+        };
+        let n = points.len();
+        let segs = if closed { n } else { n.saturating_sub(1) };
+        (0..segs).map(move |i| (points[i], points[(i + 1) % n]))
+    }
+
     /// The shape in its pose at time t under `motion`.
     #[must_use]
     pub fn moved(&self, motion: &Motion, t: f64) -> Shape {
@@ -167,19 +179,10 @@ impl Obstacle {
                 vec![Part::Capsule(Capsule::new(v(*a), v(*b), *radius))]
             }
             Shape::Torus { .. } => Vec::new(),
-            Shape::Tube {
-                points,
-                radius,
-                closed,
-            } => {
-                let n = points.len();
-                let segs = if *closed { n } else { n.saturating_sub(1) };
-                (0..segs)
-                    .map(|i| {
-                        Part::Capsule(Capsule::new(v(points[i]), v(points[(i + 1) % n]), *radius))
-                    })
-                    .collect()
-            }
+            Shape::Tube { radius, .. } => shape
+                .tube_segments()
+                .map(|(a, b)| Part::Capsule(Capsule::new(v(a), v(b), *radius)))
+                .collect(),
         };
         Self { shape, parts }
     }
