@@ -59,6 +59,16 @@ class Client:
         return json.loads(self.summary[-1])
 
 
+def stop(node):
+    """Ends the node: SIGTERM, then SIGKILL if rclpy does not exit within 10 s."""
+    node.terminate()
+    try:
+        node.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        node.kill()
+        node.wait(timeout=10)
+
+
 def launch(*params):
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     args = [sys.executable, "-m", "chi_plan.ros", "--ros-args"]
@@ -86,8 +96,7 @@ def test_node_publishes_the_k_cheapest_classes():
     finally:
         client.node.destroy_node()
         rclpy.shutdown()
-        node.terminate()
-        node.wait(timeout=10)
+        stop(node)
 
 
 def test_keep_class_replans_in_the_followed_class():
@@ -119,5 +128,4 @@ def test_keep_class_replans_in_the_followed_class():
     finally:
         client.node.destroy_node()
         rclpy.shutdown()
-        node.terminate()
-        node.wait(timeout=10)
+        stop(node)
