@@ -66,6 +66,13 @@ impl EdgeKeys {
         self.slot.iter().filter(|&&s| s != UNKNOWN).count()
     }
 
+    /// Whether edge `e` is known to cross nothing (most edges): the search's fast path.
+    #[inline]
+    #[must_use]
+    pub fn is_zero(&self, e: usize) -> bool {
+        self.slot[e] == ZERO
+    }
+
     /// The delta of edge `e` (leaving vertex `u`), computing and memoising it (and its
     /// reverse) on first use.
     #[inline]

@@ -20,14 +20,14 @@
 //! neighbours' entries. An edge that crosses a spanning chain (rare) maps (key, delta) to the
 //! next key through a small transition table.
 
-use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashMap, HashSet};
+use std::collections::{HashMap, HashSet};
 
 use chi_core::prelude::{ClassKeys, Point};
 
 use crate::edge_keys::{Delta, EdgeKeys};
 use crate::graph::BaseGraph;
 use crate::heuristic::{Heuristic, heuristic_table};
+use crate::open_list::OpenList;
 
 /// A class key: signed crossing counts, one per singularity component.
 pub type ClassKey = Vec<i64>;
@@ -77,9 +77,10 @@ impl Default for Query {
     }
 }
 
-/// Bytes one stored state takes (parent, vertex, key). Each class key seen also holds a cost
-/// and a state slot per base vertex (12 bytes × vertices), counted in [`SearchStats::bytes`].
-pub const BYTES_PER_STATE: usize = std::mem::size_of::<State>();
+/// Bytes one stored state takes (parent, vertex, key, and its position in the open list).
+/// Each class key seen also holds a cost and a state slot per base vertex (12 bytes ×
+/// vertices), counted in [`SearchStats::bytes`].
+pub const BYTES_PER_STATE: usize = std::mem::size_of::<State>() + std::mem::size_of::<u32>();
 
 /// One returned class.
 #[derive(Debug, Clone, PartialEq)]
@@ -147,7 +148,9 @@ struct State {
 struct KeySpace {
     table: Vec<Box<[i32]>>,
     ids: HashMap<Box<[i32]>, u32>,
-    transitions: HashMap<(u32, u32), u32>,
+    /// Per key id, per delta slot of the edge memo: the key reached (or `NONE`). Dense, since
+    /// both are small: distinct deltas number a handful per component.
+    transitions: Vec<Vec<u32>>,
 }
 
 impl KeySpace {
@@ -162,17 +165,40 @@ impl KeySpace {
     }
 
     /// The key reached from `key` over an edge whose delta is pool entry `slot`.
-    #[cold]
+    #[inline]
     fn next(&mut self, key: u32, slot: u32, crossings: &[chi_core::prelude::Crossing]) -> u32 {
-        if let Some(&k) = self.transitions.get(&(key, slot)) {
-            return k;
+        match self
+            .transitions
+            .get(key as usize)
+            .and_then(|row| row.get(slot as usize))
+        {
+            Some(&k) if k != NONE => k,
+            _ => self.add_transition(key, slot, crossings),
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn add_transition(
+        &mut self,
+        key: u32,
+        slot: u32,
+        crossings: &[chi_core::prelude::Crossing],
+    ) -> u32 {
         let mut k = self.table[key as usize].clone();
         for c in crossings {
             k[c.component] += c.delta;
         }
         let id = self.intern(k);
-        self.transitions.insert((key, slot), id);
+        let (key, slot) = (key as usize, slot as usize);
+        if self.transitions.len() <= key {
+            self.transitions.resize_with(key + 1, Vec::new);
+        }
+        let row = &mut self.transitions[key];
+        if row.len() <= slot {
+            row.resize(slot + 1, NONE);
+        }
+        row[slot] = id;
         id
     }
 }
@@ -189,11 +215,11 @@ fn grow(slots: &mut Vec<u32>, costs: &mut Vec<f64>, space: &KeySpace, nv: usize)
 /// The g value of a closed state in the per-key cost arrays: no relaxation can beat it.
 const CLOSED: f64 = f64::NEG_INFINITY;
 
-/// The heap entry for a state: see [`ClassEnumerator`]'s `heap` field.
-fn pack(f: f64, g: f64, s: u32) -> u128 {
-    (u128::from(f.to_bits()) << 64)
-        | (u128::from(!(g.to_bits() >> 32) & 0xffff_ffff) << 32)
-        | u128::from(s)
+/// A state's priority in the open list: f's IEEE bits, which order like the values for
+/// f ≥ 0 (g ≥ 0, h ≥ 0, ε ≥ 1), so that the heap compares plain integers.
+#[inline]
+fn priority(f: f64) -> u64 {
+    f.to_bits()
 }
 
 /// The streaming enumerator: an iterator of [`PathClass`] in nondecreasing cost (ε = 1).
@@ -222,6 +248,9 @@ pub struct ClassEnumerator<'a, const D: usize, G: BaseGraph<D>> {
     h: std::sync::Arc<[f64]>,
     chi_offset: Vec<f64>,
     space: KeySpace,
+    /// The start vertex, seeded into the open list on the first step (so that recycled
+    /// buffers can be handed over first).
+    start: Option<usize>,
     /// Per key id, per vertex (index key · V + v): the state id (or `NONE`).
     slots: Vec<u32>,
     /// Per key id, per vertex (same index): the best g so far (∞ if no state, [`CLOSED`] once expanded), so
@@ -229,18 +258,41 @@ pub struct ClassEnumerator<'a, const D: usize, G: BaseGraph<D>> {
     /// next to its neighbours'.
     costs: Vec<f64>,
     states: Vec<State>,
-    /// Open list of packed entries: f's IEEE bits (f ≥ 0, where bits order like values), then
-    /// the complement of g's upper 32 bits (ties in f go to the larger g, i.e. deeper states),
-    /// then the state id. One u128 compare per comparison, 16 bytes per entry. (A radix heap
-    /// for the monotone ε = 1 case measured 7% slower here: the heap holds a few thousand
-    /// entries, and redistributing 96-bit keys costs more than the sifts it saves.)
-    heap: BinaryHeap<Reverse<u128>>,
+    /// The open states by f, one entry each (an improvement moves its entry up). Ties in f
+    /// are not broken by depth: on the 16³ scene that changed 9,252 expansions to 9,279,
+    /// while comparing one `u64` instead of (f, g, id) as a `u128` makes every sift cheaper.
+    /// (A radix heap for the monotone ε = 1 case measured 7% slower than a lazy binary heap
+    /// here: the heap holds a few thousand entries, and redistributing keys costs more than
+    /// the sifts it saves.)
+    heap: OpenList,
     stats: SearchStats,
     target: Option<ClassKey>,
     forbidden: HashSet<ClassKey>,
     allowed: Option<HashSet<ClassKey>>,
     pruned_by_cost: bool,
     progress: Option<ProgressFn<'a>>,
+}
+
+/// The storage of one enumeration (state table, per-key rows, open list), kept between
+/// queries so that the next one reuses its allocations: see
+/// [`ClassEnumerator::with_buffers`]. Holds the capacity of the largest search so far.
+#[derive(Debug, Default)]
+pub struct SearchBuffers {
+    slots: Vec<u32>,
+    costs: Vec<f64>,
+    states: Vec<State>,
+    heap: OpenList,
+}
+
+impl SearchBuffers {
+    /// Bytes of capacity held.
+    #[must_use]
+    pub fn capacity_bytes(&self) -> usize {
+        self.slots.capacity() * 4
+            + self.costs.capacity() * 8
+            + self.states.capacity() * std::mem::size_of::<State>()
+            + self.heap.capacity_bytes()
+    }
 }
 
 /// A progress callback.
@@ -299,10 +351,11 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             h,
             chi_offset,
             space: KeySpace::default(),
+            start: Some(start),
             slots: Vec::new(),
             costs: Vec::new(),
             states: Vec::new(),
-            heap: BinaryHeap::new(),
+            heap: OpenList::default(),
             stats: SearchStats {
                 expansions: 0,
                 states: 0,
@@ -319,13 +372,61 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             pruned_by_cost: false,
             progress: None,
         };
-        let zero = e.intern(vec![0; m].into_boxed_slice());
-        if e.h[start].is_finite() && e.h[start] <= e.query.max_cost {
-            let s = e.new_state(start, zero, 0.0, NONE);
-            let h = e.h[start];
-            e.push(s, 0.0, h);
-        }
+        e.space.intern(vec![0; m].into_boxed_slice());
         e
+    }
+
+    /// Hands over the storage of an earlier enumeration ([`ClassEnumerator::into_buffers`]):
+    /// repeated queries then reuse its allocations instead of faulting in fresh pages and
+    /// regrowing rows (on the 16³ k = 10 query, best of 8 alternating runs of 300 queries:
+    /// 2.74 → 2.44 ms). Call before the first [`Iterator::next`]; later it only drops
+    /// `buffers`.
+    #[must_use]
+    pub fn with_buffers(mut self, buffers: SearchBuffers) -> Self {
+        if self.start.is_some() {
+            let SearchBuffers {
+                mut slots,
+                mut costs,
+                mut states,
+                mut heap,
+            } = buffers;
+            slots.clear();
+            costs.clear();
+            states.clear();
+            heap.clear();
+            (self.slots, self.costs, self.states, self.heap) = (slots, costs, states, heap);
+        }
+        self
+    }
+
+    /// Ends the enumeration and returns its storage for the next one
+    /// ([`ClassEnumerator::with_buffers`]).
+    #[must_use]
+    pub fn into_buffers(self) -> SearchBuffers {
+        SearchBuffers {
+            slots: self.slots,
+            costs: self.costs,
+            states: self.states,
+            heap: self.heap,
+        }
+    }
+
+    /// Puts the start state in the open list (once).
+    fn seed(&mut self) {
+        let Some(start) = self.start.take() else {
+            return;
+        };
+        grow(
+            &mut self.slots,
+            &mut self.costs,
+            &self.space,
+            self.graph.vertex_count(),
+        );
+        if self.h[start].is_finite() && self.h[start] <= self.query.max_cost {
+            let s = self.new_state(start, 0, 0.0, NONE);
+            let h = self.h[start];
+            self.push(s, 0.0, h);
+        }
     }
 
     /// Restricts the enumeration to the class of `path` (points from start to goal, e.g. the
@@ -354,19 +455,8 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         s.keys = self.space.table.len();
         s.blocked_edges = self.memo.blocked_edges();
         s.bytes =
-            self.states.len() * BYTES_PER_STATE + self.slots.len() * (4 + 8) + self.heap.len() * 16;
+            self.states.len() * BYTES_PER_STATE + self.slots.len() * (4 + 8) + self.heap.len() * 12;
         s
-    }
-
-    fn intern(&mut self, k: Box<[i32]>) -> u32 {
-        let id = self.space.intern(k);
-        grow(
-            &mut self.slots,
-            &mut self.costs,
-            &self.space,
-            self.graph.vertex_count(),
-        );
-        id
     }
 
     fn new_state(&mut self, v: usize, key: u32, g: f64, parent: u32) -> u32 {
@@ -385,7 +475,8 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
     #[inline]
     fn push(&mut self, s: u32, g: f64, h: f64) {
         let f = g + self.query.epsilon * h;
-        self.heap.push(Reverse(pack(f, g, s)));
+        debug_assert!(f >= 0.0, "priorities need f ≥ 0");
+        self.heap.push_or_decrease(priority(f), s);
     }
 
     fn admitted(&self, class: &ClassKey, chi: &[f64]) -> bool {
@@ -438,32 +529,46 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         let graph: &G = graph;
         let h: &[f64] = h;
         let nv = graph.vertex_count();
-        let (eps, max_cost, max_states) = (query.epsilon, query.max_cost, query.max_states);
+        let (eps, max_states) = (query.epsilon, query.max_states);
+        let limit = query.max_cost.min(f64::MAX);
         let row = key as usize * nv;
-        for e in graph.edges(v) {
-            let w = graph.target(e);
-            let hw = h[w];
-            if !hw.is_finite() {
-                continue; // the goal is unreachable from w
-            }
-            let ng = g + graph.weight(e);
-            if ng + hw > max_cost {
-                *pruned_by_cost = true;
-                continue;
-            }
-            let nrow = match memo.get(graph, keys, v, e) {
-                Delta::Zero => row,
-                Delta::Blocked => continue,
-                Delta::Crossings(c, slot) => {
-                    let nk = space.next(key, slot, c);
-                    grow(slots, costs, space, nv);
-                    nk as usize * nv
+        for (e, w, we) in graph.out_edges(v) {
+            let ng = g + we;
+            // The common case first: a zero-delta edge to a neighbour already closed or as
+            // cheap costs two loads. The cost limit and h come after, since no push follows
+            // such an edge either way.
+            let nrow = if memo.is_zero(e) {
+                row
+            } else {
+                // Before the delta, which may have to be computed: skip edges that cannot
+                // help (over the limit, or the goal unreachable from w).
+                if ng + h[w] > limit {
+                    *pruned_by_cost |= h[w].is_finite();
+                    continue;
+                }
+                match memo.get(graph, keys, v, e) {
+                    Delta::Zero => row,
+                    Delta::Blocked => continue,
+                    Delta::Crossings(c, slot) => {
+                        let nrow = space.next(key, slot, c) as usize * nv;
+                        if nrow >= slots.len() {
+                            grow(slots, costs, space, nv); // a new key: its rows
+                        }
+                        nrow
+                    }
                 }
             };
             let i = nrow + w;
             let old = costs[i];
             if ng >= old {
                 continue; // closed (−∞) or already as cheap
+            }
+            let hw = h[w];
+            // Over the cost limit, or the goal is unreachable from w (h = ∞ > `limit` even
+            // without a cost limit).
+            if ng + hw > limit {
+                *pruned_by_cost |= hw.is_finite();
+                continue;
             }
             let t = if old == f64::INFINITY {
                 if states.len() >= max_states {
@@ -487,7 +592,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                 t
             };
             costs[i] = ng;
-            heap.push(Reverse(pack(ng + eps * hw, ng, t)));
+            heap.push_or_decrease(priority(ng + eps * hw), t);
         }
         Ok(())
     }
@@ -497,24 +602,18 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         if self.stats.stop != StopReason::Running {
             return None;
         }
+        self.seed();
         if self.stats.returned >= self.query.k {
             self.stats.stop = StopReason::FoundK;
             return None;
         }
-        while let Some(Reverse(entry)) = self.heap.pop() {
-            #[expect(
-                clippy::cast_possible_truncation,
-                reason = "the low 32 bits hold the state id"
-            )]
-            let s = entry as u32;
+        while let Some(s) = self.heap.pop() {
             let si = s as usize;
             let st = self.states[si];
             let (v, key) = (st.vertex as usize, st.key);
             let nv = self.graph.vertex_count();
             let g = self.costs[key as usize * nv + v];
-            if g == CLOSED {
-                continue; // a stale entry: the state was expanded at a lower cost
-            }
+            debug_assert!(g != CLOSED, "the open list holds one entry per open state");
             if self.stats.expansions >= self.query.max_expansions {
                 self.stats.stop = StopReason::MaxExpansions;
                 return None;

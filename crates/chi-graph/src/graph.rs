@@ -20,6 +20,12 @@ pub trait BaseGraph<const D: usize> {
     fn target(&self, e: usize) -> usize;
     /// The weight of edge e (positive).
     fn weight(&self, e: usize) -> f64;
+    /// The edges leaving v with their heads and weights, `(e, target(e), weight(e))`: the
+    /// search's inner loop. Graphs stored as arrays override it to walk them without an
+    /// index check per edge.
+    fn out_edges(&self, v: usize) -> impl Iterator<Item = (usize, usize, f64)> + '_ {
+        self.edges(v).map(|e| (e, self.target(e), self.weight(e)))
+    }
     /// The edge v → u for the edge e = u → v, when the graph has it: its crossing deltas are
     /// the negated ones, so they are computed once.
     fn reverse(&self, e: usize) -> Option<usize>;
@@ -214,6 +220,14 @@ impl<const D: usize> BaseGraph<D> for CsrGraph<D> {
     }
     fn weight(&self, e: usize) -> f64 {
         self.weights[e]
+    }
+    fn out_edges(&self, v: usize) -> impl Iterator<Item = (usize, usize, f64)> + '_ {
+        let r = self.edges(v);
+        self.targets[r.clone()]
+            .iter()
+            .zip(&self.weights[r.clone()])
+            .zip(r)
+            .map(|((&t, &w), e)| (e, t as usize, w))
     }
     fn reverse(&self, e: usize) -> Option<usize> {
         let r = self.reverse[e];

@@ -387,6 +387,9 @@ impl<const D: usize> BaseGraph<D> for Lattice<D> {
     fn weight(&self, e: usize) -> f64 {
         self.graph.weight(e)
     }
+    fn out_edges(&self, v: usize) -> impl Iterator<Item = (usize, usize, f64)> + '_ {
+        self.graph.out_edges(v)
+    }
     fn reverse(&self, e: usize) -> Option<usize> {
         self.graph.reverse(e)
     }

@@ -32,12 +32,13 @@ pub mod enumerator;
 pub mod graph;
 pub mod heuristic;
 pub mod lattice;
+mod open_list;
 
 /// The items most programs need.
 pub mod prelude {
     pub use crate::edge_keys::EdgeKeys;
     pub use crate::enumerator::{
-        ClassEnumerator, ClassKey, PathClass, Query, SearchStats, StopReason,
+        ClassEnumerator, ClassKey, PathClass, Query, SearchBuffers, SearchStats, StopReason,
     };
     pub use crate::graph::{BaseGraph, CsrGraph};
     pub use crate::heuristic::Heuristic;

@@ -22,6 +22,8 @@ pub struct Planner<const D: usize> {
     /// The heuristic table of the last (goal, heuristic) asked for: repeated queries to one
     /// goal skip the backward Dijkstra.
     heuristic: Option<(usize, Heuristic, std::sync::Arc<[f64]>)>,
+    /// The last search's storage, reused by the next (no fresh pages per query).
+    buffers: SearchBuffers,
     /// Space-time scenes: the lattice times (start at the first, goal at the last) and the
     /// time weight.
     time: Option<(TimeSpan, f64)>,
@@ -471,6 +473,7 @@ impl<const D: usize> Planner<D> {
             owners,
             singularities: sings,
             heuristic: None,
+            buffers: SearchBuffers::default(),
             time: span.map(|(ts, w, _)| (ts, w)),
         })
     }
@@ -576,7 +579,8 @@ impl<const D: usize> Planner<D> {
             g,
             &query,
             h,
-        );
+        )
+        .with_buffers(std::mem::take(&mut self.buffers));
         if let Some(r) = reference {
             it = it
                 .same_class_as(&r)
@@ -585,6 +589,11 @@ impl<const D: usize> Planner<D> {
         let mut it = it.on_progress(|st| progress(st, st.returned));
         let found: Vec<PathClass> = it.by_ref().collect();
         let st = it.stats();
+        let buffers = it.into_buffers();
+        // Keep at most 256 MiB between queries: one huge search should not pin its memory.
+        if buffers.capacity_bytes() <= 256 << 20 {
+            self.buffers = buffers;
+        }
         let classes = found
             .into_iter()
             .map(|c| ClassOut {
