@@ -129,22 +129,33 @@ fn line_integral<const D: usize>(c: &Point<D>, g: &Point<D>, len: f64) -> f64 {
         let half = 0.5 * (v1 - v0);
         let mid = 0.5 * (v1 + v0);
         let mut sum = 0.0;
+        let (k, half_power) = (i32::try_from(D / 2).unwrap_or(i32::MAX), D % 2 == 1);
         for (x, w) in GL10 {
             for v in [mid - half * x, mid + half * x] {
-                sum += w
-                    * v.powi(i32::try_from(D - 2).unwrap_or(0))
-                    * (1.0 + h * h * v * v).powf(-(D as f64) / 2.0);
+                // q^(−D/2) by multiplications (and one square root for odd D): powf costs
+                // more than the rest of the node together.
+                let q = 1.0 + h * h * v * v;
+                let mut f = q.powi(-k);
+                if half_power {
+                    f /= q.sqrt();
+                }
+                sum += w * v.powi(i32::try_from(D - 2).unwrap_or(0)) * f;
             }
         }
         return sum * half / a;
     }
-    // ∫ cos^k needs θ itself only for even k (D even); skip the atan2 otherwise.
-    let even = D.is_multiple_of(2);
+    // ∫ cos^k needs θ itself only for even k (D even), and then only θ1 − θ0.
     let ends = |u: f64| {
         let r = (u * u + h * h).sqrt();
-        (if even { u.atan2(h) } else { 0.0 }, u / r, h / r)
+        (0.0, u / r, h / r)
     };
-    let dj = cos_power_integral(D - 2, ends(u0), ends(u1));
+    let (t0, mut t1) = (ends(u0), ends(u1));
+    if D.is_multiple_of(2) {
+        // θ1 − θ0 with θ = atan(u / h) in one atan2 (the difference formula; both angles lie
+        // in (−π/2, π/2), so the difference is in (−π, π) where atan2 is exact).
+        t1.0 = (h * (u1 - u0)).atan2(h * h + u0 * u1);
+    }
+    let dj = cos_power_integral(D - 2, t0, t1);
     dj / (a * h.powi(i32::try_from(D - 1).unwrap_or(i32::MAX)))
 }
 

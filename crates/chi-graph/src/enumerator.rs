@@ -246,7 +246,10 @@ pub struct ClassEnumerator<'a, const D: usize, G: BaseGraph<D>> {
     query: Query,
     goal: usize,
     h: std::sync::Arc<[f64]>,
-    chi_offset: Vec<f64>,
+    start_vertex: usize,
+    /// Φ(goal) − Φ(start) per component: computed when the first class is reported, unless
+    /// given ([`ClassEnumerator::with_chi_offset`]).
+    chi_offset: Option<Vec<f64>>,
     space: KeySpace,
     /// The start vertex, seeded into the open list on the first step (so that recycled
     /// buffers can be handed over first).
@@ -336,11 +339,6 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             graph.vertex_count(),
             "one heuristic value per vertex"
         );
-        let (ps, pg) = (
-            keys.potential(&graph.position(start)),
-            keys.potential(&graph.position(goal)),
-        );
-        let chi_offset = ps.iter().zip(&pg).map(|(a, b)| b.value - a.value).collect();
         let m = keys.len();
         let mut e = Self {
             graph,
@@ -349,7 +347,8 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             query: query.clone(),
             goal,
             h,
-            chi_offset,
+            start_vertex: start,
+            chi_offset: None,
             space: KeySpace::default(),
             start: Some(start),
             slots: Vec::new(),
@@ -397,6 +396,31 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             (self.slots, self.costs, self.states, self.heap) = (slots, costs, states, heap);
         }
         self
+    }
+
+    /// Gives Φ(goal) − Φ(start) per component (the real part of every returned χ beyond its
+    /// integer key), e.g. from a cache: the enumerator then evaluates no potentials, which in
+    /// D ≥ 4 cost quadratures.
+    ///
+    /// # Panics
+    /// If `offset` does not have one entry per singularity component.
+    #[must_use]
+    pub fn with_chi_offset(mut self, offset: Vec<f64>) -> Self {
+        assert_eq!(offset.len(), self.keys.len(), "one offset per component");
+        self.chi_offset = Some(offset);
+        self
+    }
+
+    /// Φ(goal) − Φ(start), computed on first use.
+    fn chi_offset(&mut self) -> &[f64] {
+        let (graph, keys, s, g) = (self.graph, self.keys, self.start_vertex, self.goal);
+        self.chi_offset.get_or_insert_with(|| {
+            let (ps, pg) = (
+                keys.potential(&graph.position(s)),
+                keys.potential(&graph.position(g)),
+            );
+            ps.iter().zip(&pg).map(|(a, b)| b.value - a.value).collect()
+        })
     }
 
     /// Ends the enumeration and returns its storage for the next one
@@ -638,7 +662,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                     .collect();
                 let chi: Vec<f64> = class
                     .iter()
-                    .zip(&self.chi_offset)
+                    .zip(self.chi_offset())
                     .map(|(k, o)| *k as f64 + o)
                     .collect();
                 if self.admitted(&class, &chi) {

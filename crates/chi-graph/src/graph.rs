@@ -51,9 +51,17 @@ pub struct CsrGraph<const D: usize> {
     targets: Vec<u32>,
     weights: Vec<f64>,
     reverse: Vec<u32>,
-    pred_starts: Vec<u32>,
-    /// Incoming edges grouped by target: (source, edge id).
-    pred: Vec<(u32, u32)>,
+    /// Incoming edges grouped by target, built on first use (a forward-only space-time
+    /// lattice never needs them: its cost to go is a sweep).
+    pred: std::sync::OnceLock<Predecessors>,
+}
+
+/// Incoming edges grouped by target: `list[starts[v]..starts[v + 1]]` holds (source, edge id)
+/// for every edge into v.
+#[derive(Debug, Clone)]
+struct Predecessors {
+    starts: Vec<u32>,
+    list: Vec<(u32, u32)>,
 }
 
 const NONE: u32 = u32::MAX;
@@ -142,7 +150,7 @@ impl<const D: usize> CsrGraph<D> {
         Self::assemble(positions, starts, targets, weights)
     }
 
-    /// The graph from its CSR arrays, with the predecessor and reverse-edge indices built.
+    /// The graph from its CSR arrays, with the reverse-edge index built.
     fn assemble(
         positions: Vec<Point<D>>,
         starts: Vec<u32>,
@@ -155,49 +163,62 @@ impl<const D: usize> CsrGraph<D> {
             targets,
             weights,
             reverse: Vec::new(),
-            pred_starts: Vec::new(),
-            pred: Vec::new(),
+            pred: std::sync::OnceLock::new(),
         };
         g.index_reverse();
         g
     }
 
+    /// The incoming edges, built on first use.
+    fn predecessors(&self) -> &Predecessors {
+        self.pred.get_or_init(|| {
+            let n = self.positions.len();
+            let mut count = vec![0u32; n + 1];
+            for &t in &self.targets {
+                count[t as usize + 1] += 1;
+            }
+            for i in 0..n {
+                count[i + 1] += count[i];
+            }
+            let mut fill = count.clone();
+            let mut list = vec![(0u32, 0u32); self.targets.len()];
+            for u in 0..n {
+                for e in self.edges(u) {
+                    let t = self.targets[e] as usize;
+                    list[fill[t] as usize] = (to_u32(u), to_u32(e));
+                    fill[t] += 1;
+                }
+            }
+            Predecessors {
+                starts: count,
+                list,
+            }
+        })
+    }
+
     fn index_reverse(&mut self) {
         let n = self.positions.len();
-        let mut count = vec![0u32; n + 1];
-        for &t in &self.targets {
-            count[t as usize + 1] += 1;
-        }
-        for i in 0..n {
-            count[i + 1] += count[i];
-        }
-        // Incoming edges grouped by target: (source, edge id); the weight is read by edge.
-        let mut fill = count.clone();
-        let mut pred = vec![(0u32, 0u32); self.targets.len()];
-        for u in 0..n {
-            for e in self.edges(u) {
-                let t = self.targets[e] as usize;
-                pred[fill[t] as usize] = (to_u32(u), to_u32(e));
-                fill[t] += 1;
-            }
-        }
-        // Reverse edges in O(E): per vertex v, mark its out-edges by target in a scratch
-        // array, then each edge u → v into v finds v → u with one lookup.
-        let mut scratch = vec![NONE; n];
         let mut reverse = vec![NONE; self.targets.len()];
-        for v in 0..n {
-            for r in self.edges(v) {
-                scratch[self.targets[r] as usize] = to_u32(r);
-            }
-            for &(u, e) in &pred[count[v] as usize..count[v + 1] as usize] {
-                reverse[e as usize] = scratch[u as usize];
-            }
-            for r in self.edges(v) {
-                scratch[self.targets[r] as usize] = NONE;
+        // When every edge ascends in vertex index no edge has a reverse: skip the search.
+        let ascending = (0..n).all(|u| self.edges(u).all(|e| self.targets[e] as usize > u));
+        if !ascending {
+            // Reverse edges in O(E): per vertex v, mark its out-edges by target in a scratch
+            // array, then each edge u → v into v finds v → u with one lookup.
+            let pred = self.predecessors();
+            let mut scratch = vec![NONE; n];
+            for v in 0..n {
+                for r in self.edges(v) {
+                    scratch[self.targets[r] as usize] = to_u32(r);
+                }
+                let into_v = &pred.list[pred.starts[v] as usize..pred.starts[v + 1] as usize];
+                for &(u, e) in into_v {
+                    reverse[e as usize] = scratch[u as usize];
+                }
+                for r in self.edges(v) {
+                    scratch[self.targets[r] as usize] = NONE;
+                }
             }
         }
-        self.pred_starts = count;
-        self.pred = pred;
         self.reverse = reverse;
     }
 }
@@ -234,7 +255,8 @@ impl<const D: usize> BaseGraph<D> for CsrGraph<D> {
         (r != NONE).then_some(r as usize)
     }
     fn for_each_predecessor(&self, v: usize, f: &mut dyn FnMut(usize, f64)) {
-        for &(u, e) in &self.pred[self.pred_starts[v] as usize..self.pred_starts[v + 1] as usize] {
+        let pred = self.predecessors();
+        for &(u, e) in &pred.list[pred.starts[v] as usize..pred.starts[v + 1] as usize] {
             f(u as usize, self.weights[e as usize]);
         }
     }

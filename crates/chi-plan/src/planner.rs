@@ -24,6 +24,8 @@ pub struct Planner<const D: usize> {
     heuristic: Option<(usize, Heuristic, std::sync::Arc<[f64]>)>,
     /// The last search's storage, reused by the next (no fresh pages per query).
     buffers: SearchBuffers,
+    /// Φ per component at the vertices queried so far (start and goal cells).
+    potentials: std::collections::HashMap<usize, Vec<f64>>,
     /// Space-time scenes: the lattice times (start at the first, goal at the last) and the
     /// time weight.
     time: Option<(TimeSpan, f64)>,
@@ -474,8 +476,83 @@ impl<const D: usize> Planner<D> {
             singularities: sings,
             heuristic: None,
             buffers: SearchBuffers::default(),
+            potentials: std::collections::HashMap::new(),
             time: span.map(|(ts, w, _)| (ts, w)),
         })
+    }
+
+    /// Runs the enumeration, with Φ at start and goal evaluated alongside when not cached;
+    /// returns the classes, the statistics and Φ(goal) − Φ(start).
+    fn search(
+        &mut self,
+        s: usize,
+        g: usize,
+        query: &Query,
+        h: std::sync::Arc<[f64]>,
+        reference: Option<Vec<Point<D>>>,
+        progress: &mut dyn FnMut(&SearchStats, usize),
+    ) -> Result<(Vec<PathClass>, SearchStats, Vec<f64>), InputError> {
+        // Φ at start and goal gives the real part of χ. Cached per vertex; when missing it is
+        // evaluated on another core while the search runs (in D = 4 both take milliseconds),
+        // unless the search itself needs χ (a |χ| bound).
+        let m = self.keys.len();
+        let known = match (self.potentials.get(&s), self.potentials.get(&g)) {
+            (Some(a), Some(b)) => Some(a.iter().zip(b).map(|(a, b)| b - a).collect::<Vec<_>>()),
+            _ => None,
+        };
+        let known = match known {
+            Some(o) => Some(o),
+            None if query.max_abs_chi.is_some() => {
+                let (a, b) = self.potentials_at(s, g);
+                Some(a.iter().zip(&b).map(|(a, b)| b - a).collect())
+            }
+            None => None,
+        };
+        let mut missing: Option<(Vec<f64>, Vec<f64>)> = None;
+        let (keys, lattice, potentials) = (&self.keys, &self.lattice, &self.potentials);
+        let (found, st, buffers) = rayon::in_place_scope(|scope| {
+            if known.is_none() {
+                let out = &mut missing;
+                scope.spawn(move |_| *out = Some(potentials_of(keys, lattice, potentials, s, g)));
+            }
+            // Without the offset the search reports χ = key; the offset is added below.
+            let mut it =
+                ClassEnumerator::with_heuristic(lattice, keys, &mut self.memo, s, g, query, h)
+                    .with_buffers(std::mem::take(&mut self.buffers))
+                    .with_chi_offset(known.clone().unwrap_or_else(|| vec![0.0; m]));
+            if let Some(r) = reference {
+                it = it
+                    .same_class_as(&r)
+                    .map_err(|e| InputError::new("query.same_class_as", e))?;
+            }
+            let mut it = it.on_progress(|st| progress(st, st.returned));
+            let found: Vec<PathClass> = it.by_ref().collect();
+            let st = it.stats();
+            Ok::<_, InputError>((found, st, it.into_buffers()))
+        })?;
+        // Keep at most 256 MiB between queries: one huge search should not pin its memory.
+        if buffers.capacity_bytes() <= 256 << 20 {
+            self.buffers = buffers;
+        }
+        let offset = match (known, missing) {
+            (Some(o), _) => o,
+            (None, Some((a, b))) => {
+                let o = a.iter().zip(&b).map(|(a, b)| b - a).collect();
+                self.potentials.insert(s, a);
+                self.potentials.insert(g, b);
+                o
+            }
+            (None, None) => unreachable!("the spawned job has finished when the scope ends"),
+        };
+        Ok((found, st, offset))
+    }
+
+    /// Φ at vertices s and g, from the cache or evaluated (both at once) and cached.
+    fn potentials_at(&mut self, s: usize, g: usize) -> (Vec<f64>, Vec<f64>) {
+        let (a, b) = potentials_of(&self.keys, &self.lattice, &self.potentials, s, g);
+        self.potentials.insert(s, a.clone());
+        self.potentials.insert(g, b.clone());
+        (a, b)
     }
 
     /// The class keys (spanning chains of the singularities).
@@ -571,34 +648,17 @@ impl<const D: usize> Planner<D> {
                 table
             }
         };
-        let mut it = ClassEnumerator::with_heuristic(
-            &self.lattice,
-            &self.keys,
-            &mut self.memo,
-            s,
-            g,
-            &query,
-            h,
-        )
-        .with_buffers(std::mem::take(&mut self.buffers));
-        if let Some(r) = reference {
-            it = it
-                .same_class_as(&r)
-                .map_err(|e| InputError::new("query.same_class_as", e))?;
-        }
-        let mut it = it.on_progress(|st| progress(st, st.returned));
-        let found: Vec<PathClass> = it.by_ref().collect();
-        let st = it.stats();
-        let buffers = it.into_buffers();
-        // Keep at most 256 MiB between queries: one huge search should not pin its memory.
-        if buffers.capacity_bytes() <= 256 << 20 {
-            self.buffers = buffers;
-        }
+        let (found, st, offset) = self.search(s, g, &query, h, reference, progress)?;
         let classes = found
             .into_iter()
             .map(|c| ClassOut {
                 cost: c.cost,
-                chi: c.chi,
+                chi: c
+                    .class
+                    .iter()
+                    .zip(&offset)
+                    .map(|(k, o)| *k as f64 + o)
+                    .collect(),
                 class: c.class,
                 path: c
                     .vertices
@@ -624,6 +684,25 @@ impl<const D: usize> Planner<D> {
             },
         })
     }
+}
+
+/// Φ per component at vertices s and g: cached values, or both evaluated in parallel.
+fn potentials_of<const D: usize>(
+    keys: &ClassKeys<D>,
+    lattice: &Lattice<D>,
+    cache: &std::collections::HashMap<usize, Vec<f64>>,
+    s: usize,
+    g: usize,
+) -> (Vec<f64>, Vec<f64>) {
+    let at = |v: usize| {
+        cache.get(&v).cloned().unwrap_or_else(|| {
+            keys.potential(&lattice.position(v))
+                .iter()
+                .map(|e| e.value)
+                .collect()
+        })
+    };
+    rayon::join(|| at(s), || at(g))
 }
 
 /// The stop reason's name and a sentence for the output.

@@ -192,3 +192,43 @@ fn scene_errors_name_their_place() {
         assert!(err.to_string().starts_with(needle), "{obst} {start}: {err}");
     }
 }
+
+/// A planner answering repeated queries reuses its cached Φ and search buffers: the second
+/// answer equals the first bit for bit, and a query with a |χ| bound (which needs Φ before
+/// the search) reports the same χ for the classes it keeps.
+#[test]
+fn repeated_queries_reuse_their_cache_and_agree() {
+    let spec = load("examples/scenes/linked_tori.json");
+    let mut planner = Planner::<3>::new(&spec).unwrap();
+    let first = planner.plan(&spec.start, &spec.goal, &spec.query).unwrap();
+    let again = planner.plan(&spec.start, &spec.goal, &spec.query).unwrap();
+    let bits = |o: &chi_plan::planner::PlanOut| -> Vec<(u64, Vec<u64>, Vec<i64>)> {
+        o.classes
+            .iter()
+            .map(|c| {
+                (
+                    c.cost.to_bits(),
+                    c.chi.iter().map(|x| x.to_bits()).collect(),
+                    c.class.clone(),
+                )
+            })
+            .collect()
+    };
+    assert_eq!(bits(&first), bits(&again));
+    assert_eq!(first.stats.expansions, again.stats.expansions);
+    // A fresh planner whose first query needs χ during the search.
+    let mut q = spec.query.clone();
+    q.max_abs_chi = Some(vec![1.5, 1.5]);
+    let mut fresh = Planner::<3>::new(&spec).unwrap();
+    let bounded = fresh.plan(&spec.start, &spec.goal, &q).unwrap();
+    assert!(!bounded.classes.is_empty());
+    let mut shared = 0;
+    for c in &bounded.classes {
+        assert!(c.chi.iter().all(|x| x.abs() <= 1.5));
+        if let Some(d) = first.classes.iter().find(|d| d.class == c.class) {
+            assert_eq!(c.chi, d.chi, "class {:?}", c.class);
+            shared += 1;
+        }
+    }
+    assert!(shared > 0, "some classes are in both answers");
+}
