@@ -451,22 +451,32 @@ impl<const D: usize> Planner<D> {
             max: smax,
         };
         let err = |e| InputError::new("obstacles", e);
-        progress("skeletons");
-        let (owners, sings): (Vec<usize>, Vec<Singularity<D>>) = match (sd, &span) {
-            (2, None) => reembed_all::<2, D>(set.skeletons_2d(&ws, h).map_err(err)?)?,
-            (_, None) => reembed_all::<3, D>(set.skeletons_3d(&ws, h).map_err(err)?)?,
-            (2, Some((ts, ..))) => {
-                reembed_all::<3, D>(set.skeletons_space_time_2d(&ws, h, ts).map_err(err)?)?
-            }
-            (_, Some((ts, ..))) => {
-                reembed_all::<4, D>(set.skeletons_space_time_3d(&ws, h, ts).map_err(err)?)?
-            }
+        // The lattice needs neither skeletons nor keys: it is built on the pool meanwhile.
+        let mut lattice = None;
+        let built = rayon::in_place_scope(|scope| {
+            let (set, span, out) = (&set, span.as_ref(), &mut lattice);
+            scope.spawn(move |_| *out = Some(build_lattice::<D>(spec, set, span, (smin, smax))));
+            progress("skeletons");
+            let (owners, sings): (Vec<usize>, Vec<Singularity<D>>) = match (sd, span) {
+                (2, None) => reembed_all::<2, D>(set.skeletons_2d(&ws, h).map_err(err)?)?,
+                (_, None) => reembed_all::<3, D>(set.skeletons_3d(&ws, h).map_err(err)?)?,
+                (2, Some((ts, ..))) => {
+                    reembed_all::<3, D>(set.skeletons_space_time_2d(&ws, h, ts).map_err(err)?)?
+                }
+                (_, Some((ts, ..))) => {
+                    reembed_all::<4, D>(set.skeletons_space_time_3d(&ws, h, ts).map_err(err)?)?
+                }
+            };
+            progress("class keys");
+            let keys = ClassKeys::new(&sings, KeyOptions::default())
+                .map_err(|e| InputError::new("obstacles", e))?;
+            progress("lattice");
+            Ok::<_, InputError>((owners, sings, keys))
+        });
+        let (owners, sings, keys) = built?;
+        let Some(lattice) = lattice else {
+            unreachable!("the scope ends after the lattice job")
         };
-        progress("class keys");
-        let keys = ClassKeys::new(&sings, KeyOptions::default())
-            .map_err(|e| InputError::new("obstacles", e))?;
-        progress("lattice");
-        let lattice = build_lattice::<D>(spec, &set, span.as_ref(), (smin, smax));
         let memo = EdgeKeys::new(lattice.edge_count());
         Ok(Self {
             lattice,
