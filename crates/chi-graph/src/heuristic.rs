@@ -1,10 +1,8 @@
 //! Heuristics for the χ-augmented search. The augmented graph has exactly the base graph's
 //! edge weights, so any consistent heuristic of the base graph is consistent for it.
 
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
-
 use crate::graph::BaseGraph;
+use crate::open_list::OpenList;
 
 /// Which lower bound on the cost to the goal the search uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -18,21 +16,6 @@ pub enum Heuristic {
     /// consistent heuristic.
     #[default]
     Exact,
-}
-
-/// A total order on non-NaN f64 for heaps.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Cost(pub f64);
-impl Eq for Cost {}
-impl PartialOrd for Cost {
-    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Cost {
-    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
-        self.0.total_cmp(&o.0)
-    }
 }
 
 /// Cost from every vertex to `goal` (∞ where unreachable): by Dijkstra on reversed edges, or,
@@ -68,21 +51,29 @@ fn sweep<const D: usize, G: BaseGraph<D>>(g: &G, goal: usize) -> Vec<f64> {
     dist
 }
 
-/// Cost to go by Dijkstra on the reversed edges.
+/// Cost to go by Dijkstra on the reversed edges, over the enumerator's 4-ary open list with
+/// decrease-key (distances ≥ 0 order like their IEEE bits).
 fn dijkstra<const D: usize, G: BaseGraph<D>>(g: &G, goal: usize) -> Vec<f64> {
     let mut dist = vec![f64::INFINITY; g.vertex_count()];
     dist[goal] = 0.0;
-    let mut heap = BinaryHeap::new();
-    heap.push(Reverse((Cost(0.0), goal)));
-    while let Some(Reverse((Cost(d), v))) = heap.pop() {
-        if d > dist[v] {
-            continue;
-        }
+    let mut open = OpenList::default();
+    #[expect(
+        clippy::cast_possible_truncation,
+        reason = "vertex ids are below u32::MAX (the graph stores them as u32)"
+    )]
+    open.push_or_decrease(0.0f64.to_bits(), goal as u32);
+    while let Some(v) = open.pop() {
+        let v = v as usize;
+        let d = dist[v];
         g.for_each_predecessor(v, &mut |u, w| {
             let nd = d + w;
             if nd < dist[u] {
                 dist[u] = nd;
-                heap.push(Reverse((Cost(nd), u)));
+                #[expect(
+                    clippy::cast_possible_truncation,
+                    reason = "vertex ids are below u32::MAX (the graph stores them as u32)"
+                )]
+                open.push_or_decrease(nd.to_bits(), u as u32);
             }
         });
     }
