@@ -262,7 +262,7 @@ pub struct ClassEnumerator<'a, const D: usize, G: BaseGraph<D>> {
     costs: Vec<f64>,
     states: Vec<State>,
     /// The open states by f, one entry each (an improvement moves its entry up). Ties in f
-    /// are not broken by depth: on the 16³ scene that changed 9,252 expansions to 9,279,
+    /// are not broken by depth: on the 16³ scene that changed 9,252 expansions to 9,276,
     /// while comparing one `u64` instead of (f, g, id) as a `u128` makes every sift cheaper.
     /// (A radix heap for the monotone ε = 1 case measured 7% slower than a lazy binary heap
     /// here: the heap holds a few thousand entries, and redistributing keys costs more than
