@@ -78,6 +78,13 @@ enum Command {
         #[arg(long, default_value_t = 1.0)]
         speed: f64,
     },
+    /// Measures the planner on the shipped scenes and scaled variants, against pathfinding's
+    /// A* and Yen, and prints one table (under two minutes; `--quick`: seconds).
+    Bench {
+        /// Fewer repetitions, no 64³ grid, no k = 100.
+        #[arg(long)]
+        quick: bool,
+    },
     /// Draws a saved plan result (the JSON `plan` prints) on its scene.
     Render {
         /// The scene the result was planned on.
@@ -185,6 +192,18 @@ fn run(cli: Cli) -> Result<String, InputError> {
             }
             let format = if csv { Format::Csv } else { format };
             format_plan(&spec, &out, format, pretty, &frame_id, speed)
+        }
+        Command::Bench { quick } => {
+            let opts = if quick {
+                crate::bench::BenchOptions::quick()
+            } else {
+                crate::bench::BenchOptions::full()
+            };
+            crate::bench::run(opts, |phase| {
+                if !quiet {
+                    eprintln!("bench: {phase}");
+                }
+            })
         }
         Command::Render {
             scene,

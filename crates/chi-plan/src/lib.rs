@@ -19,6 +19,8 @@
 //! assert_eq!((out.classes[0].class[0] - out.classes[1].class[0]).abs(), 1);
 //! ```
 
+#[cfg(feature = "cli")]
+pub mod bench;
 pub mod chi_command;
 #[cfg(feature = "cli")]
 pub mod cli;

@@ -105,7 +105,9 @@ def test_keep_class_replans_in_the_followed_class():
     node = launch(f"scene:={SCENE}", "k:=1", "keep_class:=true")
     rclpy.init()
     client = Client(1)
-    s, g = [2.0, 1.0], [18.0, 19.0]
+    # A start whose cheapest class is unique (from [2, 1] two classes tie at one cost, and
+    # which comes first is a matter of rounding): class [-1, 0, 0, 0], 1.17 below the next.
+    s, g = [1.0, 2.0], [18.0, 19.0]
     try:
         client.request(node, s, g, 1)
         first = [[p.pose.position.x, p.pose.position.y] for p in client.paths[0].poses]
