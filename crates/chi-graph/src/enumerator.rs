@@ -251,9 +251,9 @@ pub struct ClassEnumerator<'a, const D: usize, G: BaseGraph<D>> {
     /// given ([`ClassEnumerator::with_chi_offset`]).
     chi_offset: Option<Vec<f64>>,
     space: KeySpace,
-    /// The start vertex, seeded into the open list on the first step (so that recycled
-    /// buffers can be handed over first).
-    start: Option<usize>,
+    /// Whether the start state is in the open list yet: it is put there on the first step,
+    /// so that recycled buffers can be handed over first.
+    seeded: bool,
     /// Per key id, per vertex (index key · V + v): the state id (or `NONE`).
     slots: Vec<u32>,
     /// Per key id, per vertex (same index): the best g so far (∞ if no state, [`CLOSED`] once expanded), so
@@ -350,7 +350,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             start_vertex: start,
             chi_offset: None,
             space: KeySpace::default(),
-            start: Some(start),
+            seeded: false,
             slots: Vec::new(),
             costs: Vec::new(),
             states: Vec::new(),
@@ -382,7 +382,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
     /// `buffers`.
     #[must_use]
     pub fn with_buffers(mut self, buffers: SearchBuffers) -> Self {
-        if self.start.is_some() {
+        if !self.seeded {
             let SearchBuffers {
                 mut slots,
                 mut costs,
@@ -437,9 +437,11 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
 
     /// Puts the start state in the open list (once).
     fn seed(&mut self) {
-        let Some(start) = self.start.take() else {
+        if self.seeded {
             return;
-        };
+        }
+        self.seeded = true;
+        let start = self.start_vertex;
         grow(
             &mut self.slots,
             &mut self.costs,

@@ -93,12 +93,15 @@ impl OpenList {
             if pp <= p {
                 break;
             }
-            let ps = self.state[parent];
-            self.prio[i] = pp;
-            self.state[i] = ps;
-            self.pos[ps as usize] = i as u32;
+            self.place(i, pp, self.state[parent]);
             i = parent;
         }
+        self.place(i, p, s);
+    }
+
+    /// Writes (p, s) at heap index `i` and records the position.
+    #[inline]
+    fn place(&mut self, i: usize, p: u64, s: u32) {
         self.prio[i] = p;
         self.state[i] = s;
         self.pos[s as usize] = i as u32;
@@ -126,15 +129,10 @@ impl OpenList {
             if p <= b {
                 break;
             }
-            let bs = self.state[best];
-            self.prio[i] = b;
-            self.state[i] = bs;
-            self.pos[bs as usize] = i as u32;
+            self.place(i, b, self.state[best]);
             i = best;
         }
-        self.prio[i] = p;
-        self.state[i] = s;
-        self.pos[s as usize] = i as u32;
+        self.place(i, p, s);
     }
 }
 
