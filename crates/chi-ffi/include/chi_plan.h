@@ -56,6 +56,12 @@ typedef struct chi_query {
   const double *same_class_as;
   // Number of points in `same_class_as`.
   size_t same_class_as_points;
+  // Byte cap on the search (0: the default, 4 GiB). Hitting it returns the classes found
+  // so far with stop reason `memory_cap`.
+  size_t max_bytes;
+  // Wall-clock limit on the search in seconds (INFINITY: none). Hitting it returns the
+  // classes found so far with stop reason `time_limit`.
+  double max_seconds;
 } chi_query;
 
 #ifdef __cplusplus
@@ -136,7 +142,7 @@ size_t chi_result_components(const struct chi_result *r);
 size_t chi_result_dim(const struct chi_result *r);
 
 // Why the search stopped, as a NUL-terminated string owned by the result (`found_k`,
-// `exhausted`, `max_cost`, `max_expansions`, `memory_cap`), or NULL for NULL.
+// `exhausted`, `max_cost`, `max_expansions`, `memory_cap`, `time_limit`), or NULL for NULL.
 //
 // # Safety
 // `r` NULL or live; the string lives as long as `r`.

@@ -91,6 +91,12 @@ pub struct ChiQuery {
     pub same_class_as: *const f64,
     /// Number of points in `same_class_as`.
     pub same_class_as_points: usize,
+    /// Byte cap on the search (0: the default, 4 GiB). Hitting it returns the classes found
+    /// so far with stop reason `memory_cap`.
+    pub max_bytes: usize,
+    /// Wall-clock limit on the search in seconds (INFINITY: none). Hitting it returns the
+    /// classes found so far with stop reason `time_limit`.
+    pub max_seconds: f64,
 }
 
 fn status_of(e: &InputError) -> ChiStatus {
@@ -264,6 +270,8 @@ pub extern "C" fn chi_query_default() -> ChiQuery {
         key_len: 0,
         same_class_as: ptr::null(),
         same_class_as_points: 0,
+        max_bytes: 0,
+        max_seconds: f64::INFINITY,
     }
 }
 
@@ -321,6 +329,8 @@ pub unsafe extern "C" fn chi_plan(
         spec.epsilon = Some(q.epsilon);
         spec.max_cost = q.max_cost.is_finite().then_some(q.max_cost);
         spec.max_expansions = (q.max_expansions > 0).then_some(q.max_expansions);
+        spec.max_bytes = (q.max_bytes > 0).then_some(q.max_bytes);
+        spec.max_seconds = (q.max_seconds != f64::INFINITY).then_some(q.max_seconds);
         // SAFETY: the query's arrays are as documented.
         let target = unsafe { slice(q.target, q.target_len, "query.target") }?;
         spec.target = (!target.is_empty()).then(|| target.to_vec());
@@ -396,7 +406,7 @@ pub unsafe extern "C" fn chi_result_dim(r: *const ChiResult) -> usize {
 }
 
 /// Why the search stopped, as a NUL-terminated string owned by the result (`found_k`,
-/// `exhausted`, `max_cost`, `max_expansions`, `memory_cap`), or NULL for NULL.
+/// `exhausted`, `max_cost`, `max_expansions`, `memory_cap`, `time_limit`), or NULL for NULL.
 ///
 /// # Safety
 /// `r` NULL or live; the string lives as long as `r`.
@@ -410,6 +420,7 @@ pub unsafe extern "C" fn chi_result_stop_reason(r: *const ChiResult) -> *const c
             "exhausted" => c"exhausted".as_ptr(),
             "max_cost" => c"max_cost".as_ptr(),
             "max_expansions" => c"max_expansions".as_ptr(),
+            "time_limit" => c"time_limit".as_ptr(),
             _ => c"memory_cap".as_ptr(),
         },
     }

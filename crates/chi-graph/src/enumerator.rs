@@ -43,9 +43,15 @@ pub struct Query {
     pub max_cost: f64,
     /// Stop after this many expansions.
     pub max_expansions: usize,
-    /// Stop before storing more states than this (the memory cap; each state costs
-    /// [`BYTES_PER_STATE`] bytes plus its heap entries).
+    /// Stop before storing more states than this (each state costs [`BYTES_PER_STATE`]
+    /// bytes plus its open-list entry).
     pub max_states: usize,
+    /// Stop before the search holds more bytes than this: states, open-list entries and
+    /// the per-key rows together (the total [`SearchStats::bytes`] reports). Default 4 GiB.
+    pub max_bytes: usize,
+    /// Stop once this much wall-clock time has passed since the first expansion (checked
+    /// every [`TIME_CHECK_EVERY`] expansions). Default: no limit.
+    pub max_time: Option<std::time::Duration>,
     /// Which lower bound to use.
     pub heuristic: Heuristic,
     /// Return only this class.
@@ -68,6 +74,8 @@ impl Default for Query {
             max_cost: f64::INFINITY,
             max_expansions: 10_000_000,
             max_states: 20_000_000,
+            max_bytes: DEFAULT_MAX_BYTES,
+            max_time: None,
             heuristic: Heuristic::Exact,
             target: None,
             allowed: None,
@@ -76,6 +84,18 @@ impl Default for Query {
         }
     }
 }
+
+/// The default [`Query::max_bytes`]: 4 GiB.
+pub const DEFAULT_MAX_BYTES: usize = 4 << 30;
+
+/// Expansions between two looks at the clock when [`Query::max_time`] is set.
+pub const TIME_CHECK_EVERY: usize = 1 << 10;
+
+/// Bytes an open-list entry takes (priority and state id).
+const BYTES_PER_OPEN: usize = 12;
+
+/// Bytes per vertex of one class key's row (state slot and best cost).
+const BYTES_PER_ROW_VERTEX: usize = 12;
 
 /// Bytes one stored state takes (parent, vertex, key, and its position in the open list).
 /// Each class key seen also holds a cost and a state slot per base vertex (12 bytes ×
@@ -108,8 +128,10 @@ pub enum StopReason {
     MaxCost,
     /// The expansion limit was reached.
     MaxExpansions,
-    /// The state cap was reached.
+    /// The state cap or the byte cap was reached.
     MemoryCap,
+    /// The wall-clock limit was reached.
+    TimeLimit,
 }
 
 /// Search statistics.
@@ -204,12 +226,35 @@ impl KeySpace {
 }
 
 /// Gives every interned key its row of state slots and costs.
-fn grow(slots: &mut Vec<u32>, costs: &mut Vec<f64>, space: &KeySpace, nv: usize) {
+/// Gives every key in `space` its row of slots and costs, if the byte cap allows; returns the
+/// new state limit (see [`ClassEnumerator::state_limit`]).
+fn grow(
+    slots: &mut Vec<u32>,
+    costs: &mut Vec<f64>,
+    space: &KeySpace,
+    nv: usize,
+    states: usize,
+    query: &Query,
+) -> Result<usize, StopReason> {
     let n = space.table.len() * nv;
+    let limit = state_limit(n, query);
+    if limit < states {
+        return Err(StopReason::MemoryCap);
+    }
     if slots.len() < n {
         slots.resize(n, NONE);
         costs.resize(n, f64::INFINITY);
     }
+    Ok(limit)
+}
+
+/// How many states fit beside `row_cells` row entries within the query's caps.
+fn state_limit(row_cells: usize, query: &Query) -> usize {
+    let rows = row_cells.saturating_mul(BYTES_PER_ROW_VERTEX);
+    let left = query.max_bytes.saturating_sub(rows);
+    query
+        .max_states
+        .min(left / (BYTES_PER_STATE + BYTES_PER_OPEN))
 }
 
 /// The g value of a closed state in the per-key cost arrays: no relaxation can beat it.
@@ -274,6 +319,11 @@ pub struct ClassEnumerator<'a, const D: usize, G: BaseGraph<D>> {
     allowed: Option<HashSet<ClassKey>>,
     pruned_by_cost: bool,
     progress: Option<ProgressFn<'a>>,
+    /// States that may be stored before a cap is hit: `max_states`, lowered so that states,
+    /// open-list entries and rows stay within `max_bytes` (recomputed when rows grow).
+    state_limit: usize,
+    /// When `max_time` runs out (set on the first step).
+    deadline: Option<std::time::Instant>,
 }
 
 /// The storage of one enumeration (state table, per-key rows, open list), kept between
@@ -370,6 +420,8 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             allowed: query.allowed.as_ref().map(|a| a.iter().cloned().collect()),
             pruned_by_cost: false,
             progress: None,
+            state_limit: 0,
+            deadline: None,
         };
         e.space.intern(vec![0; m].into_boxed_slice());
         e
@@ -442,12 +494,21 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         }
         self.seeded = true;
         let start = self.start_vertex;
-        grow(
+        self.deadline = self.query.max_time.map(|t| std::time::Instant::now() + t);
+        match grow(
             &mut self.slots,
             &mut self.costs,
             &self.space,
             self.graph.vertex_count(),
-        );
+            0,
+            &self.query,
+        ) {
+            Ok(limit) if limit > 0 => self.state_limit = limit,
+            _ => {
+                self.stats.stop = StopReason::MemoryCap;
+                return;
+            }
+        }
         if self.h[start].is_finite() && self.h[start] <= self.query.max_cost {
             let s = self.new_state(start, 0, 0.0, NONE);
             let h = self.h[start];
@@ -480,8 +541,9 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         s.states = self.states.len();
         s.keys = self.space.table.len();
         s.blocked_edges = self.memo.blocked_edges();
-        s.bytes =
-            self.states.len() * BYTES_PER_STATE + self.slots.len() * (4 + 8) + self.heap.len() * 12;
+        s.bytes = self.states.len() * BYTES_PER_STATE
+            + self.slots.len() * BYTES_PER_ROW_VERTEX
+            + self.heap.len() * BYTES_PER_OPEN;
         s
     }
 
@@ -550,12 +612,14 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             states,
             heap,
             pruned_by_cost,
+            state_limit,
             ..
         } = self;
         let graph: &G = graph;
+        let query: &Query = query;
         let h: &[f64] = h;
         let nv = graph.vertex_count();
-        let (eps, max_states) = (query.epsilon, query.max_states);
+        let eps = query.epsilon;
         let limit = query.max_cost.min(f64::MAX);
         let row = key as usize * nv;
         for (e, w, we) in graph.out_edges(v) {
@@ -578,7 +642,8 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                     Delta::Crossings(c, slot) => {
                         let nrow = space.next(key, slot, c) as usize * nv;
                         if nrow >= slots.len() {
-                            grow(slots, costs, space, nv); // a new key: its rows
+                            // A new key: its rows, if they fit.
+                            *state_limit = grow(slots, costs, space, nv, states.len(), query)?;
                         }
                         nrow
                     }
@@ -597,7 +662,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                 continue;
             }
             let t = if old == f64::INFINITY {
-                if states.len() >= max_states {
+                if states.len() >= *state_limit {
                     return Err(StopReason::MemoryCap);
                 }
                 let t = u32::try_from(states.len()).unwrap_or(NONE);
@@ -629,6 +694,9 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             return None;
         }
         self.seed();
+        if self.stats.stop != StopReason::Running {
+            return None;
+        }
         if self.stats.returned >= self.query.k {
             self.stats.stop = StopReason::FoundK;
             return None;
@@ -642,6 +710,14 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             debug_assert!(g != CLOSED, "the open list holds one entry per open state");
             if self.stats.expansions >= self.query.max_expansions {
                 self.stats.stop = StopReason::MaxExpansions;
+                return None;
+            }
+            if self.stats.expansions.is_multiple_of(TIME_CHECK_EVERY)
+                && self
+                    .deadline
+                    .is_some_and(|d| std::time::Instant::now() >= d)
+            {
+                self.stats.stop = StopReason::TimeLimit;
                 return None;
             }
             self.costs[key as usize * nv + v] = CLOSED;

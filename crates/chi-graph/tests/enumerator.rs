@@ -332,6 +332,61 @@ fn limits_stop_the_search_with_a_reason() {
     );
     assert_eq!(st.stop, StopReason::MemoryCap);
     assert!(st.states <= 300);
+    // A byte cap counts the per-key rows as well as the states: the search stops before the
+    // total it reports exceeds the cap, keeping the classes already returned.
+    let all_bytes = enumerate(
+        &lat,
+        &keys,
+        s,
+        g,
+        &Query {
+            k: 40,
+            ..Query::default()
+        },
+    )
+    .1;
+    let cap = all_bytes.bytes / 3;
+    let (some, st) = enumerate(
+        &lat,
+        &keys,
+        s,
+        g,
+        &Query {
+            k: 40,
+            max_bytes: cap,
+            ..Query::default()
+        },
+    );
+    assert_eq!(st.stop, StopReason::MemoryCap);
+    assert!(st.bytes <= cap, "{} > {cap}", st.bytes);
+    assert!(some.len() < 40);
+    // A byte cap too small for the start's row stops before the first expansion.
+    let (none, st) = enumerate(
+        &lat,
+        &keys,
+        s,
+        g,
+        &Query {
+            max_bytes: 8,
+            ..Query::default()
+        },
+    );
+    assert!(none.is_empty());
+    assert_eq!((st.stop, st.expansions), (StopReason::MemoryCap, 0));
+    // A wall-clock limit that has already run out stops at the first look at the clock,
+    // which comes before the first expansion.
+    let (none, st) = enumerate(
+        &lat,
+        &keys,
+        s,
+        g,
+        &Query {
+            max_time: Some(std::time::Duration::ZERO),
+            ..Query::default()
+        },
+    );
+    assert!(none.is_empty());
+    assert_eq!((st.stop, st.expansions), (StopReason::TimeLimit, 0));
     // An enclosed goal: no path at all, a fast exhausted answer.
     let lat2 = Lattice::<2>::new(
         Point::<2>::zeros(),

@@ -82,6 +82,28 @@ pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, Input
     })
 }
 
+/// The largest coordinate or length magnitude an input may hold: 1e15. Beyond it, squared
+/// distances in the χ closed forms and predicates overflow or lose every digit that tells a
+/// path from an obstacle (a fuzzed workspace reaching −1e300 made simplices degenerate).
+pub const MAX_COORDINATE: f64 = 1e15;
+
+/// Checks that every coordinate at `path` is finite and within ±[`MAX_COORDINATE`].
+///
+/// # Errors
+/// An [`InputError`] at `path` otherwise.
+pub fn check_coordinates(v: &[f64], path: &str) -> Result<(), InputError> {
+    if v.iter().any(|x| !x.is_finite()) {
+        return Err(InputError::new(path, "coordinates must be finite"));
+    }
+    if v.iter().any(|x| x.abs() > MAX_COORDINATE) {
+        return Err(InputError::new(
+            path,
+            format!("coordinates must lie within ±{MAX_COORDINATE:e}"),
+        ));
+    }
+    Ok(())
+}
+
 /// A point of R^D from a JSON coordinate list at `path`; `d_from` says where D was read
 /// (for the message).
 ///
@@ -101,8 +123,6 @@ pub fn point<const D: usize>(
             ),
         ));
     }
-    if v.iter().any(|x| !x.is_finite()) {
-        return Err(InputError::new(path, "coordinates must be finite"));
-    }
+    check_coordinates(v, path)?;
     Ok(chi_core::prelude::Point::<D>::from_column_slice(v))
 }

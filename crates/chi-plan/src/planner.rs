@@ -47,7 +47,8 @@ pub struct ClassOut {
 /// Search statistics, as written to the output.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct StatsOut {
-    /// Why the search stopped: `found_k`, `exhausted`, `max_cost`, `max_expansions`, `memory_cap`.
+    /// Why the search stopped: `found_k`, `exhausted`, `max_cost`, `max_expansions`,
+    /// `memory_cap`, `time_limit`.
     pub stop: &'static str,
     /// The same in words.
     pub reason: String,
@@ -98,9 +99,7 @@ fn vec3(v: &[f64], sd: usize, path: &str) -> Result<[f64; 3], InputError> {
             ),
         ));
     }
-    if v.iter().any(|x| !x.is_finite()) {
-        return Err(InputError::new(path, "coordinates must be finite"));
-    }
+    crate::check_coordinates(v, path)?;
     Ok(std::array::from_fn(|k| v.get(k).copied().unwrap_or(0.0)))
 }
 
@@ -147,12 +146,15 @@ fn motion(m: Option<&MotionSpec>, sd: usize, path: &str) -> Result<Motion, Input
 }
 
 fn positive(x: f64, path: &str) -> Result<f64, InputError> {
-    if x.is_finite() && x > 0.0 {
+    if x.is_finite() && x > 0.0 && x <= crate::MAX_COORDINATE {
         Ok(x)
     } else {
         Err(InputError::new(
             path,
-            format!("must be a positive number, not {x}"),
+            format!(
+                "must be a positive number up to {:e}, not {x}",
+                crate::MAX_COORDINATE
+            ),
         ))
     }
 }
@@ -350,6 +352,50 @@ fn motions(spec: &SceneSpec, sd: usize) -> Result<Vec<Motion>, InputError> {
         .collect()
 }
 
+/// The largest lattice a scene may ask for, in estimated bytes (positions, edges, edge
+/// deltas, heuristic): 4 GiB. A robot fed a mistyped cell count gets an error, not an
+/// allocation failure that aborts the process.
+pub const MAX_LATTICE_BYTES: usize = 4 << 30;
+
+/// The most lattice cells a scene may ask for (vertex ids are 32-bit).
+pub const MAX_LATTICE_CELLS: usize = 50_000_000;
+
+/// Checks that the lattice `spec` asks for (`steps` time layers) is within
+/// [`MAX_LATTICE_CELLS`] and [`MAX_LATTICE_BYTES`], before anything is allocated.
+fn lattice_fits<const D: usize>(spec: &SceneSpec, steps: usize) -> Result<(), InputError> {
+    let too_big = |what: String| InputError::new("grid.cells", what);
+    let cells = spec
+        .grid
+        .cells
+        .iter()
+        .try_fold(steps, |n, &c| n.checked_mul(c))
+        .filter(|&n| n <= MAX_LATTICE_CELLS)
+        .ok_or_else(|| {
+            too_big(format!(
+                "{:?} × {steps} time steps is more than the {MAX_LATTICE_CELLS} lattice cells supported",
+                spec.grid.cells
+            ))
+        })?;
+    let sd = spec.workspace.min.len();
+    // Edges out of a vertex: every neighbour (3^sd − 1, or 2·sd on the axes); a space-time
+    // lattice steps forward to the same moves plus waiting.
+    let moves = match spec.grid.connectivity {
+        ConnectivitySpec::Full => 3usize.pow(u32::try_from(sd).unwrap_or(3)) - 1,
+        ConnectivitySpec::Axis => 2 * sd,
+    } + usize::from(spec.time.is_some());
+    // Per vertex: position (8·D), CSR start, cell ↔ vertex maps, heuristic; per edge:
+    // target, weight, reverse index, memoised delta slot.
+    let bytes = cells * (8 * D + 4 + 8 + 8) + cells * moves * (4 + 8 + 4 + 4);
+    if bytes > MAX_LATTICE_BYTES {
+        return Err(too_big(format!(
+            "{cells} cells with {moves} edges each need about {:.1} GB, more than the {:.1} GB supported",
+            bytes as f64 / 1e9,
+            MAX_LATTICE_BYTES as f64 / 1e9
+        )));
+    }
+    Ok(())
+}
+
 /// The lattice over the free cells (space-time: over free (cell, step) pairs).
 fn build_lattice<const D: usize>(
     spec: &SceneSpec,
@@ -421,6 +467,12 @@ impl<const D: usize> Planner<D> {
                 "max must exceed min on every axis",
             ));
         }
+        if (0..sd).any(|k| !(smax[k] - smin[k]).is_finite()) {
+            return Err(InputError::new(
+                "workspace",
+                "max − min overflows on some axis: give a smaller box",
+            ));
+        }
         if spec.grid.cells.len() != sd || spec.grid.cells.contains(&0) {
             return Err(InputError::new(
                 "grid.cells",
@@ -428,15 +480,11 @@ impl<const D: usize> Planner<D> {
             ));
         }
         let span = time_span(spec)?;
-        let total: usize =
-            spec.grid.cells.iter().product::<usize>() * span.as_ref().map_or(1, |s| s.2);
-        if total > 50_000_000 {
-            return Err(InputError::new(
-                "grid.cells",
-                format!("{total} lattice cells is more than the 50 000 000 supported"),
-            ));
-        }
-        if !(spec.robot_radius.is_finite() && spec.robot_radius >= 0.0) {
+        lattice_fits::<D>(spec, span.as_ref().map_or(1, |s| s.2))?;
+        if !(spec.robot_radius.is_finite()
+            && spec.robot_radius >= 0.0
+            && spec.robot_radius <= crate::MAX_COORDINATE)
+        {
             return Err(InputError::new(
                 "robot_radius",
                 "must be a non-negative number",
@@ -739,7 +787,17 @@ fn describe_stop(stop: StopReason, query: &Query) -> (&'static str, String) {
         ),
         StopReason::MemoryCap => (
             "memory_cap",
-            format!("the state cap of {} was reached", query.max_states),
+            format!(
+                "the memory cap was reached (max_states {}, max_bytes {})",
+                query.max_states, query.max_bytes
+            ),
+        ),
+        StopReason::TimeLimit => (
+            "time_limit",
+            format!(
+                "the time limit of {} s was reached",
+                query.max_time.map_or(0.0, |t| t.as_secs_f64())
+            ),
         ),
     }
 }
@@ -786,13 +844,28 @@ fn to_query(q: &QuerySpec) -> Result<Query, InputError> {
         out.epsilon = e;
     }
     if let Some(c) = q.max_cost {
-        out.max_cost = positive(c, "query.max_cost")?;
+        if !(c.is_finite() && c > 0.0) {
+            return Err(InputError::new(
+                "query.max_cost",
+                format!("must be a positive number, not {c}"),
+            ));
+        }
+        out.max_cost = c;
     }
     if let Some(x) = q.max_expansions {
         out.max_expansions = x;
     }
     if let Some(x) = q.max_states {
         out.max_states = x;
+    }
+    if let Some(x) = q.max_bytes {
+        out.max_bytes = x;
+    }
+    if let Some(t) = q.max_seconds {
+        out.max_time = Some(
+            std::time::Duration::try_from_secs_f64(t)
+                .map_err(|_| InputError::new("query.max_seconds", "must be a number ≥ 0"))?,
+        );
     }
     if let Some(h) = &q.heuristic {
         out.heuristic = match h.as_str() {

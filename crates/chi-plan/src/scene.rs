@@ -131,6 +131,10 @@ pub struct QuerySpec {
     pub max_expansions: Option<usize>,
     /// State cap (default 20 000 000).
     pub max_states: Option<usize>,
+    /// Byte cap on the search: states, open list and per-class rows (default 4 GiB).
+    pub max_bytes: Option<usize>,
+    /// Wall-clock limit on the search in seconds (default none).
+    pub max_seconds: Option<f64>,
     /// `exact` (default), `euclidean` or `zero`.
     pub heuristic: Option<String>,
     /// Only this class key.

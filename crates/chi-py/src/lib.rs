@@ -62,6 +62,8 @@ impl Planner {
                 max_cost,
                 max_expansions,
                 max_states,
+                max_bytes,
+                max_seconds,
                 heuristic,
                 target,
                 forbidden,

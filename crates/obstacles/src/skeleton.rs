@@ -135,18 +135,37 @@ fn obstacle_distance(a: &Obstacle, b: &Obstacle) -> f64 {
     best
 }
 
-/// Samples of the workspace boundary: points on each face at spacing ≤ `step`, with the face's
-/// outward normal.
+/// Most segments a torus's skeleton polygon may have (its sagitta must stay inside the tube,
+/// so thin tori need many: minor/major ≥ 5.9e-7 fits). A fuzzed torus with a 1e-12 tube asked
+/// for 5.8 million, and planning did not finish in two minutes.
+pub const MAX_LOOP_SEGMENTS: usize = 4096;
+
+/// Most boundary samples along one axis of a workspace face. A workspace far longer on one
+/// axis than its smallest cell would otherwise ask for ~extent/step samples (1e300 of them
+/// for a fuzzed scene); past this many, the spacing grows with the extent instead.
+const MAX_SAMPLES_PER_AXIS: usize = 4096;
+
+/// How many intervals of at most `step` cover `extent`, capped at [`MAX_SAMPLES_PER_AXIS`].
+fn intervals(extent: f64, step: f64) -> usize {
+    let n = (extent / step).ceil();
+    if n >= 1.0 && n < MAX_SAMPLES_PER_AXIS as f64 {
+        #[expect(
+            clippy::cast_possible_truncation,
+            clippy::cast_sign_loss,
+            reason = "in 1 … MAX_SAMPLES_PER_AXIS"
+        )]
+        return n as usize;
+    }
+    if n >= 1.0 { MAX_SAMPLES_PER_AXIS } else { 1 }
+}
+
+/// Samples of the workspace boundary: points on each face at spacing ≤ `step` (or the extent
+/// over [`MAX_SAMPLES_PER_AXIS`], if larger), with the face's outward normal.
 fn boundary_samples(ws: &Workspace, step: f64) -> Vec<([f64; 3], [f64; 3])> {
     let mut out = Vec::new();
     for axis in 0..3 {
         let (u, w) = ((axis + 1) % 3, (axis + 2) % 3);
-        #[expect(
-            clippy::cast_possible_truncation,
-            clippy::cast_sign_loss,
-            reason = "positive and small"
-        )]
-        let count = |k: usize| (((ws.max[k] - ws.min[k]) / step).ceil() as usize).max(1);
+        let count = |k: usize| intervals(ws.max[k] - ws.min[k], step);
         let (nu, nw) = (count(u), count(w));
         for (side, value) in [(-1.0, ws.min[axis]), (1.0, ws.max[axis])] {
             for i in 0..=nu {
@@ -288,6 +307,15 @@ impl ObstacleSet {
                     let n = ((std::f64::consts::PI / (1.0 - minor / (2.0 * major)).acos()).ceil()
                         as usize)
                         .max(16);
+                    if n > MAX_LOOP_SEGMENTS {
+                        return Err(SkeletonError::Unsupported {
+                            obstacle: i,
+                            why: format!(
+                                "a torus this thin (minor/major = {:.1e}) needs more than {MAX_LOOP_SEGMENTS} skeleton segments to stay inside its tube; thicken it",
+                                minor / major
+                            ),
+                        });
+                    }
                     core_circle(*center, *axis, *major, n)
                         .into_iter()
                         .map(Point::<3>::from)
@@ -395,17 +423,12 @@ impl ObstacleSet {
     }
 
     /// Per obstacle, whether it (grown by the robot radius) touches the boundary of the 2-D
-    /// workspace rectangle, sampled every `step / 2`.
+    /// workspace rectangle, sampled every `step / 2` (at most [`MAX_SAMPLES_PER_AXIS`] per side).
     pub(crate) fn touching_2d(&self, ws: &Workspace, step: f64) -> Vec<bool> {
         let mut samples = Vec::new();
         for axis in 0..2 {
             let u = 1 - axis;
-            #[expect(
-                clippy::cast_possible_truncation,
-                clippy::cast_sign_loss,
-                reason = "positive and small"
-            )]
-            let n = (((ws.max[u] - ws.min[u]) / (step / 2.0)).ceil() as usize).max(1);
+            let n = intervals(ws.max[u] - ws.min[u], step / 2.0);
             for value in [ws.min[axis], ws.max[axis]] {
                 for i in 0..=n {
                     let mut p = [0.0; 3];

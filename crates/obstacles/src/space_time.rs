@@ -60,6 +60,23 @@ pub fn sample_times(
         .collect()
 }
 
+/// Most triangles a swept skeleton may have (loop points × sample times): beyond it the class
+/// keys and the χ offsets would take minutes, so a fast or thin moving obstacle is refused.
+pub const MAX_SWEEP_TRIANGLES: usize = 400_000;
+
+fn check_sweep(obstacle: usize, points: usize, times: usize) -> Result<(), SkeletonError> {
+    let triangles = 2 * points.max(1) * times;
+    if triangles > MAX_SWEEP_TRIANGLES {
+        return Err(SkeletonError::Unsupported {
+            obstacle,
+            why: format!(
+                "sweeping its skeleton over the time span needs {times} samples ({triangles} triangles, more than {MAX_SWEEP_TRIANGLES}): slow its motion, thicken it or shorten the time span"
+            ),
+        });
+    }
+    Ok(())
+}
+
 fn at4(p: [f64; 3], t: f64) -> Point<4> {
     Point::<4>::new(p[0], p[1], p[2], t)
 }
@@ -268,6 +285,7 @@ impl ObstacleSet {
                     * 2.0;
                 let tol = depth(self.obstacles()[i].shape()) / 4.0;
                 let times = sample_times(m, reach, edge, tol, t0, t1, f64::INFINITY);
+                check_sweep(i, pts.len(), times.len())?;
                 sweep_loop(&pts, m, &times, span.dt)
                     .map(|s| (i, s))
                     .map_err(invalid(i))
@@ -304,6 +322,7 @@ impl ObstacleSet {
             let reach = m.rotation.map_or(0.0, |r| r.reach(c));
             let tol = depth(self.obstacles()[i].shape()) / 4.0;
             let times = sample_times(m, reach, 0.0, tol, t0, t1, f64::INFINITY);
+            check_sweep(i, 1, times.len())?;
             let s = sweep_point([c[0], c[1]], m, &times, outside, span.dt).map_err(invalid(i))?;
             out.push((i, s));
         }

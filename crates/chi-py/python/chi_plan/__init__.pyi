@@ -34,6 +34,8 @@ class Planner:
         epsilon: Optional[float] = ...,
         max_cost: Optional[float] = ...,
         max_expansions: Optional[int] = ...,
+        max_bytes: Optional[int] = ...,
+        max_seconds: Optional[float] = ...,
         target: Optional[Sequence[int]] = ...,
         forbidden: Optional[Sequence[Sequence[int]]] = ...,
         allowed: Optional[Sequence[Sequence[int]]] = ...,
