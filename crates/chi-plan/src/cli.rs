@@ -56,6 +56,14 @@ enum Command {
         /// Weighted A* inflation ε ≥ 1 (overrides query.epsilon).
         #[arg(long)]
         epsilon: Option<f64>,
+        /// Check χ of every returned path against its class key (always on in debug
+        /// builds); a disagreement is an error.
+        #[arg(long)]
+        verify: bool,
+        /// Stop the search after this many seconds, returning the classes found so far
+        /// (overrides query.max_seconds).
+        #[arg(long)]
+        max_seconds: Option<f64>,
         /// Output format on stdout.
         #[arg(long, value_enum, default_value_t = Format::Json)]
         format: Format,
@@ -167,6 +175,8 @@ fn run(cli: Cli) -> Result<String, InputError> {
             scene,
             k,
             epsilon,
+            verify,
+            max_seconds,
             format,
             csv,
             pretty,
@@ -182,6 +192,12 @@ fn run(cli: Cli) -> Result<String, InputError> {
             }
             if epsilon.is_some() {
                 spec.query.epsilon = epsilon;
+            }
+            if verify {
+                spec.query.verify = Some(true);
+            }
+            if max_seconds.is_some() {
+                spec.query.max_seconds = max_seconds;
             }
             if !(speed.is_finite() && speed > 0.0) {
                 return Err(InputError::new("--speed", "must be a positive number"));

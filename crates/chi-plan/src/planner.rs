@@ -357,6 +357,11 @@ fn motions(spec: &SceneSpec, sd: usize) -> Result<Vec<Motion>, InputError> {
 /// allocation failure that aborts the process.
 pub const MAX_LATTICE_BYTES: usize = 4 << 30;
 
+/// The largest ratio of a cell's longest side to its shortest. The obstacles' boundary
+/// contacts are sampled at the shortest: a fuzzed workspace 1e-9 thin and 10 wide took
+/// seconds to sample and found 60 284 contact patches.
+pub const MAX_CELL_ASPECT: f64 = 1000.0;
+
 /// The most lattice cells a scene may ask for (vertex ids are 32-bit).
 pub const MAX_LATTICE_CELLS: usize = 50_000_000;
 
@@ -491,9 +496,20 @@ impl<const D: usize> Planner<D> {
             ));
         }
         let set = obstacle_set(spec)?;
-        let h = (0..sd)
+        let sizes: Vec<f64> = (0..sd)
             .map(|k| (smax[k] - smin[k]) / spec.grid.cells[k] as f64)
-            .fold(f64::INFINITY, f64::min);
+            .collect();
+        let h = sizes.iter().copied().fold(f64::INFINITY, f64::min);
+        let longest = sizes.iter().copied().fold(0.0, f64::max);
+        if longest > MAX_CELL_ASPECT * h {
+            return Err(InputError::new(
+                "grid.cells",
+                format!(
+                    "cells are {:.1e} times longer on one axis than on another (sizes {sizes:?}); at most {MAX_CELL_ASPECT} is supported",
+                    longest / h
+                ),
+            ));
+        }
         let ws = Workspace {
             min: smin,
             max: smax,
@@ -724,7 +740,10 @@ impl<const D: usize> Planner<D> {
                     .map(|&v| self.lattice.position(v).iter().copied().collect())
                     .collect(),
             })
-            .collect();
+            .collect::<Vec<ClassOut>>();
+        if cfg!(debug_assertions) || q.verify == Some(true) {
+            self.verify(&classes)?;
+        }
         let (stop, reason) = describe_stop(st.stop, &query);
         Ok(PlanOut {
             classes,
@@ -743,6 +762,57 @@ impl<const D: usize> Planner<D> {
         })
     }
 }
+
+impl<const D: usize> Planner<D> {
+    /// Checks every returned class against χ computed afresh from its path: the polyline
+    /// through its cell centres, integrated against the singularities by chi-core (closed
+    /// forms in D ≤ 3, quadrature in D = 4), must equal the class's χ (integer key plus
+    /// Φ(goal) − Φ(start)) within [`VERIFY_TOLERANCE`] plus four times the integral's error
+    /// estimate. A wrong key is off by a whole winding, far beyond that.
+    ///
+    /// # Errors
+    /// An [`InputError`] at `verify` naming the class and component that disagree.
+    fn verify(&self, classes: &[ClassOut]) -> Result<(), InputError> {
+        let opts = chi_core::prelude::ChiOptions::default();
+        for (i, c) in classes.iter().enumerate() {
+            if c.path.len() < 2 {
+                // A path that stays put winds around nothing.
+                if c.class.iter().any(|&k| k != 0) {
+                    return Err(InputError::new(
+                        "verify",
+                        format!("class {i} stays at the start but has key {:?}", c.class),
+                    ));
+                }
+                continue;
+            }
+            let pts: Vec<Point<D>> = c
+                .path
+                .iter()
+                .map(|p| Point::<D>::from_column_slice(p))
+                .collect();
+            let fresh = chi_core::prelude::Chain::polyline(&pts, false)
+                .and_then(|chain| chi_core::prelude::chi(&chain, &self.singularities, &opts))
+                .map_err(|e| InputError::new("verify", format!("class {i}: {e}")))?;
+            for (j, (e, want)) in fresh.iter().zip(&c.chi).enumerate() {
+                let tol = VERIFY_TOLERANCE + 4.0 * e.error;
+                if !((e.value - want).abs() <= tol) {
+                    return Err(InputError::new(
+                        "verify",
+                        format!(
+                            "class {i}, component {j}: χ of its path is {} but its key {:?} gives {want} (a bug in chi; please report it)",
+                            e.value, c.class
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The slack of [`Planner`]'s χ check beyond the integral's own error estimate: the offset
+/// Φ(goal) − Φ(start) carries the potentials' rounding (and in D = 4 their quadrature error).
+pub const VERIFY_TOLERANCE: f64 = 1e-6;
 
 /// Φ per component at vertices s and g: cached values, or both evaluated in parallel.
 fn potentials_of<const D: usize>(

@@ -147,6 +147,9 @@ pub struct QuerySpec {
     pub max_abs_chi: Option<Vec<f64>>,
     /// Only the class of this path (points from start to goal).
     pub same_class_as: Option<Vec<Vec<f64>>>,
+    /// Check χ of every returned path against its class key (always on in debug builds;
+    /// `--verify` on the command line). A disagreement is an error.
+    pub verify: Option<bool>,
 }
 
 /// A whole scene.

@@ -145,6 +145,9 @@ pub const MAX_LOOP_SEGMENTS: usize = 4096;
 /// for a fuzzed scene); past this many, the spacing grows with the extent instead.
 const MAX_SAMPLES_PER_AXIS: usize = 4096;
 
+/// Most boundary samples on one workspace face (2^17: a 128³ lattice needs 2^16).
+const MAX_FACE_SAMPLES: usize = 1 << 17;
+
 /// How many intervals of at most `step` cover `extent`, capped at [`MAX_SAMPLES_PER_AXIS`].
 fn intervals(extent: f64, step: f64) -> usize {
     let n = (extent / step).ceil();
@@ -159,14 +162,27 @@ fn intervals(extent: f64, step: f64) -> usize {
     if n >= 1.0 { MAX_SAMPLES_PER_AXIS } else { 1 }
 }
 
-/// Samples of the workspace boundary: points on each face at spacing ≤ `step` (or the extent
-/// over [`MAX_SAMPLES_PER_AXIS`], if larger), with the face's outward normal.
+/// Samples of the workspace boundary: points on each face at spacing ≤ `step` (coarser when a
+/// face would need more than [`MAX_SAMPLES_PER_AXIS`] along an axis or [`MAX_FACE_SAMPLES`]
+/// in all), with the face's outward normal.
 fn boundary_samples(ws: &Workspace, step: f64) -> Vec<([f64; 3], [f64; 3])> {
     let mut out = Vec::new();
     for axis in 0..3 {
         let (u, w) = ((axis + 1) % 3, (axis + 2) % 3);
         let count = |k: usize| intervals(ws.max[k] - ws.min[k], step);
-        let (nu, nw) = (count(u), count(w));
+        let (mut nu, mut nw) = (count(u), count(w));
+        // A face long on both axes (a workspace 1e-9 thin, 10 wide: 4096² samples) is sampled
+        // more coarsely, keeping the aspect, so that a face holds about MAX_FACE_SAMPLES.
+        if nu * nw > MAX_FACE_SAMPLES {
+            let shrink = (MAX_FACE_SAMPLES as f64 / (nu * nw) as f64).sqrt();
+            #[expect(
+                clippy::cast_possible_truncation,
+                clippy::cast_sign_loss,
+                reason = "positive and at most MAX_SAMPLES_PER_AXIS"
+            )]
+            let scaled = |n: usize| ((n as f64 * shrink).floor() as usize).max(1);
+            (nu, nw) = (scaled(nu), scaled(nw));
+        }
         for (side, value) in [(-1.0, ws.min[axis]), (1.0, ws.max[axis])] {
             for i in 0..=nu {
                 for j in 0..=nw {
