@@ -25,11 +25,13 @@ fn cells_of_extreme_aspect_are_refused_by_name() {
 
 #[test]
 fn a_thin_slab_within_the_limit_plans() {
-    // Cells 0.1 × 1 × 1 (aspect 10). A ball is contractible: no loop, one class.
+    // Cells 0.1 × 1 × 1 (aspect 10). The ball fills the slab's thickness, touching both
+    // x faces: a pillar through the slab, one loop through the outside, and paths pass it on
+    // either side (keys one winding apart).
     let spec = slab("1");
     let mut p = Planner::<3>::new(&spec).unwrap();
-    assert!(p.singularities().is_empty());
+    assert_eq!(p.singularities().len(), 1);
     let out = p.plan(&spec.start, &spec.goal, &spec.query).unwrap();
-    assert_eq!(out.classes.len(), 1);
-    assert_eq!(out.stats.stop, "exhausted");
+    assert!(out.classes.len() >= 2);
+    assert_eq!((out.classes[0].class[0] - out.classes[1].class[0]).abs(), 1);
 }
