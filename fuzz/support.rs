@@ -182,8 +182,11 @@ pub fn edit() -> impl Strategy<Value = Edit> {
     ]
 }
 
+/// Byte ranges (start, end) in a text.
+type Spans = Vec<(usize, usize)>;
+
 /// Byte spans of the number tokens and of the string contents of a JSON text.
-fn tokens(text: &[u8]) -> (Vec<(usize, usize)>, Vec<(usize, usize)>) {
+fn tokens(text: &[u8]) -> (Spans, Spans) {
     let (mut nums, mut strs) = (Vec::new(), Vec::new());
     let mut i = 0;
     while i < text.len() {

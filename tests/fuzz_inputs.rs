@@ -180,10 +180,10 @@ proptest! {
         if let Ok(k) = keys.path_key(&path) {
             prop_assert_eq!(k.len(), 1);
         }
-        if let Ok(c) = Chain::polyline(&path, false) {
-            if let Ok(v) = chi(&c, std::slice::from_ref(&sing), &ChiOptions::default()) {
-                prop_assert!(v.iter().all(|e| e.value.is_finite() || e.error.is_infinite()));
-            }
+        if let Ok(c) = Chain::polyline(&path, false)
+            && let Ok(v) = chi(&c, std::slice::from_ref(&sing), &ChiOptions::default())
+        {
+            prop_assert!(v.iter().all(|e| e.value.is_finite() || e.error.is_infinite()));
         }
     }
 }

@@ -47,6 +47,13 @@ pub struct KeyOptions {
     /// to S counts as touching it (an error), as `rel_touch_tolerance` in
     /// [`crate::invariant::ChiOptions`].
     pub rel_touch_tolerance: f64,
+    /// The size of the region the paths live in (e.g. the workspace diagonal; default 0).
+    /// The touch tolerance is `rel_touch_tolerance` × (the singularities' diagonal + this),
+    /// which is at least what [`crate::invariant::chi`] applies to any chain inside that
+    /// region: an edge the keys admit then always has a defined χ. (With only the
+    /// singularities' own extent a single point singularity had tolerance 0, and an edge
+    /// passing 1e-12 from it got a key while χ of its path was refused.)
+    pub scale: f64,
     /// Quadrature settings for the potential Φ in D ≥ 4, per cone simplex (default abs and
     /// rel tolerance 1e-9 on each solid angle; Φ sums n of them divided by the sphere area,
     /// and returns the summed error estimate). Class keys do not depend on it: it only
@@ -58,6 +65,7 @@ impl Default for KeyOptions {
     fn default() -> Self {
         Self {
             rel_touch_tolerance: 1e-9,
+            scale: 0.0,
             quadrature: QuadratureOptions {
                 abs_tol: 1e-9,
                 rel_tol: 1e-9,
@@ -244,7 +252,7 @@ impl<const D: usize> ClassKeys<D> {
         let touch = if all.is_empty() {
             0.0
         } else {
-            opts.rel_touch_tolerance * (hi - lo).norm()
+            opts.rel_touch_tolerance * ((hi - lo).norm() + opts.scale.max(0.0))
         };
         Ok(Self {
             bvh: Bvh::new(&boxes),

@@ -138,6 +138,28 @@ fn read_input(path: &PathBuf) -> Result<String, InputError> {
     std::fs::read_to_string(path).map_err(|e| InputError::new(path.display().to_string(), e))
 }
 
+/// The command line's query options over the scene's.
+fn override_query(
+    q: &mut scene::QuerySpec,
+    k: Option<usize>,
+    epsilon: Option<f64>,
+    verify: bool,
+    max_seconds: Option<f64>,
+) {
+    if k.is_some() {
+        q.k = k;
+    }
+    if epsilon.is_some() {
+        q.epsilon = epsilon;
+    }
+    if verify {
+        q.verify = Some(true);
+    }
+    if max_seconds.is_some() {
+        q.max_seconds = max_seconds;
+    }
+}
+
 fn run(cli: Cli) -> Result<String, InputError> {
     let quiet = cli.quiet;
     let Some(command) = cli.command else {
@@ -187,18 +209,7 @@ fn run(cli: Cli) -> Result<String, InputError> {
         } => {
             let text = read_input(&scene)?;
             let mut spec = scene::parse(&text)?;
-            if k.is_some() {
-                spec.query.k = k;
-            }
-            if epsilon.is_some() {
-                spec.query.epsilon = epsilon;
-            }
-            if verify {
-                spec.query.verify = Some(true);
-            }
-            if max_seconds.is_some() {
-                spec.query.max_seconds = max_seconds;
-            }
+            override_query(&mut spec.query, k, epsilon, verify, max_seconds);
             if !(speed.is_finite() && speed > 0.0) {
                 return Err(InputError::new("--speed", "must be a positive number"));
             }

@@ -56,7 +56,7 @@ pub struct StatsOut {
     pub expansions: usize,
     /// States stored.
     pub states: usize,
-    /// Approximate bytes held by the search.
+    /// Approximate bytes held by the search and the returned paths (what `max_bytes` caps).
     pub bytes: usize,
     /// Distinct class keys seen.
     pub keys: usize,
@@ -357,6 +357,33 @@ fn motions(spec: &SceneSpec, sd: usize) -> Result<Vec<Motion>, InputError> {
 /// allocation failure that aborts the process.
 pub const MAX_LATTICE_BYTES: usize = 4 << 30;
 
+/// The shortest side of a lattice cell, after checking that no side is more than
+/// [`MAX_CELL_ASPECT`] times another.
+fn shortest_cell(spec: &SceneSpec, smin: &[f64; 3], smax: &[f64; 3]) -> Result<f64, InputError> {
+    let sd = spec.grid.cells.len();
+    if (0..sd).any(|k| !(smax[k] - smin[k]).is_finite()) {
+        return Err(InputError::new(
+            "workspace",
+            "max − min overflows on some axis: give a smaller box",
+        ));
+    }
+    let sizes: Vec<f64> = (0..sd)
+        .map(|k| (smax[k] - smin[k]) / spec.grid.cells[k] as f64)
+        .collect();
+    let h = sizes.iter().copied().fold(f64::INFINITY, f64::min);
+    let longest = sizes.iter().copied().fold(0.0, f64::max);
+    if longest > MAX_CELL_ASPECT * h {
+        return Err(InputError::new(
+            "grid.cells",
+            format!(
+                "cells are {:.1e} times longer on one axis than on another (sizes {sizes:?}); at most {MAX_CELL_ASPECT} is supported",
+                longest / h
+            ),
+        ));
+    }
+    Ok(h)
+}
+
 /// The largest ratio of a cell's longest side to its shortest. The obstacles' boundary
 /// contacts are sampled at the shortest: a fuzzed workspace 1e-9 thin and 10 wide took
 /// seconds to sample and found 60 284 contact patches.
@@ -472,12 +499,7 @@ impl<const D: usize> Planner<D> {
                 "max must exceed min on every axis",
             ));
         }
-        if (0..sd).any(|k| !(smax[k] - smin[k]).is_finite()) {
-            return Err(InputError::new(
-                "workspace",
-                "max − min overflows on some axis: give a smaller box",
-            ));
-        }
+
         if spec.grid.cells.len() != sd || spec.grid.cells.contains(&0) {
             return Err(InputError::new(
                 "grid.cells",
@@ -496,20 +518,7 @@ impl<const D: usize> Planner<D> {
             ));
         }
         let set = obstacle_set(spec)?;
-        let sizes: Vec<f64> = (0..sd)
-            .map(|k| (smax[k] - smin[k]) / spec.grid.cells[k] as f64)
-            .collect();
-        let h = sizes.iter().copied().fold(f64::INFINITY, f64::min);
-        let longest = sizes.iter().copied().fold(0.0, f64::max);
-        if longest > MAX_CELL_ASPECT * h {
-            return Err(InputError::new(
-                "grid.cells",
-                format!(
-                    "cells are {:.1e} times longer on one axis than on another (sizes {sizes:?}); at most {MAX_CELL_ASPECT} is supported",
-                    longest / h
-                ),
-            ));
-        }
+        let h = shortest_cell(spec, &smin, &smax)?;
         let ws = Workspace {
             min: smin,
             max: smax,
@@ -532,8 +541,24 @@ impl<const D: usize> Planner<D> {
                 }
             };
             progress("class keys");
-            let keys = ClassKeys::new(&sings, KeyOptions::default())
-                .map_err(|e| InputError::new("obstacles", e))?;
+            // The touch tolerance scales with the lattice's box as well as the skeletons', so
+            // that every edge given a key has a defined χ (what `verify` checks).
+            let scale = (0..sd)
+                .map(|k| (smax[k] - smin[k]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+                .hypot(
+                    span.as_ref()
+                        .map_or(0.0, |(ts, ..)| ts.last - ts.first + ts.dt),
+                );
+            let keys = ClassKeys::new(
+                &sings,
+                KeyOptions {
+                    scale,
+                    ..KeyOptions::default()
+                },
+            )
+            .map_err(|e| InputError::new("obstacles", e))?;
             progress("lattice");
             Ok::<_, InputError>((owners, sings, keys))
         });
@@ -600,8 +625,25 @@ impl<const D: usize> Planner<D> {
                     .map_err(|e| InputError::new("query.same_class_as", e))?;
             }
             let mut it = it.on_progress(|st| progress(st, st.returned));
-            let found: Vec<PathClass> = it.by_ref().collect();
-            let st = it.stats();
+            // The returned paths count against the byte cap too: 10 000 classes winding
+            // thousands of times around one disc are gigabytes of points.
+            let mut found: Vec<PathClass> = Vec::new();
+            let mut out_bytes = 0usize;
+            let mut over = false;
+            while let Some(c) = it.next() {
+                let more = c.vertices.len() * BYTES_PER_PATH_POINT;
+                if it.stats().bytes + out_bytes + more > query.max_bytes {
+                    over = true;
+                    break;
+                }
+                out_bytes += more;
+                found.push(c);
+            }
+            let mut st = it.stats();
+            st.bytes += out_bytes;
+            if over {
+                st.stop = StopReason::MemoryCap;
+            }
             Ok::<_, InputError>((found, st, it.into_buffers()))
         })?;
         // Keep at most 256 MiB between queries: one huge search should not pin its memory.
@@ -795,7 +837,7 @@ impl<const D: usize> Planner<D> {
                 .map_err(|e| InputError::new("verify", format!("class {i}: {e}")))?;
             for (j, (e, want)) in fresh.iter().zip(&c.chi).enumerate() {
                 let tol = VERIFY_TOLERANCE + 4.0 * e.error;
-                if !((e.value - want).abs() <= tol) {
+                if (e.value - want).abs() > tol || e.value.is_nan() {
                     return Err(InputError::new(
                         "verify",
                         format!(
@@ -809,6 +851,10 @@ impl<const D: usize> Planner<D> {
         Ok(())
     }
 }
+
+/// Bytes a returned path point takes in the output (its vertex id, its coordinates and the
+/// vector holding them), counted against [`Query::max_bytes`].
+pub const BYTES_PER_PATH_POINT: usize = 8 + 24 + 8 * 4;
 
 /// The slack of [`Planner`]'s χ check beyond the integral's own error estimate: the offset
 /// Φ(goal) − Φ(start) carries the potentials' rounding (and in D = 4 their quadrature error).

@@ -117,3 +117,37 @@ def test_bad_input_raises_chi_error_with_the_cli_message():
         chi_plan.plan(42)
     with pytest.raises(chi_plan.ChiError):
         chi_plan.chi([[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]], [[[0.0, 0.0, 1.0], [0.0, 0.0, -1.0]]])
+
+
+def test_planners_on_many_threads_agree_with_one_thread():
+    # One planner per thread, each planning three times; results equal the sequential ones.
+    import threading
+
+    scenes = [SCENES / "discs_2d.json", SCENES / "linked_tori.json", SCENES / "crossing_discs_2d_time.json"] * 2
+
+    def run(path):
+        p = chi_plan.Planner(path)
+        return [[(c.cost, c.class_key.tolist()) for c in p.plan(k=4)] for _ in range(3)]
+
+    alone = [run(s) for s in scenes]
+    together = [None] * len(scenes)
+
+    def worker(i):
+        together[i] = run(scenes[i])
+
+    threads = [threading.Thread(target=worker, args=(i,)) for i in range(len(scenes))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert together == alone
+
+
+def test_limits_return_the_classes_found_so_far():
+    planner = chi_plan.Planner(SCENES / "linked_tori.json")
+    plan = planner.plan(k=1000, max_bytes=2_000_000)
+    assert plan.stats["stop"] == "memory_cap"
+    assert plan.stats["bytes"] <= 2_000_000
+    assert 0 < len(plan) < 1000
+    plan = planner.plan(k=1000, max_seconds=0.0)
+    assert plan.stats["stop"] == "time_limit"

@@ -1,0 +1,253 @@
+//! Adversarial scenes (`tests/scenes/adversarial/`), each with the outcome it must have and
+//! the bound it must stay within. Bounds are on work and memory (expansions, the search's
+//! byte count), which do not depend on the machine; each scene also sets a generous
+//! `max_seconds`, and hitting it would show as `time_limit` and fail the test. Peak memory of
+//! each scene through the CLI is in README.md. Debug builds check χ of every returned path
+//! against its class key (`--verify` in release), so every plan here is also verified.
+
+use chi_plan::planner::{AnyPlanner, PlanOut};
+use chi_plan::scene::{self, SceneSpec};
+
+fn load(name: &str) -> SceneSpec {
+    let path = format!(
+        "{}/tests/scenes/adversarial/{name}.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    scene::parse(&std::fs::read_to_string(&path).unwrap()).unwrap()
+}
+
+fn plan(spec: &SceneSpec) -> PlanOut {
+    AnyPlanner::new(spec)
+        .unwrap()
+        .plan(&spec.start, &spec.goal, &spec.query)
+        .unwrap()
+}
+
+/// Classes come in nondecreasing cost with distinct keys.
+fn ordered_and_distinct(out: &PlanOut) {
+    let mut keys = std::collections::HashSet::new();
+    for w in out.classes.windows(2) {
+        assert!(
+            w[1].cost >= w[0].cost - 1e-9,
+            "{} after {}",
+            w[1].cost,
+            w[0].cost
+        );
+    }
+    for c in &out.classes {
+        assert!(keys.insert(c.class.clone()), "key {:?} twice", c.class);
+    }
+}
+
+#[test]
+fn a_thousand_discs() {
+    let spec = load("discs_1000");
+    let out = plan(&spec);
+    assert_eq!(out.stats.stop, "found_k");
+    assert_eq!(out.classes.len(), 10);
+    assert_eq!(out.classes[0].class.len(), 1000, "one key entry per disc");
+    ordered_and_distinct(&out);
+    // The cheapest class costs at least the straight line between the end cells.
+    let straight = 199.0 * std::f64::consts::SQRT_2;
+    assert!(out.classes[0].cost >= straight - 1e-9);
+    assert!(out.stats.expansions <= 100_000, "{}", out.stats.expansions);
+    assert!(out.stats.bytes <= 1 << 30, "{}", out.stats.bytes);
+}
+
+#[test]
+fn a_128_cubed_grid() {
+    let spec = load("grid_128");
+    let out = plan(&spec);
+    assert_eq!(out.stats.stop, "found_k");
+    assert_eq!(out.classes.len(), 2);
+    // Through the torus's hole or around it: keys one linking apart.
+    assert_eq!((out.classes[0].class[0] - out.classes[1].class[0]).abs(), 1);
+    // No path beats the straight line between the end cells' centres (13 · √3 · 1 less a cell).
+    let (a, b) = (&out.classes[0].path[0], out.classes[0].path.last().unwrap());
+    let line = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    assert!(out.classes[0].cost >= line - 1e-9);
+    assert!(
+        out.stats.expansions <= 1_000_000,
+        "{}",
+        out.stats.expansions
+    );
+    assert!(out.stats.bytes <= 256 << 20, "{}", out.stats.bytes);
+}
+
+#[test]
+fn ten_thousand_classes_in_a_maze() {
+    // 25 pillars: classes multiply (every gap between pillars on either side), so 10 000 of
+    // them cost less than 2.5 times the straight line.
+    let spec = load("k_10000");
+    let out = plan(&spec);
+    assert_eq!(out.stats.stop, "found_k");
+    assert_eq!(out.classes.len(), 10_000);
+    ordered_and_distinct(&out);
+    assert!(out.classes[9_999].cost < 2.5 * out.classes[0].cost);
+    assert!(
+        out.stats.expansions <= 2_000_000,
+        "{}",
+        out.stats.expansions
+    );
+    assert!(out.stats.bytes <= 2 << 30, "{}", out.stats.bytes);
+}
+
+#[test]
+fn the_byte_cap_returns_the_classes_found_so_far() {
+    // One disc, k = 10 000: class n winds n/2 times around it, so paths grow without bound.
+    // A 64 MiB cap stops the search with what it has, in winding order.
+    let spec = load("windings_capped");
+    let out = plan(&spec);
+    assert_eq!(out.stats.stop, "memory_cap");
+    assert!(out.stats.bytes <= 64 << 20, "{}", out.stats.bytes);
+    assert!(out.classes.len() > 100);
+    ordered_and_distinct(&out);
+    // With one point singularity the keys are windings: the first n classes hold keys within
+    // ±n of the first.
+    let k0 = out.classes[0].class[0];
+    for (n, c) in out.classes.iter().enumerate() {
+        assert!(
+            (c.class[0] - k0).unsigned_abs() <= n as u64,
+            "class {n}: {:?}",
+            c.class
+        );
+    }
+}
+
+#[test]
+fn an_enclosed_goal_is_a_fast_clear_no() {
+    let spec = load("enclosed_goal");
+    let out = plan(&spec);
+    assert!(out.classes.is_empty());
+    assert_eq!(out.stats.stop, "exhausted");
+    // The exact heuristic already knows the goal is unreachable: nothing is expanded.
+    assert_eq!(out.stats.expansions, 0);
+}
+
+#[test]
+fn start_equal_to_goal() {
+    let spec = load("start_is_goal");
+    let out = plan(&spec);
+    assert_eq!(out.classes.len(), 3);
+    // Staying put first (cost 0, one point, no winding), then once around the disc either way.
+    assert!(
+        out.classes[0].cost.abs() < f64::MIN_POSITIVE,
+        "{}",
+        out.classes[0].cost
+    );
+    assert_eq!(out.classes[0].path.len(), 1);
+    assert_eq!(out.classes[0].class, vec![0]);
+    let mut windings: Vec<i64> = out.classes[1..].iter().map(|c| c.class[0]).collect();
+    windings.sort_unstable();
+    assert_eq!(windings, vec![-1, 1]);
+    // Around the disc clockwise or anticlockwise: mirror images about the line through the
+    // start and the disc's centre, so equal costs.
+    assert!((out.classes[1].cost - out.classes[2].cost).abs() < 1e-9);
+}
+
+#[test]
+fn a_maze_where_classes_multiply_agrees_across_heuristics() {
+    // The exact heuristic and none at all (Dijkstra over the χ-augmented graph) must give
+    // the same cost sequence: two independent searches of the same order.
+    let spec = load("pillar_maze");
+    let exact = plan(&spec);
+    assert_eq!(exact.classes.len(), 200);
+    ordered_and_distinct(&exact);
+    let mut zero = spec.clone();
+    zero.query.heuristic = Some("zero".into());
+    let zero = plan(&zero);
+    assert_eq!(zero.classes.len(), 200);
+    for (a, b) in exact.classes.iter().zip(&zero.classes) {
+        assert!((a.cost - b.cost).abs() < 1e-9, "{} vs {}", a.cost, b.cost);
+    }
+    assert!(zero.stats.expansions >= exact.stats.expansions);
+}
+
+#[test]
+fn an_edge_grazing_a_skeleton_at_1e_12() {
+    // The disc's centre (its skeleton point) is 1e-12 above the edge between the cells
+    // centred at (4.5, 5.5) and (5.5, 5.5); the disc (radius 0.3) blocks neither cell. That
+    // edge comes within the χ touch tolerance of the point (1e-9 of the scene's size), where
+    // χ of a path along it is undefined, so it is skipped and the straight path is not
+    // offered. (Found here: the keys' tolerance was relative to the singularities' own
+    // extent, 0 for a point, and the path's χ was then refused by `verify`.)
+    let spec = load("grazing_edge");
+    let out = plan(&spec);
+    assert_eq!(out.classes.len(), 4);
+    ordered_and_distinct(&out);
+    assert!(out.stats.blocked_edges >= 1);
+    assert!(out.classes[0].cost > 9.0 + 1e-9, "{}", out.classes[0].cost);
+    // 1e-3 above the edge, the point is clear of it: the straight path (cost 9) is the
+    // cheapest class, and nothing is blocked.
+    let mut moved = spec.clone();
+    moved.obstacles[0] = serde_json::from_value(
+        serde_json::json!({"type": "ball", "center": [5.0, 5.501], "radius": 0.3}),
+    )
+    .unwrap();
+    let far = plan(&moved);
+    assert_eq!(far.stats.blocked_edges, 0);
+    assert!((far.classes[0].cost - 9.0).abs() < 1e-12);
+}
+
+#[test]
+fn coordinates_of_1e9_and_1e_9() {
+    // The same scene translated by 1e9 and scaled by 1e-9: keys are the same, costs the same
+    // (translated) or scaled by 1e-9.
+    let text = |scale: f64, shift: f64| {
+        let t = |v: f64| v * scale + shift;
+        format!(
+            r#"{{"workspace": {{"min": [{}, {}], "max": [{}, {}]}}, "grid": {{"cells": [20, 20]}},
+                "obstacles": [{{"type": "ball", "center": [{}, {}], "radius": {}}}],
+                "start": [{}, {}], "goal": [{}, {}], "query": {{"k": 4}}}}"#,
+            t(0.0),
+            t(0.0),
+            t(10.0),
+            t(10.0),
+            t(5.25),
+            t(5.25),
+            1.4 * scale,
+            t(1.0),
+            t(5.0),
+            t(9.0),
+            t(5.0)
+        )
+    };
+    let reference = plan(&scene::parse(&text(1.0, 0.0)).unwrap());
+    assert_eq!(reference.classes.len(), 4);
+    for (scale, shift) in [(1.0, 1e9), (1e-9, 0.0), (1e-9, 1e-9)] {
+        let out = plan(&scene::parse(&text(scale, shift)).unwrap());
+        assert_eq!(out.classes.len(), 4, "scale {scale}, shift {shift}");
+        // Tied classes (above and below the disc) may come in either order: match by key.
+        for a in &reference.classes {
+            let b = out.classes.iter().find(|b| b.class == a.class);
+            let b =
+                b.unwrap_or_else(|| panic!("scale {scale}, shift {shift}: no class {:?}", a.class));
+            let rel = (b.cost / scale - a.cost).abs() / a.cost;
+            // Translating by 1e9 leaves about 7 significant digits of cell coordinates.
+            assert!(
+                rel < 1e-6,
+                "scale {scale}, shift {shift}: {} vs {}",
+                b.cost,
+                a.cost
+            );
+        }
+    }
+}
+
+#[test]
+fn obstacles_exactly_on_cell_centres() {
+    // A unit disc centred on the cell centre (4.5, 4.5) reaches the four face-neighbour
+    // centres exactly; a box with half extents 1 centred on (7.5, 7.5) reaches the 3 × 3
+    // centres around it exactly. Closed shapes contain their boundary: 5 + 9 = 14 cells of
+    // 100 are blocked.
+    let spec = load("cell_centre_obstacle");
+    let out = plan(&spec);
+    assert_eq!(out.stats.vertices, 100 - 14);
+    assert_eq!(out.classes.len(), 6);
+    ordered_and_distinct(&out);
+}
