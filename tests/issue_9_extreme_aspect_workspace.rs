@@ -1,8 +1,10 @@
 //! Regression (issue 9, found by `tests/fuzz_inputs.rs`): a workspace far longer on one axis
 //! than its smallest cell (z from −1e300 to 8, cells 1.3 wide in x) made the skeletoniser
 //! sample the boundary faces at the smallest cell size along every axis: ~1e300 samples, an
-//! allocation failure that aborted the process. Now boundary sampling is capped per axis,
-//! and coordinates beyond ±1e15 (where squared distances overflow) are refused by name.
+//! allocation failure that aborted the process. Now boundary sampling is capped per axis
+//! (the scene below, z from −5300 with cells 1327 tall and 1.33 wide, asks for 7960 samples
+//! along z and gets 4096), cells more than 1000 times longer on one axis than another are
+//! refused, and so are coordinates beyond ±1e15 (where squared distances overflow).
 
 use chi_plan::planner::Planner;
 use chi_plan::scene;
@@ -18,7 +20,7 @@ fn pillar(z_min: &str) -> String {
 
 #[test]
 fn a_pillar_in_a_workspace_of_extreme_aspect_still_has_its_loop() {
-    let spec = scene::parse(&pillar("-1e6")).unwrap();
+    let spec = scene::parse(&pillar("-5300")).unwrap();
     let mut p = Planner::<3>::new(&spec).unwrap();
     assert_eq!(p.singularities().len(), 1);
     let out = p.plan(&spec.start, &spec.goal, &spec.query).unwrap();

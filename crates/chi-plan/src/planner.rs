@@ -420,9 +420,9 @@ fn lattice_fits<const D: usize>(spec: &SceneSpec, steps: usize) -> Result<(), In
     let bytes = cells * (8 * D + 4 + 8 + 8) + cells * moves * (4 + 8 + 4 + 4);
     if bytes > MAX_LATTICE_BYTES {
         return Err(too_big(format!(
-            "{cells} cells with {moves} edges each need about {:.1} GB, more than the {:.1} GB supported",
-            bytes as f64 / 1e9,
-            MAX_LATTICE_BYTES as f64 / 1e9
+            "{cells} cells with {moves} edges each need about {:.1} GiB, more than the {:.1} GiB supported",
+            bytes as f64 / f64::from(1u32 << 30),
+            MAX_LATTICE_BYTES as f64 / f64::from(1u32 << 30)
         )));
     }
     Ok(())
@@ -737,6 +737,7 @@ impl<const D: usize> Planner<D> {
         };
         let (s, g) = (locate(start, "start", t0)?, locate(goal, "goal", t1)?);
         let query = to_query(q)?;
+        check_key_lengths(&query, self.keys.len())?;
         if let Some((_, w)) = &self.time
             && query.heuristic == Heuristic::Euclidean
             && *w < 1.0
@@ -943,6 +944,35 @@ fn reembed<const A: usize, const B: usize>(
             .map(|t| chi_core::prelude::Simplex::new(t.vertices().iter().map(lift).collect()))
             .collect(),
     )
+}
+
+/// Class keys and |χ| bounds in a query must have one entry per χ component: a key of the
+/// wrong length would match nothing and silently return no classes.
+fn check_key_lengths(q: &Query, m: usize) -> Result<(), InputError> {
+    let wrong = |path: String, n: usize| {
+        InputError::new(
+            path,
+            format!("has {n} entries; the scene has {m} χ components (one per skeleton, see stats.components)"),
+        )
+    };
+    if let Some(t) = &q.target
+        && t.len() != m
+    {
+        return Err(wrong("query.target".into(), t.len()));
+    }
+    for (name, list) in [("forbidden", Some(&q.forbidden)), ("allowed", q.allowed.as_ref())] {
+        for (i, k) in list.into_iter().flatten().enumerate() {
+            if k.len() != m {
+                return Err(wrong(format!("query.{name}[{i}]"), k.len()));
+            }
+        }
+    }
+    if let Some(b) = &q.max_abs_chi
+        && b.len() != m
+    {
+        return Err(wrong("query.max_abs_chi".into(), b.len()));
+    }
+    Ok(())
 }
 
 fn to_query(q: &QuerySpec) -> Result<Query, InputError> {

@@ -1,0 +1,136 @@
+//! The README's error table is true: each row's input produces a one-line error holding the
+//! row's message, and every message checked here appears in README.md. (The fixes are in the
+//! README; the inputs are here.)
+
+use chi_plan::planner::AnyPlanner;
+use chi_plan::{chi_command, scene};
+use serde_json::{Value, json};
+
+/// The base scene every case edits: one torus on 16³.
+fn base() -> Value {
+    json!({"workspace": {"min": [0, 0, 0], "max": [16, 16, 16]}, "grid": {"cells": [16, 16, 16]},
+           "obstacles": [{"type": "torus", "center": [8, 8, 8], "axis": [0, 0, 1],
+                          "major_radius": 3.6, "minor_radius": 0.9}],
+           "start": [1.5, 1.5, 1.5], "goal": [14.5, 14.5, 14.5], "query": {"k": 10}})
+}
+
+/// The error a scene text gives, parsed, built and planned as `chi-plan plan` does.
+fn scene_error(text: &str) -> String {
+    let spec = match scene::parse(text) {
+        Ok(s) => s,
+        Err(e) => return e.to_string(),
+    };
+    let mut p = match AnyPlanner::new(&spec) {
+        Ok(p) => p,
+        Err(e) => return e.to_string(),
+    };
+    match p.plan(&spec.start, &spec.goal, &spec.query) {
+        Ok(_) => panic!("no error for {text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+fn edit(f: impl FnOnce(&mut Value)) -> String {
+    let mut v = base();
+    f(&mut v);
+    v.to_string()
+}
+
+#[test]
+fn every_error_in_the_readme_table_is_what_the_planner_says() {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let cases: Vec<(String, &str)> = vec![
+        (r#"{"workspace": "#.into(), "EOF while parsing"),
+        (edit(|v| v["colour"] = json!(1)), "unknown field `colour`"),
+        (edit(|v| v["grid"]["cells"] = json!("16")), "invalid type: string"),
+        (edit(|v| v["obstacles"][0]["type"] = json!("cone")), "unknown variant `cone`"),
+        (edit(|v| v["workspace"]["min"] = json!([0, 0, 0, 0])), "scenes are 2-D or 3-D"),
+        (edit(|v| v["workspace"]["max"] = json!([16, 16, -1])), "max must exceed min on every axis"),
+        (edit(|v| v["workspace"]["max"] = json!([16, 16, 1e16])), "coordinates must lie within ±1e15"),
+        (edit(|v| v["grid"]["cells"] = json!([16, 16])), "positive cell counts"),
+        (edit(|v| v["grid"]["cells"] = json!([1000, 1000, 1000])), "lattice cells supported"),
+        (edit(|v| v["grid"]["cells"] = json!([300, 300, 300])), "GiB supported"),
+        (
+            edit(|v| {
+                v["workspace"]["max"] = json!([16, 16, 16000]);
+                v["grid"]["cells"] = json!([16, 16, 1]);
+            }),
+            "times longer on one axis than on another",
+        ),
+        (edit(|v| v["robot_radius"] = json!(-1)), "must be a non-negative number"),
+        (edit(|v| v["obstacles"][0]["minor_radius"] = json!(0)), "must be a positive number up to 1e15"),
+        (edit(|v| v["obstacles"][0]["minor_radius"] = json!(4)), "must be smaller than major_radius"),
+        (edit(|v| v["obstacles"][0]["minor_radius"] = json!(1e-9)), "needs more than 4096 skeleton segments"),
+        (edit(|v| v["obstacles"][0]["axis"] = json!([0, 0, 0])), "must not be zero"),
+        (
+            edit(|v| v["obstacles"].as_array_mut().unwrap().push(json!({"type": "ball", "center": [11.6, 8, 8], "radius": 1}))),
+            "overlap and one of them is not convex",
+        ),
+        (
+            edit(|v| {
+                v["obstacles"] = json!([
+                    {"type": "box", "center": [4, 8, 4], "half_extents": [1, 1, 4]},
+                    {"type": "box", "center": [12, 8, 4], "half_extents": [1, 1, 4]},
+                    {"type": "box", "center": [8, 8, 9], "half_extents": [5, 1, 1]}]);
+            }),
+            "overlaps a third obstacle",
+        ),
+        (edit(|v| v["obstacles"][0]["motion"] = json!({"velocity": [1, 0, 0]})), "a moving obstacle needs a space-time scene"),
+        (edit(|v| v["start"] = json!([-1, 1, 1])), "lies outside the workspace"),
+        (edit(|v| v["start"] = json!([8, 11.6, 8])), "lies in a blocked cell"),
+        (edit(|v| v["start"] = json!([1, 1])), "expected 3 coordinates"),
+        (edit(|v| v["query"]["k"] = json!(0)), "must be at least 1"),
+        (edit(|v| v["query"]["epsilon"] = json!(0.5)), "must be a number ≥ 1"),
+        (edit(|v| v["query"]["max_cost"] = json!(-1)), "must be a positive number, not"),
+        (edit(|v| v["query"]["heuristic"] = json!("manhattan")), "unknown heuristic `manhattan`"),
+        (edit(|v| v["query"]["max_seconds"] = json!(-1)), "must be a number ≥ 0"),
+        (edit(|v| v["query"]["target"] = json!([1, 2])), "entries; the scene has 1 χ components"),
+        (
+            edit(|v| v["query"]["same_class_as"] = json!([[1.5, 1.5, 1.5], [8, 4.4, 8], [14.5, 14.5, 14.5]])),
+            "χ is undefined there",
+        ),
+        (edit(|v| v["time"] = json!({"steps": 1})), "time.steps: must be at least 2"),
+        (
+            edit(|v| {
+                v["time"] = json!({"steps": 5, "weight": 0.5});
+                v["query"]["heuristic"] = json!("euclidean");
+            }),
+            "the euclidean heuristic overestimates",
+        ),
+        (
+            edit(|v| {
+                v["time"] = json!({"steps": 40});
+                v["obstacles"][0]["minor_radius"] = json!(0.05);
+                v["obstacles"][0]["motion"] =
+                    json!({"rotation": {"axis": [1, 0, 0], "center": [8, 8, 8], "angular_velocity": 30}});
+            }),
+            "sweeping its skeleton over the time span needs",
+        ),
+    ];
+    for (text, want) in &cases {
+        let got = scene_error(text);
+        assert!(got.contains(want), "{want:?} not in {got:?}");
+        assert!(!got.contains('\n'), "{got:?} is not one line");
+        assert!(readme.contains(want), "README.md's error table lacks {want:?}");
+    }
+    // The `chi` command's inputs.
+    let chi_cases = [
+        (r#"{"singularities": [{"polyline": [[0,0,0],[1,0,0],[0,1,0]]}], "chains": []}"#, "an open polyline cannot be a singularity"),
+        (r#"{"singularities": [], "chains": []}"#, "give at least one singularity component"),
+        (
+            r#"{"singularities": [{"points": [[0,0,0,0,0,0,0]]}], "chains": [{"polyline": [[1,0,0,0,0,0,0],[2,0,0,0,0,0,0]]}]}"#,
+            "D must be 2",
+        ),
+    ];
+    for (text, want) in chi_cases {
+        let got = match chi_command::parse(text) {
+            Err(e) => e.to_string(),
+            Ok(i) => chi_command::run(&i, &chi_core::prelude::ChiOptions::default())
+                .err()
+                .unwrap_or_else(|| panic!("no error for {text}"))
+                .to_string(),
+        };
+        assert!(got.contains(want), "{want:?} not in {got:?}");
+        assert!(readme.contains(want), "README.md's error table lacks {want:?}");
+    }
+}
