@@ -251,3 +251,59 @@ fn obstacles_exactly_on_cell_centres() {
     assert_eq!(out.classes.len(), 6);
     ordered_and_distinct(&out);
 }
+
+#[test]
+fn nearly_degenerate_singularity_triangles() {
+    use chi_core::prelude::*;
+    // The boundary of the tetrahedron (0, 3e0, 3e1, 3e2) in the hyperplane x₄ = 0 of R⁴, a
+    // 2-sphere that the square loop below links once. Then the same sphere with its face
+    // (v1, v2, v3) split at a point p just off the edge v1 v2: (v1, p, v3), (p, v2, v3) and
+    // the sliver (v1, v2, p). The surface stays closed and barely moves, so χ must stay ±1
+    // within its error estimate, and the class key of the closed loop (exact crossing
+    // counts, through cones over the sliver) must equal it. A sliver 1e-6 of its base high
+    // is accepted; at 1e-9 its area is below what f64 can tell from zero (the Gram
+    // determinant cancels to 0), and it is refused with a typed error naming it.
+    let p4 = |a: f64, b: f64, c: f64, d: f64| Point::<4>::new(a, b, c, d);
+    let (v0, v1, v2, v3) = (
+        p4(0.0, 0.0, 0.0, 0.0),
+        p4(3.0, 0.0, 0.0, 0.0),
+        p4(0.0, 3.0, 0.0, 0.0),
+        p4(0.0, 0.0, 3.0, 0.0),
+    );
+    let t = |a: Point<4>, b: Point<4>, c: Point<4>| Simplex::new(vec![a, b, c]);
+    let rest = vec![t(v0, v3, v2), t(v0, v1, v3), t(v0, v2, v1)];
+    let whole = [rest.clone(), vec![t(v1, v2, v3)]].concat();
+    let split = |h: f64| {
+        let p = p4(1.5, 1.5 + h, 0.0, 0.0);
+        [rest.clone(), vec![t(v1, p, v3), t(p, v2, v3), t(v1, v2, p)]].concat()
+    };
+    assert!(matches!(
+        Singularity::new(split(1e-9)),
+        Err(ChiError::DegenerateSimplex { simplex: 5, .. })
+    ));
+    let square = [
+        p4(-1.5, 0.5, 0.5, -1.0),
+        p4(0.5, 0.5, 0.5, -1.0),
+        p4(0.5, 0.5, 0.5, 1.0),
+        p4(-1.5, 0.5, 0.5, 1.0),
+    ];
+    let chain = Chain::polyline(&square, true).unwrap();
+    let mut closed = square.to_vec();
+    closed.push(square[0]);
+    let mut values = Vec::new();
+    for surface in [whole, split(1e-6)] {
+        let s = Singularity::new(surface).unwrap();
+        let e = chi(&chain, std::slice::from_ref(&s), &ChiOptions::default()).unwrap()[0];
+        assert!(
+            (e.value.abs() - 1.0).abs() <= e.error.max(1e-9),
+            "χ = {} ± {}",
+            e.value,
+            e.error
+        );
+        let keys = ClassKeys::new(std::slice::from_ref(&s), KeyOptions::default()).unwrap();
+        let key = keys.path_key(&closed).unwrap();
+        assert_eq!(key[0] as f64, e.value.round(), "key {key:?}, χ {}", e.value);
+        values.push(e.value.round());
+    }
+    assert_eq!(values[0], values[1]);
+}

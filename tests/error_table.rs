@@ -38,18 +38,43 @@ fn edit(f: impl FnOnce(&mut Value)) -> String {
 
 #[test]
 fn every_error_in_the_readme_table_is_what_the_planner_says() {
-    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
     let cases: Vec<(String, &str)> = vec![
         (r#"{"workspace": "#.into(), "EOF while parsing"),
         (edit(|v| v["colour"] = json!(1)), "unknown field `colour`"),
-        (edit(|v| v["grid"]["cells"] = json!("16")), "invalid type: string"),
-        (edit(|v| v["obstacles"][0]["type"] = json!("cone")), "unknown variant `cone`"),
-        (edit(|v| v["workspace"]["min"] = json!([0, 0, 0, 0])), "scenes are 2-D or 3-D"),
-        (edit(|v| v["workspace"]["max"] = json!([16, 16, -1])), "max must exceed min on every axis"),
-        (edit(|v| v["workspace"]["max"] = json!([16, 16, 1e16])), "coordinates must lie within ±1e15"),
-        (edit(|v| v["grid"]["cells"] = json!([16, 16])), "positive cell counts"),
-        (edit(|v| v["grid"]["cells"] = json!([1000, 1000, 1000])), "lattice cells supported"),
-        (edit(|v| v["grid"]["cells"] = json!([300, 300, 300])), "GiB supported"),
+        (
+            edit(|v| v["grid"]["cells"] = json!("16")),
+            "invalid type: string",
+        ),
+        (
+            edit(|v| v["obstacles"][0]["type"] = json!("cone")),
+            "unknown variant `cone`",
+        ),
+        (
+            edit(|v| v["workspace"]["min"] = json!([0, 0, 0, 0])),
+            "scenes are 2-D or 3-D",
+        ),
+        (
+            edit(|v| v["workspace"]["max"] = json!([16, 16, -1])),
+            "max must exceed min on every axis",
+        ),
+        (
+            edit(|v| v["workspace"]["max"] = json!([16, 16, 1e16])),
+            "coordinates must lie within ±1e15",
+        ),
+        (
+            edit(|v| v["grid"]["cells"] = json!([16, 16])),
+            "positive cell counts",
+        ),
+        (
+            edit(|v| v["grid"]["cells"] = json!([1000, 1000, 1000])),
+            "lattice cells supported",
+        ),
+        (
+            edit(|v| v["grid"]["cells"] = json!([300, 300, 300])),
+            "GiB supported",
+        ),
         (
             edit(|v| {
                 v["workspace"]["max"] = json!([16, 16, 16000]);
@@ -57,13 +82,33 @@ fn every_error_in_the_readme_table_is_what_the_planner_says() {
             }),
             "times longer on one axis than on another",
         ),
-        (edit(|v| v["robot_radius"] = json!(-1)), "must be a non-negative number"),
-        (edit(|v| v["obstacles"][0]["minor_radius"] = json!(0)), "must be a positive number up to 1e15"),
-        (edit(|v| v["obstacles"][0]["minor_radius"] = json!(4)), "must be smaller than major_radius"),
-        (edit(|v| v["obstacles"][0]["minor_radius"] = json!(1e-9)), "needs more than 4096 skeleton segments"),
-        (edit(|v| v["obstacles"][0]["axis"] = json!([0, 0, 0])), "must not be zero"),
         (
-            edit(|v| v["obstacles"].as_array_mut().unwrap().push(json!({"type": "ball", "center": [11.6, 8, 8], "radius": 1}))),
+            edit(|v| v["robot_radius"] = json!(-1)),
+            "must be a non-negative number",
+        ),
+        (
+            edit(|v| v["obstacles"][0]["minor_radius"] = json!(0)),
+            "must be a positive number up to 1e15",
+        ),
+        (
+            edit(|v| v["obstacles"][0]["minor_radius"] = json!(4)),
+            "must be smaller than major_radius",
+        ),
+        (
+            edit(|v| v["obstacles"][0]["minor_radius"] = json!(1e-9)),
+            "needs more than 4096 skeleton segments",
+        ),
+        (
+            edit(|v| v["obstacles"][0]["axis"] = json!([0, 0, 0])),
+            "must not be zero",
+        ),
+        (
+            edit(|v| {
+                v["obstacles"]
+                    .as_array_mut()
+                    .unwrap()
+                    .push(json!({"type": "ball", "center": [11.6, 8, 8], "radius": 1}))
+            }),
             "overlap and one of them is not convex",
         ),
         (
@@ -75,21 +120,54 @@ fn every_error_in_the_readme_table_is_what_the_planner_says() {
             }),
             "overlaps a third obstacle",
         ),
-        (edit(|v| v["obstacles"][0]["motion"] = json!({"velocity": [1, 0, 0]})), "a moving obstacle needs a space-time scene"),
-        (edit(|v| v["start"] = json!([-1, 1, 1])), "lies outside the workspace"),
-        (edit(|v| v["start"] = json!([8, 11.6, 8])), "lies in a blocked cell"),
-        (edit(|v| v["start"] = json!([1, 1])), "expected 3 coordinates"),
-        (edit(|v| v["query"]["k"] = json!(0)), "must be at least 1"),
-        (edit(|v| v["query"]["epsilon"] = json!(0.5)), "must be a number ≥ 1"),
-        (edit(|v| v["query"]["max_cost"] = json!(-1)), "must be a positive number, not"),
-        (edit(|v| v["query"]["heuristic"] = json!("manhattan")), "unknown heuristic `manhattan`"),
-        (edit(|v| v["query"]["max_seconds"] = json!(-1)), "must be a number ≥ 0"),
-        (edit(|v| v["query"]["target"] = json!([1, 2])), "entries; the scene has 1 χ components"),
         (
-            edit(|v| v["query"]["same_class_as"] = json!([[1.5, 1.5, 1.5], [8, 4.4, 8], [14.5, 14.5, 14.5]])),
+            edit(|v| v["obstacles"][0]["motion"] = json!({"velocity": [1, 0, 0]})),
+            "a moving obstacle needs a space-time scene",
+        ),
+        (
+            edit(|v| v["start"] = json!([-1, 1, 1])),
+            "lies outside the workspace",
+        ),
+        (
+            edit(|v| v["start"] = json!([8, 11.6, 8])),
+            "lies in a blocked cell",
+        ),
+        (
+            edit(|v| v["start"] = json!([1, 1])),
+            "expected 3 coordinates",
+        ),
+        (edit(|v| v["query"]["k"] = json!(0)), "must be at least 1"),
+        (
+            edit(|v| v["query"]["epsilon"] = json!(0.5)),
+            "must be a number ≥ 1",
+        ),
+        (
+            edit(|v| v["query"]["max_cost"] = json!(-1)),
+            "must be a positive number, not",
+        ),
+        (
+            edit(|v| v["query"]["heuristic"] = json!("manhattan")),
+            "unknown heuristic `manhattan`",
+        ),
+        (
+            edit(|v| v["query"]["max_seconds"] = json!(-1)),
+            "must be a number ≥ 0",
+        ),
+        (
+            edit(|v| v["query"]["target"] = json!([1, 2])),
+            "entries; the scene has 1 χ components",
+        ),
+        (
+            edit(|v| {
+                v["query"]["same_class_as"] =
+                    json!([[1.5, 1.5, 1.5], [8, 4.4, 8], [14.5, 14.5, 14.5]])
+            }),
             "χ is undefined there",
         ),
-        (edit(|v| v["time"] = json!({"steps": 1})), "time.steps: must be at least 2"),
+        (
+            edit(|v| v["time"] = json!({"steps": 1})),
+            "time.steps: must be at least 2",
+        ),
         (
             edit(|v| {
                 v["time"] = json!({"steps": 5, "weight": 0.5});
@@ -101,8 +179,7 @@ fn every_error_in_the_readme_table_is_what_the_planner_says() {
             edit(|v| {
                 v["time"] = json!({"steps": 40});
                 v["obstacles"][0]["minor_radius"] = json!(0.05);
-                v["obstacles"][0]["motion"] =
-                    json!({"rotation": {"axis": [1, 0, 0], "center": [8, 8, 8], "angular_velocity": 30}});
+                v["obstacles"][0]["motion"] = json!({"rotation": {"axis": [1, 0, 0], "center": [8, 8, 8], "angular_velocity": 30}});
             }),
             "sweeping its skeleton over the time span needs",
         ),
@@ -111,12 +188,21 @@ fn every_error_in_the_readme_table_is_what_the_planner_says() {
         let got = scene_error(text);
         assert!(got.contains(want), "{want:?} not in {got:?}");
         assert!(!got.contains('\n'), "{got:?} is not one line");
-        assert!(readme.contains(want), "README.md's error table lacks {want:?}");
+        assert!(
+            readme.contains(want),
+            "README.md's error table lacks {want:?}"
+        );
     }
     // The `chi` command's inputs.
     let chi_cases = [
-        (r#"{"singularities": [{"polyline": [[0,0,0],[1,0,0],[0,1,0]]}], "chains": []}"#, "an open polyline cannot be a singularity"),
-        (r#"{"singularities": [], "chains": []}"#, "give at least one singularity component"),
+        (
+            r#"{"singularities": [{"polyline": [[0,0,0],[1,0,0],[0,1,0]]}], "chains": []}"#,
+            "an open polyline cannot be a singularity",
+        ),
+        (
+            r#"{"singularities": [], "chains": []}"#,
+            "give at least one singularity component",
+        ),
         (
             r#"{"singularities": [{"points": [[0,0,0,0,0,0,0]]}], "chains": [{"polyline": [[1,0,0,0,0,0,0],[2,0,0,0,0,0,0]]}]}"#,
             "D must be 2",
@@ -131,6 +217,9 @@ fn every_error_in_the_readme_table_is_what_the_planner_says() {
                 .to_string(),
         };
         assert!(got.contains(want), "{want:?} not in {got:?}");
-        assert!(readme.contains(want), "README.md's error table lacks {want:?}");
+        assert!(
+            readme.contains(want),
+            "README.md's error table lacks {want:?}"
+        );
     }
 }

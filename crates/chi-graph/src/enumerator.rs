@@ -49,8 +49,8 @@ pub struct Query {
     /// Stop before the search holds more bytes than this: states, open-list entries and
     /// the per-key rows together (the total [`SearchStats::bytes`] reports). Default 4 GiB.
     pub max_bytes: usize,
-    /// Stop once this much wall-clock time has passed since the first expansion (checked
-    /// every [`TIME_CHECK_EVERY`] expansions). Default: no limit.
+    /// Stop once this much wall-clock time has passed since the search started (its first
+    /// `next`; the clock is read every [`TIME_CHECK_EVERY`] expansions). Default: no limit.
     pub max_time: Option<std::time::Duration>,
     /// Which lower bound to use.
     pub heuristic: Heuristic,
@@ -225,9 +225,8 @@ impl KeySpace {
     }
 }
 
-/// Gives every interned key its row of state slots and costs.
-/// Gives every key in `space` its row of slots and costs, if the byte cap allows; returns the
-/// new state limit (see [`ClassEnumerator::state_limit`]).
+/// Gives every interned key its row of state slots and costs, if the byte cap allows; returns
+/// the new state limit (the enumerator's `state_limit`).
 fn grow(
     slots: &mut Vec<u32>,
     costs: &mut Vec<f64>,

@@ -952,7 +952,9 @@ fn check_key_lengths(q: &Query, m: usize) -> Result<(), InputError> {
     let wrong = |path: String, n: usize| {
         InputError::new(
             path,
-            format!("has {n} entries; the scene has {m} χ components (one per skeleton, see stats.components)"),
+            format!(
+                "has {n} entries; the scene has {m} χ components (one per skeleton, see stats.components)"
+            ),
         )
     };
     if let Some(t) = &q.target
@@ -960,7 +962,10 @@ fn check_key_lengths(q: &Query, m: usize) -> Result<(), InputError> {
     {
         return Err(wrong("query.target".into(), t.len()));
     }
-    for (name, list) in [("forbidden", Some(&q.forbidden)), ("allowed", q.allowed.as_ref())] {
+    for (name, list) in [
+        ("forbidden", Some(&q.forbidden)),
+        ("allowed", q.allowed.as_ref()),
+    ] {
         for (i, k) in list.into_iter().flatten().enumerate() {
             if k.len() != m {
                 return Err(wrong(format!("query.{name}[{i}]"), k.len()));
