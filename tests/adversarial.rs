@@ -302,8 +302,13 @@ fn nearly_degenerate_singularity_triangles() {
         );
         let keys = ClassKeys::new(std::slice::from_ref(&s), KeyOptions::default()).unwrap();
         let key = keys.path_key(&closed).unwrap();
-        assert_eq!(key[0] as f64, e.value.round(), "key {key:?}, χ {}", e.value);
-        values.push(e.value.round());
+        #[expect(
+            clippy::cast_possible_truncation,
+            reason = "χ is ±1 here, checked above"
+        )]
+        let rounded = e.value.round() as i64;
+        assert_eq!(key[0], rounded, "key {key:?}, χ {}", e.value);
+        values.push(rounded);
     }
     assert_eq!(values[0], values[1]);
 }
