@@ -36,11 +36,14 @@ fn edit(f: impl FnOnce(&mut Value)) -> String {
     v.to_string()
 }
 
-#[test]
-fn every_error_in_the_readme_table_is_what_the_planner_says() {
-    let readme =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
-    let cases: Vec<(String, &str)> = vec![
+fn readme() -> String {
+    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap()
+}
+
+/// (scene text, message excerpt) for every scene error in the table.
+#[expect(clippy::too_many_lines, reason = "one row per table entry")]
+fn scene_cases() -> Vec<(String, &'static str)> {
+    vec![
         (r#"{"workspace": "#.into(), "EOF while parsing"),
         (edit(|v| v["colour"] = json!(1)), "unknown field `colour`"),
         (
@@ -107,7 +110,7 @@ fn every_error_in_the_readme_table_is_what_the_planner_says() {
                 v["obstacles"]
                     .as_array_mut()
                     .unwrap()
-                    .push(json!({"type": "ball", "center": [11.6, 8, 8], "radius": 1}))
+                    .push(json!({"type": "ball", "center": [11.6, 8, 8], "radius": 1}));
             }),
             "overlap and one of them is not convex",
         ),
@@ -160,7 +163,7 @@ fn every_error_in_the_readme_table_is_what_the_planner_says() {
         (
             edit(|v| {
                 v["query"]["same_class_as"] =
-                    json!([[1.5, 1.5, 1.5], [8, 4.4, 8], [14.5, 14.5, 14.5]])
+                    json!([[1.5, 1.5, 1.5], [8, 4.4, 8], [14.5, 14.5, 14.5]]);
             }),
             "χ is undefined there",
         ),
@@ -183,7 +186,13 @@ fn every_error_in_the_readme_table_is_what_the_planner_says() {
             }),
             "sweeping its skeleton over the time span needs",
         ),
-    ];
+    ]
+}
+
+#[test]
+fn every_scene_error_in_the_readme_table_is_what_the_planner_says() {
+    let readme = readme();
+    let cases = scene_cases();
     for (text, want) in &cases {
         let got = scene_error(text);
         assert!(got.contains(want), "{want:?} not in {got:?}");
@@ -193,7 +202,11 @@ fn every_error_in_the_readme_table_is_what_the_planner_says() {
             "README.md's error table lacks {want:?}"
         );
     }
-    // The `chi` command's inputs.
+}
+
+#[test]
+fn every_chi_input_error_in_the_readme_table_is_what_the_command_says() {
+    let readme = readme();
     let chi_cases = [
         (
             r#"{"singularities": [{"polyline": [[0,0,0],[1,0,0],[0,1,0]]}], "chains": []}"#,
