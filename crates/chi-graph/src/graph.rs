@@ -54,6 +54,11 @@ pub struct CsrGraph<const D: usize> {
     /// Incoming edges grouped by target, built on first use (a forward-only space-time
     /// lattice never needs them: its cost to go is a sweep).
     pred: std::sync::OnceLock<Predecessors>,
+    /// Every edge u → v has its reverse v → u with the same weight: the predecessors of v
+    /// are then its successors, read from the forward arrays (on the 128³ lattice this
+    /// frees the 420 MB predecessor list and makes the backward Dijkstra read contiguous
+    /// memory).
+    symmetric: bool,
 }
 
 /// Incoming edges grouped by target: `list[starts[v]..starts[v + 1]]` holds (source, edge id)
@@ -164,6 +169,7 @@ impl<const D: usize> CsrGraph<D> {
             weights,
             reverse: Vec::new(),
             pred: std::sync::OnceLock::new(),
+            symmetric: false,
         };
         g.index_reverse();
         g
@@ -219,6 +225,13 @@ impl<const D: usize> CsrGraph<D> {
                 }
             }
         }
+        self.symmetric = !ascending
+            && reverse.iter().enumerate().all(|(e, &r)| {
+                r != NONE && self.weights[r as usize].to_bits() == self.weights[e].to_bits()
+            });
+        if self.symmetric {
+            self.pred = std::sync::OnceLock::new();
+        }
         self.reverse = reverse;
     }
 }
@@ -255,6 +268,12 @@ impl<const D: usize> BaseGraph<D> for CsrGraph<D> {
         (r != NONE).then_some(r as usize)
     }
     fn for_each_predecessor(&self, v: usize, f: &mut dyn FnMut(usize, f64)) {
+        if self.symmetric {
+            for e in self.edges(v) {
+                f(self.targets[e] as usize, self.weights[e]);
+            }
+            return;
+        }
         let pred = self.predecessors();
         for &(u, e) in &pred.list[pred.starts[v] as usize..pred.starts[v + 1] as usize] {
             f(u as usize, self.weights[e as usize]);
@@ -265,6 +284,42 @@ impl<const D: usize> BaseGraph<D> for CsrGraph<D> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Predecessors against a brute-force scan of every edge, on a graph whose edges all come
+    /// in pairs of equal weight (read from the forward arrays) and on one with a one-way
+    /// edge (read from the predecessor list).
+    #[test]
+    fn predecessors_match_brute_force() {
+        let n = 30usize;
+        for one_way in [false, true] {
+            let g = CsrGraph::<1>::from_successors(
+                (0..n).map(|i| Point::<1>::new(i as f64)).collect(),
+                |v| {
+                    let mut out = Vec::new();
+                    for w in [(v + 1) % n, (v + 7) % n, (v + n - 1) % n, (v + n - 7) % n] {
+                        let cost = 1.0 + ((v.min(w) * 13 + v.max(w) * 5) % 11) as f64;
+                        if !(one_way && v == 3 && w == 4) {
+                            out.push((w, cost));
+                        }
+                    }
+                    out
+                },
+            );
+            assert_eq!(g.symmetric, !one_way);
+            for v in 0..n {
+                let mut got = Vec::new();
+                g.for_each_predecessor(v, &mut |u, w| got.push((u, w.to_bits())));
+                let mut want: Vec<(usize, u64)> = (0..n)
+                    .flat_map(|u| g.edges(u).map(move |e| (u, e)))
+                    .filter(|&(_, e)| g.target(e) == v)
+                    .map(|(u, e)| (u, g.weight(e).to_bits()))
+                    .collect();
+                got.sort_unstable();
+                want.sort_unstable();
+                assert_eq!(got, want, "vertex {v}, one-way {one_way}");
+            }
+        }
+    }
 
     /// Reverse edges against a brute-force search, on a graph with one-way edges.
     #[test]
