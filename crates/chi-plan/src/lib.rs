@@ -55,11 +55,14 @@ impl InputError {
 
 impl fmt::Display for InputError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let msg = self.message.replace('\n', " ");
+        // One line whatever the input held: a JSON key may contain a newline, and both the
+        // path and serde's message quote it.
+        let one_line = |t: &str| t.replace(['\n', '\r'], " ");
+        let msg = one_line(&self.message);
         if self.path.is_empty() {
             write!(f, "{msg}")
         } else {
-            write!(f, "{}: {msg}", self.path)
+            write!(f, "{}: {msg}", one_line(&self.path))
         }
     }
 }
