@@ -29,11 +29,113 @@ pub fn deadline() -> Option<Instant> {
     Some(Instant::now() + Duration::from_secs_f64(s))
 }
 
-/// Writes `input` to the file `CHI_FUZZ_LAST` names, if set, before a case runs: the input
-/// of a hang or an abort is then on disk.
-pub fn note_input(input: &[u8]) {
+/// Notes the input of the case about to run on this thread.
+///
+/// - With `CHI_FUZZ_LAST` set, it is written to `$CHI_FUZZ_LAST.<test name>` first, so the
+///   input of a hang or an abort (which no harness can catch) is on disk.
+/// - A watchdog thread reports any case still running after `CHI_FUZZ_SLOW` seconds
+///   (default 20): it writes the input to `target/fuzz-slow/<test name>-<n>.txt` and says so
+///   on stderr (uncaptured, so CI logs show it). A slow input is a bug to chase like a crash.
+///
+/// The case ends when the returned guard drops.
+#[must_use = "the case ends when the guard drops"]
+pub fn note_input(input: &[u8]) -> watchdog::InFlight {
+    let name = std::thread::current()
+        .name()
+        .unwrap_or("fuzz")
+        .replace("::", "-");
     if let Some(path) = std::env::var_os("CHI_FUZZ_LAST") {
+        let mut path = path;
+        path.push(format!(".{name}"));
         std::fs::write(path, input).expect("CHI_FUZZ_LAST is writable");
+    }
+    watchdog::start(name, input)
+}
+
+/// Reports cases that run too long.
+pub mod watchdog {
+    use std::collections::HashMap;
+    use std::io::Write;
+    use std::sync::{LazyLock, Mutex};
+    use std::time::{Duration, Instant};
+
+    /// The case in flight per test thread: when it started, its input, whether reported.
+    struct Case {
+        started: Instant,
+        input: Vec<u8>,
+        reported: bool,
+    }
+
+    static CASES: LazyLock<Mutex<HashMap<String, Case>>> = LazyLock::new(|| {
+        std::thread::spawn(watch);
+        Mutex::new(HashMap::new())
+    });
+
+    fn slow_after() -> Duration {
+        let s = std::env::var("CHI_FUZZ_SLOW")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(20.0_f64);
+        Duration::from_secs_f64(s.max(0.1))
+    }
+
+    /// A case in flight; dropping it ends the case.
+    pub struct InFlight(String);
+
+    impl Drop for InFlight {
+        fn drop(&mut self) {
+            CASES
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner)
+                .remove(&self.0);
+        }
+    }
+
+    pub(super) fn start(name: String, input: &[u8]) -> InFlight {
+        let case = Case {
+            started: Instant::now(),
+            input: input.to_vec(),
+            reported: false,
+        };
+        CASES
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .insert(name.clone(), case);
+        InFlight(name)
+    }
+
+    fn watch() {
+        let limit = slow_after();
+        let dir = super::root().join("target").join("fuzz-slow");
+        let mut count = 0usize;
+        loop {
+            std::thread::sleep(Duration::from_millis(500));
+            let mut cases = CASES
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
+            for (name, case) in cases.iter_mut() {
+                if case.reported || case.started.elapsed() < limit {
+                    continue;
+                }
+                case.reported = true;
+                count += 1;
+                let file = dir.join(format!("{name}-{count}.txt"));
+                let saved = std::fs::create_dir_all(&dir)
+                    .and_then(|()| std::fs::write(&file, &case.input))
+                    .is_ok();
+                // Straight to stderr: the test harness captures eprintln! only.
+                let _ = writeln!(
+                    std::io::stderr(),
+                    "fuzz: a case of {name} has run {:.0} s; its input is {}",
+                    case.started.elapsed().as_secs_f64(),
+                    if saved {
+                        file.display().to_string()
+                    } else {
+                        "not saved".into()
+                    }
+                );
+            }
+        }
     }
 }
 

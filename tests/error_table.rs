@@ -180,11 +180,19 @@ fn scene_cases() -> Vec<(String, &'static str)> {
         ),
         (
             edit(|v| {
-                v["time"] = json!({"steps": 40});
+                v["time"] = json!({"steps": 400});
+                v["grid"]["cells"] = json!([8, 8, 8]);
                 v["obstacles"][0]["minor_radius"] = json!(0.05);
-                v["obstacles"][0]["motion"] = json!({"rotation": {"axis": [1, 0, 0], "center": [8, 8, 8], "angular_velocity": 30}});
+                v["obstacles"][0]["motion"] = json!({"rotation": {"axis": [1, 0, 0], "center": [8, 8, 8], "angular_velocity": 5}});
             }),
             "sweeping its skeleton over the time span needs",
+        ),
+        (
+            edit(|v| {
+                v["time"] = json!({"steps": 5});
+                v["obstacles"][0]["motion"] = json!({"rotation": {"axis": [1, 0, 0], "center": [8, 8, 8], "angular_velocity": 30}});
+            }),
+            "per time step, more than the workspace diagonal",
         ),
     ]
 }

@@ -80,7 +80,7 @@ fn run_scene(text: &[u8]) -> Result<(), TestCaseError> {
         }
         Err(_) => text.to_string(),
     };
-    support::note_input(text.as_bytes());
+    let _case = support::note_input(text.as_bytes());
     let spec = match scene::parse(&text) {
         Ok(s) => s,
         Err(e) => return one_line(&e),
@@ -100,7 +100,7 @@ fn run_chi(text: &[u8]) -> Result<(), TestCaseError> {
     let Ok(text) = std::str::from_utf8(text) else {
         return Ok(());
     };
-    support::note_input(text.as_bytes());
+    let _case = support::note_input(text.as_bytes());
     let input = match chi_command::parse(text) {
         Ok(i) => i,
         Err(e) => return one_line(&e),

@@ -111,7 +111,7 @@ fn run(
         }
         Err(_) => text.to_vec(),
     };
-    support::note_input(&text);
+    let _case = support::note_input(&text);
     // A C string ends at its first NUL.
     let cut: Vec<u8> = text.iter().copied().take_while(|&b| b != 0).collect();
     let c = CString::new(cut).expect("no NUL left");

@@ -209,7 +209,10 @@ fn find(p: &mut [usize], mut x: usize) -> usize {
     x
 }
 
-/// Connected patches of the boundary samples inside obstacle `o` (grown by `grow`).
+/// Connected patches of the boundary samples inside obstacle `o` (grown by `grow`): samples
+/// within 1.5 `step` of each other join. A hash grid of that size means each sample meets
+/// only the samples of its 27 neighbouring grid cells, so the work is linear in the samples
+/// (all pairs made a robot radius covering the boundary take minutes).
 fn contact_patches(
     o: &Obstacle,
     samples: &[([f64; 3], [f64; 3])],
@@ -219,15 +222,37 @@ fn contact_patches(
     let inside: Vec<usize> = (0..samples.len())
         .filter(|&i| o.contains(samples[i].0, grow))
         .collect();
-    let mut parent: Vec<usize> = (0..inside.len()).collect();
     let lim = 1.5 * step;
-    for i in 0..inside.len() {
-        for j in (i + 1)..inside.len() {
-            let (a, b) = (samples[inside[i]].0, samples[inside[j]].0);
-            let d2: f64 = (0..3).map(|k| (a[k] - b[k]).powi(2)).sum();
-            if d2 <= lim * lim {
-                let (ra, rb) = (find(&mut parent, i), find(&mut parent, j));
-                parent[ra] = rb;
+    #[expect(
+        clippy::cast_possible_truncation,
+        reason = "a grid index; samples are bounded coordinates, saturating cast is fine"
+    )]
+    let bucket = |p: [f64; 3]| p.map(|x| (x / lim).floor() as i64);
+    let mut grid: std::collections::HashMap<[i64; 3], Vec<usize>> =
+        std::collections::HashMap::new();
+    for (i, &sample) in inside.iter().enumerate() {
+        grid.entry(bucket(samples[sample].0)).or_default().push(i);
+    }
+    let mut parent: Vec<usize> = (0..inside.len()).collect();
+    for (i, &sample) in inside.iter().enumerate() {
+        let a = samples[sample].0;
+        let c = bucket(a);
+        for d in 0..27_i64 {
+            let key = [
+                c[0].saturating_add(d % 3 - 1),
+                c[1].saturating_add(d / 3 % 3 - 1),
+                c[2].saturating_add(d / 9 - 1),
+            ];
+            for &j in grid.get(&key).map_or(&[][..], Vec::as_slice) {
+                if j <= i {
+                    continue;
+                }
+                let b = samples[inside[j]].0;
+                let d2: f64 = (0..3).map(|k| (a[k] - b[k]).powi(2)).sum();
+                if d2 <= lim * lim {
+                    let (ra, rb) = (find(&mut parent, i), find(&mut parent, j));
+                    parent[ra] = rb;
+                }
             }
         }
     }
@@ -237,7 +262,11 @@ fn contact_patches(
         let r = find(&mut parent, i);
         groups.entry(r).or_default().push(sample);
     }
-    groups.into_values().collect()
+    // In order of each patch's first sample, so the loop orientation does not depend on
+    // which root the union-find picked.
+    let mut patches: Vec<Vec<usize>> = groups.into_values().collect();
+    patches.sort_unstable_by_key(|p| p[0]);
+    patches
 }
 
 impl ObstacleSet {

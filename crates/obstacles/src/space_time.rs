@@ -77,6 +77,38 @@ fn check_sweep(obstacle: usize, points: usize, times: usize) -> Result<(), Skele
     Ok(())
 }
 
+/// Refuses a motion that carries a skeleton point further in one lattice time step than the
+/// workspace's diagonal: the lattice sees the obstacle only at its time steps, so it would
+/// jump across the workspace unseen, and the sweep's long slivers make Φ slow to integrate
+/// (a torus turning about an axis 10⁵ away took minutes).
+fn check_speed(
+    obstacle: usize,
+    motion: &Motion,
+    points: &[[f64; 3]],
+    ws: &Workspace,
+    dt: f64,
+) -> Result<(), SkeletonError> {
+    let reach = motion.rotation.map_or(0.0, |r| {
+        points.iter().map(|&p| r.reach(p)).fold(0.0, f64::max)
+    });
+    let spin = motion.rotation.map_or(0.0, |r| r.angular_velocity.abs());
+    let v = motion.velocity.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let per_step = (spin * reach + v) * dt;
+    let diag = (0..3)
+        .map(|k| (ws.max[k] - ws.min[k]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    if per_step > diag {
+        return Err(SkeletonError::Unsupported {
+            obstacle,
+            why: format!(
+                "its skeleton moves up to {per_step:.3e} per time step, more than the workspace diagonal ({diag:.3e}), so the lattice cannot follow it: use a smaller time.dt or a slower motion"
+            ),
+        });
+    }
+    Ok(())
+}
+
 fn at4(p: [f64; 3], t: f64) -> Point<4> {
     Point::<4>::new(p[0], p[1], p[2], t)
 }
@@ -283,6 +315,7 @@ impl ObstacleSet {
                     .map(Simplex::radius)
                     .fold(0.0, f64::max)
                     * 2.0;
+                check_speed(i, m, &pts, ws, span.dt)?;
                 let tol = depth(self.obstacles()[i].shape()) / 4.0;
                 let times = sample_times(m, reach, edge, tol, t0, t1, f64::INFINITY);
                 check_sweep(i, pts.len(), times.len())?;
@@ -319,6 +352,7 @@ impl ObstacleSet {
             if m.is_static() && touches {
                 continue;
             }
+            check_speed(i, m, &[c], ws, span.dt)?;
             let reach = m.rotation.map_or(0.0, |r| r.reach(c));
             let tol = depth(self.obstacles()[i].shape()) / 4.0;
             let times = sample_times(m, reach, 0.0, tol, t0, t1, f64::INFINITY);
