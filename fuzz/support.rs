@@ -124,15 +124,21 @@ pub mod watchdog {
                     .and_then(|()| std::fs::write(&file, &case.input))
                     .is_ok();
                 // Straight to stderr: the test harness captures eprintln! only.
+                // The input itself too when short: a CI log is all that survives a CI run.
+                let text = if case.input.len() <= 4096 {
+                    format!(": {}", String::from_utf8_lossy(&case.input))
+                } else {
+                    String::new()
+                };
+                let where_ = if saved {
+                    file.display().to_string()
+                } else {
+                    "no file".into()
+                };
                 let _ = writeln!(
                     std::io::stderr(),
-                    "fuzz: a case of {name} has run {:.0} s; its input is {}",
+                    "fuzz: a case of {name} has run {:.0} s; its input is in {where_}{text}",
                     case.started.elapsed().as_secs_f64(),
-                    if saved {
-                        file.display().to_string()
-                    } else {
-                        "not saved".into()
-                    }
                 );
             }
         }
