@@ -111,6 +111,7 @@ fn scene_cases() -> Vec<(String, &'static str)> {
                     .as_array_mut()
                     .unwrap()
                     .push(json!({"type": "ball", "center": [11.6, 8, 8], "radius": 1}));
+                v["skeleton"] = json!("primitive");
             }),
             "overlap and one of them is not convex",
         ),
@@ -120,6 +121,7 @@ fn scene_cases() -> Vec<(String, &'static str)> {
                     {"type": "box", "center": [4, 8, 4], "half_extents": [1, 1, 4]},
                     {"type": "box", "center": [12, 8, 4], "half_extents": [1, 1, 4]},
                     {"type": "box", "center": [8, 8, 9], "half_extents": [5, 1, 1]}]);
+                v["skeleton"] = json!("primitive");
             }),
             "overlaps a third obstacle",
         ),

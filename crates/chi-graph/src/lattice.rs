@@ -281,7 +281,7 @@ impl<const D: usize> Lattice<D> {
 ///
 /// # Panics
 /// If a cell count is zero or there are 2³² cells or more.
-fn free_mask<const D: usize>(
+pub fn free_mask<const D: usize>(
     min: &Point<D>,
     max: &Point<D>,
     cells: &[usize; D],

@@ -42,5 +42,5 @@ pub mod prelude {
     };
     pub use crate::graph::{BaseGraph, CsrGraph};
     pub use crate::heuristic::Heuristic;
-    pub use crate::lattice::{Connectivity, Lattice, LocateError};
+    pub use crate::lattice::{Connectivity, Lattice, LocateError, free_mask};
 }

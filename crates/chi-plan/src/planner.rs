@@ -4,11 +4,14 @@
 use chi_core::prelude::{ClassKeys, KeyOptions, Point, Singularity};
 use chi_graph::prelude::*;
 use obstacles::space_time::TimeSpan;
-use obstacles::{Motion, ObstacleSet, Rotation, Shape, Workspace};
+use obstacles::voxel::VoxelGrid;
+use obstacles::{Motion, ObstacleSet, Rotation, Shape, SkeletonError, Workspace};
 use serde::Serialize;
 
 use crate::InputError;
-use crate::scene::{ConnectivitySpec, MotionSpec, ObstacleSpec, QuerySpec, SceneSpec};
+use crate::scene::{
+    ConnectivitySpec, MotionSpec, ObstacleSpec, QuerySpec, SceneSpec, SkeletonSpec,
+};
 
 /// A planner for one scene in R^D (D = 2 or 3).
 pub struct Planner<const D: usize> {
@@ -434,6 +437,7 @@ fn build_lattice<const D: usize>(
     set: &ObstacleSet,
     span: Option<&(TimeSpan, f64, usize)>,
     (smin, smax): ([f64; 3], [f64; 3]),
+    static_free: Option<&[bool]>,
 ) -> Lattice<D> {
     let sd = spec.workspace.min.len();
     let conn = match spec.grid.connectivity {
@@ -447,7 +451,13 @@ fn build_lattice<const D: usize>(
         (min[k], max[k], cells[k]) = (smin[k], smax[k], spec.grid.cells[k]);
     }
     match span {
-        None => Lattice::new(min, max, cells, conn, |c| !set.blocked(lift(c, sd))),
+        None => {
+            let free = static_free.map_or_else(
+                || free_mask(&min, &max, &cells, |c| !set.blocked(lift(c, sd))),
+                <[bool]>::to_vec,
+            );
+            Lattice::from_mask(min, max, cells, conn, &free)
+        }
         Some((ts, weight, steps)) => {
             // Time cells centred on the lattice times.
             (min[sd], max[sd], cells[sd]) = (ts.first - ts.dt / 2.0, ts.last + ts.dt / 2.0, *steps);
@@ -477,35 +487,7 @@ impl<const D: usize> Planner<D> {
         progress: &mut dyn FnMut(&str),
     ) -> Result<Self, InputError> {
         let sd = spec.workspace.min.len();
-        let with_time = usize::from(spec.time.is_some());
-        if !(2..=3).contains(&sd) || sd + with_time != D {
-            return Err(InputError::new(
-                "workspace.min",
-                format!(
-                    "has {sd} coordinates; this planner is for {D}-D {}",
-                    if with_time == 1 {
-                        "space-time scenes"
-                    } else {
-                        "scenes"
-                    }
-                ),
-            ));
-        }
-        let smin = vec3(&spec.workspace.min, sd, "workspace.min")?;
-        let smax = vec3(&spec.workspace.max, sd, "workspace.max")?;
-        if (0..sd).any(|k| smax[k] <= smin[k]) {
-            return Err(InputError::new(
-                "workspace",
-                "max must exceed min on every axis",
-            ));
-        }
-
-        if spec.grid.cells.len() != sd || spec.grid.cells.contains(&0) {
-            return Err(InputError::new(
-                "grid.cells",
-                format!("give {sd} positive cell counts"),
-            ));
-        }
+        let (smin, smax) = workspace_box::<D>(spec)?;
         let span = time_span(spec)?;
         lattice_fits::<D>(spec, span.as_ref().map_or(1, |s| s.2))?;
         if !(spec.robot_radius.is_finite()
@@ -523,23 +505,35 @@ impl<const D: usize> Planner<D> {
             min: smin,
             max: smax,
         };
-        let err = |e| InputError::new("obstacles", e);
+        if span.is_some() && spec.skeleton == SkeletonSpec::Voxel {
+            return Err(InputError::new(
+                "skeleton",
+                "\"voxel\" skeletons are for static scenes; space-time scenes sweep the primitive skeletons",
+            ));
+        }
+        // A static scene's blocked cells are found first: the voxel skeletoniser thins them
+        // when the primitive skeletons cannot serve.
+        let voxels = span
+            .is_none()
+            .then(|| voxel_grid::<D>(spec, &set, (smin, smax)));
         // The lattice needs neither skeletons nor keys: it is built on the pool meanwhile.
         let mut lattice = None;
         let built = rayon::in_place_scope(|scope| {
             let (set, span, out) = (&set, span.as_ref(), &mut lattice);
-            scope.spawn(move |_| *out = Some(build_lattice::<D>(spec, set, span, (smin, smax))));
+            let free: Option<Vec<bool>> = voxels
+                .as_ref()
+                .map(|g| g.solid.iter().map(|&b| !b).collect());
+            scope.spawn(move |_| {
+                *out = Some(build_lattice::<D>(
+                    spec,
+                    set,
+                    span,
+                    (smin, smax),
+                    free.as_deref(),
+                ));
+            });
             progress("skeletons");
-            let (owners, sings): (Vec<usize>, Vec<Singularity<D>>) = match (sd, span) {
-                (2, None) => reembed_all::<2, D>(set.skeletons_2d(&ws, h).map_err(err)?)?,
-                (_, None) => reembed_all::<3, D>(set.skeletons_3d(&ws, h).map_err(err)?)?,
-                (2, Some((ts, ..))) => {
-                    reembed_all::<3, D>(set.skeletons_space_time_2d(&ws, h, ts).map_err(err)?)?
-                }
-                (_, Some((ts, ..))) => {
-                    reembed_all::<4, D>(set.skeletons_space_time_3d(&ws, h, ts).map_err(err)?)?
-                }
-            };
+            let (owners, sings) = skeletons_of::<D>(spec, set, &ws, h, span, voxels.as_ref())?;
             progress("class keys");
             // The touch tolerance scales with the lattice's box as well as the skeletons', so
             // that every edge given a key has a defined χ (what `verify` checks).
@@ -916,6 +910,146 @@ fn describe_stop(stop: StopReason, query: &Query) -> (&'static str, String) {
                 query.max_time.map_or(0.0, |t| t.as_secs_f64())
             ),
         ),
+    }
+}
+
+/// The blocked lattice cells of a static scene as a voxel grid (cell-centre semantics,
+/// evaluated exactly as the lattice's own mask; a 2-D scene is one layer thick, at z = 0).
+fn voxel_grid<const D: usize>(
+    spec: &SceneSpec,
+    set: &ObstacleSet,
+    (smin, smax): ([f64; 3], [f64; 3]),
+) -> VoxelGrid {
+    let sd = spec.workspace.min.len();
+    let mut min = Point::<D>::zeros();
+    let mut max = Point::<D>::zeros();
+    let mut cells = [1usize; D];
+    let mut dims = [1usize; 3];
+    let mut size = [0.0; 3];
+    for k in 0..sd {
+        (min[k], max[k], cells[k]) = (smin[k], smax[k], spec.grid.cells[k]);
+        dims[k] = cells[k];
+        size[k] = (smax[k] - smin[k]) / cells[k] as f64;
+    }
+    let free = free_mask(&min, &max, &cells, |c| !set.blocked(lift(c, sd)));
+    let mut origin = smin;
+    if sd == 2 {
+        origin[2] = 0.0;
+    }
+    VoxelGrid {
+        min: origin,
+        size,
+        dims,
+        solid: free.into_iter().map(|f| !f).collect(),
+        planar: sd == 2,
+    }
+}
+
+/// The workspace corners (z = 0 in 2-D), after checking the dimension, the corners' order
+/// and the cell counts.
+fn workspace_box<const D: usize>(spec: &SceneSpec) -> Result<([f64; 3], [f64; 3]), InputError> {
+    let sd = spec.workspace.min.len();
+    let with_time = usize::from(spec.time.is_some());
+    if !(2..=3).contains(&sd) || sd + with_time != D {
+        return Err(InputError::new(
+            "workspace.min",
+            format!(
+                "has {sd} coordinates; this planner is for {D}-D {}",
+                if with_time == 1 {
+                    "space-time scenes"
+                } else {
+                    "scenes"
+                }
+            ),
+        ));
+    }
+    let smin = vec3(&spec.workspace.min, sd, "workspace.min")?;
+    let smax = vec3(&spec.workspace.max, sd, "workspace.max")?;
+    if (0..sd).any(|k| smax[k] <= smin[k]) {
+        return Err(InputError::new(
+            "workspace",
+            "max must exceed min on every axis",
+        ));
+    }
+
+    if spec.grid.cells.len() != sd || spec.grid.cells.contains(&0) {
+        return Err(InputError::new(
+            "grid.cells",
+            format!("give {sd} positive cell counts"),
+        ));
+    }
+    Ok((smin, smax))
+}
+
+/// The skeletons of a scene, with their owners: static ones from `voxels` (its blocked
+/// cells) by [`static_skeletons`], space-time ones swept.
+fn skeletons_of<const D: usize>(
+    spec: &SceneSpec,
+    set: &ObstacleSet,
+    ws: &Workspace,
+    h: f64,
+    span: Option<&(TimeSpan, f64, usize)>,
+    voxels: Option<&VoxelGrid>,
+) -> Result<(Vec<usize>, Vec<Singularity<D>>), InputError> {
+    let err = |e| InputError::new("obstacles", e);
+    match (spec.workspace.min.len(), span, voxels) {
+        (_, None, Some(g)) => static_skeletons::<D>(spec.skeleton, set, ws, h, g),
+        (2, Some((ts, ..)), _) => {
+            reembed_all::<3, D>(set.skeletons_space_time_2d(ws, h, ts).map_err(err)?)
+        }
+        (_, Some((ts, ..)), _) => {
+            reembed_all::<4, D>(set.skeletons_space_time_3d(ws, h, ts).map_err(err)?)
+        }
+        (_, None, None) => unreachable!("a static scene has its blocked cells"),
+    }
+}
+
+/// The skeletons of a static scene by the method asked for: `auto` takes the primitive ones
+/// unless a shape has none or overlaps and boundary contacts need the voxel skeletoniser.
+fn static_skeletons<const D: usize>(
+    method: SkeletonSpec,
+    set: &ObstacleSet,
+    ws: &Workspace,
+    h: f64,
+    g: &VoxelGrid,
+) -> Result<(Vec<usize>, Vec<Singularity<D>>), InputError> {
+    let err = |e| InputError::new("obstacles", e);
+    let general = set.obstacles().iter().any(|o| !o.shape().is_primitive());
+    if g.is_planar() {
+        let sk = pick(
+            method,
+            general,
+            || set.skeletons_2d(ws, h),
+            || set.skeletons_voxel_2d(g),
+        );
+        reembed_all::<2, D>(sk.map_err(err)?)
+    } else {
+        let sk = pick(
+            method,
+            general,
+            || set.skeletons_3d(ws, h),
+            || set.skeletons_voxel_3d(g),
+        );
+        reembed_all::<3, D>(sk.map_err(err)?)
+    }
+}
+
+/// Runs the skeletoniser `method` names; `auto` falls back from the primitive skeletons to
+/// the voxel ones on the errors only the latter avoid.
+fn pick<T>(
+    method: SkeletonSpec,
+    general: bool,
+    primitive: impl FnOnce() -> Result<T, SkeletonError>,
+    voxel: impl FnOnce() -> Result<T, SkeletonError>,
+) -> Result<T, SkeletonError> {
+    match method {
+        SkeletonSpec::Voxel => voxel(),
+        SkeletonSpec::Primitive => primitive(),
+        SkeletonSpec::Auto if general => voxel(),
+        SkeletonSpec::Auto => match primitive() {
+            Err(SkeletonError::Overlap { .. } | SkeletonError::Boundary { .. }) => voxel(),
+            other => other,
+        },
     }
 }
 

@@ -176,6 +176,23 @@ pub struct SceneSpec {
     /// Present in space-time scenes: the lattice's time axis.
     #[serde(default)]
     pub time: Option<TimeSpec>,
+    /// How skeletons are built (default `auto`).
+    #[serde(default)]
+    pub skeleton: SkeletonSpec,
+}
+
+/// How a scene's skeletons are built.
+#[derive(Debug, Clone, Copy, Deserialize, Default, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum SkeletonSpec {
+    /// `primitive` where it is exact (separate primitives), else `voxel`.
+    #[default]
+    Auto,
+    /// Per-primitive skeletons (torus core circles, closed tube axes, pillars closed through
+    /// the outside); overlapping obstacles and many boundary contacts are errors.
+    Primitive,
+    /// The blocked lattice cells thinned to a cycle basis: any obstacle union (static scenes).
+    Voxel,
 }
 
 /// The time axis of a space-time scene: lattice times t_j = j·dt, j = 0 … steps − 1.

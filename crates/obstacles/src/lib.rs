@@ -29,10 +29,13 @@
 //! assert_eq!(sk[0].0, 0);
 //! ```
 
+pub mod cycle_basis;
 pub mod motion;
 pub mod shape;
 pub mod skeleton;
 pub mod space_time;
+pub mod thinning;
+pub mod voxel;
 
 pub use motion::{Motion, Rotation};
 pub use shape::{Obstacle, ObstacleSet, Shape};

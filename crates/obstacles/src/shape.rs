@@ -57,6 +57,20 @@ pub enum Shape {
 }
 
 impl Shape {
+    /// Whether the shape has a primitive skeleton (see [`crate::skeleton`]); the others
+    /// need the voxel skeletoniser.
+    #[must_use]
+    pub fn is_primitive(&self) -> bool {
+        matches!(
+            self,
+            Shape::Ball { .. }
+                | Shape::Box { .. }
+                | Shape::Capsule { .. }
+                | Shape::Torus { .. }
+                | Shape::Tube { .. }
+        )
+    }
+
     /// A tube's axis segments (the last joins the first when it is closed); none for other
     /// shapes.
     pub fn tube_segments(&self) -> impl Iterator<Item = ([f64; 3], [f64; 3])> + '_ {

@@ -453,6 +453,58 @@ impl ObstacleSet {
 }
 
 impl ObstacleSet {
+    /// The skeletons of a 3-D scene by the general skeletoniser: the solid voxels of `grid`
+    /// (the blocked lattice cells) thinned to a cycle basis of the obstacles plus the
+    /// outside ([`crate::voxel::VoxelGrid::loops`]). Any union of obstacles works; each loop
+    /// is owned by the obstacle blocking its named voxel.
+    ///
+    /// # Errors
+    /// [`SkeletonError::Invalid`] if a loop fails chi-core's validation.
+    pub fn skeletons_voxel_3d(
+        &self,
+        grid: &crate::voxel::VoxelGrid,
+    ) -> Result<Vec<(usize, Singularity<3>)>, SkeletonError> {
+        grid.loops()
+            .into_iter()
+            .map(|l| {
+                let owner = self
+                    .blocking(grid.centre(grid.coords(l.voxel)))
+                    .unwrap_or(0);
+                let pts: Vec<Point<3>> = l.points.iter().map(|&p| Point::<3>::from(p)).collect();
+                Singularity::closed_polyline(&pts)
+                    .map(|s| (owner, s))
+                    .map_err(|e| SkeletonError::Invalid {
+                        obstacle: owner,
+                        why: e.to_string(),
+                    })
+            })
+            .collect()
+    }
+
+    /// The skeletons of a 2-D scene by the general skeletoniser: one point per connected
+    /// part of the solid voxels of `grid` that does not touch its border
+    /// ([`crate::voxel::VoxelGrid::hole_points`]), owned by the obstacle blocking it.
+    ///
+    /// # Errors
+    /// [`SkeletonError::Invalid`] if a point fails chi-core's validation.
+    pub fn skeletons_voxel_2d(
+        &self,
+        grid: &crate::voxel::VoxelGrid,
+    ) -> Result<Vec<(usize, Singularity<2>)>, SkeletonError> {
+        grid.hole_points()
+            .into_iter()
+            .map(|(c, _)| {
+                let owner = self.blocking(c).unwrap_or(0);
+                Singularity::point(Point::<2>::new(c[0], c[1]), 1.0)
+                    .map(|s| (owner, s))
+                    .map_err(|e| SkeletonError::Invalid {
+                        obstacle: owner,
+                        why: e.to_string(),
+                    })
+            })
+            .collect()
+    }
+
     /// A 2-D obstacle's representative point: its centre (a capsule's midpoint).
     pub(crate) fn centre_2d(&self, i: usize) -> Result<[f64; 3], SkeletonError> {
         match self.obstacles()[i].shape() {

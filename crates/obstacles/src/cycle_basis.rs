@@ -1,0 +1,422 @@
+//! Loops that generate the first homology of a voxel set together with the outside of its
+//! box, as closed polylines: the general skeleton of 3-D obstacles.
+//!
+//! By the nerve theorem the union of closed solid voxels has the homotopy type of the clique
+//! complex of their 26-adjacency graph (boxes that pairwise meet share a corner). The outside
+//! of the box is a ball, so it enters as the cone over the shell voxels: the shell collapses
+//! to one vertex ∞, each solid–shell adjacency an edge to ∞ of its own. H₁ over GF(2) is
+//! then the cycle space of the graph modulo the boundaries of its triangles:
+//!
+//! 1. a spanning forest (rooted at ∞) makes each non-tree edge a coordinate of the cycle
+//!    space;
+//! 2. triangle boundaries, written in those coordinates, are row-reduced;
+//! 3. the non-tree edges that are no pivot close the basis loops: each with its tree path.
+//!
+//! By Alexander duality the linking numbers with these loops are a complete set of
+//! invariants of the free space's first homology (H₁ of subsets of R³ has no torsion, so the
+//! GF(2) basis is an integral one). A loop runs through voxel centres; a segment between
+//! 26-adjacent centres lies in the two closed voxels. Through ∞ it leaves through a shell
+//! voxel, runs out to a sphere around the box, along it and back in through another.
+
+use std::collections::HashMap;
+
+use crate::voxel::{EMPTY, N26, Padded, SHELL, SOLID, VoxelGrid};
+
+/// One basis loop: closed polyline vertices (the last joins the first), and the grid index
+/// of a solid voxel on it (to name the obstacle it runs through).
+#[derive(Debug, Clone, PartialEq)]
+pub struct VoxelLoop {
+    /// The polyline's vertices.
+    pub points: Vec<[f64; 3]>,
+    /// A solid voxel of the loop (index into the original grid).
+    pub voxel: usize,
+}
+
+/// An edge of the complex: two padded voxels; `b` may be a shell voxel (then the edge ends
+/// at ∞).
+#[derive(Debug, Clone, Copy)]
+struct Edge {
+    a: usize,
+    b: usize,
+}
+
+const INF: u32 = 0;
+
+/// Symmetric difference of two sorted lists.
+fn xor(a: &[u32], b: &[u32]) -> Vec<u32> {
+    let (mut i, mut j) = (0, 0);
+    let mut out = Vec::with_capacity(a.len() + b.len());
+    while i < a.len() && j < b.len() {
+        match a[i].cmp(&b[j]) {
+            std::cmp::Ordering::Less => {
+                out.push(a[i]);
+                i += 1;
+            }
+            std::cmp::Ordering::Greater => {
+                out.push(b[j]);
+                j += 1;
+            }
+            std::cmp::Ordering::Equal => {
+                i += 1;
+                j += 1;
+            }
+        }
+    }
+    out.extend_from_slice(&a[i..]);
+    out.extend_from_slice(&b[j..]);
+    out
+}
+
+fn adjacent(p: &Padded, a: usize, b: usize) -> bool {
+    let (ca, cb) = (p.coords(a), p.coords(b));
+    (0..3).all(|k| ca[k].abs_diff(cb[k]) <= 1)
+}
+
+/// The H₁ basis loops of the (thinned) solid voxels of `p` plus the outside.
+pub(crate) fn loops(g: &VoxelGrid, p: &Padded) -> Vec<VoxelLoop> {
+    // Vertices: ∞ and the solid voxels.
+    let solid: Vec<usize> = (0..p.cell.len()).filter(|&i| p.cell[i] == SOLID).collect();
+    let vertex: HashMap<usize, u32> = solid
+        .iter()
+        .enumerate()
+        .map(|(k, &i)| (i, u32::try_from(k + 1).expect("fewer than 2³² voxels")))
+        .collect();
+    let vid = |i: usize| -> u32 { if p.cell[i] == SHELL { INF } else { vertex[&i] } };
+    let neighbours = |i: usize| {
+        N26.iter()
+            .filter_map(move |&o| p.step(i, o))
+            .filter(|&j| p.cell[j] != EMPTY)
+    };
+    // Edges, keyed by their padded ends (solid first for solid–shell).
+    let mut edges: Vec<Edge> = Vec::new();
+    let mut edge_id: HashMap<(usize, usize), u32> = HashMap::new();
+    for &a in &solid {
+        for b in neighbours(a) {
+            if p.cell[b] == SHELL || b > a {
+                edge_id.insert((a, b), u32::try_from(edges.len()).expect("small"));
+                edges.push(Edge { a, b });
+            }
+        }
+    }
+    let find_edge = |x: usize, y: usize| -> Option<u32> {
+        match (p.cell[x] == SHELL, p.cell[y] == SHELL) {
+            (true, true) => None, // collapsed into ∞
+            (false, true) => Some(edge_id[&(x, y)]),
+            (true, false) => Some(edge_id[&(y, x)]),
+            (false, false) => Some(edge_id[&(x.min(y), x.max(y))]),
+        }
+    };
+    // Spanning forest by breadth-first search from ∞, then from any vertex left.
+    let nv = solid.len() + 1;
+    let mut adj: Vec<Vec<(u32, u32)>> = vec![Vec::new(); nv];
+    for (e, edge) in edges.iter().enumerate() {
+        let (u, v) = (vid(edge.a), vid(edge.b));
+        let e = u32::try_from(e).expect("small");
+        adj[u as usize].push((v, e));
+        adj[v as usize].push((u, e));
+    }
+    let mut parent: Vec<Option<(u32, u32)>> = vec![None; nv];
+    let mut depth = vec![usize::MAX; nv];
+    let mut tree = vec![false; edges.len()];
+    for root in 0..nv {
+        if depth[root] != usize::MAX {
+            continue;
+        }
+        depth[root] = 0;
+        let mut queue = std::collections::VecDeque::from([root]);
+        while let Some(u) = queue.pop_front() {
+            for &(v, e) in &adj[u] {
+                if depth[v as usize] == usize::MAX {
+                    depth[v as usize] = depth[u] + 1;
+                    parent[v as usize] = Some((u32::try_from(u).expect("small"), e));
+                    tree[e as usize] = true;
+                    queue.push_back(v as usize);
+                }
+            }
+        }
+    }
+    // Cycle-space coordinates: the non-tree edges.
+    let mut column = vec![u32::MAX; edges.len()];
+    let mut cotree = Vec::new();
+    for e in 0..edges.len() {
+        if !tree[e] {
+            column[e] = u32::try_from(cotree.len()).expect("small");
+            cotree.push(e);
+        }
+    }
+    let pivot = reduce_triangles(p, &solid, |x, y| {
+        find_edge(x, y)
+            .map(|e| column[e as usize])
+            .filter(|&c| c != u32::MAX)
+    });
+    // The free columns close the basis loops.
+    (0..cotree.len())
+        .filter(|c| !pivot.contains_key(&u32::try_from(*c).expect("small")))
+        .map(|c| {
+            let e = cotree[c];
+            trace(g, p, &solid, &edges, &parent, &depth, e, &vid)
+        })
+        .collect()
+}
+
+/// The triangle boundaries in cycle-space coordinates, row-reduced: pivot (largest column)
+/// → row. `column(x, y)` is the coordinate of the edge between padded voxels x and y, if it
+/// has one (tree edges and collapsed shell–shell pairs have none).
+fn reduce_triangles(
+    p: &Padded,
+    solid: &[usize],
+    column: impl Fn(usize, usize) -> Option<u32>,
+) -> HashMap<u32, Vec<u32>> {
+    let mut pivot: HashMap<u32, Vec<u32>> = HashMap::new();
+    for &a in solid {
+        let nb: Vec<usize> = N26
+            .iter()
+            .filter_map(|&o| p.step(a, o))
+            .filter(|&j| p.cell[j] != EMPTY)
+            .collect();
+        for (x, &b) in nb.iter().enumerate() {
+            for &c in &nb[x + 1..] {
+                // Each triangle once: from its smallest solid member.
+                let first = [b, c].iter().all(|&m| p.cell[m] == SHELL || m > a);
+                if !first || !adjacent(p, b, c) {
+                    continue;
+                }
+                let mut v: Vec<u32> = [column(a, b), column(a, c), column(b, c)]
+                    .into_iter()
+                    .flatten()
+                    .collect();
+                v.sort_unstable();
+                while let Some(&top) = v.last() {
+                    if let Some(row) = pivot.get(&top) {
+                        v = xor(&v, row);
+                    } else {
+                        pivot.insert(top, v);
+                        break;
+                    }
+                }
+            }
+        }
+    }
+    pivot
+}
+
+/// The closed polyline of the fundamental cycle of non-tree edge `e`.
+#[expect(
+    clippy::too_many_arguments,
+    reason = "the pieces of one spanning forest, read together"
+)]
+fn trace(
+    g: &VoxelGrid,
+    p: &Padded,
+    solid: &[usize],
+    edges: &[Edge],
+    parent: &[Option<(u32, u32)>],
+    depth: &[usize],
+    e: usize,
+    vid: &impl Fn(usize) -> u32,
+) -> VoxelLoop {
+    let (u, v) = (vid(edges[e].a), vid(edges[e].b));
+    // Walk both ends up to their lowest common ancestor.
+    let (mut x, mut y) = (u, v);
+    let (mut up_x, mut up_y) = (Vec::new(), Vec::new()); // (edge, vertex reached)
+    while x != y {
+        if depth[x as usize] >= depth[y as usize] {
+            let (px, pe) = parent[x as usize].expect("not a root");
+            up_x.push((pe, px));
+            x = px;
+        } else {
+            let (py, pe) = parent[y as usize].expect("not a root");
+            up_y.push((pe, py));
+            y = py;
+        }
+    }
+    // The cycle as (edge taken, vertex reached), starting at u: u → v, v ↑ lca, lca ↓ u.
+    let mut steps: Vec<(u32, u32)> = vec![(u32::try_from(e).expect("small"), v)];
+    steps.extend(up_y.iter().copied());
+    // Down from the lca to u: reverse x's climb.
+    let mut prev = u;
+    let mut down = Vec::new();
+    for &(pe, px) in &up_x {
+        down.push((pe, prev));
+        prev = px;
+    }
+    steps.extend(down.into_iter().rev());
+    // Start at a solid vertex.
+    let mut at = u;
+    if at == INF {
+        let k = steps
+            .iter()
+            .position(|&(_, w)| w != INF)
+            .expect("a solid vertex");
+        at = steps[k].1;
+        steps.rotate_left(k + 1);
+    }
+    // The padded voxel of a solid vertex.
+    let voxel = |w: u32| solid[w as usize - 1];
+    let sphere = Sphere::around(g);
+    let start = voxel(at);
+    let mut pts = vec![p.centre(g, start)];
+    let mut exit: Option<[f64; 3]> = None;
+    let mut cur = at;
+    for &(edge, w) in &steps {
+        let ed = &edges[edge as usize];
+        if w == INF {
+            let s = p.centre(g, ed.b);
+            pts.push(s);
+            let out = sphere.project(s);
+            pts.push(out);
+            exit = Some(out);
+        } else if cur == INF {
+            let s = p.centre(g, ed.b);
+            let entry = sphere.project(s);
+            pts.extend(sphere.arc(exit.expect("left through the shell"), entry));
+            pts.push(s);
+            pts.push(p.centre(g, voxel(w)));
+        } else {
+            pts.push(p.centre(g, voxel(w)));
+        }
+        cur = w;
+    }
+    pts.pop(); // back at the start
+    VoxelLoop {
+        points: straighten(pts),
+        voxel: p.original(g, start),
+    }
+}
+
+/// Drops vertices where the polyline runs straight on (same direction), cyclically.
+fn straighten(pts: Vec<[f64; 3]>) -> Vec<[f64; 3]> {
+    let n = pts.len();
+    if n < 4 {
+        return pts;
+    }
+    let keep: Vec<bool> = (0..n)
+        .map(|i| {
+            let (a, b, c) = (pts[(i + n - 1) % n], pts[i], pts[(i + 1) % n]);
+            let d1: [f64; 3] = std::array::from_fn(|k| b[k] - a[k]);
+            let d2: [f64; 3] = std::array::from_fn(|k| c[k] - b[k]);
+            let cross = [
+                d1[1] * d2[2] - d1[2] * d2[1],
+                d1[2] * d2[0] - d1[0] * d2[2],
+                d1[0] * d2[1] - d1[1] * d2[0],
+            ];
+            let dot: f64 = (0..3).map(|k| d1[k] * d2[k]).sum();
+            let n1: f64 = d1.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let n2: f64 = d2.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let sin = cross.iter().map(|x| x * x).sum::<f64>().sqrt();
+            !(dot > 0.0 && sin <= 1e-12 * n1 * n2)
+        })
+        .collect();
+    let out: Vec<[f64; 3]> = (0..n).filter(|&i| keep[i]).map(|i| pts[i]).collect();
+    if out.len() >= 3 { out } else { pts }
+}
+
+/// A sphere around the padded box: the outside part of a loop through ∞ runs on it.
+struct Sphere {
+    centre: [f64; 3],
+    radius: f64,
+}
+
+impl Sphere {
+    fn around(g: &VoxelGrid) -> Self {
+        let centre = std::array::from_fn(|k| g.min[k] + g.size[k] * g.dims[k] as f64 / 2.0);
+        // Half the diagonal of the box padded by one voxel: shell centres lie within it.
+        let half: f64 = (0..3)
+            .map(|k| (g.size[k] * (g.dims[k] as f64 + 2.0) / 2.0).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        Self {
+            centre,
+            radius: 1.5 * half,
+        }
+    }
+
+    /// The point of the sphere on the ray from the centre through `p` (`p` outside the box,
+    /// so the segment from `p` stays outside: the box is convex and holds the centre).
+    fn project(&self, p: [f64; 3]) -> [f64; 3] {
+        let d: [f64; 3] = std::array::from_fn(|k| p[k] - self.centre[k]);
+        let n = d.iter().map(|x| x * x).sum::<f64>().sqrt();
+        std::array::from_fn(|k| self.centre[k] + d[k] / n * self.radius)
+    }
+
+    /// Points along a great-circle arc from `a` (excluded) to `b` (included), ≤ 10° apart
+    /// (chords then stay outside the box: radius · cos 5° exceeds its half diagonal).
+    /// Antipodal ends go through a third point.
+    fn arc(&self, a: [f64; 3], b: [f64; 3]) -> Vec<[f64; 3]> {
+        let unit = |p: [f64; 3]| -> [f64; 3] {
+            let d: [f64; 3] = std::array::from_fn(|k| p[k] - self.centre[k]);
+            let n = d.iter().map(|x| x * x).sum::<f64>().sqrt();
+            d.map(|x| x / n)
+        };
+        let (ua, ub) = (unit(a), unit(b));
+        let dot = |x: [f64; 3], y: [f64; 3]| (0..3).map(|k| x[k] * y[k]).sum::<f64>();
+        let mut way = vec![ua];
+        if dot(ua, ub) < -0.99 {
+            let helper = if ua[0].abs() < 0.9 {
+                [1.0, 0.0, 0.0]
+            } else {
+                [0.0, 1.0, 0.0]
+            };
+            let c = [
+                ua[1] * helper[2] - ua[2] * helper[1],
+                ua[2] * helper[0] - ua[0] * helper[2],
+                ua[0] * helper[1] - ua[1] * helper[0],
+            ];
+            way.push(unit(std::array::from_fn(|k| self.centre[k] + c[k])));
+        }
+        way.push(ub);
+        let mut out = Vec::new();
+        for w in way.windows(2) {
+            let angle = dot(w[0], w[1]).clamp(-1.0, 1.0).acos();
+            #[expect(
+                clippy::cast_possible_truncation,
+                clippy::cast_sign_loss,
+                reason = "positive and at most 19"
+            )]
+            let steps = ((angle / 10f64.to_radians()).ceil() as usize).max(1);
+            for s in 1..=steps {
+                let t = s as f64 / steps as f64;
+                let m: [f64; 3] = std::array::from_fn(|k| w[0][k] * (1.0 - t) + w[1][k] * t);
+                let n = m.iter().map(|x| x * x).sum::<f64>().sqrt();
+                out.push(std::array::from_fn(|k| {
+                    self.centre[k] + m[k] / n * self.radius
+                }));
+            }
+        }
+        out
+    }
+}
+
+/// The planar case: one point per 8-connected part of the solid voxels that does not meet
+/// the shell (each bounded part is a hole of the free space, by duality), at the centre of
+/// its first voxel; with that voxel's grid index.
+pub(crate) fn points_2d(g: &VoxelGrid, p: &Padded) -> Vec<([f64; 3], usize)> {
+    let mut seen = vec![false; p.cell.len()];
+    let mut out = Vec::new();
+    for i in 0..p.cell.len() {
+        if p.cell[i] != SOLID || seen[i] {
+            continue;
+        }
+        seen[i] = true;
+        let mut stack = vec![i];
+        let mut bounded = true;
+        while let Some(a) = stack.pop() {
+            for o in N26.iter().filter(|o| o[2] == 0) {
+                if let Some(b) = p.step(a, *o) {
+                    match p.cell[b] {
+                        SHELL => bounded = false,
+                        SOLID if !seen[b] => {
+                            seen[b] = true;
+                            stack.push(b);
+                        }
+                        _ => {}
+                    }
+                }
+            }
+        }
+        if bounded {
+            out.push((p.centre(g, i), p.original(g, i)));
+        }
+    }
+    out
+}
