@@ -30,6 +30,12 @@ fn scene_error(text: &str) -> String {
     }
 }
 
+/// A mesh over the vertices of a tetrahedron at (8, 8, 8) with the given triangles.
+fn tetrahedron(triangles: &[[u32; 3]]) -> Value {
+    json!({"type": "mesh", "vertices": [[8, 8, 8], [10, 8, 8], [8, 10, 8], [8, 8, 10]],
+           "triangles": triangles})
+}
+
 fn edit(f: impl FnOnce(&mut Value)) -> String {
     let mut v = base();
     f(&mut v);
@@ -124,6 +130,59 @@ fn scene_cases() -> Vec<(String, &'static str)> {
                 v["skeleton"] = json!("primitive");
             }),
             "overlaps a third obstacle",
+        ),
+        (
+            edit(|v| v["obstacles"] = json!([tetrahedron(&[[0, 2, 1], [0, 1, 3], [0, 3, 2]])])),
+            "borders only triangle",
+        ),
+        (
+            edit(|v| {
+                v["obstacles"] =
+                    json!([tetrahedron(&[[0, 1, 2], [0, 1, 3], [0, 3, 2], [1, 2, 3]])]);
+            }),
+            "runs the same way in triangles",
+        ),
+        (
+            edit(|v| {
+                v["obstacles"] =
+                    json!([tetrahedron(&[[0, 1, 2], [0, 3, 1], [0, 2, 3], [1, 3, 2]])]);
+            }),
+            "the triangles face inward",
+        ),
+        (
+            edit(|v| {
+                v["obstacles"] = json!([{"type": "voxels", "origin": [0, 0, 0], "voxel_size": 1,
+                                         "dims": [4, 4, 4], "occupied": [3, 64]}]);
+            }),
+            "occupied[1] = 64 is out of range: the map has 64 voxels",
+        ),
+        (
+            edit(|v| {
+                v["obstacles"] = json!([{"type": "voxels", "origin": [0, 0, 0], "voxel_size": 0,
+                                         "dims": [4, 4, 4], "occupied": [3]}]);
+            }),
+            "voxel_size: must be a positive number",
+        ),
+        (
+            edit(|v| {
+                v["obstacles"] = json!([{"type": "convex", "points": [[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]]}]);
+            }),
+            "has no volume",
+        ),
+        (
+            edit(|v| {
+                v["obstacles"] =
+                    json!([tetrahedron(&[[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])]);
+                v["skeleton"] = json!("primitive");
+            }),
+            "have no primitive skeleton",
+        ),
+        (
+            edit(|v| {
+                v["time"] = json!({"steps": 4});
+                v["skeleton"] = json!("voxel");
+            }),
+            "skeletons are for static scenes",
         ),
         (
             edit(|v| v["obstacles"][0]["motion"] = json!({"velocity": [1, 0, 0]})),

@@ -29,19 +29,35 @@ fn flat_scene(robot_radius: f64, time: bool) -> scene::SceneSpec {
     .unwrap()
 }
 
+/// The error a scene gives, from building the planner or from planning.
+fn answer(spec: &scene::SceneSpec) -> String {
+    match AnyPlanner::new(spec) {
+        Err(e) => e.to_string(),
+        Ok(mut p) => p
+            .plan(&spec.start, &spec.goal, &spec.query)
+            .err()
+            .expect("the grown torus covers every cell")
+            .to_string(),
+    }
+}
+
 /// The grown torus covers the whole workspace boundary in one patch while it has a hole of
-/// its own: the skeletoniser says so by name.
+/// its own: the primitive skeletoniser says so by name (space-time scenes, and static ones
+/// asked for primitive skeletons); the voxel one (static `auto`) finds every cell blocked,
+/// and the start is refused.
 #[test]
 fn a_robot_radius_covering_the_workspace_is_answered_at_once() {
-    for time in [false, true] {
-        let e = AnyPlanner::new(&flat_scene(4_294_967_295.0, time))
-            .err()
-            .expect("a torus grown over the whole boundary has no closed skeleton");
-        let m = e.to_string();
-        assert!(
-            m.contains("obstacle 0") && m.contains("1 separate places"),
-            "{m}"
-        );
+    for (time, primitive, want) in [
+        (false, true, "1 separate places"),
+        (true, false, "1 separate places"),
+        (false, false, "lies in a blocked cell"),
+    ] {
+        let mut spec = flat_scene(4_294_967_295.0, time);
+        if primitive {
+            spec.skeleton = scene::SkeletonSpec::Primitive;
+        }
+        let m = answer(&spec);
+        assert!(m.contains(want), "{m}");
         assert!(!m.contains('\n'), "{m}");
     }
 }

@@ -67,7 +67,11 @@ fn an_arch_of_three_boxes_plans_with_one_component() {
     // class, one linking apart.
     assert!((out.classes[0].cost - 11.0).abs() < 1e-9);
     let first = out.classes[0].class[0];
-    assert!(out.classes[1..].iter().any(|c| (c.class[0] - first).abs() == 1));
+    assert!(
+        out.classes[1..]
+            .iter()
+            .any(|c| (c.class[0] - first).abs() == 1)
+    );
     let mut s = arch();
     s["skeleton"] = json!("primitive");
     let spec = scene::parse(&s.to_string()).unwrap();

@@ -5,6 +5,7 @@ use chi_core::prelude::{ClassKeys, KeyOptions, Point, Singularity};
 use chi_graph::prelude::*;
 use obstacles::space_time::TimeSpan;
 use obstacles::voxel::VoxelGrid;
+use obstacles::voxel_map::VoxelMap;
 use obstacles::{Motion, ObstacleSet, Rotation, Shape, SkeletonError, Workspace};
 use serde::Serialize;
 
@@ -286,7 +287,90 @@ fn shape(o: &ObstacleSpec, sd: usize, path: &str) -> Result<Shape, InputError> {
                 closed: *closed,
             }
         }
+        ObstacleSpec::Mesh {
+            vertices,
+            triangles,
+        } => {
+            let pts = points_3d(vertices, sd, path, "a mesh", "vertices")?;
+            Shape::mesh(pts, triangles.clone()).map_err(|e| InputError::new(path, e))?
+        }
+        ObstacleSpec::Convex { points } => {
+            let pts = points_3d(points, sd, path, "a convex hull", "points")?;
+            Shape::convex(pts).map_err(|e| InputError::new(path, e))?
+        }
+        ObstacleSpec::Voxels {
+            origin,
+            voxel_size,
+            dims,
+            occupied,
+            runs,
+        } => Shape::Voxels(voxel_map(
+            origin,
+            *voxel_size,
+            dims,
+            occupied.as_deref(),
+            runs.as_deref(),
+            sd,
+            path,
+        )?),
     })
+}
+
+/// The points of a mesh or hull, in a 3-D workspace.
+fn points_3d(
+    points: &[Vec<f64>],
+    sd: usize,
+    path: &str,
+    what: &str,
+    field: &str,
+) -> Result<Vec<[f64; 3]>, InputError> {
+    if sd != 3 {
+        return Err(InputError::new(
+            format!("{path}.type"),
+            format!("{what} needs a 3-D workspace"),
+        ));
+    }
+    points
+        .iter()
+        .enumerate()
+        .map(|(i, p)| vec3(p, 3, &format!("{path}.{field}[{i}]")))
+        .collect()
+}
+
+/// An occupancy map from its scene fields (2-D maps are one voxel thick about z = 0).
+fn voxel_map(
+    origin: &[f64],
+    voxel_size: f64,
+    dims: &[usize],
+    occupied: Option<&[u64]>,
+    runs: Option<&[[u64; 2]]>,
+    sd: usize,
+    path: &str,
+) -> Result<VoxelMap, InputError> {
+    let mut o = vec3(origin, sd, &format!("{path}.origin"))?;
+    let size = positive(voxel_size, &format!("{path}.voxel_size"))?;
+    if dims.len() != sd {
+        return Err(InputError::new(
+            format!("{path}.dims"),
+            format!("give {sd} voxel counts"),
+        ));
+    }
+    let mut d = [1usize; 3];
+    d[..sd].copy_from_slice(dims);
+    if sd == 2 {
+        o[2] = -size / 2.0;
+    }
+    let m = match (occupied, runs) {
+        (Some(list), None) => VoxelMap::new(o, size, d, list),
+        (None, Some(r)) => VoxelMap::from_runs(o, size, d, r),
+        _ => {
+            return Err(InputError::new(
+                path,
+                "give the occupied voxels as \"occupied\" (flat indices) or \"runs\" ([start, length] pairs), one of the two",
+            ));
+        }
+    };
+    m.map_err(|e| InputError::new(path, e))
 }
 
 /// The lattice times of a space-time scene, its time weight and step count.

@@ -209,7 +209,49 @@ fn wireframe(shape: &Shape, sd: usize) -> Vec<Vec<[f64; 3]>> {
             }
             out
         }
+        Shape::Mesh {
+            vertices,
+            triangles,
+        } => mesh_wire(vertices, triangles),
+        Shape::Convex { points } => obstacles::shape::hull_mesh(points)
+            .map(|(v, t)| mesh_wire(&v, &t))
+            .unwrap_or_default(),
+        Shape::Voxels(m) => voxels_wire(m, sd),
     }
+}
+
+/// The boxes of a map's occupied voxels, up to a few thousand; beyond, the map's bounds.
+fn voxels_wire(m: &obstacles::voxel_map::VoxelMap, sd: usize) -> Vec<Vec<[f64; 3]>> {
+    let (o, s, d) = (m.origin(), m.voxel_size(), m.dims());
+    let voxel_box = |lo: [f64; 3], size: [f64; 3]| {
+        let c: [f64; 3] = std::array::from_fn(|k| lo[k] + size[k] / 2.0);
+        box_wire(c, size.map(|x| x / 2.0), [0.0; 3], sd)
+    };
+    if m.occupied().len() > 4096 {
+        return voxel_box(o, std::array::from_fn(|k| s * d[k] as f64));
+    }
+    m.occupied()
+        .iter()
+        .flat_map(|&i| {
+            let c = [i % d[0], (i / d[0]) % d[1], i / (d[0] * d[1])];
+            voxel_box(std::array::from_fn(|k| o[k] + c[k] as f64 * s), [s; 3])
+        })
+        .collect()
+}
+
+/// A mesh's edges, each once.
+fn mesh_wire(vertices: &[[f64; 3]], triangles: &[[u32; 3]]) -> Vec<Vec<[f64; 3]>> {
+    let mut seen = std::collections::HashSet::new();
+    let mut out = Vec::new();
+    for t in triangles {
+        for k in 0..3 {
+            let (a, b) = (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]));
+            if seen.insert((a, b)) {
+                out.push(vec![vertices[a as usize], vertices[b as usize]]);
+            }
+        }
+    }
+    out
 }
 
 impl Scene {

@@ -115,6 +115,35 @@ pub enum ObstacleSpec {
         #[serde(default)]
         motion: Option<MotionSpec>,
     },
+    /// A closed triangle mesh (3-D): triangles counter-clockwise seen from outside.
+    Mesh {
+        /// Vertex positions.
+        vertices: Vec<Vec<f64>>,
+        /// Vertex indices per triangle.
+        triangles: Vec<[u32; 3]>,
+    },
+    /// The convex hull of points (3-D).
+    Convex {
+        /// The points.
+        points: Vec<Vec<f64>>,
+    },
+    /// An occupancy map: `dims` cubic voxels of edge `voxel_size` from `origin`, occupied
+    /// ones listed by flat index (iz·ny + iy)·nx + ix (`occupied`) or as runs
+    /// `[start, length]` of flat indices (`runs`).
+    Voxels {
+        /// Lower corner (one entry per axis).
+        origin: Vec<f64>,
+        /// Voxel edge.
+        voxel_size: f64,
+        /// Voxels per axis.
+        dims: Vec<usize>,
+        /// Occupied flat indices.
+        #[serde(default)]
+        occupied: Option<Vec<u64>>,
+        /// Runs of occupied flat indices.
+        #[serde(default)]
+        runs: Option<Vec<[u64; 2]>>,
+    },
 }
 
 /// Query options as written in the scene (all optional).
@@ -249,8 +278,49 @@ impl ObstacleSpec {
             | ObstacleSpec::Capsule { motion, .. }
             | ObstacleSpec::Torus { motion, .. }
             | ObstacleSpec::Tube { motion, .. } => motion.as_ref(),
+            ObstacleSpec::Mesh { .. }
+            | ObstacleSpec::Convex { .. }
+            | ObstacleSpec::Voxels { .. } => None,
         }
     }
+}
+
+fn three(v: &[f64]) -> nalgebra::Vector3<f64> {
+    nalgebra::Vector3::new(v[0], v[1], v.get(2).copied().unwrap_or(0.0))
+}
+
+/// The point an obstacle is rotated about: its centre, a capsule's midpoint, the centroid
+/// of a tube's, mesh's or hull's points, a voxel map's origin (which only translates).
+fn reference_point(
+    o: &ObstacleSpec,
+    rotation: [f64; 3],
+) -> Result<nalgebra::Vector3<f64>, InputError> {
+    Ok(match o {
+        ObstacleSpec::Ball { center, .. }
+        | ObstacleSpec::Box { center, .. }
+        | ObstacleSpec::Torus { center, .. } => three(center),
+        ObstacleSpec::Capsule { a, b, .. } => (three(a) + three(b)) / 2.0,
+        ObstacleSpec::Tube { points, .. }
+        | ObstacleSpec::Mesh {
+            vertices: points, ..
+        }
+        | ObstacleSpec::Convex { points } => {
+            points
+                .iter()
+                .map(|p| three(p))
+                .sum::<nalgebra::Vector3<f64>>()
+                / points.len().max(1) as f64
+        }
+        ObstacleSpec::Voxels { origin, .. } => {
+            if rotation.iter().any(|&r| r != 0.0) {
+                return Err(InputError::new(
+                    "rotation",
+                    "a voxel map stays axis-aligned: it can only be translated",
+                ));
+            }
+            three(origin)
+        }
+    })
 }
 
 /// Parses a scene, reporting the JSON path of a type error or unknown field.
@@ -297,21 +367,7 @@ impl SceneSpec {
             .get_mut(index)
             .ok_or_else(|| InputError::new(path, "no such obstacle"))?;
         let q = nalgebra::UnitQuaternion::from_scaled_axis(nalgebra::Vector3::from(rotation));
-        let three =
-            |v: &[f64]| nalgebra::Vector3::new(v[0], v[1], v.get(2).copied().unwrap_or(0.0));
-        let reference: nalgebra::Vector3<f64> = match o {
-            ObstacleSpec::Ball { center, .. }
-            | ObstacleSpec::Box { center, .. }
-            | ObstacleSpec::Torus { center, .. } => three(center),
-            ObstacleSpec::Capsule { a, b, .. } => (three(a) + three(b)) / 2.0,
-            ObstacleSpec::Tube { points, .. } => {
-                points
-                    .iter()
-                    .map(|p| three(p))
-                    .sum::<nalgebra::Vector3<f64>>()
-                    / points.len().max(1) as f64
-            }
-        };
+        let reference = reference_point(o, rotation)?;
         let t = three(translation);
         let moved = |p: &mut Vec<f64>| {
             let r = q * (three(p) - reference) + reference + t;
@@ -362,7 +418,12 @@ impl SceneSpec {
                     *x = turned[k];
                 }
             }
-            ObstacleSpec::Tube { points, .. } => points.iter_mut().for_each(moved),
+            ObstacleSpec::Tube { points, .. }
+            | ObstacleSpec::Mesh {
+                vertices: points, ..
+            }
+            | ObstacleSpec::Convex { points } => points.iter_mut().for_each(moved),
+            ObstacleSpec::Voxels { origin, .. } => moved(origin),
         }
         Ok(out)
     }

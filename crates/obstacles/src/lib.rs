@@ -30,13 +30,15 @@
 //! ```
 
 pub mod cycle_basis;
+pub mod mesh;
 pub mod motion;
 pub mod shape;
 pub mod skeleton;
 pub mod space_time;
 pub mod thinning;
 pub mod voxel;
+pub mod voxel_map;
 
 pub use motion::{Motion, Rotation};
-pub use shape::{Obstacle, ObstacleSet, Shape};
+pub use shape::{ConvexError, Obstacle, ObstacleSet, Shape};
 pub use skeleton::{SkeletonError, Workspace};

@@ -1,9 +1,12 @@
 //! Obstacle shapes and the cell-centre collision predicate.
 
 use parry3d_f64::math::{Pose, Vector};
-use parry3d_f64::shape::{Ball, Capsule, Cuboid};
+use parry3d_f64::query::PointQuery;
+use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, TriMesh, TriMeshFlags};
 
+use crate::mesh::MeshError;
 use crate::motion::Motion;
+use crate::voxel_map::VoxelMap;
 
 /// One obstacle primitive, in world coordinates (3-D; 2-D scenes use z = 0).
 #[derive(Debug, Clone, PartialEq)]
@@ -54,9 +57,59 @@ pub enum Shape {
         /// Whether the last point joins the first.
         closed: bool,
     },
+    /// A closed triangle mesh, triangles counter-clockwise seen from outside (build it with
+    /// [`Shape::mesh`], which checks that; an unchecked mesh that parry rejects blocks
+    /// nothing).
+    Mesh {
+        /// Vertex positions.
+        vertices: Vec<[f64; 3]>,
+        /// Vertex indices per triangle.
+        triangles: Vec<[u32; 3]>,
+    },
+    /// The convex hull of points (build it with [`Shape::convex`]).
+    Convex {
+        /// The points (the hull's vertices and any inside it).
+        points: Vec<[f64; 3]>,
+    },
+    /// An occupancy map.
+    Voxels(VoxelMap),
+}
+
+/// Why a convex hull cannot be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ConvexError {
+    /// Fewer than four points, a coordinate that is not finite, or all points in a plane.
+    #[error(
+        "the convex hull of these {0} points has no volume: give four or more finite points not all in one plane"
+    )]
+    Flat(usize),
 }
 
 impl Shape {
+    /// A mesh obstacle, checked to be closed and outward-oriented ([`crate::mesh::check`]).
+    ///
+    /// # Errors
+    /// The [`MeshError`] naming the first defect.
+    pub fn mesh(vertices: Vec<[f64; 3]>, triangles: Vec<[u32; 3]>) -> Result<Shape, MeshError> {
+        crate::mesh::check(&vertices, &triangles)?;
+        Ok(Shape::Mesh {
+            vertices,
+            triangles,
+        })
+    }
+
+    /// A convex polyhedron: the hull of `points`.
+    ///
+    /// # Errors
+    /// [`ConvexError::Flat`] if the hull has no volume.
+    pub fn convex(points: Vec<[f64; 3]>) -> Result<Shape, ConvexError> {
+        let finite = points.iter().flatten().all(|x| x.is_finite());
+        if points.len() < 4 || !finite || hull(&points).is_none() {
+            return Err(ConvexError::Flat(points.len()));
+        }
+        Ok(Shape::Convex { points })
+    }
+
     /// Whether the shape has a primitive skeleton (see [`crate::skeleton`]); the others
     /// need the voxel skeletoniser.
     #[must_use]
@@ -132,8 +185,38 @@ impl Shape {
                 radius: *radius,
                 closed: *closed,
             },
+            Shape::Mesh {
+                vertices,
+                triangles,
+            } => Shape::Mesh {
+                vertices: vertices.iter().map(at).collect(),
+                triangles: triangles.clone(),
+            },
+            Shape::Convex { points } => Shape::Convex {
+                points: points.iter().map(at).collect(),
+            },
+            // A map stays axis-aligned: only the motion's translation applies (scenes refuse
+            // a rotating map).
+            Shape::Voxels(m) => Shape::Voxels(m.translated(motion.velocity.map(|v| v * t))),
         }
     }
+}
+
+/// The convex hull of `points` as a triangle mesh (for drawing), if it has volume.
+#[must_use]
+pub fn hull_mesh(points: &[[f64; 3]]) -> Option<crate::mesh::TriangleMesh> {
+    let h = hull(points)?;
+    let (v, t) = h.to_trimesh();
+    Some((v.iter().map(|p| [p.x, p.y, p.z]).collect(), t))
+}
+
+/// parry's convex hull of `points`, if it has volume.
+fn hull(points: &[[f64; 3]]) -> Option<ConvexPolyhedron> {
+    let pts: Vec<Vector> = points.iter().map(|&p| v(p)).collect();
+    let h = ConvexPolyhedron::from_convex_hull(&pts)?;
+    // A flat hull comes back with no volume; the mass properties say so.
+    let vol = parry3d_f64::shape::Shape::mass_properties(&h, 1.0).mass();
+    (vol > 0.0).then_some(h)
 }
 
 fn v(p: [f64; 3]) -> Vector {
@@ -154,10 +237,20 @@ enum Part {
     Ball(Pose, Ball),
     Cuboid(Pose, Cuboid),
     Capsule(Capsule),
+    Convex(ConvexPolyhedron),
+    Mesh(Box<TriMesh>),
 }
 
 impl Part {
     fn distance(&self, p: Vector) -> f64 {
+        if let Part::Mesh(m) = self {
+            // An oriented mesh: inside by its pseudo-normals, else the distance to the
+            // surface.
+            if m.contains_local_point(p) {
+                return 0.0;
+            }
+            return m.distance_to_local_point(p, false);
+        }
         let (pose, shape) = self.parry();
         shape.distance_to_point(&pose, p, true)
     }
@@ -168,6 +261,8 @@ impl Part {
             Part::Ball(pose, b) => (*pose, b),
             Part::Cuboid(pose, c) => (*pose, c),
             Part::Capsule(c) => (Pose::identity(), c),
+            Part::Convex(c) => (Pose::identity(), c),
+            Part::Mesh(m) => (Pose::identity(), m.as_ref()),
         }
     }
 }
@@ -192,7 +287,18 @@ impl Obstacle {
             Shape::Capsule { a, b, radius } => {
                 vec![Part::Capsule(Capsule::new(v(*a), v(*b), *radius))]
             }
-            Shape::Torus { .. } => Vec::new(),
+            Shape::Torus { .. } | Shape::Voxels(_) => Vec::new(),
+            Shape::Mesh {
+                vertices,
+                triangles,
+            } => TriMesh::with_flags(
+                vertices.iter().map(|&p| v(p)).collect(),
+                triangles.clone(),
+                TriMeshFlags::ORIENTED,
+            )
+            .map(|m| vec![Part::Mesh(Box::new(m))])
+            .unwrap_or_default(),
+            Shape::Convex { points } => hull(points).map(Part::Convex).into_iter().collect(),
             Shape::Tube { radius, .. } => shape
                 .tube_segments()
                 .map(|(a, b)| Part::Capsule(Capsule::new(v(a), v(b), *radius)))
@@ -235,6 +341,9 @@ impl Obstacle {
                 (radial[0] * radial[0] + radial[1] * radial[1] + radial[2] * radial[2]).sqrt();
             return ((rho - major).hypot(along) - minor).max(0.0);
         }
+        if let Shape::Voxels(m) = &self.shape {
+            return m.distance(p);
+        }
         self.parts
             .iter()
             .map(|part| part.distance(v(p)))
@@ -245,6 +354,9 @@ impl Obstacle {
     /// (closed: distance ≤ grow).
     #[must_use]
     pub fn contains(&self, p: [f64; 3], grow: f64) -> bool {
+        if let Shape::Voxels(m) = &self.shape {
+            return m.contains(p, grow);
+        }
         self.distance(p) <= grow
     }
 }

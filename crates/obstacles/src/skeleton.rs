@@ -319,6 +319,7 @@ impl ObstacleSet {
         ws: &Workspace,
         step: f64,
     ) -> Result<Vec<(usize, Singularity<3>)>, SkeletonError> {
+        self.check_primitive()?;
         let samples = boundary_samples(ws, step / 2.0);
         let grow = self.robot_radius();
         let patches: Vec<Vec<Vec<usize>>> = self
@@ -505,8 +506,20 @@ impl ObstacleSet {
             .collect()
     }
 
+    /// Refuses shapes that have no primitive skeleton (meshes, convex hulls, voxel maps).
+    fn check_primitive(&self) -> Result<(), SkeletonError> {
+        match self.obstacles().iter().position(|o| !o.shape().is_primitive()) {
+            Some(i) => Err(SkeletonError::Unsupported {
+                obstacle: i,
+                why: "meshes, convex hulls and voxel maps have no primitive skeleton: use \"skeleton\": \"auto\" or \"voxel\" (static scenes only)".into(),
+            }),
+            None => Ok(()),
+        }
+    }
+
     /// A 2-D obstacle's representative point: its centre (a capsule's midpoint).
     pub(crate) fn centre_2d(&self, i: usize) -> Result<[f64; 3], SkeletonError> {
+        self.check_primitive()?;
         match self.obstacles()[i].shape() {
             Shape::Ball { center, .. } | Shape::Box { center, .. } => Ok(*center),
             Shape::Capsule { a, b, .. } => {

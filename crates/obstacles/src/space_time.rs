@@ -243,6 +243,8 @@ fn depth(shape: &Shape) -> f64 {
             *radius
         }
         Shape::Box { half_extents, .. } => half_extents[0].min(half_extents[1]),
+        // No primitive skeleton to sweep: the skeleton rules refuse these first.
+        Shape::Mesh { .. } | Shape::Convex { .. } | Shape::Voxels(_) => 0.0,
     }
 }
 

@@ -1,0 +1,315 @@
+//! Occupancy maps (what OctoMap and costmaps hand over): a box of equal cubic voxels, some
+//! occupied. A point is inside iff it lies in an occupied voxel's closed box.
+
+/// Most voxels a map may have (one byte each, plus the list of occupied ones).
+pub const MAX_MAP_VOXELS: usize = 1 << 27;
+
+/// An occupancy map, validated on construction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VoxelMap {
+    origin: [f64; 3],
+    size: f64,
+    dims: [usize; 3],
+    occupied: Vec<bool>,
+    list: Vec<usize>,
+}
+
+/// Why an occupancy map is invalid.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum VoxelMapError {
+    /// The voxel size is not a positive finite number.
+    #[error("voxel_size must be a positive number, not {0}")]
+    Size(f64),
+    /// The origin is not finite.
+    #[error("origin must be finite numbers")]
+    Origin,
+    /// A dimension is zero, or the map is too large.
+    #[error("dims {dims:?} give {why}")]
+    Dims {
+        /// The dimensions.
+        dims: Vec<usize>,
+        /// What is wrong.
+        why: String,
+    },
+    /// A flat index beyond the map.
+    #[error("occupied[{at}] = {index} is out of range: the map has {count} voxels")]
+    Index {
+        /// Position in the list.
+        at: usize,
+        /// The index.
+        index: u64,
+        /// Number of voxels.
+        count: usize,
+    },
+    /// A run beyond the map.
+    #[error("runs[{at}] = [{start}, {length}] ends past the map's {count} voxels")]
+    Run {
+        /// Position in the list.
+        at: usize,
+        /// First index.
+        start: u64,
+        /// Length.
+        length: u64,
+        /// Number of voxels.
+        count: usize,
+    },
+}
+
+impl VoxelMap {
+    /// A map of `dims` voxels of edge `size` from `origin`; `occupied` lists flat indices
+    /// (iz·ny + iy)·nx + ix, x fastest.
+    ///
+    /// ```
+    /// use obstacles::voxel_map::VoxelMap;
+    /// let m = VoxelMap::new([0.0; 3], 0.5, [4, 4, 4], &[0, 21]).unwrap();
+    /// assert!(m.contains([0.25, 0.25, 0.25], 0.0));
+    /// assert!(m.contains([0.5, 0.5, 0.5], 0.0)); // closed boxes: the shared corner is in
+    /// assert!(!m.contains([1.9, 0.1, 0.1], 0.0));
+    /// assert!(VoxelMap::new([0.0; 3], 0.5, [4, 4, 4], &[64]).is_err());
+    /// ```
+    ///
+    /// # Errors
+    /// A [`VoxelMapError`] for a bad size, origin, dimensions or index.
+    pub fn new(
+        origin: [f64; 3],
+        size: f64,
+        dims: [usize; 3],
+        occupied: &[u64],
+    ) -> Result<Self, VoxelMapError> {
+        let mut m = Self::empty(origin, size, dims)?;
+        let count = m.occupied.len();
+        for (at, &index) in occupied.iter().enumerate() {
+            let i = usize::try_from(index)
+                .ok()
+                .filter(|&i| i < count)
+                .ok_or(VoxelMapError::Index { at, index, count })?;
+            m.occupied[i] = true;
+        }
+        m.finish();
+        Ok(m)
+    }
+
+    /// A map from runs `[start, length]` of occupied flat indices (the run-length form).
+    ///
+    /// # Errors
+    /// As [`VoxelMap::new`], and [`VoxelMapError::Run`] for a run past the end.
+    pub fn from_runs(
+        origin: [f64; 3],
+        size: f64,
+        dims: [usize; 3],
+        runs: &[[u64; 2]],
+    ) -> Result<Self, VoxelMapError> {
+        let mut m = Self::empty(origin, size, dims)?;
+        let count = m.occupied.len();
+        for (at, &[start, length]) in runs.iter().enumerate() {
+            let end = start.checked_add(length);
+            let range = end
+                .and_then(|e| Some(usize::try_from(start).ok()?..usize::try_from(e).ok()?))
+                .filter(|r| r.end <= count)
+                .ok_or(VoxelMapError::Run {
+                    at,
+                    start,
+                    length,
+                    count,
+                })?;
+            m.occupied[range].fill(true);
+        }
+        m.finish();
+        Ok(m)
+    }
+
+    fn empty(origin: [f64; 3], size: f64, dims: [usize; 3]) -> Result<Self, VoxelMapError> {
+        if !(size.is_finite() && size > 0.0) {
+            return Err(VoxelMapError::Size(size));
+        }
+        if origin.iter().any(|x| !x.is_finite()) {
+            return Err(VoxelMapError::Origin);
+        }
+        let total = dims
+            .iter()
+            .try_fold(1usize, |n, &d| n.checked_mul(d))
+            .filter(|&n| n <= MAX_MAP_VOXELS);
+        let total = match total {
+            Some(0) => {
+                return Err(VoxelMapError::Dims {
+                    dims: dims.to_vec(),
+                    why: "no voxels: every dimension must be at least 1".into(),
+                });
+            }
+            Some(n) => n,
+            None => {
+                return Err(VoxelMapError::Dims {
+                    dims: dims.to_vec(),
+                    why: format!("more than the {MAX_MAP_VOXELS} voxels supported"),
+                });
+            }
+        };
+        Ok(Self {
+            origin,
+            size,
+            dims,
+            occupied: vec![false; total],
+            list: Vec::new(),
+        })
+    }
+
+    fn finish(&mut self) {
+        self.list = (0..self.occupied.len())
+            .filter(|&i| self.occupied[i])
+            .collect();
+    }
+
+    /// The lower corner.
+    #[must_use]
+    pub fn origin(&self) -> [f64; 3] {
+        self.origin
+    }
+
+    /// The voxel edge.
+    #[must_use]
+    pub fn voxel_size(&self) -> f64 {
+        self.size
+    }
+
+    /// Voxels per axis.
+    #[must_use]
+    pub fn dims(&self) -> [usize; 3] {
+        self.dims
+    }
+
+    /// The occupied flat indices, ascending.
+    #[must_use]
+    pub fn occupied(&self) -> &[usize] {
+        &self.list
+    }
+
+    /// The map moved by `d`.
+    #[must_use]
+    pub fn translated(&self, d: [f64; 3]) -> Self {
+        let mut m = self.clone();
+        m.origin = std::array::from_fn(|k| self.origin[k] + d[k]);
+        m
+    }
+
+    fn coords(&self, i: usize) -> [usize; 3] {
+        let (nx, ny) = (self.dims[0], self.dims[1]);
+        [i % nx, (i / nx) % ny, i / (nx * ny)]
+    }
+
+    /// Distance from `p` to the closed box of voxel `c`.
+    fn box_distance(&self, p: [f64; 3], c: [usize; 3]) -> f64 {
+        (0..3)
+            .map(|k| {
+                let lo = self.origin[k] + c[k] as f64 * self.size;
+                let hi = lo + self.size;
+                (lo - p[k]).max(p[k] - hi).max(0.0).powi(2)
+            })
+            .sum::<f64>()
+            .sqrt()
+    }
+
+    /// Whether `p` lies within `grow` of an occupied voxel (closed boxes: exact, no
+    /// sampling). Only the voxels whose boxes meet the cube of half-side `grow` around `p`
+    /// are read — or the occupied list, when that is shorter.
+    #[must_use]
+    pub fn contains(&self, p: [f64; 3], grow: f64) -> bool {
+        let mut lo = [0usize; 3];
+        let mut hi = [0usize; 3];
+        let mut cells = 1.0_f64;
+        for k in 0..3 {
+            let a = ((p[k] - grow - self.origin[k]) / self.size).floor();
+            let b = ((p[k] + grow - self.origin[k]) / self.size).floor();
+            let top = (self.dims[k] - 1) as f64;
+            if !(b >= 0.0 && a <= top) {
+                return false; // NaN, or the window misses the map
+            }
+            #[expect(
+                clippy::cast_possible_truncation,
+                clippy::cast_sign_loss,
+                reason = "clamped to 0 … dims − 1"
+            )]
+            {
+                lo[k] = a.max(0.0) as usize;
+                hi[k] = b.min(top) as usize;
+            }
+            cells *= (hi[k] - lo[k] + 1) as f64;
+        }
+        if cells > self.list.len() as f64 {
+            return self
+                .list
+                .iter()
+                .any(|&i| self.box_distance(p, self.coords(i)) <= grow);
+        }
+        for z in lo[2]..=hi[2] {
+            for y in lo[1]..=hi[1] {
+                for x in lo[0]..=hi[0] {
+                    let i = (z * self.dims[1] + y) * self.dims[0] + x;
+                    if self.occupied[i] && self.box_distance(p, [x, y, z]) <= grow {
+                        return true;
+                    }
+                }
+            }
+        }
+        false
+    }
+
+    /// Distance from `p` to the occupied voxels (0 inside; infinite for an empty map).
+    #[must_use]
+    pub fn distance(&self, p: [f64; 3]) -> f64 {
+        self.list
+            .iter()
+            .map(|&i| self.box_distance(p, self.coords(i)))
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn runs_and_indices_agree_and_growth_is_exact() {
+        let a = VoxelMap::new([1.0, 2.0, 3.0], 0.5, [4, 3, 2], &[1, 2, 3, 13]).unwrap();
+        let b = VoxelMap::from_runs([1.0, 2.0, 3.0], 0.5, [4, 3, 2], &[[1, 3], [13, 1]]).unwrap();
+        assert_eq!(a, b);
+        // Voxel 13 = (1, 0, 1): box [1.5, 2] × [2, 2.5] × [3.5, 4].
+        let p = [1.75, 2.25, 4.3];
+        assert!(!a.contains(p, 0.29));
+        assert!(a.contains(p, 0.3 + 1e-12));
+        assert!((a.distance(p) - 0.3).abs() < 1e-12);
+        // A huge radius reads the occupied list, not 10¹⁸ voxels.
+        assert!(a.contains([1e6, 0.0, 0.0], 1e9));
+    }
+
+    #[test]
+    fn bad_maps_are_named() {
+        assert_eq!(
+            VoxelMap::new([0.0; 3], 0.0, [2, 2, 2], &[]),
+            Err(VoxelMapError::Size(0.0))
+        );
+        assert!(matches!(
+            VoxelMap::new([0.0; 3], 1.0, [2, 0, 2], &[]),
+            Err(VoxelMapError::Dims { .. })
+        ));
+        assert!(matches!(
+            VoxelMap::new([0.0; 3], 1.0, [2, 2, 2], &[3, 8]),
+            Err(VoxelMapError::Index {
+                at: 1,
+                index: 8,
+                count: 8
+            })
+        ));
+        assert!(matches!(
+            VoxelMap::from_runs([0.0; 3], 1.0, [2, 2, 2], &[[6, 3]]),
+            Err(VoxelMapError::Run { at: 0, .. })
+        ));
+        assert!(matches!(
+            VoxelMap::from_runs([0.0; 3], 1.0, [2, 2, 2], &[[u64::MAX, 3]]),
+            Err(VoxelMapError::Run { .. })
+        ));
+        assert!(matches!(
+            VoxelMap::new([0.0; 3], 1.0, [1 << 20, 1 << 20, 1 << 20], &[]),
+            Err(VoxelMapError::Dims { .. })
+        ));
+    }
+}
