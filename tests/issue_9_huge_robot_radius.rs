@@ -33,11 +33,10 @@ fn flat_scene(robot_radius: f64, time: bool) -> scene::SceneSpec {
 fn answer(spec: &scene::SceneSpec) -> String {
     match AnyPlanner::new(spec) {
         Err(e) => e.to_string(),
-        Ok(mut p) => p
-            .plan(&spec.start, &spec.goal, &spec.query)
-            .err()
-            .expect("the grown torus covers every cell")
-            .to_string(),
+        Ok(mut p) => match p.plan(&spec.start, &spec.goal, &spec.query) {
+            Err(e) => e.to_string(),
+            Ok(_) => panic!("the grown torus covers every cell"),
+        },
     }
 }
 

@@ -54,6 +54,9 @@ pub struct Lattice<const D: usize> {
 
 const NONE: u32 = u32::MAX;
 
+/// An exact edge rule: whether the edge between two cell centres is free.
+type EdgeRule<'a, const D: usize> = &'a (dyn Fn(&Point<D>, &Point<D>) -> bool + Sync);
+
 impl<const D: usize> Lattice<D> {
     /// Builds the lattice; `free(centre)` decides each cell (evaluated in parallel).
     ///
@@ -84,6 +87,39 @@ impl<const D: usize> Lattice<D> {
     ) -> Self {
         let offsets = neighbour_offsets::<D>(connectivity);
         Self::build(min, max, cells, &offsets, &[1.0; D], mask)
+    }
+
+    /// Builds the lattice from a free-cell mask with an exact edge rule instead of the box
+    /// rule: an edge u → v between neighbours exists iff both cells are free and
+    /// `edge_free(centre u, centre v)` (evaluated in parallel; it should be symmetric). For
+    /// swept collision, where an edge may pass a blocked cell's corner if the robot clears
+    /// the obstacle.
+    ///
+    /// ```
+    /// use chi_graph::prelude::*;
+    /// use chi_core::prelude::Point;
+    /// // 2 × 2 cells, one blocked: the box rule drops the diagonal past it; an edge rule
+    /// // that admits everything keeps it.
+    /// let mask = [true, true, true, false];
+    /// let (lo, hi) = (Point::<2>::zeros(), Point::<2>::new(2.0, 2.0));
+    /// let boxed = Lattice::<2>::from_mask(lo, hi, [2, 2], Connectivity::Full, &mask);
+    /// let exact = Lattice::<2>::from_mask_with_edges(lo, hi, [2, 2], Connectivity::Full, &mask, |_, _| true);
+    /// assert_eq!((boxed.edge_count(), exact.edge_count()), (4, 6));
+    /// ```
+    ///
+    /// # Panics
+    /// If `mask.len()` is not the number of cells.
+    #[must_use]
+    pub fn from_mask_with_edges(
+        min: Point<D>,
+        max: Point<D>,
+        cells: [usize; D],
+        connectivity: Connectivity,
+        mask: &[bool],
+        edge_free: impl Fn(&Point<D>, &Point<D>) -> bool + Sync,
+    ) -> Self {
+        let offsets = neighbour_offsets::<D>(connectivity);
+        Self::build_with(min, max, cells, &offsets, &[1.0; D], mask, Some(&edge_free))
     }
 
     /// A space-time lattice: axes 0 … D − 2 are space, axis D − 1 is time, with one cell per
@@ -139,6 +175,19 @@ impl<const D: usize> Lattice<D> {
         metric: &[f64; D],
         mask: &[bool],
     ) -> Self {
+        Self::build_with(min, max, cells, offsets, metric, mask, None)
+    }
+
+    /// The box rule, or `edge_free` between free cells when given.
+    fn build_with(
+        min: Point<D>,
+        max: Point<D>,
+        cells: [usize; D],
+        offsets: &[[i64; D]],
+        metric: &[f64; D],
+        mask: &[bool],
+        edge_free: Option<EdgeRule<'_, D>>,
+    ) -> Self {
         let total: usize = cells.iter().product();
         assert_eq!(mask.len(), total, "mask length");
         let h = Point::<D>::from_fn(|k, _| (max[k] - min[k]) / cells[k] as f64);
@@ -190,6 +239,11 @@ impl<const D: usize> Lattice<D> {
                     .sum()
             })
             .collect();
+        // A cell's centre, for the edge rule.
+        let centre = |c: usize| {
+            let idx = unflatten(c, &cells);
+            Point::<D>::from_fn(|k, _| min[k] + (idx[k] as f64 + 0.5) * h[k])
+        };
         let graph = CsrGraph::from_successors_par(positions, |v, out| {
             let flat = cell_of[v] as usize;
             let base = unflatten(flat, &cells);
@@ -210,7 +264,14 @@ impl<const D: usize> Lattice<D> {
                 else {
                     continue;
                 };
-                if blocks[pattern][corner] {
+                let open = match edge_free {
+                    None => blocks[pattern][corner],
+                    Some(f) => {
+                        let t = vertex_of[target];
+                        t != NONE && f(&centre(cell_of[v] as usize), &centre(target))
+                    }
+                };
+                if open {
                     out.push((vertex_of[target] as usize, weights[oi]));
                 }
             }

@@ -4,14 +4,14 @@
 use chi_core::prelude::{ClassKeys, KeyOptions, Point, Singularity};
 use chi_graph::prelude::*;
 use obstacles::space_time::TimeSpan;
-use obstacles::voxel::VoxelGrid;
+use obstacles::voxel::{Adjacency, VoxelGrid};
 use obstacles::voxel_map::VoxelMap;
 use obstacles::{Motion, ObstacleSet, Rotation, Shape, SkeletonError, Workspace};
 use serde::Serialize;
 
 use crate::InputError;
 use crate::scene::{
-    ConnectivitySpec, MotionSpec, ObstacleSpec, QuerySpec, SceneSpec, SkeletonSpec,
+    CollisionSpec, ConnectivitySpec, MotionSpec, ObstacleSpec, QuerySpec, SceneSpec, SkeletonSpec,
 };
 
 /// A planner for one scene in R^D (D = 2 or 3).
@@ -540,7 +540,14 @@ fn build_lattice<const D: usize>(
                 || free_mask(&min, &max, &cells, |c| !set.blocked(lift(c, sd))),
                 <[bool]>::to_vec,
             );
-            Lattice::from_mask(min, max, cells, conn, &free)
+            match spec.collision {
+                CollisionSpec::CellCentre => Lattice::from_mask(min, max, cells, conn, &free),
+                CollisionSpec::Swept => {
+                    Lattice::from_mask_with_edges(min, max, cells, conn, &free, |a, b| {
+                        !set.segment_blocked(lift(a, sd), lift(b, sd))
+                    })
+                }
+            }
         }
         Some((ts, weight, steps)) => {
             // Time cells centred on the lattice times.
@@ -589,6 +596,12 @@ impl<const D: usize> Planner<D> {
             min: smin,
             max: smax,
         };
+        if span.is_some() && spec.collision == CollisionSpec::Swept {
+            return Err(InputError::new(
+                "collision",
+                "\"swept\" collision is for static scenes (moving obstacles are not supported yet); use \"cell-centre\"",
+            ));
+        }
         if span.is_some() && spec.skeleton == SkeletonSpec::Voxel {
             return Err(InputError::new(
                 "skeleton",
@@ -1077,7 +1090,7 @@ fn skeletons_of<const D: usize>(
 ) -> Result<(Vec<usize>, Vec<Singularity<D>>), InputError> {
     let err = |e| InputError::new("obstacles", e);
     match (spec.workspace.min.len(), span, voxels) {
-        (_, None, Some(g)) => static_skeletons::<D>(spec.skeleton, set, ws, h, g),
+        (_, None, Some(g)) => static_skeletons::<D>(spec, set, ws, h, g),
         (2, Some((ts, ..)), _) => {
             reembed_all::<3, D>(set.skeletons_space_time_2d(ws, h, ts).map_err(err)?)
         }
@@ -1091,20 +1104,27 @@ fn skeletons_of<const D: usize>(
 /// The skeletons of a static scene by the method asked for: `auto` takes the primitive ones
 /// unless a shape has none or overlaps and boundary contacts need the voxel skeletoniser.
 fn static_skeletons<const D: usize>(
-    method: SkeletonSpec,
+    spec: &SceneSpec,
     set: &ObstacleSet,
     ws: &Workspace,
     h: f64,
     g: &VoxelGrid,
 ) -> Result<(Vec<usize>, Vec<Singularity<D>>), InputError> {
     let err = |e| InputError::new("obstacles", e);
+    let method = spec.skeleton;
+    // Swept edges may pass between blocked cells that touch only at a corner: the voxel
+    // skeleton then joins face neighbours only, so that no edge crosses it.
+    let adjacency = match spec.collision {
+        CollisionSpec::CellCentre => Adjacency::Closed,
+        CollisionSpec::Swept => Adjacency::Face,
+    };
     let general = set.obstacles().iter().any(|o| !o.shape().is_primitive());
     if g.is_planar() {
         let sk = pick(
             method,
             general,
             || set.skeletons_2d(ws, h),
-            || set.skeletons_voxel_2d(g),
+            || set.skeletons_voxel_2d(g, adjacency),
         );
         reembed_all::<2, D>(sk.map_err(err)?)
     } else {
@@ -1112,7 +1132,7 @@ fn static_skeletons<const D: usize>(
             method,
             general,
             || set.skeletons_3d(ws, h),
-            || set.skeletons_voxel_3d(g),
+            || set.skeletons_voxel_3d(g, adjacency),
         );
         reembed_all::<3, D>(sk.map_err(err)?)
     }

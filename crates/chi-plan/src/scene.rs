@@ -208,6 +208,22 @@ pub struct SceneSpec {
     /// How skeletons are built (default `auto`).
     #[serde(default)]
     pub skeleton: SkeletonSpec,
+    /// Which edges are free (default `cell-centre`).
+    #[serde(default)]
+    pub collision: CollisionSpec,
+}
+
+/// Collision semantics.
+#[derive(Debug, Clone, Copy, Deserialize, Default, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum CollisionSpec {
+    /// A cell is blocked iff its centre is in an obstacle grown by the robot radius; an edge
+    /// exists iff every cell of the box it spans is free (no corner cutting).
+    #[default]
+    CellCentre,
+    /// Cells as `cell-centre`; an edge exists iff the robot ball swept along it (a capsule)
+    /// meets no obstacle — exact, no sampling (static scenes).
+    Swept,
 }
 
 /// How a scene's skeletons are built.

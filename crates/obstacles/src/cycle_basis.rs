@@ -2,7 +2,9 @@
 //! box, as closed polylines: the general skeleton of 3-D obstacles.
 //!
 //! By the nerve theorem the union of closed solid voxels has the homotopy type of the clique
-//! complex of their 26-adjacency graph (boxes that pairwise meet share a corner). The outside
+//! complex of their 26-adjacency graph (boxes that pairwise meet share a corner). For the
+//! face topology ([`Adjacency::Face`]) the complex is the cubical one of face neighbours:
+//! edges between face neighbours, a square for each 2 × 2 block of solid voxels. The outside
 //! of the box is a ball, so it enters as the cone over the shell voxels: the shell collapses
 //! to one vertex ∞, each solid–shell adjacency an edge to ∞ of its own. H₁ over GF(2) is
 //! then the cycle space of the graph modulo the boundaries of its triangles:
@@ -20,7 +22,7 @@
 
 use std::collections::HashMap;
 
-use crate::voxel::{EMPTY, N26, Padded, SHELL, SOLID, VoxelGrid};
+use crate::voxel::{Adjacency, EMPTY, N26, Padded, SHELL, SOLID, VoxelGrid};
 
 /// One basis loop: closed polyline vertices (the last joins the first), and the grid index
 /// of a solid voxel on it (to name the obstacle it runs through).
@@ -73,7 +75,7 @@ fn adjacent(p: &Padded, a: usize, b: usize) -> bool {
 }
 
 /// The H₁ basis loops of the (thinned) solid voxels of `p` plus the outside.
-pub(crate) fn loops(g: &VoxelGrid, p: &Padded) -> Vec<VoxelLoop> {
+pub(crate) fn loops(g: &VoxelGrid, p: &Padded, adjacency: Adjacency) -> Vec<VoxelLoop> {
     // Vertices: ∞ and the solid voxels.
     let solid: Vec<usize> = (0..p.cell.len()).filter(|&i| p.cell[i] == SOLID).collect();
     let vertex: HashMap<usize, u32> = solid
@@ -84,6 +86,7 @@ pub(crate) fn loops(g: &VoxelGrid, p: &Padded) -> Vec<VoxelLoop> {
     let vid = |i: usize| -> u32 { if p.cell[i] == SHELL { INF } else { vertex[&i] } };
     let neighbours = |i: usize| {
         N26.iter()
+            .filter(move |&&o| adjacency.joins(o))
             .filter_map(move |&o| p.step(i, o))
             .filter(|&j| p.cell[j] != EMPTY)
     };
@@ -144,7 +147,7 @@ pub(crate) fn loops(g: &VoxelGrid, p: &Padded) -> Vec<VoxelLoop> {
             cotree.push(e);
         }
     }
-    let pivot = reduce_triangles(p, &solid, |x, y| {
+    let pivot = reduce_cells(p, &solid, adjacency, |x, y| {
         find_edge(x, y)
             .map(|e| column[e as usize])
             .filter(|&c| c != u32::MAX)
@@ -159,40 +162,71 @@ pub(crate) fn loops(g: &VoxelGrid, p: &Padded) -> Vec<VoxelLoop> {
         .collect()
 }
 
-/// The triangle boundaries in cycle-space coordinates, row-reduced: pivot (largest column)
+/// The 2-cells of the complex, each once (from its smallest solid member), as lists of
+/// their boundary edges' ends: triangles of pairwise 26-adjacent voxels, or squares of
+/// 2 × 2 blocks for the face topology.
+fn cells_2d(p: &Padded, a: usize, adjacency: Adjacency) -> Vec<Vec<(usize, usize)>> {
+    let first = |members: &[usize]| members.iter().all(|&m| p.cell[m] == SHELL || m >= a);
+    let mut out = Vec::new();
+    match adjacency {
+        Adjacency::Closed => {
+            let nb: Vec<usize> = N26
+                .iter()
+                .filter_map(|&o| p.step(a, o))
+                .filter(|&j| p.cell[j] != EMPTY)
+                .collect();
+            for (x, &b) in nb.iter().enumerate() {
+                for &c in &nb[x + 1..] {
+                    if first(&[b, c]) && adjacent(p, b, c) {
+                        out.push(vec![(a, b), (a, c), (b, c)]);
+                    }
+                }
+            }
+        }
+        Adjacency::Face => {
+            for (u, w) in [(0, 1), (0, 2), (1, 2)] {
+                for (su, sw) in [(-1, -1), (-1, 1), (1, -1), (1, 1)] {
+                    let mut du = [0i8; 3];
+                    let mut dw = [0i8; 3];
+                    du[u] = su;
+                    dw[w] = sw;
+                    let mut duw = du;
+                    duw[w] = sw;
+                    let (Some(b), Some(c), Some(d)) =
+                        (p.step(a, du), p.step(a, dw), p.step(a, duw))
+                    else {
+                        continue;
+                    };
+                    if [b, c, d].iter().all(|&m| p.cell[m] != EMPTY) && first(&[b, c, d]) {
+                        out.push(vec![(a, b), (a, c), (b, d), (c, d)]);
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The 2-cell boundaries in cycle-space coordinates, row-reduced: pivot (largest column)
 /// → row. `column(x, y)` is the coordinate of the edge between padded voxels x and y, if it
 /// has one (tree edges and collapsed shell–shell pairs have none).
-fn reduce_triangles(
+fn reduce_cells(
     p: &Padded,
     solid: &[usize],
+    adjacency: Adjacency,
     column: impl Fn(usize, usize) -> Option<u32>,
 ) -> HashMap<u32, Vec<u32>> {
     let mut pivot: HashMap<u32, Vec<u32>> = HashMap::new();
     for &a in solid {
-        let nb: Vec<usize> = N26
-            .iter()
-            .filter_map(|&o| p.step(a, o))
-            .filter(|&j| p.cell[j] != EMPTY)
-            .collect();
-        for (x, &b) in nb.iter().enumerate() {
-            for &c in &nb[x + 1..] {
-                // Each triangle once: from its smallest solid member.
-                let first = [b, c].iter().all(|&m| p.cell[m] == SHELL || m > a);
-                if !first || !adjacent(p, b, c) {
-                    continue;
-                }
-                let mut v: Vec<u32> = [column(a, b), column(a, c), column(b, c)]
-                    .into_iter()
-                    .flatten()
-                    .collect();
-                v.sort_unstable();
-                while let Some(&top) = v.last() {
-                    if let Some(row) = pivot.get(&top) {
-                        v = xor(&v, row);
-                    } else {
-                        pivot.insert(top, v);
-                        break;
-                    }
+        for cell in cells_2d(p, a, adjacency) {
+            let mut v: Vec<u32> = cell.iter().filter_map(|&(x, y)| column(x, y)).collect();
+            v.sort_unstable();
+            while let Some(&top) = v.last() {
+                if let Some(row) = pivot.get(&top) {
+                    v = xor(&v, row);
+                } else {
+                    pivot.insert(top, v);
+                    break;
                 }
             }
         }
@@ -390,7 +424,7 @@ impl Sphere {
 /// The planar case: one point per 8-connected part of the solid voxels that does not meet
 /// the shell (each bounded part is a hole of the free space, by duality), at the centre of
 /// its first voxel; with that voxel's grid index.
-pub(crate) fn points_2d(g: &VoxelGrid, p: &Padded) -> Vec<([f64; 3], usize)> {
+pub(crate) fn points_2d(g: &VoxelGrid, p: &Padded, adjacency: Adjacency) -> Vec<([f64; 3], usize)> {
     let mut seen = vec![false; p.cell.len()];
     let mut out = Vec::new();
     for i in 0..p.cell.len() {
@@ -401,7 +435,7 @@ pub(crate) fn points_2d(g: &VoxelGrid, p: &Padded) -> Vec<([f64; 3], usize)> {
         let mut stack = vec![i];
         let mut bounded = true;
         while let Some(a) = stack.pop() {
-            for o in N26.iter().filter(|o| o[2] == 0) {
+            for o in N26.iter().filter(|o| o[2] == 0 && adjacency.joins(**o)) {
                 if let Some(b) = p.step(a, *o) {
                     match p.cell[b] {
                         SHELL => bounded = false,

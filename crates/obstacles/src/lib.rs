@@ -35,6 +35,7 @@ pub mod motion;
 pub mod shape;
 pub mod skeleton;
 pub mod space_time;
+pub mod swept;
 pub mod thinning;
 pub mod voxel;
 pub mod voxel_map;

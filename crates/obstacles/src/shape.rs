@@ -202,6 +202,39 @@ impl Shape {
     }
 }
 
+/// An axis-aligned box around a shape: its parts' boxes, a torus's box around its outer
+/// sphere, a map's extent.
+fn bounds(shape: &Shape, parts: &[Part]) -> ([f64; 3], [f64; 3]) {
+    match shape {
+        Shape::Torus {
+            center,
+            major,
+            minor,
+            ..
+        } => (
+            center.map(|c| c - major - minor),
+            center.map(|c| c + major + minor),
+        ),
+        Shape::Voxels(m) => {
+            let (o, s, d) = (m.origin(), m.voxel_size(), m.dims());
+            (o, std::array::from_fn(|k| o[k] + s * d[k] as f64))
+        }
+        _ => {
+            let mut lo = [f64::INFINITY; 3];
+            let mut hi = [f64::NEG_INFINITY; 3];
+            for part in parts {
+                let (pose, s) = part.parry();
+                let b = s.compute_aabb(&pose);
+                for k in 0..3 {
+                    lo[k] = lo[k].min(b.mins[k]);
+                    hi[k] = hi[k].max(b.maxs[k]);
+                }
+            }
+            (lo, hi)
+        }
+    }
+}
+
 /// The convex hull of `points` as a triangle mesh (for drawing), if it has volume.
 #[must_use]
 pub fn hull_mesh(points: &[[f64; 3]]) -> Option<crate::mesh::TriangleMesh> {
@@ -230,6 +263,8 @@ pub struct Obstacle {
     /// Parry parts: the shape itself, or the capsules of a tube (a torus has none: it is
     /// queried analytically).
     parts: Vec<Part>,
+    /// An axis-aligned box holding the obstacle (lower, upper corner).
+    bounds: ([f64; 3], [f64; 3]),
 }
 
 #[derive(Debug, Clone)]
@@ -304,7 +339,18 @@ impl Obstacle {
                 .map(|(a, b)| Part::Capsule(Capsule::new(v(a), v(b), *radius)))
                 .collect(),
         };
-        Self { shape, parts }
+        let bounds = bounds(&shape, &parts);
+        Self {
+            shape,
+            parts,
+            bounds,
+        }
+    }
+
+    /// An axis-aligned box holding the obstacle: (lower corner, upper corner).
+    #[must_use]
+    pub fn bounds(&self) -> ([f64; 3], [f64; 3]) {
+        self.bounds
     }
 
     /// The parry parts (none for a torus, which is queried analytically).

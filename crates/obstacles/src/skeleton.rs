@@ -456,7 +456,8 @@ impl ObstacleSet {
 impl ObstacleSet {
     /// The skeletons of a 3-D scene by the general skeletoniser: the solid voxels of `grid`
     /// (the blocked lattice cells) thinned to a cycle basis of the obstacles plus the
-    /// outside ([`crate::voxel::VoxelGrid::loops`]). Any union of obstacles works; each loop
+    /// outside ([`crate::voxel::VoxelGrid::loops_with`]), in the topology `adjacency` names
+    /// (closed voxels for cell-centre collision, face neighbours for swept). Any union of obstacles works; each loop
     /// is owned by the obstacle blocking its named voxel.
     ///
     /// # Errors
@@ -464,8 +465,9 @@ impl ObstacleSet {
     pub fn skeletons_voxel_3d(
         &self,
         grid: &crate::voxel::VoxelGrid,
+        adjacency: crate::voxel::Adjacency,
     ) -> Result<Vec<(usize, Singularity<3>)>, SkeletonError> {
-        grid.loops()
+        grid.loops_with(adjacency)
             .into_iter()
             .map(|l| {
                 let owner = self
@@ -491,8 +493,9 @@ impl ObstacleSet {
     pub fn skeletons_voxel_2d(
         &self,
         grid: &crate::voxel::VoxelGrid,
+        adjacency: crate::voxel::Adjacency,
     ) -> Result<Vec<(usize, Singularity<2>)>, SkeletonError> {
-        grid.hole_points()
+        grid.hole_points_with(adjacency)
             .into_iter()
             .map(|(c, _)| {
                 let owner = self.blocking(c).unwrap_or(0);

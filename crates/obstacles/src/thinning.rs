@@ -7,13 +7,17 @@
 //! * its empty 18-neighbours that are 6-adjacent to it lie in exactly one 6-connected set
 //!   within the 18-neighbourhood.
 //!
+//! For (6, 26) topology ([`Adjacency::Face`]) the roles swap: its solid 18-neighbours that
+//! are 6-adjacent to it lie in one 6-connected set within the 18-neighbourhood, and its empty
+//! 26-neighbours form one 26-connected set.
+//!
 //! Removing a simple voxel is a collapse of its closed box onto the rest, so the union keeps
 //! its homotopy type; the test reads only the 3 × 3 × 3 neighbourhood. Thinning is
 //! sequential (a voxel is tested at the moment it would be removed) and deterministic; when
 //! it stops, no voxel is simple, because every removal re-queues its neighbours. The shell
 //! ([`crate::voxel::Padded`]) is never removed: solid touching the outside thins onto it.
 
-use crate::voxel::{EMPTY, N26, Padded, SOLID};
+use crate::voxel::{Adjacency, EMPTY, N26, Padded, SOLID};
 
 /// Position of offset (dx, dy, dz) ∈ {-1, 0, 1}³ in a 3 × 3 × 3 block (the centre is 13).
 #[expect(clippy::cast_sign_loss, reason = "each term is 0, 1 or 2")]
@@ -121,10 +125,25 @@ fn parts(set: u32, adj: &[u32; 27], seeds: u32) -> u32 {
 /// the centre bit is ignored) is a simple voxel.
 #[must_use]
 pub fn is_simple(solid: u32) -> bool {
-    let all = (1u32 << 27) - 1;
-    let fg = solid & all & !(1 << CENTRE);
-    let bg = !solid & N18 & all;
-    parts(fg, &ADJ26, fg) == 1 && parts(bg, &ADJ6, N6) == 1
+    is_simple_with(solid, Adjacency::Closed)
+}
+
+/// [`is_simple`] for the topology `adjacency` names.
+#[must_use]
+pub fn is_simple_with(solid: u32, adjacency: Adjacency) -> bool {
+    let all = ((1u32 << 27) - 1) & !(1 << CENTRE);
+    match adjacency {
+        Adjacency::Closed => {
+            let fg = solid & all;
+            let bg = !solid & N18;
+            parts(fg, &ADJ26, fg) == 1 && parts(bg, &ADJ6, N6) == 1
+        }
+        Adjacency::Face => {
+            let fg = solid & N18;
+            let bg = !solid & all;
+            parts(fg, &ADJ6, N6) == 1 && parts(bg, &ADJ26, bg) == 1
+        }
+    }
 }
 
 /// The solid mask of the block around padded voxel `i` (the shell counts as solid, and so
@@ -142,17 +161,16 @@ fn block(p: &Padded, i: usize) -> u32 {
 
 /// Thins the solid (not shell) voxels of `p` in place: removes simple voxels until none is
 /// left. Returns how many were removed.
-pub(crate) fn thin(p: &mut Padded) -> usize {
+pub(crate) fn thin(p: &mut Padded, adjacency: Adjacency) -> usize {
     let n = p.cell.len();
     let mut queued = vec![false; n];
     let mut queue = std::collections::VecDeque::new();
-    // Start from the border: solid voxels with an empty face neighbour (a voxel with none
-    // is never simple: removing it would open a cavity).
+    // Start from the border: solid voxels with an empty neighbour (a voxel with none is
+    // never simple: removing it would open a cavity).
     for (i, flag) in queued.iter_mut().enumerate() {
         if p.cell[i] == SOLID {
             let border = N26
                 .iter()
-                .filter(|o| o.iter().map(|x| x.abs()).sum::<i8>() == 1)
                 .any(|&o| p.step(i, o).is_some_and(|j| p.cell[j] == EMPTY));
             if border {
                 *flag = true;
@@ -163,7 +181,7 @@ pub(crate) fn thin(p: &mut Padded) -> usize {
     let mut removed = 0;
     while let Some(i) = queue.pop_front() {
         queued[i] = false;
-        if p.cell[i] != SOLID || !is_simple(block(p, i)) {
+        if p.cell[i] != SOLID || !is_simple_with(block(p, i), adjacency) {
             continue;
         }
         p.cell[i] = EMPTY;
@@ -208,6 +226,21 @@ mod tests {
         // it (the empty sides above and below join) — not simple.
         let plate: Vec<[i8; 3]> = N26.iter().copied().filter(|o| o[2] == 0).collect();
         assert!(!is_simple(mask(&plate)));
+    }
+
+    #[test]
+    fn face_topology_by_hand() {
+        let f = |m| is_simple_with(m, Adjacency::Face);
+        // End of a line of face neighbours: simple; middle: not.
+        assert!(f(mask(&[[1, 0, 0]])));
+        assert!(!f(mask(&[[1, 0, 0], [-1, 0, 0]])));
+        // A diagonal neighbour alone does not join in (6, 26): the voxel is isolated.
+        assert!(!f(mask(&[[1, 1, 0]])));
+        // Two face neighbours joined through the edge voxel between them: one set — simple.
+        assert!(f(mask(&[[1, 0, 0], [0, 1, 0], [1, 1, 0]])));
+        // Without that edge voxel they are two sets: not simple (in (26, 6) they touch).
+        assert!(!f(mask(&[[1, 0, 0], [0, 1, 0]])));
+        assert!(is_simple(mask(&[[1, 0, 0], [0, 1, 0]])));
     }
 
     #[test]

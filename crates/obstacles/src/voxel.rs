@@ -108,9 +108,15 @@ impl VoxelGrid {
     /// ```
     #[must_use]
     pub fn loops(&self) -> Vec<crate::cycle_basis::VoxelLoop> {
+        self.loops_with(Adjacency::Closed)
+    }
+
+    /// [`VoxelGrid::loops`] for the topology `adjacency` names.
+    #[must_use]
+    pub fn loops_with(&self, adjacency: Adjacency) -> Vec<crate::cycle_basis::VoxelLoop> {
         let mut p = Padded::new(self);
-        crate::thinning::thin(&mut p);
-        crate::cycle_basis::loops(self, &p)
+        crate::thinning::thin(&mut p, adjacency);
+        crate::cycle_basis::loops(self, &p, adjacency)
     }
 
     /// The holes of a planar grid: one point per 8-connected part of the solid voxels that
@@ -118,7 +124,37 @@ impl VoxelGrid {
     /// voxel's index.
     #[must_use]
     pub fn hole_points(&self) -> Vec<([f64; 3], usize)> {
-        crate::cycle_basis::points_2d(self, &Padded::new(self))
+        self.hole_points_with(Adjacency::Closed)
+    }
+
+    /// [`VoxelGrid::hole_points`] with parts joined as `adjacency` says (8 or 4 neighbours).
+    #[must_use]
+    pub fn hole_points_with(&self, adjacency: Adjacency) -> Vec<([f64; 3], usize)> {
+        crate::cycle_basis::points_2d(self, &Padded::new(self), adjacency)
+    }
+}
+
+/// Which solid voxels are joined: the topology the skeleton keeps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Adjacency {
+    /// Voxels sharing a face, an edge or a corner (26; 8 in 2-D): the union of closed voxel
+    /// boxes. Right for cell-centre collision, where an edge never cuts past a blocked cell.
+    #[default]
+    Closed,
+    /// Voxels sharing a face only (6; 4 in 2-D), the empty ones joined by corners. Right for
+    /// swept collision, where an edge may pass between two blocked cells that only touch
+    /// at a corner: a loop then steps only between face neighbours, which no lattice edge
+    /// between other cells crosses.
+    Face,
+}
+
+impl Adjacency {
+    /// Whether offset `o` joins solid voxels.
+    pub(crate) fn joins(self, o: [i8; 3]) -> bool {
+        match self {
+            Adjacency::Closed => true,
+            Adjacency::Face => o.iter().map(|x| x.abs()).sum::<i8>() == 1,
+        }
     }
 }
 

@@ -217,8 +217,9 @@ impl VoxelMap {
         let mut hi = [0usize; 3];
         let mut cells = 1.0_f64;
         for k in 0..3 {
-            let a = ((p[k] - grow - self.origin[k]) / self.size).floor();
-            let b = ((p[k] + grow - self.origin[k]) / self.size).floor();
+            // One voxel more each side: a box that only touches the window's edge counts.
+            let a = ((p[k] - grow - self.origin[k]) / self.size).floor() - 1.0;
+            let b = ((p[k] + grow - self.origin[k]) / self.size).floor() + 1.0;
             let top = (self.dims[k] - 1) as f64;
             if !(b >= 0.0 && a <= top) {
                 return false; // NaN, or the window misses the map
@@ -251,6 +252,57 @@ impl VoxelMap {
             }
         }
         false
+    }
+
+    /// The centres of the occupied voxels whose boxes meet the box [lo, hi]: those in its
+    /// index window, or from the occupied list when that is shorter.
+    #[must_use]
+    pub fn voxels_meeting(
+        &self,
+        lo: [f64; 3],
+        hi: [f64; 3],
+    ) -> Box<dyn Iterator<Item = [f64; 3]> + '_> {
+        let mut a = [0usize; 3];
+        let mut b = [0usize; 3];
+        let mut cells = 1.0_f64;
+        for k in 0..3 {
+            let x = ((lo[k] - self.origin[k]) / self.size).floor() - 1.0;
+            let y = ((hi[k] - self.origin[k]) / self.size).floor() + 1.0;
+            let top = (self.dims[k] - 1) as f64;
+            if !(y >= 0.0 && x <= top) {
+                return Box::new(std::iter::empty());
+            }
+            #[expect(
+                clippy::cast_possible_truncation,
+                clippy::cast_sign_loss,
+                reason = "clamped to 0 … dims − 1"
+            )]
+            {
+                a[k] = x.max(0.0) as usize;
+                b[k] = y.min(top) as usize;
+            }
+            cells *= (b[k] - a[k] + 1) as f64;
+        }
+        let centre = move |c: [usize; 3]| -> [f64; 3] {
+            std::array::from_fn(|k| self.origin[k] + (c[k] as f64 + 0.5) * self.size)
+        };
+        if cells > self.list.len() as f64 {
+            return Box::new(
+                self.list
+                    .iter()
+                    .map(move |&i| self.coords(i))
+                    .filter(move |c| (0..3).all(|k| (a[k]..=b[k]).contains(&c[k])))
+                    .map(centre),
+            );
+        }
+        Box::new(
+            (a[2]..=b[2])
+                .flat_map(move |z| {
+                    (a[1]..=b[1]).flat_map(move |y| (a[0]..=b[0]).map(move |x| [x, y, z]))
+                })
+                .filter(move |c| self.occupied[(c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]])
+                .map(centre),
+        )
     }
 
     /// Distance from `p` to the occupied voxels (0 inside; infinite for an empty map).

@@ -11,7 +11,7 @@
 )]
 
 use chi_core::prelude::*;
-use obstacles::voxel::VoxelGrid;
+use obstacles::voxel::{Adjacency, VoxelGrid};
 use obstacles::{ObstacleSet, Shape};
 
 const N: usize = 24;
@@ -45,34 +45,45 @@ fn in_solid_voxel(g: &VoxelGrid, p: [f64; 3]) -> bool {
     })
 }
 
-/// The loops, checked to stay in the obstacles (vertices) and solid voxels (all points).
-fn loops(set: &ObstacleSet, g: &VoxelGrid) -> Vec<Vec<[f64; 3]>> {
-    let out = g.loops();
-    for l in &out {
-        assert!(
-            g.solid[l.voxel],
-            "the loop's named voxel {} is solid",
-            l.voxel
-        );
-        let n = l.points.len();
-        assert!(n >= 3);
-        for (i, &a) in l.points.iter().enumerate() {
-            assert!(
-                outside(a) || set.blocked(a),
-                "loop vertex {a:?} is neither in an obstacle nor outside"
-            );
-            let b = l.points[(i + 1) % n];
-            for k in 0..=40 {
-                let t = f64::from(k) / 40.0;
-                let q: [f64; 3] = std::array::from_fn(|d| a[d] + (b[d] - a[d]) * t);
-                assert!(
-                    outside(q) || in_solid_voxel(g, q),
-                    "loop point {q:?} (between {a:?} and {b:?}) leaves the solid voxels"
-                );
+/// The loops of both topologies ([`Adjacency::Closed`], [`Adjacency::Face`]), each checked to
+/// stay in the obstacles (vertices) and solid voxels (all points); face loops step between
+/// face neighbours only (axis-parallel segments inside the box).
+fn loops(set: &ObstacleSet, g: &VoxelGrid) -> Vec<Vec<Vec<[f64; 3]>>> {
+    [Adjacency::Closed, Adjacency::Face]
+        .into_iter()
+        .map(|adj| {
+            let out = g.loops_with(adj);
+            for l in &out {
+                check_loop(set, g, &l.points, l.voxel, adj);
             }
+            out.into_iter().map(|l| l.points).collect()
+        })
+        .collect()
+}
+
+fn check_loop(set: &ObstacleSet, g: &VoxelGrid, points: &[[f64; 3]], voxel: usize, adj: Adjacency) {
+    assert!(g.solid[voxel], "the loop's named voxel {voxel} is solid");
+    let n = points.len();
+    assert!(n >= 3);
+    for (i, &a) in points.iter().enumerate() {
+        assert!(
+            outside(a) || set.blocked(a),
+            "loop vertex {a:?} is neither in an obstacle nor outside"
+        );
+        let b = points[(i + 1) % n];
+        if adj == Adjacency::Face && !outside(a) && !outside(b) {
+            let moved = (0..3).filter(|&k| (a[k] - b[k]).abs() > 1e-12).count();
+            assert_eq!(moved, 1, "face loop steps diagonally from {a:?} to {b:?}");
+        }
+        for k in 0..=40 {
+            let t = f64::from(k) / 40.0;
+            let q: [f64; 3] = std::array::from_fn(|d| a[d] + (b[d] - a[d]) * t);
+            assert!(
+                outside(q) || in_solid_voxel(g, q),
+                "loop point {q:?} (between {a:?} and {b:?}) leaves the solid voxels"
+            );
         }
     }
-    out.into_iter().map(|l| l.points).collect()
 }
 
 fn sing(points: &[[f64; 3]]) -> Singularity<3> {
@@ -163,11 +174,15 @@ fn cuboid(min: [f64; 3], max: [f64; 3]) -> Shape {
 #[test]
 fn a_torus_has_one_loop_and_it_links_the_hole() {
     let (set, g) = grid(vec![torus([6.0; 3], [0.0, 0.0, 1.0], 3.0, 1.0)]);
-    let sk = loops(&set, &g);
-    assert_eq!(sk.len(), 1);
+    let all = loops(&set, &g);
+    for sk in &all {
+        assert_eq!(sk.len(), 1);
+    }
     // A small circle around the tube, in free space.
     let around_tube = circle([9.0, 6.0, 6.0], 1, 1.7);
-    assert_unimodular(&[around_tube], &sk);
+    for sk in &all {
+        assert_unimodular(std::slice::from_ref(&around_tube), sk);
+    }
 }
 
 #[test]
@@ -177,12 +192,16 @@ fn a_double_torus_has_two() {
         torus([4.0, 6.0, 6.0], [0.0, 0.0, 1.0], 2.2, 0.9),
         torus([8.0, 6.0, 6.0], [0.0, 0.0, 1.0], 2.2, 0.9),
     ]);
-    let sk = loops(&set, &g);
-    assert_eq!(sk.len(), 2);
+    let all = loops(&set, &g);
+    for sk in &all {
+        assert_eq!(sk.len(), 2);
+    }
     // Meridians of the two outer tubes (each threads one hole).
     let left = circle([1.8, 6.0, 6.0], 1, 1.45);
     let right = circle([10.2, 6.0, 6.0], 1, 1.45);
-    assert_unimodular(&[left, right], &sk);
+    for sk in &all {
+        assert_unimodular(&[left.clone(), right.clone()], sk);
+    }
 }
 
 #[test]
@@ -194,11 +213,15 @@ fn an_arch_of_three_boxes_has_one() {
         cuboid([8.0, 5.0, 0.0], [9.0, 7.0, 7.0]),
         cuboid([2.5, 5.0, 6.5], [9.5, 7.0, 8.0]),
     ]);
-    let sk = loops(&set, &g);
-    assert_eq!(sk.len(), 1);
+    let all = loops(&set, &g);
+    for sk in &all {
+        assert_eq!(sk.len(), 1);
+    }
     // A loop through the arch's opening, around the lintel.
     let through = circle([6.0, 6.0, 7.25], 0, 2.0);
-    assert_unimodular(&[through], &sk);
+    for sk in &all {
+        assert_unimodular(std::slice::from_ref(&through), sk);
+    }
 }
 
 #[test]
@@ -212,12 +235,16 @@ fn a_free_standing_wall_with_two_windows_has_two() {
         wall(5.5, 6.5, 4.0, 8.0),
         wall(8.5, 10.0, 4.0, 8.0),
     ]);
-    let sk = loops(&set, &g);
-    assert_eq!(sk.len(), 2);
+    let all = loops(&set, &g);
+    for sk in &all {
+        assert_eq!(sk.len(), 2);
+    }
     // Horizontal circles through window 1 and around the post at x 2–3.5, and through
     // window 2 and around the post at x 8.5–10.
     let around = |x: f64| circle([x, 6.0, 6.0], 2, 1.4);
-    assert_unimodular(&[around(3.0), around(9.0)], &sk);
+    for sk in &all {
+        assert_unimodular(&[around(3.0), around(9.0)], sk);
+    }
 }
 
 #[test]
@@ -227,7 +254,7 @@ fn a_ball_and_a_hollow_ball_have_none() {
         radius: 3.0,
     };
     let (set, g) = grid(vec![ball]);
-    assert!(loops(&set, &g).is_empty());
+    assert!(loops(&set, &g).iter().all(Vec::is_empty));
     // A hollow ball (a cavity: second homology, no loops).
     let set = ObstacleSet::new(
         vec![Shape::Ball {
@@ -241,18 +268,20 @@ fn a_ball_and_a_hollow_ball_have_none() {
     });
     let voxels = g.solid_count();
     assert!(voxels > 1000);
-    assert!(g.loops().is_empty());
+    assert!(g.loops().is_empty() && g.loops_with(Adjacency::Face).is_empty());
 }
 
 #[test]
 fn a_pillar_from_floor_to_ceiling_has_one() {
     let (set, g) = grid(vec![cuboid([5.0, 5.0, 0.0], [7.0, 7.0, 12.0])]);
-    let sk = loops(&set, &g);
-    assert_eq!(sk.len(), 1);
-    assert_unimodular(&[circle([6.0, 6.0, 6.0], 2, 2.0)], &sk);
+    let all = loops(&set, &g);
+    for sk in &all {
+        assert_eq!(sk.len(), 1);
+        assert_unimodular(&[circle([6.0, 6.0, 6.0], 2, 2.0)], sk);
+    }
     // A stub standing on the floor only has none.
     let (set, g) = grid(vec![cuboid([5.0, 5.0, 0.0], [7.0, 7.0, 6.0])]);
-    assert!(loops(&set, &g).is_empty());
+    assert!(loops(&set, &g).iter().all(Vec::is_empty));
 }
 
 #[test]
@@ -265,7 +294,13 @@ fn a_voxel_cage_has_five() {
         let edges_on = c.iter().filter(|&&x| on(x)).count();
         c.iter().all(|&x| inside(x)) && edges_on >= 2
     });
-    let sk = g.loops();
+    for adj in [Adjacency::Closed, Adjacency::Face] {
+        cage_basis(&g.loops_with(adj));
+    }
+}
+
+/// Checks five cage loops against the meridians of the bars.
+fn cage_basis(sk: &[obstacles::cycle_basis::VoxelLoop]) {
     assert_eq!(sk.len(), 5);
     // The complement's first homology is generated by meridians of the bars, one relation
     // per corner; the meridians of the bars outside a spanning tree are a basis. Tree: the
@@ -289,6 +324,27 @@ fn a_voxel_cage_has_five() {
         meridian(1, 8.5, 3.5),
         meridian(1, 8.5, 8.5),
     ];
-    let pts: Vec<Vec<[f64; 3]>> = sk.into_iter().map(|l| l.points).collect();
+    let pts: Vec<Vec<[f64; 3]>> = sk.iter().map(|l| l.points.clone()).collect();
     assert_unimodular(&tests, &pts);
+}
+
+#[test]
+fn a_ring_closed_only_through_a_corner_contact_is_a_loop_in_closed_topology_only() {
+    // A square ring of voxels in the plane z = 5.5 whose one corner is missing, its two
+    // arms touching only along an edge: the union of closed voxels is a ring (one loop);
+    // joined by faces only it is an arc (none) — a swept edge may pass through that
+    // corner gap.
+    let g = VoxelGrid::from_fn([0.0; 3], [1.0; 3], [12, 12, 12], |c| {
+        let (x, y) = (c[0], c[1]);
+        let ring = (c[2] - 5.5).abs() < 0.1
+            && (3.5..=8.5).contains(&x)
+            && (3.5..=8.5).contains(&y)
+            && ((x - 3.5).abs() < 0.1
+                || (x - 8.5).abs() < 0.1
+                || (y - 3.5).abs() < 0.1
+                || (y - 8.5).abs() < 0.1);
+        ring && !((x - 8.5).abs() < 0.1 && (y - 8.5).abs() < 0.1)
+    });
+    assert_eq!(g.loops_with(Adjacency::Closed).len(), 1);
+    assert_eq!(g.loops_with(Adjacency::Face).len(), 0);
 }
