@@ -179,6 +179,10 @@ impl<const D: usize> Lattice<D> {
     }
 
     /// The box rule, or `edge_free` between free cells when given.
+    #[expect(
+        clippy::too_many_lines,
+        reason = "one pass: vertices, weights, the box masks or the edge table, the CSR"
+    )]
     fn build_with(
         min: Point<D>,
         max: Point<D>,
@@ -244,31 +248,60 @@ impl<const D: usize> Lattice<D> {
             let idx = unflatten(c, &cells);
             Point::<D>::from_fn(|k, _| min[k] + (idx[k] as f64 + 0.5) * h[k])
         };
+        // The flat target of offset `oi` from flat cell `flat`, if inside the lattice.
+        let target_of = |flat: usize, oi: usize| -> Option<usize> {
+            let base = unflatten(flat, &cells);
+            let inside = (0..D).all(|k| match offsets[oi][k] {
+                -1 => base[k] > 0,
+                1 => base[k] + 1 < cells[k],
+                _ => true,
+            });
+            let t = i64::try_from(flat).ok()? + shift[oi];
+            inside.then(|| usize::try_from(t).ok()).flatten()
+        };
+        // An exact edge rule is evaluated once per undirected edge: for the offsets whose
+        // first non-zero entry is positive; the reverse edge reads the same answer.
+        let mirror: Vec<Option<usize>> = offsets
+            .iter()
+            .map(|o| offsets.iter().position(|p| (0..D).all(|k| p[k] == -o[k])))
+            .collect();
+        let forward: Vec<bool> = offsets
+            .iter()
+            .map(|o| o.iter().find(|&&x| x != 0).is_some_and(|&x| x > 0))
+            .collect();
+        let n_off = offsets.len();
+        let table: Option<Vec<bool>> = edge_free.map(|f| {
+            (0..cell_of.len() * n_off)
+                .into_par_iter()
+                .map(|i| {
+                    let (v, oi) = (i / n_off, i % n_off);
+                    let from = cell_of[v] as usize;
+                    (forward[oi] || mirror[oi].is_none())
+                        && target_of(from, oi)
+                            .is_some_and(|t| vertex_of[t] != NONE && f(&centre(from), &centre(t)))
+                })
+                .collect()
+        });
         let graph = CsrGraph::from_successors_par(positions, |v, out| {
             let flat = cell_of[v] as usize;
-            let base = unflatten(flat, &cells);
-            let flat = i64::try_from(flat).unwrap_or(i64::MAX);
-            for (oi, o) in offsets.iter().enumerate() {
-                let inside = (0..D).all(|k| match o[k] {
-                    -1 => base[k] > 0,
-                    1 => base[k] + 1 < cells[k],
-                    _ => true,
-                });
-                if !inside {
-                    continue;
-                }
-                // The target is in range, so the whole box is: one read decides it.
-                let (pattern, low) = shapes[oi];
-                let (corner, target) = (flat + low, flat + shift[oi]);
-                let (Ok(corner), Ok(target)) = (usize::try_from(corner), usize::try_from(target))
-                else {
+            for oi in 0..n_off {
+                let Some(target) = target_of(flat, oi) else {
                     continue;
                 };
-                let open = match edge_free {
-                    None => blocks[pattern][corner],
-                    Some(f) => {
+                let open = match &table {
+                    // The target is in range, so the whole box is: one read decides it.
+                    None => {
+                        let (pattern, low) = shapes[oi];
+                        let corner = i64::try_from(flat).unwrap_or(i64::MAX) + low;
+                        usize::try_from(corner).is_ok_and(|c| blocks[pattern][c])
+                    }
+                    Some(table) => {
                         let t = vertex_of[target];
-                        t != NONE && f(&centre(cell_of[v] as usize), &centre(target))
+                        t != NONE
+                            && match mirror[oi] {
+                                Some(m) if !forward[oi] => table[t as usize * n_off + m],
+                                _ => table[v * n_off + oi],
+                            }
                     }
                 };
                 if open {

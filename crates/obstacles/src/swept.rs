@@ -31,7 +31,10 @@ fn circle_distance(p: [f64; 3], center: [f64; 3], axis: [f64; 3], major: f64) ->
         .map(|k| (d[k] - along * axis[k]).powi(2))
         .sum::<f64>()
         .sqrt();
-    (radial - major).hypot(along)
+    // Coordinates are within ±1e15 (scenes refuse more), so the squares cannot overflow and
+    // the plain root is as accurate as `hypot` at a fraction of the cost.
+    let off = radial - major;
+    (off * off + along * along).sqrt()
 }
 
 /// Whether the segment a–b comes within `reach` of the circle (certified bisection).
