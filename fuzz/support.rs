@@ -404,10 +404,10 @@ pub fn obstacle(d: usize, timed: bool) -> impl Strategy<Value = Value> {
         20 => prop::collection::vec(positive(), d..=d).prop_map(Value::Array),
         1 => coords(d),
     ];
-    // Tori and tubes are 3-D shapes: mostly not offered in 2-D.
-    let kinds = if d == 3 { 0..5usize } else { 0..3usize };
+    // Tori, tubes, hulls and meshes are 3-D shapes: mostly not offered in 2-D.
+    let kinds = if d == 3 { 0..9usize } else { 0..4usize };
     (
-        prop_oneof![20 => kinds, 1 => 0..5usize],
+        prop_oneof![20 => kinds, 1 => 0..9usize],
         coords(d),
         halves,
         positive(),
@@ -422,7 +422,30 @@ pub fn obstacle(d: usize, timed: bool) -> impl Strategy<Value = Value> {
                 1 if d == 2 => json!({"type": "box", "center": a, "half_extents": b, "rotation": r2}),
                 1 => json!({"type": "box", "center": a, "half_extents": b, "rotation": [0, r2, 0]}),
                 2 => json!({"type": "capsule", "a": a, "b": b, "radius": r}),
-                3 => json!({"type": "torus", "center": a, "axis": b, "major_radius": r, "minor_radius": r2}),
+                // An occupancy map (also in 2-D): small dims, indices some out of range.
+                3 => {
+                    let n = pts.len();
+                    let dims = vec![n; d];
+                    let occupied: Vec<usize> = (0..n * 2).map(|i| (i * 7 + usize::from(closed)) % (n.pow(2) + 2)).collect();
+                    if closed {
+                        json!({"type": "voxels", "origin": a, "voxel_size": r, "dims": dims, "occupied": occupied})
+                    } else {
+                        json!({"type": "voxels", "origin": a, "voxel_size": r, "dims": dims, "runs": [[1, n], [n * 2, 3]]})
+                    }
+                }
+                4 => json!({"type": "torus", "center": a, "axis": b, "major_radius": r, "minor_radius": r2}),
+                5 => json!({"type": "convex", "points": pts}),
+                // A mesh over the points: a closed tetrahedron when there are four of them
+                // (sometimes flipped), else a fan that is open.
+                6 => {
+                    let n = u32::try_from(pts.len()).unwrap_or(4);
+                    let tris: Vec<[u32; 3]> = if n == 4 {
+                        if closed { vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]] } else { vec![[0, 1, 2], [0, 1, 3], [0, 3, 2], [1, 2, 3]] }
+                    } else {
+                        (1..n - 1).map(|i| [0, i, i + 1]).collect()
+                    };
+                    json!({"type": "mesh", "vertices": pts, "triangles": tris})
+                }
                 _ => json!({"type": "tube", "points": pts, "radius": r, "closed": closed}),
             };
             if !motion.is_null() {
@@ -471,20 +494,31 @@ pub fn scene() -> impl Strategy<Value = Value> {
                 cells.clone(),
                 prop::sample::select(vec!["full", "axis"]),
                 prop_oneof![3 => Just(json!(0.0)), 1 => (0..4i32).prop_map(|r| json!(f64::from(r) / 4.0))],
-                prop::collection::vec(obstacle(d, timed), 0..4),
+                (prop::collection::vec(obstacle(d, timed), 0..4), 0..6usize),
                 prop_oneof![3 => Just(json!(vec![0.5; d])), 1 => coords(d)],
                 prop_oneof![3 => Just(json!(vec![7.5; d])), 1 => coords(d)],
                 query.clone(),
                 Just(time),
             )
         })
-            .prop_map(|(min, max, cells, conn, rr, obs, start, goal, query, time)| {
+            .prop_map(|(min, max, cells, conn, rr, (obs, mode), start, goal, query, time)| {
                 let mut s = json!({
                     "workspace": {"min": min, "max": max},
                     "grid": {"cells": cells, "connectivity": conn},
                     "robot_radius": rr, "obstacles": obs,
                     "start": start, "goal": goal, "query": query,
                 });
+                // Collision and skeleton methods: mostly the defaults.
+                match mode {
+                    1 => s["collision"] = json!("swept"),
+                    2 => s["skeleton"] = json!("voxel"),
+                    3 => s["skeleton"] = json!("primitive"),
+                    4 => {
+                        s["collision"] = json!("swept");
+                        s["skeleton"] = json!("voxel");
+                    }
+                    _ => {}
+                }
                 if !time.is_null() {
                     s["time"] = time;
                 }

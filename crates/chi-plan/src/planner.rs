@@ -569,7 +569,7 @@ impl<const D: usize> Planner<D> {
     }
 
     /// Like [`Planner::new`], naming each phase to `progress` as it starts (for a progress
-    /// display: skeletons, class keys, lattice).
+    /// display: blocked cells, skeletons, class keys, lattice).
     ///
     /// # Errors
     /// An [`InputError`] naming the offending field.
@@ -610,6 +610,9 @@ impl<const D: usize> Planner<D> {
         }
         // A static scene's blocked cells are found first: the voxel skeletoniser thins them
         // when the primitive skeletons cannot serve.
+        if span.is_none() {
+            progress("blocked cells");
+        }
         let voxels = span
             .is_none()
             .then(|| voxel_grid::<D>(spec, &set, (smin, smax)));

@@ -413,7 +413,14 @@ pub struct ObstacleSet {
     obstacles: Vec<Obstacle>,
     motions: Vec<Motion>,
     robot_radius: f64,
+    /// parry's BVH over the obstacles' boxes grown by the robot radius, for sets of
+    /// [`BVH_FROM`] obstacles or more (static queries only: moving obstacles are tested
+    /// one by one).
+    bvh: Option<parry3d_f64::partitioning::Bvh>,
 }
+
+/// The number of obstacles from which point and segment queries go through a BVH.
+pub const BVH_FROM: usize = 8;
 
 impl ObstacleSet {
     /// A set of obstacles grown by `robot_radius`.
@@ -431,10 +438,29 @@ impl ObstacleSet {
     #[must_use]
     pub fn with_motions(shapes: Vec<Shape>, motions: Vec<Motion>, robot_radius: f64) -> Self {
         assert_eq!(shapes.len(), motions.len(), "one motion per shape");
+        let obstacles: Vec<Obstacle> = shapes.into_iter().map(Obstacle::new).collect();
+        let bvh = (obstacles.len() >= BVH_FROM).then(|| {
+            let r = robot_radius;
+            let leaves: Vec<parry3d_f64::bounding_volume::Aabb> = obstacles
+                .iter()
+                .map(|o| {
+                    let (lo, hi) = o.bounds();
+                    parry3d_f64::bounding_volume::Aabb::new(
+                        Vector::new(lo[0] - r, lo[1] - r, lo[2] - r),
+                        Vector::new(hi[0] + r, hi[1] + r, hi[2] + r),
+                    )
+                })
+                .collect();
+            parry3d_f64::partitioning::Bvh::from_leaves(
+                parry3d_f64::partitioning::BvhBuildStrategy::default(),
+                &leaves,
+            )
+        });
         Self {
-            obstacles: shapes.into_iter().map(Obstacle::new).collect(),
+            obstacles,
             motions,
             robot_radius,
+            bvh,
         }
     }
 
@@ -465,19 +491,36 @@ impl ObstacleSet {
         self.robot_radius
     }
 
+    /// The obstacles whose grown boxes meet the box [lo, hi]: through the BVH when there is
+    /// one, else all of them (indices, in no particular order).
+    pub(crate) fn candidates(&self, lo: [f64; 3], hi: [f64; 3]) -> Vec<usize> {
+        match &self.bvh {
+            None => (0..self.obstacles.len()).collect(),
+            Some(bvh) => {
+                let query = parry3d_f64::bounding_volume::Aabb::new(v(lo), v(hi));
+                bvh.intersect_aabb(&query).map(|i| i as usize).collect()
+            }
+        }
+    }
+
     /// Whether `p` is blocked by any obstacle (cell-centre semantics).
     #[must_use]
     pub fn blocked(&self, p: [f64; 3]) -> bool {
-        self.obstacles
-            .iter()
-            .any(|o| o.contains(p, self.robot_radius))
+        self.blocking(p).is_some()
     }
 
     /// Index of the first obstacle blocking `p`.
     #[must_use]
     pub fn blocking(&self, p: [f64; 3]) -> Option<usize> {
-        self.obstacles
-            .iter()
-            .position(|o| o.contains(p, self.robot_radius))
+        if self.bvh.is_none() {
+            return self
+                .obstacles
+                .iter()
+                .position(|o| o.contains(p, self.robot_radius));
+        }
+        self.candidates(p, p)
+            .into_iter()
+            .filter(|&i| self.obstacles[i].contains(p, self.robot_radius))
+            .min()
     }
 }

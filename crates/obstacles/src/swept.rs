@@ -118,9 +118,12 @@ impl ObstacleSet {
     #[must_use]
     pub fn segment_blocked(&self, a: [f64; 3], b: [f64; 3]) -> bool {
         let r = self.robot_radius();
-        self.obstacles().iter().any(|o| {
-            let (lo, hi) = o.bounds();
-            let near = (0..3).all(|k| a[k].min(b[k]) <= hi[k] + r && a[k].max(b[k]) >= lo[k] - r);
+        let lo: [f64; 3] = std::array::from_fn(|k| a[k].min(b[k]));
+        let hi: [f64; 3] = std::array::from_fn(|k| a[k].max(b[k]));
+        self.candidates(lo, hi).into_iter().any(|i| {
+            let o = &self.obstacles()[i];
+            let (olo, ohi) = o.bounds();
+            let near = (0..3).all(|k| lo[k] <= ohi[k] + r && hi[k] >= olo[k] - r);
             near && o.segment_within(a, b, r)
         })
     }
