@@ -76,3 +76,56 @@ fn swept_plans_an_arch_with_the_face_joined_skeleton() {
     assert!(out.classes.iter().all(|c| c.class.len() == 1));
     assert!((out.classes[0].cost - 11.0).abs() < 1e-9);
 }
+
+/// A disc crossing a corridor at three cells per step is between cell centres at every
+/// lattice time, so cell-centre collision never sees it; swept collision (parry's
+/// nonlinear time of impact for moving shapes) does, and no returned path meets it.
+#[test]
+fn a_fast_disc_between_lattice_times_is_seen_by_swept_collision_only() {
+    let scene = |collision: &str| {
+        json!({"workspace": {"min": [0, 0], "max": [12, 4]}, "grid": {"cells": [12, 4]},
+               "time": {"steps": 16, "dt": 1.0, "weight": 1.0}, "collision": collision,
+               "obstacles": [{"type": "ball", "center": [6, -15], "radius": 0.45,
+                              "motion": {"velocity": [0, 3]}}],
+               "start": [0.5, 1.5], "goal": [11.5, 1.5], "query": {"k": 3}})
+    };
+    let set = ObstacleSet::with_motions(
+        vec![Shape::Ball {
+            center: [6.0, -15.0, 0.0],
+            radius: 0.45,
+        }],
+        vec![obstacles::Motion {
+            rotation: None,
+            velocity: [0.0, 3.0, 0.0],
+        }],
+        0.0,
+    );
+    let hits = |out: &PlanOut| {
+        out.classes
+            .iter()
+            .flat_map(|c| c.path.windows(2))
+            .filter(|w| {
+                let (a, b) = ([w[0][0], w[0][1], 0.0], [w[1][0], w[1][1], 0.0]);
+                set.segment_blocked_during((a, w[0][2]), (b, w[1][2]))
+            })
+            .count()
+    };
+    let centre = plan(&scene("cell-centre"));
+    let swept = plan(&scene("swept"));
+    assert!(
+        hits(&centre) > 0,
+        "cell-centre paths run through the disc between steps"
+    );
+    assert_eq!(hits(&swept), 0);
+    assert_eq!(centre.classes.len(), swept.classes.len());
+    // Swept admits a subset of the edges here (no edge cuts a corner: one obstacle, clear
+    // of the cells), so each class costs at least as much.
+    for a in &centre.classes {
+        let b = swept
+            .classes
+            .iter()
+            .find(|b| b.class == a.class)
+            .expect("same classes");
+        assert!(b.cost >= a.cost - 1e-9, "{} < {}", b.cost, a.cost);
+    }
+}

@@ -167,6 +167,35 @@ impl<const D: usize> Lattice<D> {
         Self::build(min, max, cells, &offsets, &metric, &mask)
     }
 
+    /// [`Lattice::space_time`] with an exact edge rule instead of the box rule: an edge
+    /// exists iff both cells are free and `edge_free(centre u, centre v)` (the centres carry
+    /// their times last). For swept collision against moving obstacles.
+    ///
+    /// # Panics
+    /// As [`Lattice::new`].
+    pub fn space_time_with_edges(
+        min: Point<D>,
+        max: Point<D>,
+        cells: [usize; D],
+        spatial: Connectivity,
+        time_weight: f64,
+        free: impl Fn(&Point<D>) -> bool + Sync,
+        edge_free: impl Fn(&Point<D>, &Point<D>) -> bool + Sync,
+    ) -> Self {
+        let mask = free_mask(&min, &max, &cells, free);
+        let mut offsets: Vec<[i64; D]> = neighbour_offsets::<D>(spatial)
+            .into_iter()
+            .filter(|o| o[D - 1] == 0)
+            .collect();
+        offsets.push([0; D]);
+        for o in &mut offsets {
+            o[D - 1] = 1;
+        }
+        let mut metric = [1.0; D];
+        metric[D - 1] = time_weight;
+        Self::build_with(min, max, cells, &offsets, &metric, &mask, Some(&edge_free))
+    }
+
     fn build(
         min: Point<D>,
         max: Point<D>,

@@ -552,9 +552,17 @@ fn build_lattice<const D: usize>(
         Some((ts, weight, steps)) => {
             // Time cells centred on the lattice times.
             (min[sd], max[sd], cells[sd]) = (ts.first - ts.dt / 2.0, ts.last + ts.dt / 2.0, *steps);
-            Lattice::space_time(min, max, cells, conn, *weight, |c| {
-                !set.blocked_at(lift(c, sd), c[sd])
-            })
+            let free = |c: &Point<D>| !set.blocked_at(lift(c, sd), c[sd]);
+            match spec.collision {
+                CollisionSpec::CellCentre => {
+                    Lattice::space_time(min, max, cells, conn, *weight, free)
+                }
+                CollisionSpec::Swept => {
+                    Lattice::space_time_with_edges(min, max, cells, conn, *weight, free, |a, b| {
+                        !set.segment_blocked_during((lift(a, sd), a[sd]), (lift(b, sd), b[sd]))
+                    })
+                }
+            }
         }
     }
 }
@@ -596,12 +604,6 @@ impl<const D: usize> Planner<D> {
             min: smin,
             max: smax,
         };
-        if span.is_some() && spec.collision == CollisionSpec::Swept {
-            return Err(InputError::new(
-                "collision",
-                "\"swept\" collision is for static scenes (moving obstacles are not supported yet); use \"cell-centre\"",
-            ));
-        }
         if span.is_some() && spec.skeleton == SkeletonSpec::Voxel {
             return Err(InputError::new(
                 "skeleton",

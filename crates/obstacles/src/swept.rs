@@ -7,21 +7,43 @@
 //! * tori: the distance from the segment to the core circle, by a certified bisection on the
 //!   segment parameter (distance is |b − a|-Lipschitz in it): a piece is dropped only when
 //!   its lower bound clears the tube; pieces shorter than 1e-12 of the segment that cannot
-//!   be decided count as a contact (conservative, never optimistic);
+//!   be decided, and bisections past [`MAX_BISECTION_STEPS`], count as a contact
+//!   (conservative, never optimistic);
 //! * occupancy maps: the exact segment–box distance for the occupied voxels near the
 //!   segment.
 //!
 //! An axis-aligned box around each obstacle (grown by the radius) skips far obstacles
 //! first.
+//!
+//! Moving obstacles ([`ObstacleSet::segment_blocked_during`]: the robot moves linearly from
+//! a at t₀ to b at t₁ while each obstacle moves rigidly): a translating obstacle is the
+//! static test in its base pose (the robot's relative path is still a segment); a turning
+//! one takes parry's nonlinear time of impact
+//! (`cast_shapes_nonlinear`, conservative advancement) between the robot ball and each part
+//! in its pose at t₀, moving on with the obstacle's velocities; tori and maps by the same
+//! certified bisection as above, on the robot's position mapped back to the obstacle's base
+//! pose, which moves at most |ẋ − v| + |ω|·max |x − vt − c| per unit time.
 
 use parry3d_f64::math::{Pose, Vector};
-use parry3d_f64::shape::{Cuboid, Segment};
+use parry3d_f64::query::NonlinearRigidMotion;
+use parry3d_f64::shape::{Ball, Cuboid, Segment};
+
+use crate::motion::Motion;
 
 use crate::shape::{Obstacle, ObstacleSet, Shape};
 
 fn v(p: [f64; 3]) -> Vector {
     Vector::new(p[0], p[1], p[2])
 }
+
+/// Most distance evaluations one certified bisection may spend. Passing a tube 1e-9 outside
+/// its reach at a quadratic closest point takes about 10⁵ (the pieces there must shrink to
+/// 1e-10 of the segment); along the tangent of the core circle the contact is of fourth
+/// order and the budget resolves gaps down to about 1e-7 of the segment's length; within a
+/// hair of the reach along a whole stretch (a plateau, as beside a spinning torus) it would
+/// take unboundedly many. Past this budget the segment counts as a contact: conservative,
+/// and bounded (≈ 0.1 s in release).
+pub const MAX_BISECTION_STEPS: usize = 1 << 20;
 
 /// Distance from `p` to the circle of radius `major` about the unit `axis` through `center`.
 fn circle_distance(p: [f64; 3], center: [f64; 3], axis: [f64; 3], major: f64) -> f64 {
@@ -48,7 +70,12 @@ fn segment_near_circle(
     let len = (0..3).map(|k| (b[k] - a[k]).powi(2)).sum::<f64>().sqrt();
     let at = |t: f64| -> [f64; 3] { std::array::from_fn(|k| a[k] + (b[k] - a[k]) * t) };
     let mut stack = vec![(0.0_f64, 1.0_f64)];
+    let mut budget = MAX_BISECTION_STEPS;
     while let Some((t0, t1)) = stack.pop() {
+        budget -= 1;
+        if budget == 0 {
+            return true; // a long near-contact: counted as a contact
+        }
         let m = 0.5 * (t0 + t1);
         let d = circle_distance(at(m), center, axis, major);
         if d <= reach {
@@ -126,5 +153,127 @@ impl ObstacleSet {
             let near = (0..3).all(|k| lo[k] <= ohi[k] + r && hi[k] >= olo[k] - r);
             near && o.segment_within(a, b, r)
         })
+    }
+}
+
+/// Certified bisection on [0, 1]: whether `dist(t) ≤ reach` somewhere, `dist` being
+/// `lipschitz`-Lipschitz in t. Pieces shorter than 1e-12 that cannot be decided count as a
+/// contact.
+fn near_somewhere(dist: impl Fn(f64) -> f64, lipschitz: f64, reach: f64) -> bool {
+    let mut stack = vec![(0.0_f64, 1.0_f64)];
+    let mut budget = MAX_BISECTION_STEPS;
+    while let Some((t0, t1)) = stack.pop() {
+        budget -= 1;
+        if budget == 0 {
+            return true; // a long near-contact: counted as a contact
+        }
+        let m = 0.5 * (t0 + t1);
+        let d = dist(m);
+        if d <= reach {
+            return true;
+        }
+        if d - 0.5 * (t1 - t0) * lipschitz > reach {
+            continue;
+        }
+        if t1 - t0 < 1e-12 {
+            return true;
+        }
+        stack.push((t0, m));
+        stack.push((m, t1));
+    }
+    false
+}
+
+fn norm(v: [f64; 3]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+impl Obstacle {
+    /// Whether the robot ball of radius `grow`, moving linearly from `a` at `t0` to `b` at
+    /// `t1`, meets the obstacle moving by `motion` (see the module docs).
+    #[must_use]
+    pub fn moving_segment_within(
+        &self,
+        motion: &Motion,
+        (a, t0): ([f64; 3], f64),
+        (b, t1): ([f64; 3], f64),
+        grow: f64,
+    ) -> bool {
+        if motion.is_static() {
+            return self.segment_within(a, b, grow);
+        }
+        let spins = motion.rotation.is_some_and(|r| r.angular_velocity != 0.0);
+        if !spins {
+            // A translation: in the obstacle's base pose the robot still moves on a straight
+            // segment, so the static test is exact.
+            let back = |p: [f64; 3], t: f64| -> [f64; 3] {
+                std::array::from_fn(|k| p[k] - motion.velocity[k] * t)
+            };
+            return self.segment_within(back(a, t0), back(b, t1), grow);
+        }
+        let dt = t1 - t0;
+        let at = |s: f64| -> [f64; 3] { std::array::from_fn(|k| a[k] + (b[k] - a[k]) * s) };
+        match self.shape() {
+            Shape::Torus { .. } | Shape::Voxels(_) => {
+                // The robot's position in the obstacle's base pose, over s ∈ [0, 1].
+                let (w, c) = motion
+                    .rotation
+                    .map_or((0.0, [0.0; 3]), |r| (r.angular_velocity.abs(), r.center));
+                let y = |s: f64| -> [f64; 3] {
+                    let t = t0 + dt * s;
+                    let p = at(s);
+                    std::array::from_fn(|k| p[k] - motion.velocity[k] * t - c[k])
+                };
+                let rel: [f64; 3] = std::array::from_fn(|k| {
+                    (b[k] - a[k]) / dt.max(f64::MIN_POSITIVE) - motion.velocity[k]
+                });
+                let speed = norm(rel) + w * norm(y(0.0)).max(norm(y(1.0)));
+                let dist = |s: f64| self.distance(motion.invert(at(s), t0 + dt * s));
+                near_somewhere(dist, speed * dt, grow)
+            }
+            _ => {
+                let robot = NonlinearRigidMotion::new(
+                    Pose::from_translation(v(a)),
+                    Vector::ZERO,
+                    (v(b) - v(a)) / dt,
+                    Vector::ZERO,
+                );
+                let ball = Ball::new(grow);
+                let (rc, omega) = motion.rotation.map_or(([0.0; 3], Vector::ZERO), |r| {
+                    (r.center, v(r.axis) * r.angular_velocity)
+                });
+                // The rotation centre at t0 (the axis moves with the translation).
+                let centre_t0: [f64; 3] = std::array::from_fn(|k| rc[k] + motion.velocity[k] * t0);
+                let moved = self.shape().moved(motion, t0);
+                let posed = Obstacle::new(moved);
+                posed.parry_parts().any(|(pose, shape)| {
+                    let m = NonlinearRigidMotion::new(
+                        pose,
+                        pose.inverse() * v(centre_t0),
+                        v(motion.velocity),
+                        omega,
+                    );
+                    // A pair parry cannot cast counts as a contact.
+                    parry3d_f64::query::cast_shapes_nonlinear(
+                        &robot, &ball, &m, shape, 0.0, dt, true,
+                    )
+                    .map_or(true, |hit| hit.is_some())
+                })
+            }
+        }
+    }
+}
+
+impl ObstacleSet {
+    /// Swept semantics for a space-time edge: whether the robot ball moving linearly from
+    /// `a` at `t0` to `b` at `t1` meets any obstacle moving by its motion (see the module
+    /// docs). The ends should be free.
+    #[must_use]
+    pub fn segment_blocked_during(&self, a: ([f64; 3], f64), b: ([f64; 3], f64)) -> bool {
+        let r = self.robot_radius();
+        self.obstacles()
+            .iter()
+            .enumerate()
+            .any(|(i, o)| o.moving_segment_within(self.motion(i), a, b, r))
     }
 }

@@ -15,7 +15,7 @@
 //! its homotopy type; the test reads only the 3 × 3 × 3 neighbourhood. Thinning is
 //! sequential (a voxel is tested at the moment it would be removed) and deterministic; when
 //! it stops, no voxel is simple, because every removal re-queues its neighbours. The shell
-//! ([`crate::voxel::Padded`]) is never removed: solid touching the outside thins onto it.
+//! (the padded grid's outside layer) is never removed: solid touching the outside thins onto it.
 
 use crate::voxel::{Adjacency, EMPTY, N26, Padded, SOLID};
 

@@ -78,8 +78,7 @@ impl VoxelGrid {
         [i % nx, (i / nx) % ny, i / (nx * ny)]
     }
 
-    /// The centre of the voxel at integer coordinates `c` (which may lie one voxel outside
-    /// the grid: -1 and `dims` are the outside shell, see [`Padded`]).
+    /// The centre of the voxel at integer coordinates `c`.
     #[must_use]
     pub fn centre(&self, c: [usize; 3]) -> [f64; 3] {
         std::array::from_fn(|k| self.min[k] + (c[k] as f64 + 0.5) * self.size[k])

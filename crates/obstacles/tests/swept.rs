@@ -157,3 +157,111 @@ fn thresholds_at_known_distances() {
         assert!(!far.segment_blocked(a, b), "{shape:?} at {d} − 1e-9");
     }
 }
+
+fn motion() -> impl Strategy<Value = obstacles::Motion> {
+    (
+        prop::array::uniform3(-1.0..1.0_f64),
+        prop::array::uniform3(-2.0..2.0_f64),
+        -1.5..1.5_f64,
+        prop::array::uniform3(-0.8..0.8_f64),
+    )
+        .prop_map(|(axis, center, w, velocity)| obstacles::Motion {
+            rotation: obstacles::Rotation::new(axis, center, w),
+            velocity,
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+
+    /// The same for moving obstacles: the robot moves linearly from a at t0 to b at t0 + dt
+    /// while the obstacle moves rigidly; sampled in time.
+    #[test]
+    fn moving_swept_agrees_with_dense_sampling(
+        s in shape(),
+        m in motion(),
+        a in prop::array::uniform3(-6.0..6.0_f64),
+        b in prop::array::uniform3(-6.0..6.0_f64),
+        t0 in -2.0..2.0_f64,
+        dt in 0.2..2.0_f64,
+        r in 0.0..0.6_f64,
+    ) {
+        let set = ObstacleSet::with_motions(vec![s], vec![m], r);
+        prop_assume!(!set.blocked_at(a, t0) && !set.blocked_at(b, t0 + dt));
+        let o = &set.obstacles()[0];
+        let n = 4000;
+        let at = |u: f64| -> ([f64; 3], f64) {
+            (std::array::from_fn(|k| a[k] + (b[k] - a[k]) * u), t0 + dt * u)
+        };
+        let dist = |u: f64| {
+            let (p, t) = at(u);
+            o.distance(m.invert(p, t))
+        };
+        let nearest = (0..=n).map(|i| dist(f64::from(i) / f64::from(n))).fold(f64::INFINITY, f64::min);
+        let blocked = set.segment_blocked_during((a, t0), (b, t0 + dt));
+        if blocked {
+            // Between samples the mapped point moves at most |ẋ − v| + |ω| · reach.
+            let w = m.rotation.map_or(0.0, |r| r.angular_velocity.abs());
+            let speed = (0..3).map(|k| ((b[k] - a[k]) / dt - m.velocity[k]).powi(2)).sum::<f64>().sqrt()
+                + w * 20.0;
+            let slack = 0.5 * speed * dt / f64::from(n) + 1e-6;
+            prop_assert!(nearest <= r + slack, "blocked, but no sample is nearer than {nearest} (radius {r}, slack {slack})");
+        } else {
+            prop_assert!(nearest > r, "admitted, but a sample is {nearest} from it (radius {r})");
+        }
+    }
+}
+
+/// A robot waiting at a point while a torus (and a voxel map) slides past at a known
+/// closest distance: blocked iff that distance ≤ the radius, 1e-6 either side (the robot's
+/// relative path runs along the core circle's tangent there, a fourth-order contact, which
+/// the bisection resolves to about 1e-7 within its budget and counts as contact below).
+/// Then beside a torus spinning about its own axis (the distance a plateau): exact 1e-3
+/// either side, and 1e-9 inside the reach still blocked.
+#[test]
+fn moving_thresholds_at_known_distances() {
+    let slide = obstacles::Motion {
+        rotation: None,
+        velocity: [1.0, 0.0, 0.0],
+    };
+    // Core circle radius 2 about z through (−5 + t, 0, 0): it passes (0, 2, 0) at t = 5; the
+    // robot waits at (0, 2, 0.8) over t ∈ [0, 10]: closest distance to the tube 0.3.
+    let torus = Shape::Torus {
+        center: [-5.0, 0.0, 0.0],
+        axis: [0.0, 0.0, 1.0],
+        major: 2.0,
+        minor: 0.5,
+    };
+    // Voxel [1, 2]³ of a map sliding from origin (−6, 0, 0): its box passes x ∈ [−5 + t,
+    // −4 + t] over y, z ∈ [1, 2]; the robot waits at (0, 2.4, 1.5): closest 0.4.
+    let map = Shape::Voxels(VoxelMap::new([-6.0, 0.0, 0.0], 1.0, [3, 3, 3], &[13]).unwrap());
+    for (shape, p, d) in [(torus, [0.0, 2.0, 0.8], 0.3), (map, [0.0, 2.4, 1.5], 0.4)] {
+        for (r, want) in [(d + 1e-6, true), (d - 1e-6, false)] {
+            let set = ObstacleSet::with_motions(vec![shape.clone()], vec![slide], r);
+            assert_eq!(
+                set.segment_blocked_during((p, 0.0), (p, 10.0)),
+                want,
+                "{shape:?}, radius {r}"
+            );
+        }
+    }
+    let spin = obstacles::Motion {
+        rotation: obstacles::Rotation::new([0.0, 0.0, 1.0], [0.0; 3], 0.7),
+        velocity: [0.0; 3],
+    };
+    let torus = Shape::Torus {
+        center: [0.0; 3],
+        axis: [0.0, 0.0, 1.0],
+        major: 2.0,
+        minor: 0.5,
+    };
+    let p = [0.0, 2.0, 0.8];
+    for (r, want) in [(0.3 + 1e-3, true), (0.3 - 1e-3, false), (0.3 + 1e-9, true)] {
+        let set = ObstacleSet::with_motions(vec![torus.clone()], vec![spin], r);
+        assert_eq!(
+            set.segment_blocked_during((p, 0.0), (p, 10.0)),
+            want,
+            "radius {r}"
+        );
+    }
+}
