@@ -348,3 +348,39 @@ fn a_ring_closed_only_through_a_corner_contact_is_a_loop_in_closed_topology_only
     assert_eq!(g.loops_with(Adjacency::Closed).len(), 1);
     assert_eq!(g.loops_with(Adjacency::Face).len(), 0);
 }
+
+#[test]
+fn a_torus_mesh_has_one_loop_like_the_primitive() {
+    let (v, t) = obstacles::mesh::torus([6.0; 3], 3.0, 1.0, 96, 32);
+    let (set, g) = grid(vec![Shape::mesh(v, t).unwrap()]);
+    let all = loops(&set, &g);
+    for sk in &all {
+        assert_eq!(sk.len(), 1);
+        assert_unimodular(&[circle([9.0, 6.0, 6.0], 1, 1.7)], sk);
+    }
+}
+
+#[test]
+fn a_cage_given_as_an_occupancy_map_has_five() {
+    // The cage of `a_voxel_cage_has_five` as a map obstacle (voxel 1, from the origin),
+    // voxelised again by cell centres on a grid twice as fine.
+    let dims = 12usize;
+    let occupied: Vec<u64> = (0..dims * dims * dims)
+        .filter(|&i| {
+            let c = [i % dims, (i / dims) % dims, i / (dims * dims)];
+            let on = |x: usize| x == 3 || x == 8;
+            c.iter().all(|x| (3..=8).contains(x)) && c.iter().filter(|&&x| on(x)).count() >= 2
+        })
+        .map(|i| i as u64)
+        .collect();
+    let map = obstacles::voxel_map::VoxelMap::new([0.0; 3], 1.0, [dims; 3], &occupied).unwrap();
+    let set = ObstacleSet::new(vec![Shape::Voxels(map)], 0.0);
+    let g = VoxelGrid::from_fn([0.0; 3], [0.5; 3], [N; 3], |c| set.blocked(c));
+    for adj in [Adjacency::Closed, Adjacency::Face] {
+        let sk = g.loops_with(adj);
+        for l in &sk {
+            check_loop(&set, &g, &l.points, l.voxel, adj);
+        }
+        cage_basis(&sk);
+    }
+}
