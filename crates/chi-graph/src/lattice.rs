@@ -154,16 +154,7 @@ impl<const D: usize> Lattice<D> {
         free: impl Fn(&Point<D>) -> bool + Sync,
     ) -> Self {
         let mask = free_mask(&min, &max, &cells, free);
-        let mut offsets: Vec<[i64; D]> = neighbour_offsets::<D>(spatial)
-            .into_iter()
-            .filter(|o| o[D - 1] == 0)
-            .collect();
-        offsets.push([0; D]);
-        for o in &mut offsets {
-            o[D - 1] = 1;
-        }
-        let mut metric = [1.0; D];
-        metric[D - 1] = time_weight;
+        let (offsets, metric) = space_time_moves::<D>(spatial, time_weight);
         Self::build(min, max, cells, &offsets, &metric, &mask)
     }
 
@@ -183,16 +174,7 @@ impl<const D: usize> Lattice<D> {
         edge_free: impl Fn(&Point<D>, &Point<D>) -> bool + Sync,
     ) -> Self {
         let mask = free_mask(&min, &max, &cells, free);
-        let mut offsets: Vec<[i64; D]> = neighbour_offsets::<D>(spatial)
-            .into_iter()
-            .filter(|o| o[D - 1] == 0)
-            .collect();
-        offsets.push([0; D]);
-        for o in &mut offsets {
-            o[D - 1] = 1;
-        }
-        let mut metric = [1.0; D];
-        metric[D - 1] = time_weight;
+        let (offsets, metric) = space_time_moves::<D>(spatial, time_weight);
         Self::build_with(min, max, cells, &offsets, &metric, &mask, Some(&edge_free))
     }
 
@@ -398,6 +380,25 @@ impl<const D: usize> Lattice<D> {
     pub fn graph(&self) -> &CsrGraph<D> {
         &self.graph
     }
+}
+
+/// The moves of a space-time lattice — one step forward in time, to the same cell or a
+/// spatial neighbour — and its metric (time weighted by `time_weight`).
+fn space_time_moves<const D: usize>(
+    spatial: Connectivity,
+    time_weight: f64,
+) -> (Vec<[i64; D]>, [f64; D]) {
+    let mut offsets: Vec<[i64; D]> = neighbour_offsets::<D>(spatial)
+        .into_iter()
+        .filter(|o| o[D - 1] == 0)
+        .collect();
+    offsets.push([0; D]);
+    for o in &mut offsets {
+        o[D - 1] = 1;
+    }
+    let mut metric = [1.0; D];
+    metric[D - 1] = time_weight;
+    (offsets, metric)
 }
 
 /// `free(centre)` of every cell, in flat order, evaluated in parallel.

@@ -373,51 +373,18 @@ impl Sphere {
         std::array::from_fn(|k| self.centre[k] + d[k] / n * self.radius)
     }
 
-    /// Points along a great-circle arc from `a` (excluded) to `b` (included), ≤ 10° apart
-    /// (chords then stay outside the box: radius · cos 5° exceeds its half diagonal).
-    /// Antipodal ends go through a third point.
+    /// Points along the great-circle arc from `a` (excluded) to `b` (included).
     fn arc(&self, a: [f64; 3], b: [f64; 3]) -> Vec<[f64; 3]> {
-        let unit = |p: [f64; 3]| -> [f64; 3] {
-            let d: [f64; 3] = std::array::from_fn(|k| p[k] - self.centre[k]);
-            let n = d.iter().map(|x| x * x).sum::<f64>().sqrt();
-            d.map(|x| x / n)
-        };
-        let (ua, ub) = (unit(a), unit(b));
-        let dot = |x: [f64; 3], y: [f64; 3]| (0..3).map(|k| x[k] * y[k]).sum::<f64>();
-        let mut way = vec![ua];
-        if dot(ua, ub) < -0.99 {
-            let helper = if ua[0].abs() < 0.9 {
-                [1.0, 0.0, 0.0]
-            } else {
-                [0.0, 1.0, 0.0]
-            };
-            let c = [
-                ua[1] * helper[2] - ua[2] * helper[1],
-                ua[2] * helper[0] - ua[0] * helper[2],
-                ua[0] * helper[1] - ua[1] * helper[0],
-            ];
-            way.push(unit(std::array::from_fn(|k| self.centre[k] + c[k])));
-        }
-        way.push(ub);
-        let mut out = Vec::new();
-        for w in way.windows(2) {
-            let angle = dot(w[0], w[1]).clamp(-1.0, 1.0).acos();
-            #[expect(
-                clippy::cast_possible_truncation,
-                clippy::cast_sign_loss,
-                reason = "positive and at most 19"
-            )]
-            let steps = ((angle / 10f64.to_radians()).ceil() as usize).max(1);
-            for s in 1..=steps {
-                let t = s as f64 / steps as f64;
-                let m: [f64; 3] = std::array::from_fn(|k| w[0][k] * (1.0 - t) + w[1][k] * t);
-                let n = m.iter().map(|x| x * x).sum::<f64>().sqrt();
-                out.push(std::array::from_fn(|k| {
-                    self.centre[k] + m[k] / n * self.radius
-                }));
-            }
-        }
-        out
+        use chi_core::prelude::Point;
+        crate::skeleton::outside_arc(
+            Point::<3>::from(self.centre),
+            self.radius,
+            Point::<3>::from(a),
+            Point::<3>::from(b),
+        )
+        .into_iter()
+        .map(|p| [p.x, p.y, p.z])
+        .collect()
     }
 }
 

@@ -598,9 +598,22 @@ fn close_through_outside(
     let (a_out, b_out) = (a + na * margin, b + nb * margin);
     let on_sphere = |p: Point<3>| centre + (p - centre).normalize() * radius;
     let (sa, sb) = (on_sphere(a_out), on_sphere(b_out));
-    // Great-circle arc from sb back to sa in steps of ≤ 10° (chords stay outside the box:
-    // radius · cos 5° > half diagonal). Antipodal ends take a detour through a third point.
-    let (ua, ub) = ((sa - centre).normalize(), (sb - centre).normalize());
+    let mut loop_pts = vec![a, b, b_out, sb];
+    loop_pts.extend(outside_arc(centre, radius, sb, sa));
+    loop_pts.push(a_out);
+    Ok(loop_pts)
+}
+
+/// The great-circle arc of the sphere (`centre`, `radius`) from `from` (excluded) to `to`
+/// (included), both on the sphere, in steps of ≤ 10° (chords stay outside a box whose half
+/// diagonal is below radius · cos 5°). Antipodal ends take a detour through a third point.
+pub(crate) fn outside_arc(
+    centre: Point<3>,
+    radius: f64,
+    from: Point<3>,
+    to: Point<3>,
+) -> Vec<Point<3>> {
+    let (ua, ub) = ((to - centre).normalize(), (from - centre).normalize());
     let mut arc = Vec::new();
     let mut way = vec![ub];
     if ua.dot(&ub) < -0.99 {
@@ -627,12 +640,10 @@ fn close_through_outside(
         }
         arc.push(centre + w[1] * radius);
     }
+    // The last point is `to` itself, recomputed: keep the caller's.
     arc.pop();
-    let mut loop_pts = vec![a, b, b_out, sb];
-    loop_pts.extend(arc);
-    loop_pts.push(sa);
-    loop_pts.push(a_out);
-    Ok(loop_pts)
+    arc.push(to);
+    arc
 }
 
 fn centroid(patch: &[usize], samples: &[([f64; 3], [f64; 3])]) -> Point<3> {
