@@ -604,6 +604,10 @@ impl<const D: usize> Planner<D> {
             min: smin,
             max: smax,
         };
+        if let Some((ts, ..)) = &span {
+            set.check_speeds(&ws, ts.dt)
+                .map_err(|e| InputError::new("obstacles", e))?;
+        }
         if span.is_some() && spec.skeleton == SkeletonSpec::Voxel {
             return Err(InputError::new(
                 "skeleton",

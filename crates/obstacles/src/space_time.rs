@@ -77,10 +77,12 @@ fn check_sweep(obstacle: usize, points: usize, times: usize) -> Result<(), Skele
     Ok(())
 }
 
-/// Refuses a motion that carries a skeleton point further in one lattice time step than the
-/// workspace's diagonal: the lattice sees the obstacle only at its time steps, so it would
-/// jump across the workspace unseen, and the sweep's long slivers make Φ slow to integrate
-/// (a torus turning about an axis 10⁵ away took minutes).
+/// Refuses a motion that carries a point of the obstacle (`points`: its box's corners, or its
+/// skeleton's points) further in one lattice time step than the workspace's diagonal: the
+/// lattice sees the obstacle only at its time steps, so it would jump across the workspace
+/// unseen; the sweep's long slivers make Φ slow to integrate (a torus turning about an axis
+/// 10⁵ away took minutes), and swept collision's time of impact crawls (a capsule 4e9 long
+/// turning at 4.25 rad per unit time ran for minutes).
 fn check_speed(
     obstacle: usize,
     motion: &Motion,
@@ -102,7 +104,7 @@ fn check_speed(
         return Err(SkeletonError::Unsupported {
             obstacle,
             why: format!(
-                "its skeleton moves up to {per_step:.3e} per time step, more than the workspace diagonal ({diag:.3e}), so the lattice cannot follow it: use a smaller time.dt or a slower motion"
+                "it moves up to {per_step:.3e} per time step, more than the workspace diagonal ({diag:.3e}), so the lattice cannot follow it: use a smaller time.dt or a slower motion"
             ),
         });
     }
@@ -249,6 +251,23 @@ fn depth(shape: &Shape) -> f64 {
 }
 
 impl ObstacleSet {
+    /// Refuses any moving obstacle some point of which (a corner of its box, which bounds
+    /// the distance from the rotation axis) moves further per time step `dt` than the
+    /// workspace's diagonal. Space-time scenes check this before anything is built.
+    ///
+    /// # Errors
+    /// [`SkeletonError::Unsupported`] naming the obstacle and the fix.
+    pub fn check_speeds(&self, ws: &Workspace, dt: f64) -> Result<(), SkeletonError> {
+        for (i, o) in self.obstacles().iter().enumerate() {
+            let (lo, hi) = o.bounds();
+            let corners: Vec<[f64; 3]> = (0..8)
+                .map(|c| std::array::from_fn(|k| if c >> k & 1 == 0 { lo[k] } else { hi[k] }))
+                .collect();
+            check_speed(i, self.motion(i), &corners, ws, dt)?;
+        }
+        Ok(())
+    }
+
     /// The set with every obstacle in its pose at time t.
     #[must_use]
     pub fn at_time(&self, t: f64) -> ObstacleSet {
