@@ -69,30 +69,8 @@ fn segment_near_circle(
     let (center, axis, major) = circle;
     let len = (0..3).map(|k| (b[k] - a[k]).powi(2)).sum::<f64>().sqrt();
     let at = |t: f64| -> [f64; 3] { std::array::from_fn(|k| a[k] + (b[k] - a[k]) * t) };
-    let mut stack = vec![(0.0_f64, 1.0_f64)];
-    let mut budget = MAX_BISECTION_STEPS;
-    while let Some((t0, t1)) = stack.pop() {
-        budget -= 1;
-        if budget == 0 {
-            return true; // a long near-contact: counted as a contact
-        }
-        let m = 0.5 * (t0 + t1);
-        let d = circle_distance(at(m), center, axis, major);
-        if d <= reach {
-            return true;
-        }
-        // Every point of the piece is within len·(t1 − t0)/2 of its middle.
-        let half = 0.5 * (t1 - t0) * len;
-        if d - half > reach {
-            continue;
-        }
-        if t1 - t0 < 1e-12 {
-            return true; // undecidable in f64: count it as a contact
-        }
-        stack.push((t0, m));
-        stack.push((m, t1));
-    }
-    false
+    // Distance to the circle is 1-Lipschitz in space, so len-Lipschitz in t.
+    near_somewhere(|t| circle_distance(at(t), center, axis, major), len, reach)
 }
 
 impl Obstacle {
