@@ -229,6 +229,20 @@ fn scene_cases() -> Vec<(String, &'static str)> {
             "χ is undefined there",
         ),
         (
+            // The join from the start cell's centre to the reference's first point runs
+            // through a vertex of the torus's core polygon.
+            edit(|v| {
+                let spec = scene::parse(&base().to_string()).unwrap();
+                let AnyPlanner::D3(p) = AnyPlanner::new(&spec).unwrap() else {
+                    unreachable!("a 3-D scene")
+                };
+                let c = p.singularities()[0].simplices()[0].vertices()[0];
+                let first: Vec<f64> = (0..3).map(|k| 2.0 * c[k] - 1.5).collect();
+                v["query"]["same_class_as"] = json!([first, [14.5, 14.5, 14.5]]);
+            }),
+            "the straight join from the start cell's centre to the reference's first point meets a skeleton",
+        ),
+        (
             edit(|v| v["time"] = json!({"steps": 1})),
             "time.steps: must be at least 2",
         ),

@@ -32,6 +32,58 @@ use crate::open_list::OpenList;
 /// A class key: signed crossing counts, one per singularity component.
 pub type ClassKey = Vec<i64>;
 
+/// Why a reference path given to [`ClassEnumerator::same_class_as`] names no class.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ReferenceError {
+    /// The reference has no points.
+    #[error("the reference path has no points")]
+    Empty,
+    /// The straight join from the start vertex to the reference's first point meets a
+    /// singularity.
+    #[error(
+        "the straight join from the start cell's centre to the reference's first point meets a skeleton ({0}); begin the reference nearer the start"
+    )]
+    StartJoin(chi_core::prelude::ChiError),
+    /// A segment of the reference itself meets a singularity.
+    #[error("{0}")]
+    Path(chi_core::prelude::ChiError),
+    /// The straight join from the reference's last point to the goal vertex meets a
+    /// singularity.
+    #[error(
+        "the straight join from the reference's last point to the goal cell's centre meets a skeleton ({0}); end the reference nearer the goal"
+    )]
+    GoalJoin(chi_core::prelude::ChiError),
+}
+
+/// The class key of `path` closed up by straight joins from `start` and to `goal` (see
+/// [`ClassEnumerator::same_class_as`]).
+///
+/// # Errors
+/// As [`ClassEnumerator::same_class_as`].
+pub fn reference_key<const D: usize>(
+    keys: &ClassKeys<D>,
+    start: &Point<D>,
+    path: &[Point<D>],
+    goal: &Point<D>,
+) -> Result<ClassKey, ReferenceError> {
+    let (Some(first), Some(last)) = (path.first(), path.last()) else {
+        return Err(ReferenceError::Empty);
+    };
+    let mut key = keys.path_key(path).map_err(ReferenceError::Path)?;
+    for (seg, wrap) in [
+        (
+            keys.path_key(&[*start, *first]),
+            ReferenceError::StartJoin as fn(_) -> _,
+        ),
+        (keys.path_key(&[*last, *goal]), ReferenceError::GoalJoin),
+    ] {
+        for (k, d) in key.iter_mut().zip(seg.map_err(wrap)?) {
+            *k += d;
+        }
+    }
+    Ok(key)
+}
+
 /// What to look for and when to stop.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Query {
@@ -493,7 +545,11 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         }
         self.seeded = true;
         let start = self.start_vertex;
-        self.deadline = self.query.max_time.map(|t| std::time::Instant::now() + t);
+        // A limit past what the clock can represent is no limit (adding it would panic).
+        self.deadline = self
+            .query
+            .max_time
+            .and_then(|t| std::time::Instant::now().checked_add(t));
         match grow(
             &mut self.slots,
             &mut self.costs,
@@ -515,13 +571,27 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         }
     }
 
-    /// Restricts the enumeration to the class of `path` (points from start to goal, e.g. the
-    /// previous plan): replanning that keeps the side the robot was on.
+    /// Restricts the enumeration to the class of `path` (points from near the start to near
+    /// the goal, e.g. the rest of the path a robot is following): replanning that keeps the
+    /// side the robot was on.
+    ///
+    /// The reference need not begin or end at a vertex: a robot's path starts at its pose.
+    /// Its class is that of the closed-up path *start vertex → `path` → goal vertex*, the
+    /// two joins being straight segments from the start vertex's position to `path[0]` and
+    /// from the last point to the goal vertex's position. (Without the joins, a reference
+    /// starting beside the start cell's centre could have a key that no lattice path from
+    /// that centre has, one crossing of a spanning chain apart.)
     ///
     /// # Errors
-    /// When the path touches a singularity.
-    pub fn same_class_as(mut self, path: &[Point<D>]) -> Result<Self, chi_core::prelude::ChiError> {
-        self.target = Some(self.keys.path_key(path)?);
+    /// [`ReferenceError`]: an empty reference, or a join or the reference itself meeting a
+    /// singularity (χ is undefined there, so no class can be named).
+    pub fn same_class_as(mut self, path: &[Point<D>]) -> Result<Self, ReferenceError> {
+        self.target = Some(reference_key(
+            self.keys,
+            &self.graph.position(self.start_vertex),
+            path,
+            &self.graph.position(self.goal),
+        )?);
         Ok(self)
     }
 

@@ -38,7 +38,8 @@ mod open_list;
 pub mod prelude {
     pub use crate::edge_keys::EdgeKeys;
     pub use crate::enumerator::{
-        ClassEnumerator, ClassKey, PathClass, Query, SearchBuffers, SearchStats, StopReason,
+        ClassEnumerator, ClassKey, PathClass, Query, ReferenceError, SearchBuffers, SearchStats,
+        StopReason, reference_key,
     };
     pub use crate::graph::{BaseGraph, CsrGraph};
     pub use crate::heuristic::Heuristic;

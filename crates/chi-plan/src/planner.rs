@@ -1260,10 +1260,11 @@ fn to_query(q: &QuerySpec) -> Result<Query, InputError> {
         out.max_bytes = x;
     }
     if let Some(t) = q.max_seconds {
-        out.max_time = Some(
-            std::time::Duration::try_from_secs_f64(t)
-                .map_err(|_| InputError::new("query.max_seconds", "must be a number ≥ 0"))?,
-        );
+        if t.is_nan() || t < 0.0 {
+            return Err(InputError::new("query.max_seconds", "must be a number ≥ 0"));
+        }
+        // Beyond what a `Duration` holds (about 1.8e19 s) is no limit at all.
+        out.max_time = std::time::Duration::try_from_secs_f64(t).ok();
     }
     if let Some(h) = &q.heuristic {
         out.heuristic = match h.as_str() {

@@ -181,6 +181,49 @@ pub struct QuerySpec {
     pub verify: Option<bool>,
 }
 
+impl QuerySpec {
+    /// These options with every field that `over` sets taken from `over` (how the skins
+    /// apply a call's options over the scene's query). One place, so that no skin forgets a
+    /// field.
+    #[must_use]
+    pub fn overridden_by(&self, over: QuerySpec) -> QuerySpec {
+        // Destructured so that a new field does not compile until it is merged here.
+        let QuerySpec {
+            k,
+            epsilon,
+            max_cost,
+            max_expansions,
+            max_states,
+            max_bytes,
+            max_seconds,
+            heuristic,
+            target,
+            forbidden,
+            allowed,
+            max_abs_chi,
+            same_class_as,
+            verify,
+        } = over;
+        let base = self.clone();
+        QuerySpec {
+            k: k.or(base.k),
+            epsilon: epsilon.or(base.epsilon),
+            max_cost: max_cost.or(base.max_cost),
+            max_expansions: max_expansions.or(base.max_expansions),
+            max_states: max_states.or(base.max_states),
+            max_bytes: max_bytes.or(base.max_bytes),
+            max_seconds: max_seconds.or(base.max_seconds),
+            heuristic: heuristic.or(base.heuristic),
+            target: target.or(base.target),
+            forbidden: forbidden.or(base.forbidden),
+            allowed: allowed.or(base.allowed),
+            max_abs_chi: max_abs_chi.or(base.max_abs_chi),
+            same_class_as: same_class_as.or(base.same_class_as),
+            verify: verify.or(base.verify),
+        }
+    }
+}
+
 /// A whole scene.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -99,9 +99,21 @@ def test_node_publishes_the_k_cheapest_classes():
         stop(node)
 
 
-def test_keep_class_replans_in_the_followed_class():
+@pytest.mark.parametrize(
+    "s2, g2",
+    [
+        # Cell centres (the lattice's own start and goal points).
+        ([10.25, 6.25], [17.75, 18.75]),
+        # A robot's pose is never a cell centre: the reference the node builds then starts
+        # off the start cell's centre (this case returned an extra lap before the planner
+        # joined references to the start and goal cells).
+        ([10.41, 6.08], [17.62, 18.93]),
+    ],
+)
+def test_keep_class_replans_in_the_followed_class(s2, g2):
     """With keep_class, a plan from a point further along the followed path stays in its
-    class: χ (around the discs' centres) of the new path equals χ of the rest of the old one."""
+    class: χ (around the discs' centres) of the new path equals χ of the reference the node
+    keeps, closed up by straight joins to the new path's ends."""
     node = launch(f"scene:={SCENE}", "k:=1", "keep_class:=true")
     rclpy.init()
     client = Client(1)
@@ -111,15 +123,15 @@ def test_keep_class_replans_in_the_followed_class():
     try:
         client.request(node, s, g, 1)
         first = [[p.pose.position.x, p.pose.position.y] for p in client.paths[0].poses]
-        # The robot is now off to one side (a cell centre), where the cheapest plan to the
-        # goal would pass the discs differently.
-        s2, g2 = [10.25, 6.25], [17.75, 18.75]
+        # The robot is now off to one side, where the cheapest plan to the goal would pass
+        # the discs differently.
         client.request(node, s2, g2, 2)
         second = [[p.pose.position.x, p.pose.position.y] for p in client.paths[0].poses]
         # The reference the node keeps: from s2 to the followed path's nearest point, along
-        # it, to g2. Same ends as the new path, so same class ⇔ equal χ around every hole.
+        # it, to g2; joined to the new path's ends (the start and goal cell centres), so
+        # same class ⇔ equal χ around every hole.
         nearest = min(range(len(first)), key=lambda i: (first[i][0] - s2[0]) ** 2 + (first[i][1] - s2[1]) ** 2)
-        reference = [s2] + first[nearest:] + [g2]
+        reference = [second[0], s2] + first[nearest:] + [g2, second[-1]]
         plain = chi_plan.plan(SCENE, k=1, start=s2, goal=g2)[0].path
         scene = json.loads(SCENE.read_text())
         holes = [o["center"] for o in scene["obstacles"][:4]]
@@ -131,3 +143,15 @@ def test_keep_class_replans_in_the_followed_class():
         client.node.destroy_node()
         rclpy.shutdown()
         stop(node)
+
+
+def test_pose_stamps_carry_nanoseconds_into_seconds():
+    """A time just below a whole second rounds up to it: the stamp is (3, 0), not (2, 0)
+    (the node wrote sec = int(t) and nanosec = round(fraction · 1e9) mod 1e9, losing a
+    second)."""
+    from chi_plan.ros import stamp_of
+
+    assert stamp_of(2.9999999999) == (3, 0)
+    assert stamp_of(2.5) == (2, 500_000_000)
+    assert stamp_of(0.0) == (0, 0)
+    assert stamp_of(1e-10) == (0, 0)

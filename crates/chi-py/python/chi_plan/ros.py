@@ -11,8 +11,11 @@ next move; in space-time scenes each is stamped with its time (seconds from the 
 with its arc length at 1 unit per second.
 
 With ``keep_class:=true`` a new plan stays in the class of the path published last (from the
-point of it nearest the new start to the new goal), so the robot does not flip sides between
-plans; ``k`` is then 1.
+new start, through the point of it nearest the new start, to the new goal; the planner joins
+the reference to the start and goal cells by straight segments), so the robot does not flip
+sides between plans; ``k`` is then 1. Space-time scenes do not support it: every plan starts
+at the scene's first time, so the followed path's times do not carry over; the node says so
+in its log at start-up and in every summary (``"keep_class": "unsupported …"``).
 
 Needs the ROS 2 Python wheels (``ros-rclpy``, ``ros-nav-msgs``, ``ros-geometry-msgs``,
 ``ros-std-msgs``, a middleware such as ``ros-rmw-fastrtps-cpp``); ``import chi_plan`` itself
@@ -34,6 +37,13 @@ from rclpy.node import Node
 from std_msgs.msg import String
 
 from . import ChiError, Planner
+
+
+def stamp_of(t: float):
+    """(sec, nanosec) of a time in seconds, nanoseconds carried into seconds (2.9999999999 s
+    is (3, 0), not (2, 0)); negative times are clamped to 0."""
+    ns = max(0, int(round(t * 1e9)))
+    return divmod(ns, 1_000_000_000)
 
 
 def _yaw_quaternion(dx: float, dy: float):
@@ -61,6 +71,13 @@ class ChiPlanNode(Node):
         self._keep = self.get_parameter("keep_class").get_parameter_value().bool_value
         self._sd = len(self._scene["workspace"]["min"])
         self._time = "time" in self._scene
+        self._keep_note = None
+        if self._keep and self._time:
+            self._keep_note = (
+                "unsupported in space-time scenes (each plan starts at the scene's first time); "
+                "planning without it"
+            )
+            self.get_logger().warning(f"keep_class: {self._keep_note}")
         self._start: List[float] = list(self._scene["start"])
         self._followed: Optional[np.ndarray] = None
         self._paths = [self.create_publisher(Path, f"chi/class_{i}", 10) for i in range(self._k)]
@@ -76,7 +93,7 @@ class ChiPlanNode(Node):
         self._start = self._point(msg)
 
     def _reference(self, goal: List[float]) -> Optional[np.ndarray]:
-        if not (self._keep and self._followed is not None) or self._time:
+        if not (self._keep and self._followed is not None) or self._keep_note:
             return None
         path = self._followed[:, : self._sd]
         nearest = int(np.argmin(np.linalg.norm(path - np.asarray(self._start), axis=1)))
@@ -108,6 +125,7 @@ class ChiPlanNode(Node):
                         "costs": [c.cost for c in plan.classes],
                         "class_keys": [c.class_key.tolist() for c in plan.classes],
                         "stop": plan.stats.get("stop"),
+                        **({"keep_class": self._keep_note} if self._keep_note else {}),
                     }
                 )
             )
@@ -124,8 +142,7 @@ class ChiPlanNode(Node):
             if j > 0:
                 travelled += float(np.linalg.norm(p[: self._sd] - path[j - 1][: self._sd]))
             t = float(p[self._sd]) if self._time else travelled
-            ps.header.stamp.sec = int(t)
-            ps.header.stamp.nanosec = int(round((t - int(t)) * 1e9)) % 1_000_000_000
+            ps.header.stamp.sec, ps.header.stamp.nanosec = stamp_of(t)
             ps.pose.position.x = float(p[0])
             ps.pose.position.y = float(p[1])
             ps.pose.position.z = float(p[2]) if self._sd == 3 else 0.0

@@ -1,4 +1,4 @@
-//! Regression (issue 9, found in CI by the fuzz watchdog, `structured_scenes`): in a 2-D +
+//! Regression (found in CI by the fuzz watchdog, `structured_scenes`): in a 2-D +
 //! time scene with swept collision, a capsule reaching y = 4294967296 turned at 4.25 rad per
 //! unit time; each swept edge's nonlinear time of impact against it crawled (conservative
 //! advancement at ~1.8e10 per unit time), and building the lattice ran for minutes before
