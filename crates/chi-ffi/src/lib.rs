@@ -162,6 +162,15 @@ unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], Chi
     if p.is_null() {
         return Err(null(what));
     }
+    // `from_raw_parts` needs the slice to span at most isize::MAX bytes.
+    if n.checked_mul(std::mem::size_of::<T>())
+        .is_none_or(|bytes| isize::try_from(bytes).is_err())
+    {
+        return Err(error(
+            ChiStatus::InvalidInput,
+            &format!("{what}: {n} elements is more than any array can hold"),
+        ));
+    }
     // SAFETY: non-NULL, and the caller promises n elements.
     Ok(unsafe { std::slice::from_raw_parts(p, n) })
 }
@@ -169,6 +178,18 @@ unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], Chi
 fn build(spec: SceneSpec) -> Result<ChiPlanner, ChiError> {
     let inner = AnyPlanner::new(&spec).map_err(|e| input(&e))?;
     Ok(ChiPlanner { spec, inner })
+}
+
+/// `count × per`, the length of an array given as a count of items of `per` elements; a
+/// product that overflows is an error (it wrapped in release builds, and the wrapped length
+/// read a different array than the caller meant).
+fn elements(count: usize, per: usize, what: &str) -> Result<usize, ChiError> {
+    count.checked_mul(per).ok_or_else(|| {
+        error(
+            ChiStatus::InvalidInput,
+            &format!("{what}: {count} items of {per} elements each overflow the address space"),
+        )
+    })
 }
 
 /// A planner from a scene in the JSON format of `chi-plan plan` (see README.md). Returns NULL
@@ -344,7 +365,7 @@ pub unsafe extern "C" fn chi_plan(
         let forbidden = unsafe {
             slice(
                 q.forbidden,
-                q.forbidden_count * q.key_len,
+                elements(q.forbidden_count, q.key_len, "query.forbidden")?,
                 "query.forbidden",
             )
         }?;
@@ -356,7 +377,7 @@ pub unsafe extern "C" fn chi_plan(
         let reference = unsafe {
             slice(
                 q.same_class_as,
-                q.same_class_as_points * dim,
+                elements(q.same_class_as_points, dim, "query.same_class_as")?,
                 "query.same_class_as",
             )
         }?;
@@ -624,7 +645,7 @@ pub unsafe extern "C" fn chi_chi(
             _ => Err(error(ChiStatus::InvalidInput, "dim: must be 2 … 6")),
         }?;
         // SAFETY: out has n_chains × n_sing doubles by contract.
-        unsafe { write(&values, out, n_chains * n_sing, "out") }
+        unsafe { write(&values, out, elements(n_chains, n_sing, "out")?, "out") }
     })
 }
 
