@@ -29,52 +29,43 @@ struct Planner {
 
 #[pymethods]
 impl Planner {
+    /// Builds the planner with the GIL released (large scenes take a while).
     #[new]
-    fn new(scene_json: &str) -> PyResult<Self> {
+    fn new(py: Python<'_>, scene_json: &str) -> PyResult<Self> {
         let spec = chi_plan::scene::parse(scene_json).map_err(|e| err(&e))?;
-        let inner = AnyPlanner::new(&spec).map_err(|e| err(&e))?;
+        let inner = py.detach(|| AnyPlanner::new(&spec)).map_err(|e| err(&e))?;
         Ok(Self { spec, inner })
     }
 
     /// Plans; `start`/`goal` default to the scene's; `query_json` overrides the scene's query
-    /// fields it names. Returns the plan as JSON.
+    /// fields it names. Returns the plan as JSON. The GIL is released while planning, so
+    /// planners on other threads run in parallel.
     #[pyo3(signature = (start=None, goal=None, query_json=None))]
     fn plan(
         &mut self,
+        py: Python<'_>,
         start: Option<Vec<f64>>,
         goal: Option<Vec<f64>>,
         query_json: Option<&str>,
     ) -> PyResult<String> {
-        let mut q: QuerySpec = self.spec.query.clone();
-        if let Some(text) = query_json {
-            let over: QuerySpec = chi_plan::parse_json(text).map_err(|e| {
-                err(&InputError::new(
-                    format!("query.{}", e.path).trim_end_matches('.'),
-                    e.message,
-                ))
-            })?;
-            macro_rules! take {
-                ($($f:ident),*) => { $( if over.$f.is_some() { q.$f = over.$f; } )* };
+        let q = match query_json {
+            None => self.spec.query.clone(),
+            Some(text) => {
+                let over: QuerySpec = chi_plan::parse_json(text).map_err(|e| {
+                    err(&InputError::new(
+                        format!("query.{}", e.path).trim_end_matches('.'),
+                        e.message,
+                    ))
+                })?;
+                self.spec.query.overridden_by(over)
             }
-            take!(
-                k,
-                epsilon,
-                max_cost,
-                max_expansions,
-                max_states,
-                max_bytes,
-                max_seconds,
-                heuristic,
-                target,
-                forbidden,
-                allowed,
-                max_abs_chi,
-                same_class_as
-            );
-        }
+        };
         let start = start.unwrap_or_else(|| self.spec.start.clone());
         let goal = goal.unwrap_or_else(|| self.spec.goal.clone());
-        let out = self.inner.plan(&start, &goal, &q).map_err(|e| err(&e))?;
+        let inner = &mut self.inner;
+        let out = py
+            .detach(move || inner.plan(&start, &goal, &q))
+            .map_err(|e| err(&e))?;
         serde_json::to_string(&out).map_err(|e| err(&InputError::new("output", e)))
     }
 

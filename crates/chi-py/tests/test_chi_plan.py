@@ -119,15 +119,29 @@ def test_bad_input_raises_chi_error_with_the_cli_message():
         chi_plan.chi([[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]], [[[0.0, 0.0, 1.0], [0.0, 0.0, -1.0]]])
 
 
+# Nine discs on a 300² lattice: k = 60 takes a few hundred milliseconds of native work.
+NINE_DISCS = {
+    "workspace": {"min": [0, 0], "max": [100, 100]},
+    "grid": {"cells": [300, 300]},
+    "obstacles": [
+        {"type": "ball", "center": [25 + 25 * (i % 3), 25 + 25 * (i // 3)], "radius": 5} for i in range(9)
+    ],
+    "start": [1, 1],
+    "goal": [99, 99],
+}
+
+
 def test_planners_on_many_threads_agree_with_one_thread():
     # One planner per thread, each planning three times; results equal the sequential ones.
+    # The planners really run at once: plan() releases the GIL.
     import threading
 
     scenes = [SCENES / "discs_2d.json", SCENES / "linked_tori.json", SCENES / "crossing_discs_2d_time.json"] * 2
+    scenes += [NINE_DISCS, NINE_DISCS]
 
-    def run(path):
-        p = chi_plan.Planner(path)
-        return [[(c.cost, c.class_key.tolist()) for c in p.plan(k=4)] for _ in range(3)]
+    def run(scene):
+        p = chi_plan.Planner(scene)
+        return [[(c.cost, c.class_key.tolist()) for c in p.plan(k=60)] for _ in range(3)]
 
     alone = [run(s) for s in scenes]
     together = [None] * len(scenes)
@@ -143,6 +157,56 @@ def test_planners_on_many_threads_agree_with_one_thread():
     assert together == alone
 
 
+def test_planning_releases_the_gil():
+    """While one thread is inside Planner.plan, another runs Python code. (With the GIL held
+    for the whole native call, as before, the ticker got no turn until plan returned.)"""
+    import threading
+    import time
+
+    planner = chi_plan.Planner(NINE_DISCS)
+    ticks, done = [], threading.Event()
+
+    def ticker():
+        while not done.is_set():
+            ticks.append(time.perf_counter())
+            time.sleep(0.001)
+
+    t = threading.Thread(target=ticker)
+    t.start()
+    time.sleep(0.01)
+    t0 = time.perf_counter()
+    plan = planner.plan(k=60)
+    t1 = time.perf_counter()
+    done.set()
+    t.join()
+    assert len(plan) == 60
+    inside = [x for x in ticks if t0 < x < t1]
+    # The ticker wakes every millisecond or so; require it to have run through the call.
+    assert len(inside) >= 0.2 * (t1 - t0) / 0.001, (len(inside), t1 - t0)
+
+
+def test_every_query_option_reaches_the_planner():
+    """The options Planner.plan takes are the scene's query options: each changes the answer
+    or is checked (heuristic, max_states, max_abs_chi and verify were missing; the native side
+    dropped verify)."""
+    scene = SCENES / "discs_2d.json"
+    planner = chi_plan.Planner(scene)
+    base = planner.plan(k=4)
+    assert [c.cost for c in planner.plan(k=4, heuristic="zero")] == pytest.approx([c.cost for c in base], rel=1e-12)
+    with pytest.raises(chi_plan.ChiError, match="query.heuristic: unknown heuristic"):
+        planner.plan(k=4, heuristic="manhattan")
+    capped = planner.plan(k=4, max_states=50)
+    assert capped.stats["stop"] == "memory_cap" and capped.stats["states"] <= 50
+    # The cheapest classes pass half-way around some disc (|χ| = 0.5); a bound of 0.45
+    # excludes them.
+    assert any(abs(x) > 0.45 for c in planner.plan(k=6) for x in c.chi)
+    tame = planner.plan(k=6, max_abs_chi=[0.45] * len(base[0].chi))
+    assert all(abs(x) <= 0.45 for c in tame for x in c.chi)
+    with pytest.raises(chi_plan.ChiError, match="query.max_abs_chi: has 1 entries"):
+        planner.plan(k=1, max_abs_chi=[1.0])
+    assert [c.cost for c in planner.plan(k=4, verify=True)] == [c.cost for c in base]
+
+
 def test_limits_return_the_classes_found_so_far():
     planner = chi_plan.Planner(SCENES / "linked_tori.json")
     plan = planner.plan(k=1000, max_bytes=2_000_000)
@@ -151,3 +215,11 @@ def test_limits_return_the_classes_found_so_far():
     assert 0 < len(plan) < 1000
     plan = planner.plan(k=1000, max_seconds=0.0)
     assert plan.stats["stop"] == "time_limit"
+
+
+def test_docstring_examples_run():
+    """The examples in chi_plan's docstrings run and print what they show."""
+    import doctest
+
+    result = doctest.testmod(chi_plan)
+    assert result.attempted > 0 and result.failed == 0, result

@@ -123,27 +123,47 @@ class Planner:
         epsilon: Optional[float] = None,
         max_cost: Optional[float] = None,
         max_expansions: Optional[int] = None,
+        max_states: Optional[int] = None,
         max_bytes: Optional[int] = None,
         max_seconds: Optional[float] = None,
+        heuristic: Optional[str] = None,
         target: Optional[Sequence[int]] = None,
         forbidden: Optional[Sequence[Sequence[int]]] = None,
         allowed: Optional[Sequence[Sequence[int]]] = None,
+        max_abs_chi: Optional[Sequence[float]] = None,
         same_class_as: Optional[Any] = None,
+        verify: Optional[bool] = None,
     ) -> Plan:
         """The k cheapest classes from `start` to `goal` (default: the scene's). Options
-        override the scene's query; `same_class_as` (an (n, D) array, e.g. the rest of the
-        path being followed) keeps the class of that path."""
+        override the scene's query (README.md, "Query"): `heuristic` is ``"exact"``,
+        ``"euclidean"`` or ``"zero"``; `max_abs_chi` bounds |χ| per component;
+        `same_class_as` (an (n, D) array, e.g. the rest of the path being followed, starting
+        at the robot's pose) keeps the class of that path; `verify` checks χ of every
+        returned path, integrated afresh, against its class key. The GIL is released while
+        the planner runs.
+
+        >>> p = Planner({"workspace": {"min": [0, 0], "max": [10, 10]}, "grid": {"cells": [10, 10]},
+        ...              "obstacles": [{"type": "ball", "center": [5, 5], "radius": 1}],
+        ...              "start": [1.5, 5.5], "goal": [8.5, 5.5]})
+        >>> above, below = p.plan(k=2, verify=True)
+        >>> round(above.cost, 4) == round(below.cost, 4), abs(int(above.class_key[0] - below.class_key[0]))
+        (True, 1)
+        """
         q = _query(
             k=k,
             epsilon=epsilon,
             max_cost=max_cost,
             max_expansions=max_expansions,
+            max_states=max_states,
             max_bytes=max_bytes,
             max_seconds=max_seconds,
+            heuristic=heuristic,
             target=target,
             forbidden=forbidden,
             allowed=allowed,
+            max_abs_chi=None if max_abs_chi is None else [float(x) for x in max_abs_chi],
             same_class_as=same_class_as,
+            verify=verify,
         )
         s = None if start is None else [float(x) for x in start]
         g = None if goal is None else [float(x) for x in goal]

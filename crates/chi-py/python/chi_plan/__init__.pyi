@@ -34,12 +34,16 @@ class Planner:
         epsilon: Optional[float] = ...,
         max_cost: Optional[float] = ...,
         max_expansions: Optional[int] = ...,
+        max_states: Optional[int] = ...,
         max_bytes: Optional[int] = ...,
         max_seconds: Optional[float] = ...,
+        heuristic: Optional[str] = ...,
         target: Optional[Sequence[int]] = ...,
         forbidden: Optional[Sequence[Sequence[int]]] = ...,
         allowed: Optional[Sequence[Sequence[int]]] = ...,
+        max_abs_chi: Optional[Sequence[float]] = ...,
         same_class_as: Optional[Any] = ...,
+        verify: Optional[bool] = ...,
     ) -> Plan: ...
     def set_obstacle_pose(
         self,
