@@ -5,7 +5,7 @@
 //! each scene through the CLI is in README.md. Debug builds check χ of every returned path
 //! against its class key (`--verify` in release), so every plan here is also verified.
 
-use chi_plan::planner::{AnyPlanner, PlanOut};
+use chi_plan::planner::{AnyPlanner, PlanOut, Planner};
 use chi_plan::scene::{self, SceneSpec};
 
 fn load(name: &str) -> SceneSpec {
@@ -170,28 +170,34 @@ fn a_maze_where_classes_multiply_agrees_across_heuristics() {
 
 #[test]
 fn an_edge_grazing_a_skeleton_at_1e_12() {
-    // The disc's centre (its skeleton point) is 1e-12 above the edge between the cells
-    // centred at (4.5, 5.5) and (5.5, 5.5); the disc (radius 0.3) blocks neither cell. That
-    // edge comes within the χ touch tolerance of the point (1e-9 of the scene's size), where
-    // χ of a path along it is undefined, so it is skipped and the straight path is not
-    // offered. (Found here: the keys' tolerance was relative to the singularities' own
-    // extent, 0 for a point, and the path's χ was then refused by `verify`.)
+    // The disc's centre (its primitive skeleton point) is 1e-12 above the edge between the
+    // cells centred at (4.5, 5.5) and (5.5, 5.5); the disc (radius 0.3) blocks neither cell,
+    // nor any other. (Found here first: the keys' tolerance was relative to the
+    // singularities' own extent, 0 for a point, and the path's χ was then refused by
+    // `verify`.) The lattice does not see the disc at all, and its blocked cells make no
+    // hole, so `auto` gives it no skeleton: one class, the straight path through it, and no
+    // edge is near a skeleton. Forcing the primitive skeleton is refused by name.
     let spec = load("grazing_edge");
     let out = plan(&spec);
-    assert_eq!(out.classes.len(), 4);
-    ordered_and_distinct(&out);
-    assert!(out.stats.blocked_edges >= 1);
-    assert!(out.classes[0].cost > 9.0 + 1e-9, "{}", out.classes[0].cost);
-    // 1e-3 above the edge, the point is clear of it: the straight path (cost 9) is the
-    // cheapest class, and nothing is blocked.
-    let mut moved = spec.clone();
-    moved.obstacles[0] = serde_json::from_value(
-        serde_json::json!({"type": "ball", "center": [5.0, 5.501], "radius": 0.3}),
-    )
-    .unwrap();
-    let far = plan(&moved);
-    assert_eq!(far.stats.blocked_edges, 0);
-    assert!((far.classes[0].cost - 9.0).abs() < 1e-12);
+    assert_eq!(out.classes.len(), 1);
+    assert_eq!(out.stats.stop, "exhausted");
+    assert_eq!(out.stats.blocked_edges, 0);
+    assert!(out.stats.components.is_empty());
+    assert!(
+        (out.classes[0].cost - 9.0).abs() < 1e-12,
+        "{}",
+        out.classes[0].cost
+    );
+    let mut forced = spec.clone();
+    forced.skeleton = chi_plan::scene::SkeletonSpec::Primitive;
+    let e = Planner::<2>::new(&forced)
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(
+        e.contains("obstacle 0: its blocked cells make 0 hole(s) in the free space but its primitive skeleton has 1"),
+        "{e}"
+    );
 }
 
 #[test]

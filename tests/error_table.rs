@@ -182,7 +182,15 @@ fn scene_cases() -> Vec<(String, &'static str)> {
                 v["time"] = json!({"steps": 4});
                 v["skeleton"] = json!("voxel");
             }),
-            "skeletons are for static scenes",
+            "skeletons are for static and 2-D + time scenes",
+        ),
+        (
+            edit(|v| {
+                v["obstacles"][0] = json!({"type": "tube", "radius": 0.9, "closed": false,
+                    "points": [[4, 4, 8], [12, 4, 8], [12, 12, 8], [4, 12, 8], [4, 4, 8]]});
+                v["skeleton"] = json!("primitive");
+            }),
+            "obstacle 0: its blocked cells make 1 hole(s) in the free space but its primitive skeleton has 0",
         ),
         (
             edit(|v| v["obstacles"][0]["motion"] = json!({"velocity": [1, 0, 0]})),

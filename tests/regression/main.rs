@@ -1,12 +1,17 @@
 //! Regression tests, one module per bug, each named by what it catches and opening with a
 //! comment on the bug (what the input was, what went wrong, what holds now).
 
+mod discs_crossing_in_space_time;
+mod error_bars_near_the_singularity;
 mod extreme_aspect_workspace;
 mod huge_robot_radius;
 mod huge_time_limit;
 mod motion_faster_than_the_workspace;
 mod newline_in_field_name;
+mod primitive_skeleton_missing_a_hole;
 mod reference_off_the_cell_centre;
 mod sliver_workspace;
+mod solid_angle_branch_next_to_a_face;
 mod spinning_long_capsule;
 mod thin_torus;
+mod verify_catches_wrong_keys;

@@ -27,20 +27,27 @@ fn a_long_fast_spinning_obstacle_is_refused_before_the_lattice_is_built() {
     }
 }
 
-/// The same capsule, short and slow, plans under swept collision.
+/// The same capsule, short and slow, plans under swept collision: from a start and goal
+/// inside the workspace (the fuzzed ones lie outside), with χ of every returned path
+/// verified against its key.
 #[test]
 fn the_capsule_short_and_slow_plans() {
     let text = FOUND
         .replace("4294967296", "4")
         .replace(r#""angular_velocity":4.25"#, r#""angular_velocity":0.25"#)
-        .replace(r#""velocity":[-5.75,1.5]"#, r#""velocity":[0.5,0.0]"#);
+        .replace(r#""velocity":[-5.75,1.5]"#, r#""velocity":[0.5,0.0]"#)
+        .replace(r#""epsilon":-0.75"#, r#""epsilon":1.0"#)
+        .replace(r#""cells":[1,2]"#, r#""cells":[8,8]"#)
+        .replace(r#""max_cost":9.25,"#, "");
     let spec = scene::parse(&text).unwrap();
-    // The fuzzed start lies outside the workspace: the planner builds, planning says so.
     let mut p = AnyPlanner::new(&spec).unwrap();
-    let e = p
-        .plan(&spec.start, &spec.goal, &spec.query)
-        .err()
-        .unwrap()
-        .to_string();
-    assert!(e.contains("outside the workspace"), "{e}");
+    let mut q = spec.query.clone();
+    q.verify = Some(true);
+    let out = p.plan(&[0.5, 7.5], &[3.5, 7.5], &q).unwrap();
+    assert!(!out.classes.is_empty(), "stop {}", out.stats.stop);
+    // Every path ends at the goal cell at the last lattice time (6 steps of 1.5).
+    for c in &out.classes {
+        let last = c.path.last().unwrap();
+        assert_eq!((last[0], last[1], last[2]), (3.5, 7.5, 9.0));
+    }
 }

@@ -26,14 +26,29 @@ fn a_torus_too_thin_for_its_skeleton_is_refused() {
 
 #[test]
 fn a_thin_torus_within_the_limit_keeps_its_skeleton_inside_the_tube() {
+    // The primitive skeletoniser itself: the planner's `auto` drops this torus, whose tube
+    // blocks no lattice cell (it is invisible to the lattice).
     let minor = 3.5e-6;
-    let p = Planner::<3>::new(&torus(minor)).unwrap();
-    assert_eq!(p.singularities().len(), 1);
+    let set = obstacles::ObstacleSet::new(
+        vec![obstacles::Shape::Torus {
+            center: [4.0; 3],
+            axis: [0.0, 0.0, 1.0],
+            major: 3.5,
+            minor,
+        }],
+        0.0,
+    );
+    let ws = obstacles::Workspace {
+        min: [0.0; 3],
+        max: [8.0; 3],
+    };
+    let sk = set.skeletons_3d(&ws, 1.0).unwrap();
+    assert_eq!(sk.len(), 1);
     // Every point of every skeleton segment lies within the tube: its distance from the core
     // circle (radius 3.5 about z through (4, 4, 4)) is below the minor radius. A chord's
     // midpoint is its farthest point from the circle.
     let core = |x: f64, y: f64, z: f64| ((x - 4.0).hypot(y - 4.0) - 3.5).hypot(z - 4.0);
-    for s in p.singularities()[0].simplices() {
+    for s in sk[0].1.simplices() {
         let [a, b] = [s.vertices()[0], s.vertices()[1]];
         let m = (a + b) / 2.0;
         assert!(

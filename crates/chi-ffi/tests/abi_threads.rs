@@ -12,7 +12,7 @@ use chi_ffi::*;
 
 fn scene(i: usize) -> String {
     format!(
-        r#"{{"workspace": {{"min": [0, 0, 0], "max": [16, 16, 16]}}, "grid": {{"cells": [12, 12, 12]}},
+        r#"{{"workspace": {{"min": [0, 0, 0], "max": [16, 16, 16]}}, "grid": {{"cells": [16, 16, 16]}},
             "obstacles": [{{"type": "torus", "center": [{}, 8, 8], "axis": [0, 0, 1], "major_radius": 3.6, "minor_radius": 0.9}}],
             "start": [1.5, 1.5, 1.5], "goal": [14.5, 14.5, 14.5]}}"#,
         7.0 + 0.5 * i as f64

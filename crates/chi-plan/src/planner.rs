@@ -608,10 +608,10 @@ impl<const D: usize> Planner<D> {
             set.check_speeds(&ws, ts.dt)
                 .map_err(|e| InputError::new("obstacles", e))?;
         }
-        if span.is_some() && spec.skeleton == SkeletonSpec::Voxel {
+        if span.is_some() && sd == 3 && spec.skeleton == SkeletonSpec::Voxel {
             return Err(InputError::new(
                 "skeleton",
-                "\"voxel\" skeletons are for static scenes; space-time scenes sweep the primitive skeletons",
+                "\"voxel\" skeletons are for static and 2-D + time scenes; 3-D + time scenes sweep the primitive skeletons",
             ));
         }
         // A static scene's blocked cells are found first: the voxel skeletoniser thins them
@@ -760,6 +760,14 @@ impl<const D: usize> Planner<D> {
             }
             (None, None) => unreachable!("the spawned job has finished when the scope ends"),
         };
+        if let Some(j) = offset.iter().position(|x| x.is_nan()) {
+            return Err(InputError::new(
+                "start",
+                format!(
+                    "Φ of component {j} at the start or goal cell did not converge (the cell centre lies too close to the spanning chain of a skeleton): the class keys are exact, but χ cannot be reported; move the start or goal by a fraction of a cell"
+                ),
+            ));
+        }
         Ok((found, st, offset))
     }
 
@@ -907,15 +915,28 @@ impl<const D: usize> Planner<D> {
 }
 
 impl<const D: usize> Planner<D> {
-    /// Checks every returned class against χ computed afresh from its path: the polyline
-    /// through its cell centres, integrated against the singularities by chi-core (closed
-    /// forms in D ≤ 3, quadrature in D = 4), must equal the class's χ (integer key plus
-    /// Φ(goal) − Φ(start)) within [`VERIFY_TOLERANCE`] plus four times the integral's error
-    /// estimate. A wrong key is off by a whole winding, far beyond that.
-    ///
-    /// # Errors
-    /// An [`InputError`] at `verify` naming the class and component that disagree.
+    /// [`verify_classes`] against this planner's singularities.
     fn verify(&self, classes: &[ClassOut]) -> Result<(), InputError> {
+        verify_classes(classes, &self.singularities)
+    }
+}
+
+/// Checks every class against χ computed afresh from its path, independently of the class
+/// keys: the polyline through its cell centres, integrated against `singularities` by
+/// chi-core (closed forms in D ≤ 3, quadrature in D = 4), must equal the class's χ (integer
+/// key plus Φ(goal) − Φ(start)) within [`VERIFY_TOLERANCE`] plus four times the integral's
+/// error bound. A wrong key is off by a whole winding, far beyond that. This is what
+/// `query.verify` (`--verify`) runs on every plan; `tests/regression/verify_catches_wrong_keys.rs`
+/// shows it failing on a wrong edge delta and on a dropped skeleton.
+///
+/// # Errors
+/// An [`InputError`] at `verify` naming the class and component that disagree, or whose
+/// integral did not converge.
+pub fn verify_classes<const D: usize>(
+    classes: &[ClassOut],
+    singularities: &[Singularity<D>],
+) -> Result<(), InputError> {
+    {
         let opts = chi_core::prelude::ChiOptions::default();
         for (i, c) in classes.iter().enumerate() {
             if c.path.len() < 2 {
@@ -934,9 +955,18 @@ impl<const D: usize> Planner<D> {
                 .map(|p| Point::<D>::from_column_slice(p))
                 .collect();
             let fresh = chi_core::prelude::Chain::polyline(&pts, false)
-                .and_then(|chain| chi_core::prelude::chi(&chain, &self.singularities, &opts))
+                .and_then(|chain| chi_core::prelude::chi(&chain, singularities, &opts))
                 .map_err(|e| InputError::new("verify", format!("class {i}: {e}")))?;
             for (j, (e, want)) in fresh.iter().zip(&c.chi).enumerate() {
+                if !e.converged {
+                    return Err(InputError::new(
+                        "verify",
+                        format!(
+                            "class {i}, component {j}: χ of its path did not converge (its quadrature ran out of regions), so it cannot confirm the key {:?}",
+                            c.class
+                        ),
+                    ));
+                }
                 let tol = VERIFY_TOLERANCE + 4.0 * e.error;
                 if (e.value - want).abs() > tol || e.value.is_nan() {
                     return Err(InputError::new(
@@ -971,9 +1001,11 @@ fn potentials_of<const D: usize>(
 ) -> (Vec<f64>, Vec<f64>) {
     let at = |v: usize| {
         cache.get(&v).cloned().unwrap_or_else(|| {
+            // A potential whose quadrature did not converge is unknown (NaN): `search`
+            // refuses to report a χ built on it.
             keys.potential(&lattice.position(v))
                 .iter()
-                .map(|e| e.value)
+                .map(|e| if e.converged { e.value } else { f64::NAN })
                 .collect()
         })
     };
@@ -1100,8 +1132,36 @@ fn skeletons_of<const D: usize>(
     let err = |e| InputError::new("obstacles", e);
     match (spec.workspace.min.len(), span, voxels) {
         (_, None, Some(g)) => static_skeletons::<D>(spec, set, ws, h, g),
-        (2, Some((ts, ..)), _) => {
-            reembed_all::<3, D>(set.skeletons_space_time_2d(ws, h, ts).map_err(err)?)
+        (2, Some((ts, _, steps)), _) => {
+            // The blocked (x, y, t) cells: the swept points must carry their holes, or the
+            // voxel skeletoniser thins them instead.
+            let cells = &spec.grid.cells;
+            let g = VoxelGrid::from_fn(
+                [ws.min[0], ws.min[1], ts.first - ts.dt / 2.0],
+                [
+                    (ws.max[0] - ws.min[0]) / cells[0] as f64,
+                    (ws.max[1] - ws.min[1]) / cells[1] as f64,
+                    ts.dt,
+                ],
+                [cells[0], cells[1], *steps],
+                |c| set.blocked_at([c[0], c[1], 0.0], c[2]),
+            );
+            let adjacency = adjacency_of(spec.collision);
+            let sk = pick(
+                spec.skeleton,
+                false,
+                || set.skeletons_space_time_2d(ws, h, ts),
+                || set.skeletons_voxel_space_time_2d(&g, adjacency),
+                |owners| {
+                    set.check_complete_space_time_2d(
+                        &g,
+                        adjacency,
+                        owners,
+                        completeness_of(spec.collision),
+                    )
+                },
+            );
+            reembed_all::<3, D>(sk.map_err(err)?)
         }
         (_, Some((ts, ..)), _) => {
             reembed_all::<4, D>(set.skeletons_space_time_3d(ws, h, ts).map_err(err)?)
@@ -1121,19 +1181,19 @@ fn static_skeletons<const D: usize>(
 ) -> Result<(Vec<usize>, Vec<Singularity<D>>), InputError> {
     let err = |e| InputError::new("obstacles", e);
     let method = spec.skeleton;
-    // Swept edges may pass between blocked cells that touch only at a corner: the voxel
-    // skeleton then joins face neighbours only, so that no edge crosses it.
-    let adjacency = match spec.collision {
-        CollisionSpec::CellCentre => Adjacency::Closed,
-        CollisionSpec::Swept => Adjacency::Face,
-    };
+    let adjacency = adjacency_of(spec.collision);
     let general = set.obstacles().iter().any(|o| !o.shape().is_primitive());
+    // Primitive skeletons are kept only if they carry exactly the blocked cells' holes.
+    let complete = |owners: &[usize]| {
+        set.check_complete(g, adjacency, owners, completeness_of(spec.collision))
+    };
     if g.is_planar() {
         let sk = pick(
             method,
             general,
             || set.skeletons_2d(ws, h),
             || set.skeletons_voxel_2d(g, adjacency),
+            complete,
         );
         reembed_all::<2, D>(sk.map_err(err)?)
     } else {
@@ -1142,25 +1202,55 @@ fn static_skeletons<const D: usize>(
             general,
             || set.skeletons_3d(ws, h),
             || set.skeletons_voxel_3d(g, adjacency),
+            complete,
         );
         reembed_all::<3, D>(sk.map_err(err)?)
     }
 }
 
-/// Runs the skeletoniser `method` names; `auto` falls back from the primitive skeletons to
-/// the voxel ones on the errors only the latter avoid.
+/// The voxel topology that matches a collision rule: swept edges may pass between blocked
+/// cells that touch only at a corner, so the voxel skeleton then joins face neighbours only,
+/// which no edge crosses.
+fn adjacency_of(collision: CollisionSpec) -> Adjacency {
+    match collision {
+        CollisionSpec::CellCentre => Adjacency::Closed,
+        CollisionSpec::Swept => Adjacency::Face,
+    }
+}
+
+/// What the primitive skeletons must carry of the blocked cells' holes: all and no more
+/// under cell-centre collision (the lattice sees exactly the cells); under swept collision
+/// at least all (edges also avoid obstacles that block no cell centre).
+fn completeness_of(collision: CollisionSpec) -> obstacles::skeleton::Completeness {
+    match collision {
+        CollisionSpec::CellCentre => obstacles::skeleton::Completeness::Exact,
+        CollisionSpec::Swept => obstacles::skeleton::Completeness::NoneMissing,
+    }
+}
+
+/// Runs the skeletoniser `method` names. `auto` takes the primitive skeletons when every
+/// shape has one and `complete` accepts them (the blocked cells have as many holes as they
+/// have loops), and the voxel ones otherwise (also on the errors only the latter avoid);
+/// `primitive` reports what `complete` finds as an error.
 fn pick<T>(
     method: SkeletonSpec,
     general: bool,
-    primitive: impl FnOnce() -> Result<T, SkeletonError>,
-    voxel: impl FnOnce() -> Result<T, SkeletonError>,
-) -> Result<T, SkeletonError> {
+    primitive: impl FnOnce() -> Result<Vec<(usize, T)>, SkeletonError>,
+    voxel: impl FnOnce() -> Result<Vec<(usize, T)>, SkeletonError>,
+    complete: impl FnOnce(&[usize]) -> Result<(), SkeletonError>,
+) -> Result<Vec<(usize, T)>, SkeletonError> {
+    let owners = |sk: &[(usize, T)]| sk.iter().map(|(i, _)| *i).collect::<Vec<_>>();
     match method {
         SkeletonSpec::Voxel => voxel(),
-        SkeletonSpec::Primitive => primitive(),
+        SkeletonSpec::Primitive => {
+            let sk = primitive()?;
+            complete(&owners(&sk))?;
+            Ok(sk)
+        }
         SkeletonSpec::Auto if general => voxel(),
         SkeletonSpec::Auto => match primitive() {
             Err(SkeletonError::Overlap { .. } | SkeletonError::Boundary { .. }) => voxel(),
+            Ok(sk) if complete(&owners(&sk)).is_err() => voxel(),
             other => other,
         },
     }

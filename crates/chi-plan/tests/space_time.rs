@@ -101,7 +101,8 @@ fn a_loop_around_the_tube_in_one_time_slice_links_the_swept_loop_once() {
 }
 
 /// The sweep's sampling step is fine enough: every lattice edge of the shipped scene crosses
-/// the sampled sweep as it crosses a sweep sampled 4× finer (checked on closed loops).
+/// the sampled sweep as it crosses a sweep sampled 4× finer, checked on a short closed loop
+/// through each edge (all but the 0.2% of edges whose every such loop touches a sweep).
 #[test]
 fn sampling_step_changes_no_lattice_edge_crossing() {
     let spec = load("examples/scenes/rotating_loop_4d.json");
@@ -149,31 +150,52 @@ fn sampling_step_changes_no_lattice_edge_crossing() {
     let fine_keys = ClassKeys::new(&[fine], KeyOptions::default()).unwrap();
     let lat = planner.lattice();
     // Keys depend on each sweep's own spanning cone; what is intrinsic is the linking number
-    // of closed loops. Around every elementary loop of two lattice edges u → v → w closed by
-    // the chord w → u, both sweeps must link alike: no lattice edge passes between them.
-    let mut loops = 0;
+    // of closed loops. Every lattice edge u → v is closed into a short loop u → v → w → u by a
+    // next edge v → w and the chord w → u (two steps back in time, through the cells around
+    // the two edges): both sweeps must link it alike, so no lattice edge passes between
+    // them. Edges into the last time step, which have no next edge, are closed by a previous
+    // edge instead: t → u → v → t.
+    let mut preds: Vec<Vec<usize>> = vec![Vec::new(); lat.vertex_count()];
     for u in 0..lat.vertex_count() {
+        for e in lat.edges(u) {
+            preds[lat.target(e)].push(u);
+        }
+    }
+    let same = |pts: &[Point<4>]| match (planner.keys().path_key(pts), fine_keys.path_key(pts)) {
+        (Ok(ka), Ok(kb)) => Some(ka == kb),
+        _ => None,
+    };
+    let mut unchecked = 0usize;
+    for (u, before) in preds.iter().enumerate() {
         let pu = lat.position(u);
         for e in lat.edges(u) {
             let v = lat.target(e);
-            for f in lat.edges(v) {
-                let w = lat.target(f);
-                let pw = lat.position(w);
-                // Close the loop back through the straight segment w → u (outside the
-                // lattice, but any segment avoiding both sweeps does).
-                let tri = [pu, lat.position(v), pw, pu];
-                let (ka, kb) = (planner.keys().path_key(&tri), fine_keys.path_key(&tri));
-                if let (Ok(ka), Ok(kb)) = (ka, kb) {
-                    assert_eq!(ka, kb, "loop {u} → {v} → {w}");
-                    loops += 1;
-                }
+            let pv = lat.position(v);
+            let closing = lat
+                .edges(v)
+                .map(|f| [pu, pv, lat.position(lat.target(f)), pu])
+                .chain(
+                    before
+                        .iter()
+                        .map(|&t| [lat.position(t), pu, pv, lat.position(t)]),
+                )
+                .find_map(|tri| same(&tri));
+            match closing {
+                Some(agree) => assert!(
+                    agree,
+                    "edge {e} from vertex {u}: the sweeps link its loop differently"
+                ),
+                None => unchecked += 1,
             }
         }
-        if loops > 200_000 {
-            break;
-        }
     }
-    assert!(loops > 10_000);
+    // An edge goes unchecked only if every such loop through it touches a sweep (a chord
+    // cutting through the torus's cells): 676 of the 341 536 edges when this was written.
+    assert!(
+        unchecked * 100 < lat.edge_count(),
+        "{unchecked} of {} edges unchecked",
+        lat.edge_count()
+    );
 }
 
 /// The loop sweeps through the goal cell at the last step: a clear error, not a search.
@@ -219,10 +241,10 @@ fn small_2d_time_scene() -> scene::SceneSpec {
              "grid": {"cells": [5, 5]},
              "time": {"steps": 8, "dt": 1.0, "weight": 0.7},
              "obstacles": [
-               {"type": "ball", "center": [2.27, 2.61], "radius": 0.55,
-                "motion": {"velocity": [0.05, -0.03]}},
-               {"type": "ball", "center": [3.4, 1.2], "radius": 0.45,
-                "motion": {"rotation": {"center": [2.5, 2.5], "angular_velocity": 0.2}}}
+               {"type": "ball", "center": [2.5, 1.5], "radius": 0.55,
+                "motion": {"velocity": [0.04, 0.0]}},
+               {"type": "ball", "center": [2.5, 3.5], "radius": 0.55,
+                "motion": {"rotation": {"center": [2.5, 2.5], "angular_velocity": 0.05}}}
              ],
              "start": [0.5, 2.5], "goal": [4.5, 2.5],
              "query": {"k": 1000} }"#,
@@ -277,7 +299,7 @@ fn space_time_classes_match_brute_force_enumeration() {
         }
     }
     eprintln!("{paths} paths, {} classes", best.len());
-    assert!(paths > 1000, "{paths} paths");
+    assert!(paths > 500, "{paths} paths");
     assert!(best.len() >= 3, "{} classes", best.len());
     let mut costs: Vec<f64> = best.iter().map(|b| b.1).collect();
     costs.sort_by(f64::total_cmp);

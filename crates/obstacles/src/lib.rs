@@ -29,6 +29,7 @@
 //! assert_eq!(sk[0].0, 0);
 //! ```
 
+pub mod betti;
 pub mod cycle_basis;
 pub mod mesh;
 pub mod motion;
@@ -42,4 +43,4 @@ pub mod voxel_map;
 
 pub use motion::{Motion, Rotation};
 pub use shape::{ConvexError, Obstacle, ObstacleSet, Shape};
-pub use skeleton::{SkeletonError, Workspace};
+pub use skeleton::{Completeness, Incompleteness, SkeletonError, Workspace};

@@ -24,7 +24,7 @@ use crate::shape::{Obstacle, ObstacleSet, Shape};
 pub enum SkeletonError {
     /// Overlapping obstacles whose union may hold loops the primitives do not.
     #[error(
-        "obstacles {a} and {b} overlap{why}; such unions need the general skeletoniser (not available yet): separate them"
+        "obstacles {a} and {b} overlap{why}; such unions need the voxel skeletoniser: use \"skeleton\": \"auto\" or \"voxel\", or separate them"
     )]
     Overlap {
         /// One obstacle.
@@ -54,6 +54,10 @@ pub enum SkeletonError {
         /// Detail.
         why: String,
     },
+    /// The primitive skeletons do not carry the holes of the blocked cells
+    /// ([`ObstacleSet::check_complete`]).
+    #[error("{0}; use \"skeleton\": \"auto\" or \"voxel\"")]
+    Incomplete(Incompleteness),
     /// The skeleton failed chi-core's validation (a degenerate polyline, …).
     #[error("obstacle {obstacle}: its skeleton is invalid: {why}")]
     Invalid {
@@ -62,6 +66,67 @@ pub enum SkeletonError {
         /// chi-core's message.
         why: String,
     },
+}
+
+/// The primitive skeletons miss holes the blocked cells have, or have loops the cells do
+/// not (see [`ObstacleSet::check_complete`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Incompleteness {
+    /// One obstacle's own blocked cells disagree with its own skeleton.
+    Obstacle {
+        /// The obstacle.
+        obstacle: usize,
+        /// Holes its blocked cells make in the free space.
+        holes: usize,
+        /// Loops (2-D: points) of its primitive skeleton.
+        loops: usize,
+    },
+    /// Each obstacle agrees with its skeleton, but their blocked cells touch (each other or
+    /// the workspace boundary) and make another number of holes together.
+    Contact {
+        /// Obstacles whose blocked cells form one connected piece (empty if none is found).
+        obstacles: Vec<usize>,
+        /// Holes of all the blocked cells.
+        holes: usize,
+        /// Loops of all the primitive skeletons.
+        loops: usize,
+    },
+}
+
+impl std::fmt::Display for Incompleteness {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Obstacle {
+                obstacle,
+                holes,
+                loops,
+            } => write!(
+                f,
+                "obstacle {obstacle}: its blocked cells make {holes} hole(s) in the free space but its primitive skeleton has {loops} (a tube closed on itself but not marked closed, a tube crossing itself, or an obstacle the cells do not resolve)"
+            ),
+            Self::Contact {
+                obstacles,
+                holes,
+                loops,
+            } => {
+                write!(
+                    f,
+                    "the blocked cells make {holes} hole(s) in the free space but the primitive skeletons have {loops}"
+                )?;
+                match obstacles.as_slice() {
+                    [] => Ok(()),
+                    list => write!(
+                        f,
+                        " (the cells of obstacles {} touch and form one piece)",
+                        list.iter()
+                            .map(ToString::to_string)
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                }
+            }
+        }
+    }
 }
 
 /// An axis-aligned workspace box.
@@ -509,6 +574,87 @@ impl ObstacleSet {
             .collect()
     }
 
+    /// Checks that primitive skeletons owned by `owners` (one entry per loop or point, its
+    /// obstacle) carry the holes of the blocked cells `grid` in the topology `adjacency`
+    /// ([`crate::betti::hole_count`]). The primitive rules see each obstacle alone; an open
+    /// tube whose ends meet, a tube crossing itself, an obstacle thinner than a cell, or
+    /// obstacles whose cells touch can make the cells' topology another.
+    ///
+    /// `rule` says what must hold: [`Completeness::Exact`] (cell-centre collision, where the
+    /// lattice sees exactly the blocked cells) asks for as many holes as loops;
+    /// [`Completeness::NoneMissing`] (swept collision, where edges also avoid obstacles that
+    /// block no cell centre, such as a wall thinner than a cell) asks only that no obstacle,
+    /// and no set of them, has more holes in its cells than loops.
+    ///
+    /// # Errors
+    /// [`SkeletonError::Incomplete`], naming the first obstacle whose own cells disagree
+    /// with its own skeleton, else the obstacles whose touching cells make the difference.
+    pub fn check_complete(
+        &self,
+        grid: &crate::voxel::VoxelGrid,
+        adjacency: crate::voxel::Adjacency,
+        owners: &[usize],
+        rule: Completeness,
+    ) -> Result<(), SkeletonError> {
+        let grow = self.robot_radius();
+        self.check_complete_with(
+            grid,
+            adjacency,
+            owners,
+            rule,
+            |i, c| self.obstacles()[i].contains(c, grow),
+            |i| {
+                let (lo, hi) = self.obstacles()[i].bounds();
+                Some((lo.map(|x| x - grow), hi.map(|x| x + grow)))
+            },
+        )
+    }
+
+    /// [`ObstacleSet::check_complete`] with `blocks(i, centre)` saying whether obstacle i
+    /// blocks the voxel at `centre`, and `bounds(i)` a box holding every voxel it blocks
+    /// (`None`: anywhere in the grid).
+    pub(crate) fn check_complete_with(
+        &self,
+        grid: &crate::voxel::VoxelGrid,
+        adjacency: crate::voxel::Adjacency,
+        owners: &[usize],
+        rule: Completeness,
+        blocks: impl Fn(usize, [f64; 3]) -> bool,
+        bounds: impl Fn(usize) -> Option<([f64; 3], [f64; 3])>,
+    ) -> Result<(), SkeletonError> {
+        let holes = crate::betti::hole_count(grid, adjacency);
+        let fits = |holes: usize, loops: usize| match rule {
+            Completeness::Exact => holes == loops,
+            Completeness::NoneMissing => holes <= loops,
+        };
+        let all_fit = fits(holes, owners.len());
+        if all_fit && rule == Completeness::Exact {
+            return Ok(());
+        }
+        for i in 0..self.obstacles().len() {
+            let own = own_cells(grid, bounds(i), |c| blocks(i, c));
+            let (h, l) = (
+                crate::betti::hole_count(&own, adjacency),
+                owners.iter().filter(|&&w| w == i).count(),
+            );
+            if !fits(h, l) {
+                return Err(SkeletonError::Incomplete(Incompleteness::Obstacle {
+                    obstacle: i,
+                    holes: h,
+                    loops: l,
+                }));
+            }
+        }
+        if all_fit {
+            return Ok(());
+        }
+        Err(SkeletonError::Incomplete(Incompleteness::Contact {
+            obstacles: touching_piece(grid, adjacency, self.obstacles().len(), &blocks),
+            holes,
+            loops: owners.len(),
+        }))
+    }
+
     /// Refuses shapes that have no primitive skeleton (meshes, convex hulls, voxel maps).
     fn check_primitive(&self) -> Result<(), SkeletonError> {
         match self.obstacles().iter().position(|o| !o.shape().is_primitive()) {
@@ -652,4 +798,106 @@ fn centroid(patch: &[usize], samples: &[([f64; 3], [f64; 3])]) -> Point<3> {
         c += Point::<3>::from(samples[i].0);
     }
     c / patch.len() as f64
+}
+
+/// The solid voxels of `grid` that `blocks` says one obstacle blocks, as a grid of their own:
+/// the part of `grid` within `bounds` widened by a voxel on every side (so that the
+/// obstacle's cells touch that grid's outside only where they touch `grid`'s), or all of it.
+fn own_cells(
+    grid: &crate::voxel::VoxelGrid,
+    bounds: Option<([f64; 3], [f64; 3])>,
+    blocks: impl Fn([f64; 3]) -> bool,
+) -> crate::voxel::VoxelGrid {
+    let (lo, hi): ([usize; 3], [usize; 3]) = match bounds {
+        None => ([0; 3], grid.dims.map(|d| d - 1)),
+        Some((blo, bhi)) => {
+            let index = |x: f64, k: usize| {
+                let i = ((x - grid.min[k]) / grid.size[k]).floor();
+                #[expect(
+                    clippy::cast_possible_truncation,
+                    clippy::cast_sign_loss,
+                    reason = "clamped to the grid's index range"
+                )]
+                let i = i.clamp(0.0, (grid.dims[k] - 1) as f64) as usize;
+                i
+            };
+            let lo = std::array::from_fn(|k| {
+                if grid.size[k] > 0.0 && blo[k].is_finite() {
+                    index(blo[k], k).saturating_sub(1)
+                } else {
+                    0
+                }
+            });
+            let hi = std::array::from_fn(|k| {
+                if grid.size[k] > 0.0 && bhi[k].is_finite() {
+                    (index(bhi[k], k) + 1).min(grid.dims[k] - 1)
+                } else {
+                    grid.dims[k] - 1
+                }
+            });
+            (lo, hi)
+        }
+    };
+    let dims: [usize; 3] = std::array::from_fn(|k| hi[k] - lo[k] + 1);
+    let min = std::array::from_fn(|k| grid.min[k] + lo[k] as f64 * grid.size[k]);
+    let mut solid = vec![false; dims[0] * dims[1] * dims[2]];
+    for z in 0..dims[2] {
+        for y in 0..dims[1] {
+            for x in 0..dims[0] {
+                let c = [x + lo[0], y + lo[1], z + lo[2]];
+                let v = grid.index(c);
+                solid[(z * dims[1] + y) * dims[0] + x] = grid.solid[v] && blocks(grid.centre(c));
+            }
+        }
+    }
+    // The widened box reaches the grid's border only where the obstacle's box does: there
+    // its outside is the grid's outside; elsewhere a layer of free voxels separates the two.
+    crate::voxel::VoxelGrid {
+        min,
+        size: grid.size,
+        dims,
+        solid,
+        planar: grid.planar,
+    }
+}
+
+/// What [`ObstacleSet::check_complete`] asks of the primitive skeletons.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Completeness {
+    /// As many loops as the blocked cells have holes (cell-centre collision).
+    Exact,
+    /// At least as many loops as the blocked cells have holes, for every obstacle and for
+    /// all together (swept collision).
+    NoneMissing,
+}
+
+/// The obstacles blocking the first connected piece of `grid`'s solid voxels that more than
+/// one of the `n` obstacles blocks (empty if there is none).
+fn touching_piece(
+    grid: &crate::voxel::VoxelGrid,
+    adjacency: crate::voxel::Adjacency,
+    n: usize,
+    blocks: &impl Fn(usize, [f64; 3]) -> bool,
+) -> Vec<usize> {
+    let (label, pieces) = crate::betti::solid_components(grid, adjacency);
+    let mut owners: Vec<Vec<usize>> = vec![Vec::new(); pieces];
+    for (v, &l) in label.iter().enumerate() {
+        let Some(piece) = owners.get_mut(l as usize) else {
+            continue;
+        };
+        let c = grid.centre(grid.coords(v));
+        for i in (0..n).filter(|&i| blocks(i, c)) {
+            if !piece.contains(&i) {
+                piece.push(i);
+            }
+        }
+    }
+    owners
+        .into_iter()
+        .find(|o| o.len() > 1)
+        .map(|mut o| {
+            o.sort_unstable();
+            o
+        })
+        .unwrap_or_default()
 }

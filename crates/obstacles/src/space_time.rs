@@ -347,6 +347,67 @@ impl ObstacleSet {
             .collect()
     }
 
+    /// Checks that swept skeletons owned by `owners` carry exactly the holes of the cells the
+    /// obstacles block in space-time: `grid` is the (x, y, t) grid of a 2-D + time lattice
+    /// (its last axis time, a voxel per lattice time), its outside standing for the rest of
+    /// space and time, as the sweeps close there ([`ObstacleSet::check_complete`] in
+    /// space-time).
+    ///
+    /// # Errors
+    /// As [`ObstacleSet::check_complete`].
+    pub fn check_complete_space_time_2d(
+        &self,
+        grid: &crate::voxel::VoxelGrid,
+        adjacency: crate::voxel::Adjacency,
+        owners: &[usize],
+        rule: crate::skeleton::Completeness,
+    ) -> Result<(), SkeletonError> {
+        let grow = self.robot_radius();
+        self.check_complete_with(
+            grid,
+            adjacency,
+            owners,
+            rule,
+            |i, c| {
+                self.obstacles()[i].contains(self.motion(i).invert([c[0], c[1], 0.0], c[2]), grow)
+            },
+            |_| None,
+        )
+    }
+
+    /// The skeletons of a 2-D + time scene by the voxel skeletoniser: `grid` is the (x, y, t)
+    /// grid of the blocked lattice cells (as in
+    /// [`ObstacleSet::check_complete_space_time_2d`]), and its loops
+    /// ([`crate::voxel::VoxelGrid::loops_with`], in the topology `adjacency` names) are closed curves of (x, y, t), each owned by the
+    /// first obstacle blocking its named voxel then. For obstacles whose swept points miss
+    /// holes, e.g. two discs whose cells touch as they pass each other.
+    ///
+    /// # Errors
+    /// [`SkeletonError::Invalid`] if a loop fails chi-core's validation.
+    pub fn skeletons_voxel_space_time_2d(
+        &self,
+        grid: &crate::voxel::VoxelGrid,
+        adjacency: crate::voxel::Adjacency,
+    ) -> Result<Vec<(usize, Singularity<3>)>, SkeletonError> {
+        let grow = self.robot_radius();
+        grid.loops_with(adjacency)
+            .into_iter()
+            .map(|l| {
+                let c = grid.centre(grid.coords(l.voxel));
+                let owner = (0..self.obstacles().len())
+                    .find(|&i| {
+                        self.obstacles()[i]
+                            .contains(self.motion(i).invert([c[0], c[1], 0.0], c[2]), grow)
+                    })
+                    .unwrap_or(0);
+                let pts: Vec<Point<3>> = l.points.iter().map(|&p| Point::<3>::from(p)).collect();
+                Singularity::closed_polyline(&pts)
+                    .map(|s| (owner, s))
+                    .map_err(invalid(owner))
+            })
+            .collect()
+    }
+
     /// The skeletons of a 2-D + time scene: each obstacle's representative point swept along
     /// its motion over `span` and closed outside the workspace, in (x, y, t). A static
     /// obstacle touching the workspace boundary carries none (as in
