@@ -385,10 +385,7 @@ impl<const D: usize> ClassKeys<D> {
         let one = |c: &ConeSimplex<D>| -> (usize, Estimate) {
             let side = c.plane.side(&xa);
             let omega = if side == 0 {
-                Estimate {
-                    value: on_plane_limit(c, x) * area,
-                    error: 0.0,
-                }
+                Estimate::exact(on_plane_limit(c, x) * area)
             } else {
                 let w: Vec<Point<D>> = (0..D)
                     .map(|r| {
@@ -404,6 +401,7 @@ impl<const D: usize> ClassKeys<D> {
                 Estimate {
                     value: omega.value / area,
                     error: omega.error / area,
+                    converged: omega.converged,
                 } * f64::from(c.weight),
             )
         };
@@ -434,6 +432,7 @@ impl<const D: usize> ClassKeys<D> {
             .map(|i| Estimate {
                 value: b[i].value - a[i].value + key[i] as f64,
                 error: a[i].error + b[i].error,
+                converged: a[i].converged && b[i].converged,
             })
             .collect())
     }

@@ -17,7 +17,10 @@ use crate::product::{Staircase, staircase};
 use crate::quadrature::{Estimate, QuadratureOptions};
 use crate::simplex::{Point, Simplex, bounding_box};
 use crate::singularity::Singularity;
-use crate::solid_angle::{segment_pair_3d, simplex_quadrature, simplex_solid_angle, sphere_area};
+use crate::solid_angle::{
+    closed_form, closed_form_error, segment_pair_3d, simplex_quadrature, simplex_solid_angle,
+    sphere_area,
+};
 
 /// Which evaluation of the per-pair solid angles to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -189,13 +192,24 @@ fn pair_solid_angle<const D: usize>(
     quad: &QuadratureOptions,
 ) -> Estimate {
     let (a, b) = (e.vertices(), sigma.vertices());
-    if D == 3 && a.len() == 2 && b.len() == 2 && method == Method::Auto {
-        let p = |x: &Point<D>| Point::<3>::from_iterator(x.iter().copied());
-        let value = segment_pair_3d(&p(&a[0]), &p(&a[1]), &p(&b[0]), &p(&b[1]));
-        return Estimate {
-            value,
-            error: 8.0 * f64::EPSILON * std::f64::consts::TAU,
+    if D <= 3 && method == Method::Auto {
+        let value = if D == 3 && a.len() == 2 && b.len() == 2 {
+            let p = |x: &Point<D>| Point::<3>::from_iterator(x.iter().copied());
+            segment_pair_3d(&p(&a[0]), &p(&a[1]), &p(&b[0]), &p(&b[1]))
+        } else {
+            let mut w = [Point::<D>::zeros(); D];
+            let mut sum = 0.0;
+            for st in stairs {
+                for (slot, &(i, j)) in w.iter_mut().zip(&st.vertices) {
+                    *slot = a[j] - b[i];
+                }
+                sum += closed_form(&w).unwrap_or(0.0) * f64::from(st.sign);
+            }
+            sum
         };
+        let error =
+            stairs.len().max(1) as f64 * closed_form_error(pair_scale(a, b), pair_gap(e, sigma));
+        return Estimate::new(value, error);
     }
     let mut w = [Point::<D>::zeros(); D];
     let mut sum = Estimate::default();
@@ -210,6 +224,28 @@ fn pair_solid_angle<const D: usize>(
         sum += omega * f64::from(st.sign);
     }
     sum
+}
+
+/// The magnitude of the inputs of a pair's closed form: its coordinates, and the differences
+/// of its vertices (at most twice that).
+fn pair_scale<const D: usize>(a: &[Point<D>], b: &[Point<D>]) -> f64 {
+    2.0 * a
+        .iter()
+        .chain(b)
+        .map(nalgebra::Matrix::amax)
+        .fold(0.0, f64::max)
+}
+
+/// A lower bound on the distance between two simplices: their bounding balls' gap when that
+/// is already large (the error bound it gives is then a few ulp), else the exact distance.
+fn pair_gap<const D: usize>(e: &Simplex<D>, sigma: &Simplex<D>) -> f64 {
+    let (ce, cs) = (e.centroid(), sigma.centroid());
+    let gap = (ce - cs).norm() - e.radius() - sigma.radius();
+    if gap > 1e-3 * (ce - cs).norm() {
+        gap
+    } else {
+        simplex_distance(e.vertices(), sigma.vertices())
+    }
 }
 
 /// The χ vector [χ_S1, …, χ_Sm] of `chain`, one estimate per component, in input order.

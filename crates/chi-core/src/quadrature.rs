@@ -9,24 +9,53 @@
 //! singularity can force splits before an estimate is trusted
 //! ([`integrate_simplex_separated`]).
 //!
-//! The estimate is a-posteriori, not a rigorous bound. Measured on 20 000 random D = 3 solid
-//! angles against the closed form (tolerance 1e-11): an order-4 vs order-5 estimate fell
-//! short on 51 cases by up to 185× (both rules wrong alike); this refinement estimate, times
-//! a safety factor of 4, fell short on 1 case, by 2.5×. The property test checks true error
-//! ≤ 5 × estimate.
+//! The estimate is a-posteriori, not a rigorous bound; `tests/quadrature_calibration.rs`
+//! measures how often it falls short (README, "How it is computed"). A result is flagged
+//! [`Estimate::converged`] = false when regions the caller marked as too close to the
+//! singularity remain unsplit at the end, since their estimates mean nothing.
 
 use std::collections::BinaryHeap;
 use std::sync::OnceLock;
 
 use nalgebra::DMatrix;
 
-/// A value and an estimate of its absolute error.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+/// A value and an estimate of its absolute error, and whether the method that produced it
+/// met its target.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Estimate {
     /// The value.
     pub value: f64,
     /// An estimate of |value − exact|.
     pub error: f64,
+    /// Whether the estimate can be trusted: false when an adaptive quadrature ran out of
+    /// regions before its error target was met or while regions near a singularity still
+    /// awaited the splits that make their estimates meaningful. A sum is converged iff all
+    /// its terms are. Never report `error` as an error bar when this is false.
+    pub converged: bool,
+}
+
+impl Default for Estimate {
+    fn default() -> Self {
+        Self::exact(0.0)
+    }
+}
+
+impl Estimate {
+    /// A converged estimate.
+    #[must_use]
+    pub fn new(value: f64, error: f64) -> Self {
+        Self {
+            value,
+            error,
+            converged: true,
+        }
+    }
+
+    /// An exact value (error 0).
+    #[must_use]
+    pub fn exact(value: f64) -> Self {
+        Self::new(value, 0.0)
+    }
 }
 
 impl std::ops::Add for Estimate {
@@ -35,6 +64,7 @@ impl std::ops::Add for Estimate {
         Self {
             value: self.value + o.value,
             error: self.error + o.error,
+            converged: self.converged && o.converged,
         }
     }
 }
@@ -43,6 +73,7 @@ impl std::ops::AddAssign for Estimate {
     fn add_assign(&mut self, o: Self) {
         self.value += o.value;
         self.error += o.error;
+        self.converged &= o.converged;
     }
 }
 
@@ -52,6 +83,7 @@ impl std::ops::Mul<f64> for Estimate {
         Self {
             value: self.value * s,
             error: self.error * s.abs(),
+            converged: self.converged,
         }
     }
 }
@@ -77,12 +109,16 @@ impl Default for QuadratureOptions {
     }
 }
 
+/// How many times the region budget a quadrature may use to split regions whose estimates
+/// are not yet meaningful (near the integrand's singularity); past that the result is
+/// flagged as not converged.
+pub const FORCED_BUDGET: usize = 16;
+
 /// Order of the rule per axis.
 const ORDER: usize = 5;
 
-/// The refinement difference is multiplied by this. Calibration (20 000 random D = 3 solid
-/// angles from the distribution of the closed-form cross-check test, tolerance 1e-11): with
-/// 4 the true error exceeded the estimate in 1 case, by 2.5× (with 2: 3 cases, up to 4.4×).
+/// The refinement difference is multiplied by this (calibrated by
+/// `tests/quadrature_calibration.rs`).
 const SAFETY: f64 = 4.0;
 
 /// Gauss–Legendre nodes and weights on [0, 1] of order `n` (Newton on P_n).
@@ -235,7 +271,7 @@ fn estimate_region(
     };
     Region {
         halves: [(a, qa), (b, qb)],
-        est: Estimate { value, error },
+        est: Estimate::new(value, error),
         priority,
     }
 }
@@ -323,10 +359,7 @@ pub fn integrate_simplex_separated(
 ) -> Estimate {
     let m = vertices.len().saturating_sub(1);
     if m == 0 {
-        return Estimate {
-            value: f(&[]),
-            error: 0.0,
-        };
+        return Estimate::exact(f(&[]));
     }
     assert!(m <= MAX_DIM, "quadrature dimension {m} exceeds {MAX_DIM}");
     let floor = diameter(vertices) * 2f64.powi(-30);
@@ -337,8 +370,12 @@ pub fn integrate_simplex_separated(
     let mut forced = usize::from(first.priority.is_infinite());
     let mut heap = BinaryHeap::new();
     heap.push(first);
-    while (forced > 0 || total.error > opts.abs_tol.max(opts.rel_tol * total.value.abs()))
-        && heap.len() < opts.max_regions
+    // Regions still too close to the singularity are split past the budget (up to
+    // [`FORCED_BUDGET`] times it): until they are, the sum has no meaningful estimate.
+    let hard = opts.max_regions.saturating_mul(FORCED_BUDGET);
+    while (forced > 0 && heap.len() < hard)
+        || (total.error > opts.abs_tol.max(opts.rel_tol * total.value.abs())
+            && heap.len() < opts.max_regions)
     {
         let Some(worst) = heap.pop() else { break };
         if worst.priority.is_infinite() {
@@ -359,5 +396,9 @@ pub fn integrate_simplex_separated(
     for r in &heap {
         sum += r.est;
     }
+    // Out of regions while some region was still too close to the singularity for the rule
+    // pair to see it: its estimate, and so the sum's, is not a measure of the error. (Out of
+    // regions with every estimate meaningful, the error is large but honest.)
+    sum.converged = forced == 0;
     sum
 }

@@ -61,7 +61,9 @@ pub fn triangle_3d(r1: &Point<3>, r2: &Point<3>, r3: &Point<3>) -> f64 {
 /// The two Van Oosterom–Strackee triangles (p1, p2, p3) and (p1, p3, p4) share p1 and p3, so
 /// four norms suffice, and the two half-angles are added inside one atan2: a convex planar
 /// quadrilateral not containing the viewpoint subtends |Ω| < 2π, so the sum of the halves
-/// stays in (−π, π) where atan2 is exact. Error: rounding only, as [`triangle_3d`].
+/// stays in (−π, π), its sign the viewpoint's side of the plane (which picks the branch
+/// next to the face, where the sum nears ±π). Error: rounding, bounded by
+/// [`closed_form_error`].
 #[must_use]
 #[inline]
 pub fn segment_pair_3d(a0: &Point<3>, a1: &Point<3>, b0: &Point<3>, b1: &Point<3>) -> f64 {
@@ -72,7 +74,21 @@ pub fn segment_pair_3d(a0: &Point<3>, a1: &Point<3>, b0: &Point<3>, b1: &Point<3
     let d1 = l1 * l2 * l3 + p1.dot(&p2) * l3 + d13 * l2 + p2.dot(&p3) * l1;
     let n2 = p1.dot(&p3.cross(&p4));
     let d2 = l1 * l3 * l4 + d13 * l4 + p1.dot(&p4) * l3 + p3.dot(&p4) * l1;
-    2.0 * (n1 * d2 + n2 * d1).atan2(d1 * d2 - n1 * n2)
+    let half = (n1 * d2 + n2 * d1).atan2(d1 * d2 - n1 * n2);
+    // The true half-angle lies in (−π, π) with the sign of the viewpoint's side of the
+    // (planar) quadrilateral, the sign of n1 + n2. Next to the face it nears ±π, where
+    // rounding in the atan2's first argument can pick the other branch: a jump of 4π, one
+    // whole unit of χ (seen 2.7e-9 from a ring edge).
+    let side = n1 + n2;
+    let half = if half.abs() > std::f64::consts::FRAC_PI_2
+        && side != 0.0
+        && half.signum() != side.signum()
+    {
+        half - std::f64::consts::TAU * half.signum()
+    } else {
+        half
+    };
+    2.0 * half
 }
 
 /// ∫_θ0^θ1 cos^k θ dθ by the Wallis recurrence, from sines and cosines at both ends.
@@ -238,26 +254,58 @@ pub fn simplex_quadrature<const D: usize>(w: &[Point<D>], opts: &QuadratureOptio
 }
 
 /// The signed solid angle of `w` seen from the origin: exact closed forms in D = 2 and 3,
-/// [`simplex_quadrature`] otherwise.
+/// [`simplex_quadrature`] otherwise. The closed forms' error is [`closed_form_error`] with the
+/// magnitude of `w` and its distance from the origin.
 #[must_use]
 pub fn simplex_solid_angle<const D: usize>(w: &[Point<D>], opts: &QuadratureOptions) -> Estimate {
-    let ulp = 8.0 * f64::EPSILON * std::f64::consts::TAU;
+    match closed_form(w) {
+        Some(value) => {
+            let scale = w.iter().map(nalgebra::Matrix::amax).fold(0.0, f64::max);
+            let d = if D == 2 {
+                // An angle depends on its two ends only.
+                w.iter().map(Point::norm).fold(f64::INFINITY, f64::min)
+            } else {
+                crate::distance::hull_distance(w)
+            };
+            Estimate::new(value, closed_form_error(scale, d))
+        }
+        None => simplex_quadrature(w, opts),
+    }
+}
+
+/// The closed-form solid angle of `w` in D = 2 (the angle of its two vectors) or D = 3 (Van
+/// Oosterom–Strackee), `None` in other dimensions.
+#[must_use]
+pub fn closed_form<const D: usize>(w: &[Point<D>]) -> Option<f64> {
     match D {
         2 => {
             let a = Point::<2>::from_iterator(w[0].iter().copied());
             let b = Point::<2>::from_iterator(w[1].iter().copied());
-            Estimate {
-                value: angle_2d(&a, &b),
-                error: ulp,
-            }
+            Some(angle_2d(&a, &b))
         }
         3 => {
             let p = |i: usize| Point::<3>::from_iterator(w[i].iter().copied());
-            Estimate {
-                value: triangle_3d(&p(0), &p(1), &p(2)),
-                error: ulp,
-            }
+            Some(triangle_3d(&p(0), &p(1), &p(2)))
         }
-        _ => simplex_quadrature(w, opts),
+        _ => None,
     }
+}
+
+/// How many units of ε·(1 + scale/d) [`closed_form_error`] allows. A first-order analysis
+/// gives a few units: the inputs' rounding moves a vertex of P by ε·scale, which turns the
+/// angle by ε·scale/d, and the formulas' own rounding is ε relative to products of |r_i|,
+/// a few ε·|r|/d of angle near P's boundary; 64 leaves room for every term.
+/// `python/calibrate_closed_forms.py` (run by the Python tests) checks the bound against
+/// the exact solid angle (mpmath, 50 digits) on inputs from 1e-14 to 1 away from S.
+pub const CLOSED_FORM_ULPS: f64 = 64.0;
+
+/// An upper bound on the rounding error of a closed-form solid angle (D = 2, 3) of
+/// P = e − σ for a chain simplex e and a singularity simplex σ whose coordinates are at most
+/// `scale` in magnitude (with their differences), at distance at least `d` apart:
+/// [`CLOSED_FORM_ULPS`] · ε · (1 + scale/d). Far from S it is a few hundred ulp; it grows
+/// as the chain nears S (1e-8 from a ring vertex at coordinates ~10: about 1e-5), where χ
+/// itself becomes ill-conditioned; on S (d = 0) it is infinite and χ is undefined.
+#[must_use]
+pub fn closed_form_error(scale: f64, d: f64) -> f64 {
+    CLOSED_FORM_ULPS * f64::EPSILON * (1.0 + scale / d)
 }

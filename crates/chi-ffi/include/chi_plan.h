@@ -18,6 +18,9 @@ typedef enum chi_status {
   CHI_STATUS_OUT_OF_RANGE = 3,
   // An internal error (a bug): reported instead of unwinding into C.
   CHI_STATUS_INTERNAL = 4,
+  // A χ value's quadrature did not converge (a chain very close to a singularity in
+  // D ≥ 4): no value is returned rather than one with an error bar that does not hold.
+  CHI_STATUS_NOT_CONVERGED = 5,
 } chi_status;
 
 // An error: a status and a one-line message.

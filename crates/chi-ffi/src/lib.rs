@@ -41,6 +41,9 @@ pub enum ChiStatus {
     OutOfRange = 3,
     /// An internal error (a bug): reported instead of unwinding into C.
     Internal = 4,
+    /// A χ value's quadrature did not converge (a chain very close to a singularity in
+    /// D ≥ 4): no value is returned rather than one with an error bar that does not hold.
+    NotConverged = 5,
 }
 
 /// An error: a status and a one-line message.
@@ -686,6 +689,14 @@ fn chi_in<const D: usize>(
             .map_err(|e| error(ChiStatus::InvalidInput, &format!("chain {i}: {e}")))?;
         let x = chi(&chain, &sings, &ChiOptions::default())
             .map_err(|e| error(ChiStatus::InvalidInput, &format!("chain {i}: {e}")))?;
+        if let Some(j) = x.iter().position(|e| !e.converged) {
+            return Err(error(
+                ChiStatus::NotConverged,
+                &format!(
+                    "chain {i}: χ against singularity {j} did not converge (the quadrature ran out of regions near the singularity): keep the chain further from it"
+                ),
+            ));
+        }
         out.extend(x.iter().map(|e| e.value));
     }
     Ok(out)

@@ -219,60 +219,78 @@ fn read_all(r: *mut ChiResult, cap: usize) -> Result<(), TestCaseError> {
     Ok(())
 }
 
-proptest! {
-    #![proptest_config(support::config())]
-
-    #[test]
-    fn scenes_and_queries_through_the_c_abi(
-        pick in prop_oneof![
+#[test]
+fn scenes_and_queries_through_the_c_abi() {
+    let strategy = (
+        prop_oneof![
             support::mutated(corpus().len()).prop_map(|(i, e)| support::mutate(&corpus()[i], &e)),
             support::scene().prop_map(|s| s.to_string().into_bytes()),
         ],
-        q in query(),
-        start in prop::collection::vec(float(), 3..=3),
-        goal in prop::collection::vec(float(), 3..=3),
-        cap in prop_oneof![Just(0usize), 1..4usize, Just(4096usize)],
-        index in 0..6usize,
-    ) {
-        if live() {
-            run(&pick, &q, &start, &goal, cap, index)?;
-        }
-    }
+        query(),
+        prop::collection::vec(float(), 3..=3),
+        prop::collection::vec(float(), 3..=3),
+        prop_oneof![Just(0usize), 1..4usize, Just(4096usize)],
+        0..6usize,
+    );
+    support::run_harness(
+        "scenes_and_queries_through_the_c_abi",
+        strategy,
+        |(pick, q, start, goal, cap, index)| run(&pick, &q, &start, &goal, cap, index),
+    );
+}
 
-    #[test]
-    fn polylines_through_chi_chi(
-        dim in 1..8usize,
-        sings in prop::collection::vec(prop::collection::vec(float(), 0..30), 0..3),
-        chains in prop::collection::vec(prop::collection::vec(float(), 0..30), 0..3),
-        null_out in any::<bool>(),
-    ) {
-        if !live() {
-            return Ok(());
-        }
-        // Flatten, with counts in points (the harness's arrays always hold count · dim values).
-        let flat = |v: &[Vec<f64>]| -> (Vec<f64>, Vec<usize>) {
-            let mut pts = Vec::new();
-            let mut counts = Vec::new();
-            for p in v {
-                let n = p.len() / dim;
-                pts.extend_from_slice(&p[..n * dim]);
-                counts.push(n);
+#[test]
+fn polylines_through_chi_chi() {
+    let strategy = (
+        1..8usize,
+        prop::collection::vec(prop::collection::vec(float(), 0..30), 0..3),
+        prop::collection::vec(prop::collection::vec(float(), 0..30), 0..3),
+        any::<bool>(),
+    );
+    support::run_harness(
+        "polylines_through_chi_chi",
+        strategy,
+        |(dim, sings, chains, null_out)| {
+            // Flatten, with counts in points (the harness's arrays always hold count · dim values).
+            let flat = |v: &[Vec<f64>]| -> (Vec<f64>, Vec<usize>) {
+                let mut pts = Vec::new();
+                let mut counts = Vec::new();
+                for p in v {
+                    let n = p.len() / dim;
+                    pts.extend_from_slice(&p[..n * dim]);
+                    counts.push(n);
+                }
+                (pts, counts)
+            };
+            let (sp, sc) = flat(&sings);
+            let (cp, cc) = flat(&chains);
+            let mut out = vec![0.0; sc.len() * cc.len()];
+            let out_ptr = if null_out {
+                ptr::null_mut()
+            } else {
+                out.as_mut_ptr()
+            };
+            let mut err = ptr::null_mut();
+            let st = unsafe {
+                chi_chi(
+                    dim,
+                    sp.as_ptr(),
+                    sc.as_ptr(),
+                    sc.len(),
+                    cp.as_ptr(),
+                    cc.as_ptr(),
+                    cc.len(),
+                    out_ptr,
+                    &raw mut err,
+                )
+            };
+            check(st, err)?;
+            if st == ChiStatus::Ok {
+                prop_assert!(out.iter().all(|x| x.is_finite()), "{out:?}");
             }
-            (pts, counts)
-        };
-        let (sp, sc) = flat(&sings);
-        let (cp, cc) = flat(&chains);
-        let mut out = vec![0.0; sc.len() * cc.len()];
-        let out_ptr = if null_out { ptr::null_mut() } else { out.as_mut_ptr() };
-        let mut err = ptr::null_mut();
-        let st = unsafe {
-            chi_chi(dim, sp.as_ptr(), sc.as_ptr(), sc.len(), cp.as_ptr(), cc.as_ptr(), cc.len(), out_ptr, &raw mut err)
-        };
-        check(st, err)?;
-        if st == ChiStatus::Ok {
-            prop_assert!(out.iter().all(|x| x.is_finite()), "{out:?}");
-        }
-    }
+            Ok(())
+        },
+    );
 }
 
 /// NULL everywhere a pointer goes: a status, never a crash.
@@ -298,12 +316,6 @@ fn null_pointers_everywhere() {
     unsafe { chi_result_free(ptr::null_mut()) };
     unsafe { chi_planner_free(ptr::null_mut()) };
     unsafe { chi_error_free(ptr::null_mut()) };
-}
-
-fn live() -> bool {
-    static D: std::sync::LazyLock<Option<std::time::Instant>> =
-        std::sync::LazyLock::new(support::deadline);
-    D.is_none_or(|d| std::time::Instant::now() < d)
 }
 
 fn corpus() -> &'static [String] {

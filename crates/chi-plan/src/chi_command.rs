@@ -214,6 +214,15 @@ fn run_d<const D: usize>(input: &ChiInput, opts: &ChiOptions) -> Result<ChiOutpu
         let path = format!("chains[{i}]");
         let c = chain::<D>(e, &path)?;
         let row = chi(&c, &sings, opts).map_err(|err| InputError::new(&path, err))?;
+        if let Some((j, x)) = row.iter().enumerate().find(|(_, x)| !x.converged) {
+            return Err(InputError::new(
+                &path,
+                format!(
+                    "χ against singularity {j} did not converge: a simplex integral ran out of its {} regions (the value {} ± {:.1e} is not to be trusted); raise --max-regions, loosen --tolerance, or keep the chain further from the singularity",
+                    opts.max_regions, x.value, x.error
+                ),
+            ));
+        }
         out.chi.push(row.iter().map(|x| x.value).collect());
         out.error.push(row.iter().map(|x| x.error).collect());
     }

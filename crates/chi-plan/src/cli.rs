@@ -40,6 +40,10 @@ enum Command {
         /// Target for the summed quadrature error estimate of each χ value.
         #[arg(long, default_value_t = 1e-8)]
         tolerance: f64,
+        /// Region budget of each simplex integral (quadrature); a value that needs more is
+        /// an error, never a small error bar on a wrong value.
+        #[arg(long, default_value_t = ChiOptions::default().max_regions)]
+        max_regions: usize,
         /// Pretty-print the JSON output.
         #[arg(long)]
         pretty: bool,
@@ -170,6 +174,7 @@ fn run(cli: Cli) -> Result<String, InputError> {
             input,
             method,
             tolerance,
+            max_regions,
             pretty,
         } => {
             if !(tolerance.is_finite() && tolerance > 0.0) {
@@ -183,6 +188,7 @@ fn run(cli: Cli) -> Result<String, InputError> {
                     MethodArg::Quadrature => Method::Quadrature,
                 },
                 abs_tol: tolerance,
+                max_regions: max_regions.max(1),
                 ..ChiOptions::default()
             };
             let out = chi_command::run(&parsed, &opts)?;

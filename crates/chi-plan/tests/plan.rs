@@ -26,6 +26,7 @@ fn linked_tori_classes_are_consistent_with_direct_integrals() {
     assert_eq!(sings.len(), 2);
     let mut seen = std::collections::HashSet::new();
     let mut last = 0.0;
+    let mut directs: Vec<Vec<f64>> = Vec::new();
     for c in &out.classes {
         assert!(c.cost >= last - 1e-12, "nondecreasing");
         last = c.cost;
@@ -51,11 +52,18 @@ fn linked_tori_classes_are_consistent_with_direct_integrals() {
         // The path's length is its cost.
         let len: f64 = pts.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
         assert!((len - c.cost).abs() < 1e-9);
+        directs.push(direct.iter().map(|e| e.value).collect());
     }
-    // Classes differ by integers in χ.
-    for c in &out.classes {
-        for (x, y) in c.chi.iter().zip(&out.classes[0].chi) {
-            assert!(((x - y) - (x - y).round()).abs() < 1e-9);
+    // Paths with common ends: their direct χ differ by integers (the linking numbers of the
+    // loop one path and the other reversed make), and distinct classes by a non-zero one.
+    for (i, a) in directs.iter().enumerate() {
+        for b in &directs[..i] {
+            let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+            assert!(d.iter().all(|x| (x - x.round()).abs() < 1e-9), "{d:?}");
+            assert!(
+                d.iter().any(|x| x.round() != 0.0),
+                "two classes link alike: {d:?}"
+            );
         }
     }
     // k = 1 is the base graph's optimum (pathfinding's A* on the same lattice).

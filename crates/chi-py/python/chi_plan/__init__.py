@@ -142,10 +142,10 @@ class Planner:
         returned path, integrated afresh, against its class key. The GIL is released while
         the planner runs.
 
-        >>> p = Planner({"workspace": {"min": [0, 0], "max": [10, 10]}, "grid": {"cells": [10, 10]},
-        ...              "obstacles": [{"type": "ball", "center": [5, 5], "radius": 1}],
-        ...              "start": [1.5, 5.5], "goal": [8.5, 5.5]})
-        >>> above, below = p.plan(k=2, verify=True)
+        >>> p = Planner({"workspace": {"min": [0, 0], "max": [11, 11]}, "grid": {"cells": [11, 11]},
+        ...              "obstacles": [{"type": "ball", "center": [5.5, 5.5], "radius": 1.2}],
+        ...              "start": [1.5, 5.5], "goal": [9.5, 5.5]})
+        >>> above, below = p.plan(k=2, verify=True)   # the two sides of the disc, mirror images
         >>> round(above.cost, 4) == round(below.cost, 4), abs(int(above.class_key[0] - below.class_key[0]))
         (True, 1)
         """
@@ -190,12 +190,21 @@ def plan(scene: Scene, k: Optional[int] = None, **options: Any) -> Plan:
     return Planner(scene).plan(k=k, **options)
 
 
-def chi(singularities: Sequence[Any], chains: Sequence[Any]) -> np.ndarray:
-    """χ of polylines: an array of shape (len(chains), len(singularities)).
+def chi(
+    singularities: Sequence[Any], chains: Sequence[Any], *, with_error: bool = False
+) -> Union[np.ndarray, "tuple[np.ndarray, np.ndarray]"]:
+    """χ of polylines: an array of shape (len(chains), len(singularities)); with
+    `with_error`, also the bound on each value's error (same shape).
 
     Each singularity is a closed polyline (an (n, D) array; the last point joins the first)
     or, in D = 2, a single point (shape (D,)); each chain is an open polyline (an (n, D)
-    array). D is 2 … 6. A closed chain's χ is an integer (a winding or linking number)."""
+    array). D is 2 … 6. A closed chain's χ is an integer (a winding or linking number).
+    A quadrature that does not converge raises :class:`ChiError`.
+
+    >>> w = chi([[0.0, 0.0]], [[[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0]]])
+    >>> round(float(w[0, 0]), 12)   # half way around the origin, counter-clockwise
+    0.5
+    """
     sings = []
     for s in singularities:
         a = np.asarray(s, dtype=float)
@@ -204,4 +213,7 @@ def chi(singularities: Sequence[Any], chains: Sequence[Any]) -> np.ndarray:
         )
     chs = [{"polyline": np.asarray(c, dtype=float).tolist()} for c in chains]
     out = json.loads(_native.chi_json(json.dumps({"singularities": sings, "chains": chs})))
-    return np.asarray(out["chi"], dtype=float).reshape(len(chs), len(sings))
+    values = np.asarray(out["chi"], dtype=float).reshape(len(chs), len(sings))
+    if with_error:
+        return values, np.asarray(out["error"], dtype=float).reshape(len(chs), len(sings))
+    return values

@@ -1,7 +1,7 @@
 """Type stubs for chi_plan."""
 
 import os
-from typing import Any, Dict, List, Optional, Sequence, Union
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
 
@@ -53,4 +53,9 @@ class Planner:
     ) -> None: ...
 
 def plan(scene: Scene, k: Optional[int] = ..., **options: Any) -> Plan: ...
+@overload
 def chi(singularities: Sequence[Any], chains: Sequence[Any]) -> np.ndarray: ...
+@overload
+def chi(
+    singularities: Sequence[Any], chains: Sequence[Any], *, with_error: bool
+) -> Union[np.ndarray, Tuple[np.ndarray, np.ndarray]]: ...
