@@ -4,7 +4,10 @@
 //! input shrinks to a small one and is printed.
 //!
 //! Budget: `CHI_FUZZ_CASES` cases per harness (default 200, what `cargo test` runs), and
-//! optionally `CHI_FUZZ_SECONDS`, after which the remaining cases are skipped.
+//! optionally `CHI_FUZZ_SECONDS`, after which the remaining cases are skipped; at least
+//! `CHI_FUZZ_MIN_CASES` must have run by then ([`run_harness`]). A case running longer than
+//! `CHI_FUZZ_SLOW` seconds (20) fails its harness, and one running four times that ends the
+//! process.
 #![allow(
     dead_code,
     reason = "each harness uses a different subset of the generators"
@@ -35,7 +38,8 @@ pub fn deadline() -> Option<Instant> {
 ///   input of a hang or an abort (which no harness can catch) is on disk.
 /// - A watchdog thread reports any case still running after `CHI_FUZZ_SLOW` seconds
 ///   (default 20): it writes the input to `target/fuzz-slow/<test name>-<n>.txt` and says so
-///   on stderr (uncaptured, so CI logs show it). A slow input is a bug to chase like a crash.
+///   on stderr (uncaptured, so CI logs show it), and [`run_harness`] then fails. A slow
+///   input is a bug to chase like a crash.
 ///
 /// The case ends when the returned guard drops.
 #[must_use = "the case ends when the guard drops"]
@@ -64,6 +68,19 @@ pub mod watchdog {
         started: Instant,
         input: Vec<u8>,
         reported: bool,
+    }
+
+    /// Slow cases seen, per test thread name.
+    static SLOW: LazyLock<Mutex<HashMap<String, usize>>> = LazyLock::new(Mutex::default);
+
+    /// The number of slow cases seen on test threads whose name ends with `harness`.
+    pub fn slow_cases(harness: &str) -> usize {
+        SLOW.lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .iter()
+            .filter(|(name, _)| name.ends_with(harness))
+            .map(|(_, n)| n)
+            .sum()
     }
 
     static CASES: LazyLock<Mutex<HashMap<String, Case>>> = LazyLock::new(|| {
@@ -114,10 +131,25 @@ pub mod watchdog {
                 .lock()
                 .unwrap_or_else(std::sync::PoisonError::into_inner);
             for (name, case) in cases.iter_mut() {
+                if case.reported && case.started.elapsed() >= 4 * limit {
+                    // A hang: no harness can end it, so end the process, loudly (the input
+                    // was saved when the case was first reported).
+                    let _ = writeln!(
+                        std::io::stderr(),
+                        "fuzz: a case of {name} has run {:.0} s: giving up (a hang is a failure)",
+                        case.started.elapsed().as_secs_f64()
+                    );
+                    std::process::exit(101);
+                }
                 if case.reported || case.started.elapsed() < limit {
                     continue;
                 }
                 case.reported = true;
+                *SLOW
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner)
+                    .entry(name.clone())
+                    .or_default() += 1;
                 count += 1;
                 let file = dir.join(format!("{name}-{count}.txt"));
                 let saved = std::fs::create_dir_all(&dir)
@@ -143,6 +175,63 @@ pub mod watchdog {
             }
         }
     }
+}
+
+/// The fewest cases a harness must run before its deadline (`CHI_FUZZ_MIN_CASES`; default:
+/// all of them when there is no deadline, none otherwise).
+pub fn min_cases() -> u32 {
+    std::env::var("CHI_FUZZ_MIN_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| if deadline().is_some() { 0 } else { cases() })
+}
+
+/// Runs one harness: `test` on [`cases`] inputs drawn from `strategy` by proptest's runner (a
+/// failure shrinks and is reported with its input), skipping the inputs left once the
+/// [`deadline`] passes. Then it fails if fewer than [`min_cases`] cases ran, or if the
+/// watchdog saw a case of this harness run longer than `CHI_FUZZ_SLOW` seconds (its input
+/// is saved in `target/fuzz-slow/`). Prints how many cases ran, on uncaptured stderr.
+///
+/// # Panics
+/// On a failing case, too few cases, or a slow one: the test fails.
+pub fn run_harness<S>(name: &str, strategy: S, test: impl Fn(S::Value) -> Result<(), TestCaseError>)
+where
+    S: Strategy,
+    S::Value: std::fmt::Debug,
+{
+    use std::io::Write;
+    use std::sync::atomic::{AtomicU32, Ordering};
+    let deadline = deadline();
+    let ran = AtomicU32::new(0);
+    let started = Instant::now();
+    let mut runner = proptest::test_runner::TestRunner::new(config());
+    let result = runner.run(&strategy, |v| {
+        if deadline.is_some_and(|d| Instant::now() >= d) {
+            return Ok(());
+        }
+        ran.fetch_add(1, Ordering::Relaxed);
+        test(v)
+    });
+    let n = ran.load(Ordering::Relaxed);
+    let _ = writeln!(
+        std::io::stderr(),
+        "fuzz: {name}: {n} of {} cases ran in {:.1} s",
+        cases(),
+        started.elapsed().as_secs_f64()
+    );
+    if let Err(e) = result {
+        panic!("fuzz: {name}: {e}");
+    }
+    let slow = watchdog::slow_cases(name);
+    assert!(
+        slow == 0,
+        "fuzz: {name}: {slow} case(s) ran longer than CHI_FUZZ_SLOW seconds; their inputs are in target/fuzz-slow/"
+    );
+    assert!(
+        n >= min_cases(),
+        "fuzz: {name}: only {n} cases ran before the deadline, fewer than the {} required (CHI_FUZZ_MIN_CASES)",
+        min_cases()
+    );
 }
 
 /// The proptest configuration of a harness: no persisted failures (a failure is turned into

@@ -3,10 +3,14 @@
 //! `examples/`) and structured inputs built from nasty numbers. Each input must give either
 //! a result that satisfies the invariants below or a one-line error — never a panic.
 //!
-//! `cargo test` runs 200 cases per harness; CI runs more (`CHI_FUZZ_CASES`, and
-//! `CHI_FUZZ_SECONDS` to bound the time). A failure prints the shrunk input; it becomes a
-//! regression test `tests/issue_<n>_<what>.rs` before it is fixed. A hang or an abort
-//! (which no harness can catch) leaves its input in the file `CHI_FUZZ_LAST` names.
+//! Every plan is verified (χ integrated afresh along each returned path against its key).
+//!
+//! `cargo test` runs 200 cases per harness; CI runs more (`CHI_FUZZ_CASES`, with
+//! `CHI_FUZZ_SECONDS` to bound the time and `CHI_FUZZ_MIN_CASES` the fewest that must run;
+//! each harness prints how many did). A failure prints the shrunk input; it becomes a
+//! regression test in `tests/regression/` before it is fixed. A slow case fails its harness;
+//! a hang or an abort (which no harness can catch) leaves its input in `target/fuzz-slow/`
+//! or in the file `CHI_FUZZ_LAST` names.
 
 #[path = "../fuzz/support.rs"]
 mod support;
@@ -27,10 +31,11 @@ fn one_line(e: &InputError) -> Result<(), TestCaseError> {
     Ok(())
 }
 
-/// What every returned plan must satisfy.
+/// What every returned plan must satisfy. (χ of each class is checked by the planner's
+/// `verify`, turned on for every case: χ integrated afresh along the returned polyline
+/// must match the class key, so a wrong key fails the case.)
 fn plan_invariants(out: &PlanOut, exact_order: bool) -> Result<(), TestCaseError> {
     let mut keys = std::collections::HashSet::new();
-    let mut offset: Option<Vec<f64>> = None;
     for (i, c) in out.classes.iter().enumerate() {
         prop_assert!(c.cost.is_finite() && c.cost >= 0.0);
         prop_assert!(!c.path.is_empty());
@@ -41,24 +46,7 @@ fn plan_invariants(out: &PlanOut, exact_order: bool) -> Result<(), TestCaseError
             c.class
         );
         prop_assert_eq!(c.chi.len(), c.class.len());
-        // χ − key is Φ(goal) − Φ(start): one offset for all classes.
-        let off: Vec<f64> = c
-            .chi
-            .iter()
-            .zip(&c.class)
-            .map(|(x, k)| x - *k as f64)
-            .collect();
-        prop_assert!(off.iter().all(|x| x.is_finite()));
-        if let Some(o) = &offset {
-            for (a, b) in o.iter().zip(&off) {
-                prop_assert!(
-                    (a - b).abs() <= 1e-6 * (1.0 + a.abs()),
-                    "offsets {a} and {b}"
-                );
-            }
-        } else {
-            offset = Some(off);
-        }
+        prop_assert!(c.chi.iter().all(|x| x.is_finite()));
         if exact_order && i > 0 {
             let prev = out.classes[i - 1].cost;
             prop_assert!(c.cost >= prev - 1e-9 * (1.0 + prev), "costs out of order");
@@ -89,8 +77,16 @@ fn run_scene(text: &[u8]) -> Result<(), TestCaseError> {
         Ok(p) => p,
         Err(e) => return one_line(&e),
     };
-    match planner.plan(&spec.start, &spec.goal, &spec.query) {
+    let mut query = spec.query.clone();
+    query.verify = Some(true);
+    match planner.plan(&spec.start, &spec.goal, &query) {
         Ok(out) => plan_invariants(&out, spec.query.epsilon.is_none_or(|e| e <= 1.0)),
+        // χ recomputed from a returned path disagrees with its key: a bug, never an answer.
+        // (A path χ whose quadrature did not converge cannot confirm anything; that is
+        // reported as an error too, and is not a wrong answer.)
+        Err(e) if e.path == "verify" && !e.message.contains("did not converge") => {
+            Err(TestCaseError::fail(format!("verify failed: {e}")))
+        }
         Err(e) => one_line(&e),
     }
 }
@@ -122,57 +118,59 @@ fn run_chi(text: &[u8]) -> Result<(), TestCaseError> {
     }
 }
 
-fn live(deadline: Option<std::time::Instant>) -> bool {
-    deadline.is_none_or(|d| std::time::Instant::now() < d)
+#[test]
+fn scene_files_under_mutation() {
+    support::run_harness(
+        "scene_files_under_mutation",
+        support::mutated(scene_corpus().len()),
+        |(i, edits)| run_scene(&support::mutate(&scene_corpus()[i], &edits)),
+    );
 }
 
-proptest! {
-    #![proptest_config(support::config())]
+#[test]
+fn structured_scenes() {
+    support::run_harness("structured_scenes", support::scene(), |s| {
+        run_scene(s.to_string().as_bytes())
+    });
+}
 
-    #[test]
-    fn scene_files_under_mutation((i, edits) in support::mutated(scene_corpus().len())) {
-        if live(*DEADLINE) {
-            run_scene(&support::mutate(&scene_corpus()[i], &edits))?;
-        }
-    }
+#[test]
+fn chi_inputs_under_mutation() {
+    support::run_harness(
+        "chi_inputs_under_mutation",
+        support::mutated(chi_corpus().len()),
+        |(i, edits)| run_chi(&support::mutate(&chi_corpus()[i], &edits)),
+    );
+}
 
-    #[test]
-    fn structured_scenes(s in support::scene()) {
-        if live(*DEADLINE) {
-            run_scene(s.to_string().as_bytes())?;
-        }
-    }
+#[test]
+fn structured_chi_inputs() {
+    support::run_harness("structured_chi_inputs", support::chi_input(), |s| {
+        run_chi(s.to_string().as_bytes())
+    });
+}
 
-    #[test]
-    fn chi_inputs_under_mutation((i, edits) in support::mutated(chi_corpus().len())) {
-        if live(*DEADLINE) {
-            run_chi(&support::mutate(&chi_corpus()[i], &edits))?;
-        }
-    }
-
-    #[test]
-    fn structured_chi_inputs(s in support::chi_input()) {
-        if live(*DEADLINE) {
-            run_chi(s.to_string().as_bytes())?;
-        }
-    }
-
-    /// Singularity validation straight through the library: random simplices of mixed size
-    /// with nasty coordinates. Whatever `Singularity::new` accepts, class keys and χ of a
-    /// segment must handle without panicking, and give finite values or an error.
-    #[test]
-    fn singularity_validation(
-        simplices in prop::collection::vec(
-            prop::collection::vec(prop::collection::vec(nasty(), 3..=3), 1..4), 0..6),
-        seg in prop::collection::vec(prop::collection::vec(nasty(), 3..=3), 2..=2),
-    ) {
-        if !live(*DEADLINE) {
-            return Ok(());
-        }
+/// Singularity validation straight through the library: random simplices of mixed size
+/// with nasty coordinates. Whatever `Singularity::new` accepts, class keys and χ of a
+/// segment must handle without panicking, and give finite values or an error.
+#[test]
+fn singularity_validation() {
+    let strategy = (
+        prop::collection::vec(
+            prop::collection::vec(prop::collection::vec(nasty(), 3..=3), 1..4),
+            0..6,
+        ),
+        prop::collection::vec(prop::collection::vec(nasty(), 3..=3), 2..=2),
+    );
+    support::run_harness("singularity_validation", strategy, |(simplices, seg)| {
         let pt = |v: &Vec<f64>| Point::<3>::new(v[0], v[1], v[2]);
-        let s: Vec<Simplex<3>> =
-            simplices.iter().map(|t| Simplex::new(t.iter().map(pt).collect())).collect();
-        let Ok(sing) = Singularity::new(s) else { return Ok(()) };
+        let s: Vec<Simplex<3>> = simplices
+            .iter()
+            .map(|t| Simplex::new(t.iter().map(pt).collect()))
+            .collect();
+        let Ok(sing) = Singularity::new(s) else {
+            return Ok(());
+        };
         let Ok(keys) = ClassKeys::new(std::slice::from_ref(&sing), KeyOptions::default()) else {
             return Ok(());
         };
@@ -183,9 +181,13 @@ proptest! {
         if let Ok(c) = Chain::polyline(&path, false)
             && let Ok(v) = chi(&c, std::slice::from_ref(&sing), &ChiOptions::default())
         {
-            prop_assert!(v.iter().all(|e| e.value.is_finite() || e.error.is_infinite()));
+            prop_assert!(
+                v.iter()
+                    .all(|e| e.value.is_finite() || e.error.is_infinite())
+            );
         }
-    }
+        Ok(())
+    });
 }
 
 /// A coordinate: mostly small integers and halves (so that vertices repeat and simplices
@@ -197,9 +199,6 @@ fn nasty() -> impl Strategy<Value = f64> {
         1 => prop::sample::select(vec![1e-12, -1e-300, 1e300, 1e9, -1e9, 1e-9, f64::NAN, f64::INFINITY]),
     ]
 }
-
-static DEADLINE: std::sync::LazyLock<Option<std::time::Instant>> =
-    std::sync::LazyLock::new(support::deadline);
 
 fn scene_corpus() -> &'static [String] {
     static C: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
