@@ -14,20 +14,24 @@
 //! The augmented graph is infinite (a path can wind around a loop any number of times), so the
 //! search is always bounded: by k, a cost limit, an expansion limit and a cap on stored states.
 //!
-//! Storage is dense: class keys are interned to small ids, and each key id owns a row of best
-//! costs and a row of state slots indexed by vertex. A closed state's cost reads −∞, so the
-//! common relaxation (a neighbour already closed or as cheap) is one array read next to the
-//! neighbours' entries. An edge that crosses a spanning chain (rare) maps (key, delta) to the
-//! next key through a small transition table.
+//! Storage ([`crate::state_store`]): class keys are interned to small ids, stored sparsely
+//! (their non-zero entries); states live in dense rows per key while keys × vertices stays
+//! small, and in a hash table keyed by (key, vertex) once it would not — memory then grows
+//! with the states created, whatever the number of components or vertices. A closed state's
+//! cost reads −∞, so the common relaxation (a neighbour already closed or as cheap) is one
+//! read. An edge that crosses a spanning chain (rare) maps (key, delta) to the next key
+//! through a memoised transition.
 
-use std::collections::{HashMap, HashSet};
+use std::collections::HashSet;
 
 use chi_core::prelude::{ClassKeys, Point};
 
 use crate::edge_keys::{Delta, EdgeKeys};
 use crate::graph::BaseGraph;
 use crate::heuristic::{Heuristic, heuristic_table};
+use crate::key_space::KeySpace;
 use crate::open_list::OpenList;
+use crate::state_store::{CLOSED, DENSE_BUDGET, DenseRows, NONE, Probe, SparseStates, StateStore};
 
 /// A class key: signed crossing counts, one per singularity component.
 pub type ClassKey = Vec<i64>;
@@ -146,13 +150,15 @@ pub const TIME_CHECK_EVERY: usize = 1 << 10;
 /// Bytes an open-list entry takes (priority and state id).
 const BYTES_PER_OPEN: usize = 12;
 
-/// Bytes per vertex of one class key's row (state slot and best cost).
-const BYTES_PER_ROW_VERTEX: usize = 12;
-
 /// Bytes one stored state takes (parent, vertex, key, and its position in the open list).
-/// Each class key seen also holds a cost and a state slot per base vertex (12 bytes ×
-/// vertices), counted in [`SearchStats::bytes`].
+/// Where it is recorded adds more: in dense rows a cost and a slot per vertex per key seen,
+/// in the sparse table a cost and a hash slot per state; [`SearchStats::bytes`] counts both.
 pub const BYTES_PER_STATE: usize = std::mem::size_of::<State>() + std::mem::size_of::<u32>();
+
+/// An upper bound on the bytes of a state in the sparse table beyond [`BYTES_PER_STATE`]
+/// and its open-list entry: its cost (8) and its hash slot (13) at the lowest load the table
+/// reaches (just after doubling: about 3/7), for the state cap.
+const SPARSE_STATE_BOUND: usize = 8 + 31;
 
 /// One returned class.
 #[derive(Debug, Clone, PartialEq)]
@@ -207,9 +213,7 @@ pub struct SearchStats {
     pub stop: StopReason,
 }
 
-const NONE: u32 = u32::MAX;
-
-/// One search state (vertex, class key) with its best cost so far.
+/// One search state (vertex, class key).
 #[derive(Debug, Clone, Copy)]
 struct State {
     parent: u32,
@@ -217,105 +221,119 @@ struct State {
     key: u32,
 }
 
-/// Class keys interned to dense ids, with the memoised "key + edge delta" transitions.
-#[derive(Debug, Default)]
-struct KeySpace {
-    table: Vec<Box<[i32]>>,
-    ids: HashMap<Box<[i32]>, u32>,
-    /// Per key id, per delta slot of the edge memo: the key reached (or `NONE`). Dense, since
-    /// both are small: distinct deltas number a handful per component.
-    transitions: Vec<Vec<u32>>,
+/// Where the states' slots and costs live (see [`crate::state_store`]).
+#[derive(Debug)]
+enum Store {
+    Dense(DenseRows),
+    Sparse(SparseStates),
 }
 
-impl KeySpace {
-    fn intern(&mut self, k: Box<[i32]>) -> u32 {
-        if let Some(&id) = self.ids.get(&k) {
-            return id;
-        }
-        let id = u32::try_from(self.table.len()).unwrap_or(NONE);
-        self.table.push(k.clone());
-        self.ids.insert(k, id);
-        id
+impl Default for Store {
+    fn default() -> Self {
+        Self::Dense(DenseRows::default())
     }
+}
 
-    /// The key reached from `key` over an edge whose delta is pool entry `slot`.
+impl Store {
+    fn bytes(&self) -> usize {
+        match self {
+            Self::Dense(d) => d.bytes(),
+            Self::Sparse(s) => s.bytes(),
+        }
+    }
+}
+
+/// Why a relaxation stopped early.
+enum Relax {
+    /// The dense rows cannot take another key: move to the sparse table and relax again.
+    RowsFull,
+    /// A cap was reached.
+    Stop(StopReason),
+}
+
+/// A [`StateStore`] that may need room for each new key.
+trait StoreRows: StateStore {
+    /// Whether key id `key` has room.
+    fn has_key(&self, key: u32) -> bool;
+    /// Makes room for `keys` keys within `budget` bytes; false if they do not fit.
+    fn add_key(&mut self, keys: usize, budget: usize) -> bool;
+    /// Bytes held besides the per-state ones.
+    fn fixed_bytes(&self) -> usize;
+    /// Bytes per state besides its record and open-list entry (for the state cap).
+    fn per_state(&self) -> usize;
+}
+
+impl StoreRows for DenseRows {
     #[inline]
-    fn next(&mut self, key: u32, slot: u32, crossings: &[chi_core::prelude::Crossing]) -> u32 {
-        match self
-            .transitions
-            .get(key as usize)
-            .and_then(|row| row.get(slot as usize))
-        {
-            Some(&k) if k != NONE => k,
-            _ => self.add_transition(key, slot, crossings),
-        }
+    fn has_key(&self, key: u32) -> bool {
+        self.has_row(key)
     }
-
-    #[cold]
-    #[inline(never)]
-    fn add_transition(
-        &mut self,
-        key: u32,
-        slot: u32,
-        crossings: &[chi_core::prelude::Crossing],
-    ) -> u32 {
-        let mut k = self.table[key as usize].clone();
-        for c in crossings {
-            k[c.component] += c.delta;
-        }
-        let id = self.intern(k);
-        let (key, slot) = (key as usize, slot as usize);
-        if self.transitions.len() <= key {
-            self.transitions.resize_with(key + 1, Vec::new);
-        }
-        let row = &mut self.transitions[key];
-        if row.len() <= slot {
-            row.resize(slot + 1, NONE);
-        }
-        row[slot] = id;
-        id
+    fn add_key(&mut self, keys: usize, budget: usize) -> bool {
+        self.grow(keys, budget)
+    }
+    fn fixed_bytes(&self) -> usize {
+        self.bytes()
+    }
+    fn per_state(&self) -> usize {
+        0
     }
 }
 
-/// Gives every interned key its row of state slots and costs, if the byte cap allows; returns
-/// the new state limit (the enumerator's `state_limit`).
-fn grow(
-    slots: &mut Vec<u32>,
-    costs: &mut Vec<f64>,
-    space: &KeySpace,
-    nv: usize,
-    states: usize,
-    query: &Query,
-) -> Result<usize, StopReason> {
-    let n = space.table.len() * nv;
-    let limit = state_limit(n, query);
-    if limit < states {
-        return Err(StopReason::MemoryCap);
+impl StoreRows for SparseStates {
+    #[inline]
+    fn has_key(&self, _key: u32) -> bool {
+        true
     }
-    if slots.len() < n {
-        slots.resize(n, NONE);
-        costs.resize(n, f64::INFINITY);
+    fn add_key(&mut self, _keys: usize, _budget: usize) -> bool {
+        true
     }
-    Ok(limit)
+    fn fixed_bytes(&self) -> usize {
+        0
+    }
+    fn per_state(&self) -> usize {
+        SPARSE_STATE_BOUND
+    }
 }
 
-/// How many states fit beside `row_cells` row entries within the query's caps.
-fn state_limit(row_cells: usize, query: &Query) -> usize {
-    let rows = row_cells.saturating_mul(BYTES_PER_ROW_VERTEX);
-    let left = query.max_bytes.saturating_sub(rows);
+/// The state limit once `store` holds room for every key of `space`.
+fn state_limit_for<S: StoreRows>(store: &S, space: &KeySpace, query: &Query) -> usize {
+    state_limit(
+        store.fixed_bytes() + space.bytes(),
+        store.per_state(),
+        query,
+    )
+}
+
+/// The dense rows may take at most this many bytes under `query`.
+fn dense_budget(query: &Query) -> usize {
+    DENSE_BUDGET.min(query.max_bytes / 4)
+}
+
+/// How many states fit beside `fixed` bytes (dense rows, keys) within the query's caps, each
+/// state costing `per_state` bytes besides its record and open-list entry.
+fn state_limit(fixed: usize, per_state: usize, query: &Query) -> usize {
+    let left = query.max_bytes.saturating_sub(fixed);
     query
         .max_states
-        .min(left / (BYTES_PER_STATE + BYTES_PER_OPEN))
+        .min(left / (BYTES_PER_STATE + BYTES_PER_OPEN + per_state))
 }
 
-/// The g value of a closed state in the per-key cost arrays: no relaxation can beat it.
-const CLOSED: f64 = f64::NEG_INFINITY;
+/// Mantissa bits of f that [`priority`] gives to the tie-break: f is ordered to a relative
+/// 2⁻³² (2.3e-10), and within that by larger g.
+const TIE_BITS: u32 = 20;
 
-/// A state's priority in the open list: f's IEEE bits, which order like the values for
-/// f ≥ 0 (g ≥ 0, h ≥ 0, ε ≥ 1), so that the heap compares plain integers.
+/// A state's priority in the open list: f's IEEE bits (which order like the values for f ≥ 0:
+/// g ≥ 0, h ≥ 0, ε ≥ 1) with the last [`TIE_BITS`] mantissa bits replaced by the top bits of
+/// g's complement, so that the heap compares plain integers and, among states whose f agree
+/// to 2⁻³² relative, expands the deepest first. With an exact heuristic every state on an
+/// optimal path has the same f up to rounding, and a grid has vastly many optimal paths
+/// through different classes (a 512² map with 16 000 one-cell holes): breaking those ties
+/// towards depth walks one of them to the goal instead of widening over all of them.
 #[inline]
-fn priority(f: f64) -> u64 {
-    f.to_bits()
+fn priority(f: f64, g: f64) -> u64 {
+    let mask = (1u64 << TIE_BITS) - 1;
+    let deeper = (u64::MAX - g.to_bits()) >> (64 - TIE_BITS);
+    (f.to_bits() & !mask) | deeper
 }
 
 /// The streaming enumerator: an iterator of [`PathClass`] in nondecreasing cost (ε = 1).
@@ -350,19 +368,12 @@ pub struct ClassEnumerator<'a, const D: usize, G: BaseGraph<D>> {
     /// Whether the start state is in the open list yet: it is put there on the first step,
     /// so that recycled buffers can be handed over first.
     seeded: bool,
-    /// Per key id, per vertex (index key · V + v): the state id (or `NONE`).
-    slots: Vec<u32>,
-    /// Per key id, per vertex (same index): the best g so far (∞ if no state, [`CLOSED`] once expanded), so
-    /// that the common relaxation — a neighbour already as cheap or closed — reads one value
-    /// next to its neighbours'.
-    costs: Vec<f64>,
+    /// Per (key, vertex): the state id and its best g so far (∞ if no state, [`CLOSED`] once
+    /// expanded).
+    store: Store,
     states: Vec<State>,
-    /// The open states by f, one entry each (an improvement moves its entry up). Ties in f
-    /// are not broken by depth: on the 16³ scene that changed 9,252 expansions to 9,276,
-    /// while comparing one `u64` instead of (f, g, id) as a `u128` makes every sift cheaper.
-    /// (A radix heap for the monotone ε = 1 case measured 7% slower than a lazy binary heap
-    /// here: the heap holds a few thousand entries, and redistributing keys costs more than
-    /// the sifts it saves.)
+    /// The open states by f (to 2⁻³² relative), then larger g, one entry each (an
+    /// improvement moves its entry up).
     heap: OpenList,
     stats: SearchStats,
     target: Option<ClassKey>,
@@ -382,8 +393,7 @@ pub struct ClassEnumerator<'a, const D: usize, G: BaseGraph<D>> {
 /// [`ClassEnumerator::with_buffers`]. Holds the capacity of the largest search so far.
 #[derive(Debug, Default)]
 pub struct SearchBuffers {
-    slots: Vec<u32>,
-    costs: Vec<f64>,
+    rows: DenseRows,
     states: Vec<State>,
     heap: OpenList,
 }
@@ -392,8 +402,8 @@ impl SearchBuffers {
     /// Bytes of capacity held.
     #[must_use]
     pub fn capacity_bytes(&self) -> usize {
-        self.slots.capacity() * 4
-            + self.costs.capacity() * 8
+        self.rows.slots.capacity() * 4
+            + self.rows.costs.capacity() * 8
             + self.states.capacity() * std::mem::size_of::<State>()
             + self.heap.capacity_bytes()
     }
@@ -440,8 +450,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             graph.vertex_count(),
             "one heuristic value per vertex"
         );
-        let m = keys.len();
-        let mut e = Self {
+        Self {
             graph,
             keys,
             memo,
@@ -450,10 +459,9 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             h,
             start_vertex: start,
             chi_offset: None,
-            space: KeySpace::default(),
+            space: KeySpace::new(),
             seeded: false,
-            slots: Vec::new(),
-            costs: Vec::new(),
+            store: Store::default(),
             states: Vec::new(),
             heap: OpenList::default(),
             stats: SearchStats {
@@ -473,9 +481,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             progress: None,
             state_limit: 0,
             deadline: None,
-        };
-        e.space.intern(vec![0; m].into_boxed_slice());
-        e
+        }
     }
 
     /// Hands over the storage of an earlier enumeration ([`ClassEnumerator::into_buffers`]):
@@ -487,16 +493,16 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
     pub fn with_buffers(mut self, buffers: SearchBuffers) -> Self {
         if !self.seeded {
             let SearchBuffers {
-                mut slots,
-                mut costs,
+                mut rows,
                 mut states,
                 mut heap,
             } = buffers;
-            slots.clear();
-            costs.clear();
+            rows.slots.clear();
+            rows.costs.clear();
             states.clear();
             heap.clear();
-            (self.slots, self.costs, self.states, self.heap) = (slots, costs, states, heap);
+            self.store = Store::Dense(rows);
+            (self.states, self.heap) = (states, heap);
         }
         self
     }
@@ -531,8 +537,10 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
     #[must_use]
     pub fn into_buffers(self) -> SearchBuffers {
         SearchBuffers {
-            slots: self.slots,
-            costs: self.costs,
+            rows: match self.store {
+                Store::Dense(rows) => rows,
+                Store::Sparse(_) => DenseRows::default(),
+            },
             states: self.states,
             heap: self.heap,
         }
@@ -550,19 +558,21 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             .query
             .max_time
             .and_then(|t| std::time::Instant::now().checked_add(t));
-        match grow(
-            &mut self.slots,
-            &mut self.costs,
-            &self.space,
-            self.graph.vertex_count(),
-            0,
-            &self.query,
-        ) {
-            Ok(limit) if limit > 0 => self.state_limit = limit,
-            _ => {
-                self.stats.stop = StopReason::MemoryCap;
-                return;
+        // Dense rows while one fits the budget; the sparse table from the start otherwise.
+        let nv = self.graph.vertex_count();
+        let budget = dense_budget(&self.query);
+        let dense = match std::mem::take(&mut self.store) {
+            Store::Dense(mut rows) => {
+                rows.nv = nv;
+                rows.grow(1, budget).then_some(rows)
             }
+            Store::Sparse(_) => None,
+        };
+        self.store = dense.map_or_else(|| Store::Sparse(SparseStates::default()), Store::Dense);
+        self.state_limit = self.limit();
+        if self.state_limit == 0 {
+            self.stats.stop = StopReason::MemoryCap;
+            return;
         }
         if self.h[start].is_finite() && self.h[start] <= self.query.max_cost {
             let s = self.new_state(start, 0, 0.0, NONE);
@@ -608,12 +618,41 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
     pub fn stats(&self) -> SearchStats {
         let mut s = self.stats;
         s.states = self.states.len();
-        s.keys = self.space.table.len();
+        s.keys = self.space.len();
         s.blocked_edges = self.memo.blocked_edges();
         s.bytes = self.states.len() * BYTES_PER_STATE
-            + self.slots.len() * BYTES_PER_ROW_VERTEX
+            + self.store.bytes()
+            + self.space.bytes()
             + self.heap.len() * BYTES_PER_OPEN;
         s
+    }
+
+    /// Whether the states live in the sparse table (rather than dense rows per key).
+    #[must_use]
+    pub fn is_sparse(&self) -> bool {
+        matches!(self.store, Store::Sparse(_))
+    }
+
+    /// The state limit for the store in use (see `state_limit`).
+    fn limit(&self) -> usize {
+        let fixed = self.space.bytes();
+        match &self.store {
+            Store::Dense(rows) => state_limit(fixed + rows.bytes(), 0, &self.query),
+            Store::Sparse(_) => state_limit(fixed, SPARSE_STATE_BOUND, &self.query),
+        }
+    }
+
+    /// Moves the states from the dense rows to the sparse table (once the rows outgrow their
+    /// budget).
+    fn go_sparse(&mut self) {
+        if let Store::Dense(rows) = &self.store {
+            let sparse = SparseStates::from_dense(
+                rows,
+                self.states.iter().map(|st| (st.key, st.vertex as usize)),
+            );
+            self.store = Store::Sparse(sparse);
+        }
+        self.state_limit = self.limit();
     }
 
     fn new_state(&mut self, v: usize, key: u32, g: f64, parent: u32) -> u32 {
@@ -623,9 +662,10 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             vertex: u32::try_from(v).unwrap_or(NONE),
             key,
         });
-        let i = key as usize * self.graph.vertex_count() + v;
-        self.slots[i] = id;
-        self.costs[i] = g;
+        match &mut self.store {
+            Store::Dense(rows) => rows.insert(key, v, id, g),
+            Store::Sparse(sp) => sp.insert(key, v, id, g),
+        }
         id
     }
 
@@ -633,7 +673,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
     fn push(&mut self, s: u32, g: f64, h: f64) {
         let f = g + self.query.epsilon * h;
         debug_assert!(f >= 0.0, "priorities need f ≥ 0");
-        self.heap.push_or_decrease(priority(f), s);
+        self.heap.push_or_decrease(priority(f, g), s);
     }
 
     fn admitted(&self, class: &ClassKey, chi: &[f64]) -> bool {
@@ -665,96 +705,48 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         out
     }
 
-    /// Relaxes every edge out of state `s` = (v, key) at cost g: the hot loop. The fields are
-    /// borrowed apart so that the loop keeps them in registers.
-    #[inline]
+    /// Relaxes every edge out of state `s` = (v, key) at cost g, in the store in use. When
+    /// dense rows would outgrow their budget the states move to the sparse table and the
+    /// relaxation runs again (the edges already relaxed find nothing to improve).
     fn relax_all(&mut self, s: u32, v: usize, key: u32, g: f64) -> Result<(), StopReason> {
-        let Self {
-            graph,
-            keys,
-            memo,
-            query,
-            h,
-            space,
-            slots,
-            costs,
-            states,
-            heap,
-            pruned_by_cost,
-            state_limit,
-            ..
-        } = self;
-        let graph: &G = graph;
-        let query: &Query = query;
-        let h: &[f64] = h;
-        let nv = graph.vertex_count();
-        let eps = query.epsilon;
-        let limit = query.max_cost.min(f64::MAX);
-        let row = key as usize * nv;
-        for (e, w, we) in graph.out_edges(v) {
-            let ng = g + we;
-            // The common case first: a zero-delta edge to a neighbour already closed or as
-            // cheap costs two loads. The cost limit and h come after, since no push follows
-            // such an edge either way.
-            let nrow = if memo.is_zero(e) {
-                row
-            } else {
-                // Before the delta, which may have to be computed: skip edges that cannot
-                // help (over the limit, or the goal unreachable from w).
-                if ng + h[w] > limit {
-                    *pruned_by_cost |= h[w].is_finite();
-                    continue;
-                }
-                match memo.get(graph, keys, v, e) {
-                    Delta::Zero => row,
-                    Delta::Blocked => continue,
-                    Delta::Crossings(c, slot) => {
-                        let nrow = space.next(key, slot, c) as usize * nv;
-                        if nrow >= slots.len() {
-                            // A new key: its rows, if they fit.
-                            *state_limit = grow(slots, costs, space, nv, states.len(), query)?;
-                        }
-                        nrow
-                    }
-                }
+        loop {
+            // The fields borrowed apart, so that the loop keeps them in registers.
+            let Self {
+                graph,
+                keys,
+                memo,
+                query,
+                h,
+                space,
+                store,
+                states,
+                heap,
+                pruned_by_cost,
+                state_limit,
+                ..
+            } = self;
+            let search = Relaxation {
+                graph: *graph,
+                keys,
+                memo,
+                query,
+                h,
+                space,
+                states,
+                heap,
+                pruned_by_cost,
+                state_limit,
             };
-            let i = nrow + w;
-            let old = costs[i];
-            if ng >= old {
-                continue; // closed (−∞) or already as cheap
-            }
-            let hw = h[w];
-            // Over the cost limit, or the goal is unreachable from w (h = ∞ > `limit` even
-            // without a cost limit).
-            if ng + hw > limit {
-                *pruned_by_cost |= hw.is_finite();
-                continue;
-            }
-            let t = if old == f64::INFINITY {
-                if states.len() >= *state_limit {
-                    return Err(StopReason::MemoryCap);
-                }
-                let t = u32::try_from(states.len()).unwrap_or(NONE);
-                #[expect(
-                    clippy::cast_possible_truncation,
-                    reason = "vertex and key ids are below u32::MAX by construction"
-                )]
-                states.push(State {
-                    parent: s,
-                    vertex: w as u32,
-                    key: (nrow / nv) as u32,
-                });
-                slots[i] = t;
-                t
-            } else {
-                let t = slots[i];
-                states[t as usize].parent = s;
-                t
+            let r = match store {
+                Store::Dense(rows) => search.relax(rows, s, v, key, g),
+                Store::Sparse(sp) => search.relax(sp, s, v, key, g),
             };
-            costs[i] = ng;
-            heap.push_or_decrease(priority(ng + eps * hw), t);
+            match r {
+                Err(Relax::RowsFull) => self.go_sparse(),
+                Err(Relax::Stop(stop)) => return Err(stop),
+                Ok(()) => return Ok(()),
+            }
         }
-        Ok(())
     }
 
     /// Expands states until the next admitted goal state; `None` when stopped.
@@ -774,8 +766,10 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             let si = s as usize;
             let st = self.states[si];
             let (v, key) = (st.vertex as usize, st.key);
-            let nv = self.graph.vertex_count();
-            let g = self.costs[key as usize * nv + v];
+            let g = match &self.store {
+                Store::Dense(rows) => rows.probe(key, v).cost(),
+                Store::Sparse(sp) => sp.costs[si],
+            };
             debug_assert!(g != CLOSED, "the open list holds one entry per open state");
             if self.stats.expansions >= self.query.max_expansions {
                 self.stats.stop = StopReason::MaxExpansions;
@@ -789,7 +783,10 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                 self.stats.stop = StopReason::TimeLimit;
                 return None;
             }
-            self.costs[key as usize * nv + v] = CLOSED;
+            match &mut self.store {
+                Store::Dense(rows) => rows.improve(key, v, s, CLOSED),
+                Store::Sparse(sp) => sp.close(s),
+            }
             self.stats.expansions += 1;
             if self.stats.expansions.is_multiple_of(PROGRESS_EVERY)
                 && let Some(mut f) = self.progress.take()
@@ -803,10 +800,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             }
             if v == self.goal {
                 self.stats.goal_states += 1;
-                let class: ClassKey = self.space.table[key as usize]
-                    .iter()
-                    .map(|&x| i64::from(x))
-                    .collect();
+                let class: ClassKey = self.space.dense(key, self.keys.len());
                 let chi: Vec<f64> = class
                     .iter()
                     .zip(self.chi_offset())
@@ -833,6 +827,121 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             StopReason::Exhausted
         };
         None
+    }
+}
+
+/// The enumerator's fields a relaxation uses, borrowed apart from its state store.
+struct Relaxation<'r, 'a, const D: usize, G: BaseGraph<D>> {
+    graph: &'a G,
+    keys: &'r ClassKeys<D>,
+    memo: &'r mut EdgeKeys,
+    query: &'r Query,
+    h: &'r [f64],
+    space: &'r mut KeySpace,
+    states: &'r mut Vec<State>,
+    heap: &'r mut OpenList,
+    pruned_by_cost: &'r mut bool,
+    state_limit: &'r mut usize,
+}
+
+impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
+    /// Relaxes the edges out of state `s` = (v, key) at cost g in `store`: the hot loop.
+    #[inline]
+    fn relax<S: StoreRows>(
+        self,
+        store: &mut S,
+        s: u32,
+        v: usize,
+        key: u32,
+        g: f64,
+    ) -> Result<(), Relax> {
+        let Self {
+            graph,
+            keys,
+            memo,
+            query,
+            h,
+            space,
+            states,
+            heap,
+            pruned_by_cost,
+            state_limit,
+        } = self;
+        let graph: &G = graph;
+        let query: &Query = query;
+        let h: &[f64] = h;
+        let eps = query.epsilon;
+        let limit = query.max_cost.min(f64::MAX);
+        let row = store.row(key);
+        for (e, w, we) in graph.out_edges(v) {
+            let ng = g + we;
+            // The common case first: a zero-delta edge to a neighbour already closed or as
+            // cheap costs two loads. The cost limit and h come after, since no push follows
+            // such an edge either way.
+            let (nkey, nrow) = if memo.is_zero(e) {
+                (key, row)
+            } else {
+                // Before the delta, which may have to be computed: skip edges that cannot
+                // help (over the limit, or the goal unreachable from w).
+                if ng + h[w] > limit {
+                    *pruned_by_cost |= h[w].is_finite();
+                    continue;
+                }
+                match memo.get(graph, keys, v, e) {
+                    Delta::Zero => (key, row),
+                    Delta::Blocked => continue,
+                    Delta::Crossings(c, slot) => {
+                        let nkey = space.next(key, slot, c);
+                        if !store.has_key(nkey) {
+                            // A new key: its row, if it fits.
+                            if !store.add_key(space.len(), dense_budget(query)) {
+                                return Err(Relax::RowsFull);
+                            }
+                            *state_limit = state_limit_for(store, space, query);
+                            if states.len() > *state_limit {
+                                return Err(Relax::Stop(StopReason::MemoryCap));
+                            }
+                        }
+                        (nkey, store.row(nkey))
+                    }
+                }
+            };
+            let at = store.probe_row(nrow, w);
+            if ng >= at.cost() {
+                continue; // closed (−∞) or already as cheap
+            }
+            let hw = h[w];
+            // Over the cost limit, or the goal is unreachable from w (h = ∞ > `limit` even
+            // without a cost limit).
+            if ng + hw > limit {
+                *pruned_by_cost |= hw.is_finite();
+                continue;
+            }
+            let slot = store.slot(at);
+            let t = if slot == NONE {
+                if states.len() >= *state_limit {
+                    return Err(Relax::Stop(StopReason::MemoryCap));
+                }
+                let t = u32::try_from(states.len()).unwrap_or(NONE);
+                #[expect(
+                    clippy::cast_possible_truncation,
+                    reason = "vertex ids are below u32::MAX by construction"
+                )]
+                states.push(State {
+                    parent: s,
+                    vertex: w as u32,
+                    key: nkey,
+                });
+                store.insert_at(at, nkey, w, t, ng);
+                t
+            } else {
+                states[slot as usize].parent = s;
+                store.improve_at(at, slot, ng);
+                slot
+            };
+            heap.push_or_decrease(priority(ng + eps * hw, ng), t);
+        }
+        Ok(())
     }
 }
 

@@ -31,8 +31,10 @@ pub mod edge_keys;
 pub mod enumerator;
 pub mod graph;
 pub mod heuristic;
+mod key_space;
 pub mod lattice;
 mod open_list;
+pub mod state_store;
 
 /// The items most programs need.
 pub mod prelude {

@@ -131,6 +131,15 @@ enum MethodArg {
     Quadrature,
 }
 
+/// The folder a scene file's relative map path resolves against (none for stdin: the working
+/// directory).
+fn scene_folder(path: &std::path::Path) -> Option<PathBuf> {
+    (path.as_os_str() != "-").then(|| {
+        path.parent()
+            .map_or_else(PathBuf::new, std::path::Path::to_path_buf)
+    })
+}
+
 fn read_input(path: &PathBuf) -> Result<String, InputError> {
     if path.as_os_str() == "-" {
         let mut s = String::new();
@@ -214,7 +223,7 @@ fn run(cli: Cli) -> Result<String, InputError> {
             speed,
         } => {
             let text = read_input(&scene)?;
-            let mut spec = scene::parse(&text)?;
+            let mut spec = scene::parse_with_base(&text, scene_folder(&scene).as_deref())?;
             override_query(&mut spec.query, k, epsilon, verify, max_seconds);
             if !(speed.is_finite() && speed > 0.0) {
                 return Err(InputError::new("--speed", "must be a positive number"));
@@ -244,7 +253,8 @@ fn run(cli: Cli) -> Result<String, InputError> {
             svg,
             png,
         } => {
-            let spec = scene::parse(&read_input(&scene)?)?;
+            let spec =
+                scene::parse_with_base(&read_input(&scene)?, scene_folder(&scene).as_deref())?;
             let saved: SavedPlan = crate::parse_json(&read_input(&result)?)?;
             if svg.is_none() && png.is_none() {
                 return Err(InputError::new(

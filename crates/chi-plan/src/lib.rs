@@ -24,12 +24,14 @@ pub mod bench;
 pub mod chi_command;
 #[cfg(feature = "cli")]
 pub mod cli;
+pub mod map;
 pub mod output;
 pub mod planner;
 #[cfg(feature = "cli")]
 pub mod progress;
 #[cfg(feature = "cli")]
 pub mod render;
+pub mod scenario;
 pub mod scene;
 
 use std::fmt;

@@ -25,8 +25,56 @@ fn key(c: &ClassOut, sep: &str) -> String {
     k.join(sep)
 }
 
+/// Scenes with more components than this show keys in the table by their non-zero
+/// entries (`{component: count, …}`) and χ only for those components.
+pub const TABLE_FULL_KEYS: usize = 8;
+
+/// The non-zero entries of a long key, at most `TABLE_ENTRIES` of them.
+const TABLE_ENTRIES: usize = 6;
+
+/// The class and χ cells of the table for class `c`.
+fn key_cells(c: &ClassOut) -> (String, String) {
+    if c.class.len() <= TABLE_FULL_KEYS {
+        let chi: Vec<String> = c.chi.iter().map(|x| format!("{x:.3}")).collect();
+        return (
+            format!("[{}]", key(c, ", ")),
+            format!("[{}]", chi.join(", ")),
+        );
+    }
+    let nonzero: Vec<usize> = (0..c.class.len()).filter(|&j| c.class[j] != 0).collect();
+    let more = if nonzero.len() > TABLE_ENTRIES {
+        ", …"
+    } else {
+        ""
+    };
+    let shown = &nonzero[..nonzero.len().min(TABLE_ENTRIES)];
+    let k: Vec<String> = shown
+        .iter()
+        .map(|&j| format!("{j}: {}", c.class[j]))
+        .collect();
+    let x: Vec<String> = shown
+        .iter()
+        .map(|&j| format!("{j}: {:.3}", c.chi[j]))
+        .collect();
+    (
+        format!("{{{}{more}}}", k.join(", ")),
+        format!("{{{}{more}}}", x.join(", ")),
+    )
+}
+
+/// `text` padded with spaces to `width` characters, on the left (`right` aligned) or right.
+fn pad(text: &str, width: usize, right: bool) -> String {
+    let fill = " ".repeat(width.saturating_sub(text.chars().count()));
+    if right {
+        format!("{fill}{text}")
+    } else {
+        format!("{text}{fill}")
+    }
+}
+
 /// A short human-readable table: rank, cost, class key, χ, spatial length, steps, then the
-/// stop reason. `sd` is the number of spatial coordinates.
+/// stop reason. `sd` is the number of spatial coordinates. With more than
+/// [`TABLE_FULL_KEYS`] components, keys and χ show the key's non-zero entries only.
 #[must_use]
 pub fn table(out: &PlanOut, sd: usize) -> String {
     let rows: Vec<[String; 6]> = out
@@ -34,12 +82,12 @@ pub fn table(out: &PlanOut, sd: usize) -> String {
         .iter()
         .enumerate()
         .map(|(i, c)| {
-            let chi: Vec<String> = c.chi.iter().map(|x| format!("{x:.3}")).collect();
+            let (class, chi) = key_cells(c);
             [
                 (i + 1).to_string(),
                 format!("{:.4}", c.cost),
-                format!("[{}]", key(c, ", ")),
-                format!("[{}]", chi.join(", ")),
+                class,
+                chi,
                 format!("{:.3}", length(c, sd)),
                 c.path.len().saturating_sub(1).to_string(),
             ]
@@ -58,12 +106,9 @@ pub fn table(out: &PlanOut, sd: usize) -> String {
     let mut s = String::new();
     let line = |s: &mut String, cells: [&str; 6]| {
         for (k, c) in cells.iter().enumerate() {
-            // Text columns (class, chi) align left, numbers right.
-            if k == 2 || k == 3 {
-                let _ = write!(s, "{c:<w$}  ", w = width[k]);
-            } else {
-                let _ = write!(s, "{c:>w$}  ", w = width[k]);
-            }
+            // Text columns (class, chi) align left, numbers right. (Padded by hand: a
+            // format width must fit 16 bits, and a key of 16 000 components does not.)
+            let _ = write!(s, "{}  ", pad(c, width[k], k != 2 && k != 3));
         }
         let trimmed = s.trim_end().len();
         s.truncate(trimmed);

@@ -408,17 +408,49 @@ pub fn obstacle_set(spec: &SceneSpec) -> Result<ObstacleSet, InputError> {
             format!("has {sd} coordinates; scenes are 2-D or 3-D"),
         ));
     }
-    let shapes: Vec<Shape> = spec
+    let mut shapes: Vec<Shape> = spec
         .obstacles
         .iter()
         .enumerate()
         .map(|(i, o)| shape(o, sd, &format!("obstacles[{i}]")))
         .collect::<Result<_, _>>()?;
+    let mut motions = motions(spec, sd)?;
+    if let Some(m) = map_obstacle(spec)? {
+        shapes.push(m);
+        motions.push(Motion::default());
+    }
     Ok(ObstacleSet::with_motions(
         shapes,
-        motions(spec, sd)?,
+        motions,
         spec.robot_radius,
     ))
+}
+
+/// The scene's map as one more obstacle (after the listed ones): an occupancy map over the
+/// map's cells, unknown cells blocked or free as the scene says.
+fn map_obstacle(spec: &SceneSpec) -> Result<Option<Shape>, InputError> {
+    let (Some(grid), Some(m)) = (&spec.map_grid, &spec.map) else {
+        return Ok(None);
+    };
+    if spec.time.is_some() {
+        return Err(InputError::new(
+            "map",
+            "maps are for static scenes: space-time scenes sweep primitive obstacles only",
+        ));
+    }
+    let sd = grid.dims.len();
+    let mut dims = [1usize; 3];
+    dims[..sd].copy_from_slice(&grid.dims);
+    let mut origin = [0.0; 3];
+    origin[..sd].copy_from_slice(&grid.origin);
+    if sd == 2 {
+        // A 2-D map is one voxel thick about z = 0, like a 2-D voxels obstacle.
+        origin[2] = -grid.resolution / 2.0;
+    }
+    let blocked = grid.blocked(m.unknown == crate::scene::UnknownSpec::Blocked);
+    VoxelMap::from_mask(origin, grid.resolution, dims, blocked)
+        .map(|v| Some(Shape::Voxels(v)))
+        .map_err(|e| InputError::new("map.file", e))
 }
 
 /// Each obstacle's motion (none without a time block, where a motion is an error).

@@ -254,6 +254,35 @@ pub struct SceneSpec {
     /// Which edges are free (default `cell-centre`).
     #[serde(default)]
     pub collision: CollisionSpec,
+    /// A map file whose grid is the lattice (it sets `workspace` and `grid.cells`).
+    #[serde(default)]
+    pub map: Option<MapSpec>,
+    /// The map file's grid, read when the scene was parsed.
+    #[serde(skip)]
+    pub map_grid: Option<std::sync::Arc<crate::map::OccupancyGrid>>,
+}
+
+/// A scene's `"map"` block: `{"file": "depot.3dmap", "unknown": "blocked"}`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MapSpec {
+    /// The map file (its type from its extension); relative paths resolve against the scene
+    /// file's folder.
+    pub file: std::path::PathBuf,
+    /// Whether cells the map does not know are `blocked` (default) or `free`.
+    #[serde(default)]
+    pub unknown: UnknownSpec,
+}
+
+/// What cells a map does not know are.
+#[derive(Debug, Clone, Copy, Deserialize, Default, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum UnknownSpec {
+    /// Obstacles (the safe reading).
+    #[default]
+    Blocked,
+    /// Free space.
+    Free,
 }
 
 /// Collision semantics.
@@ -382,12 +411,70 @@ fn reference_point(
     })
 }
 
-/// Parses a scene, reporting the JSON path of a type error or unknown field.
+/// Parses a scene, reporting the JSON path of a type error or unknown field. A `"map"` file
+/// is read relative to the working directory ([`parse_with_base`] for a scene file's folder).
 ///
 /// # Errors
 /// An [`InputError`] at the offending path.
 pub fn parse(text: &str) -> Result<SceneSpec, InputError> {
-    crate::parse_json(text)
+    parse_with_base(text, None)
+}
+
+/// Parses a scene whose relative `"map"` path resolves against `base` (the scene file's
+/// folder). The map sets `workspace` (its box) and `grid.cells` (one lattice cell per map
+/// cell); giving them too is an error.
+///
+/// # Errors
+/// An [`InputError`] at the offending path; for the map, at `map.file`, with the file and
+/// line.
+pub fn parse_with_base(
+    text: &str,
+    base: Option<&std::path::Path>,
+) -> Result<SceneSpec, InputError> {
+    let Ok(mut value) = serde_json::from_str::<serde_json::Value>(text) else {
+        // Not JSON: the typed parse reports where.
+        return crate::parse_json(text);
+    };
+    let Some(map) = value.get("map").cloned() else {
+        return crate::parse_json(text);
+    };
+    let spec: MapSpec = crate::parse_json(&map.to_string())
+        .map_err(|e| InputError::new(format!("map.{}", e.path).trim_end_matches('.'), e.message))?;
+    let file = match base {
+        Some(b) if spec.file.is_relative() => b.join(&spec.file),
+        _ => spec.file.clone(),
+    };
+    let grid = crate::map::read(&file).map_err(|e| InputError::new("map.file", e))?;
+    for (key, what) in [("workspace", "workspace"), ("cells", "grid.cells")] {
+        let given = if key == "cells" {
+            value.get("grid").and_then(|g| g.get("cells")).is_some()
+        } else {
+            value.get(key).is_some()
+        };
+        if given {
+            return Err(InputError::new(
+                what,
+                "is set by the map (its box and one lattice cell per map cell): leave it out",
+            ));
+        }
+    }
+    let obj = value
+        .as_object_mut()
+        .ok_or_else(|| InputError::new("", "a scene is a JSON object"))?;
+    obj.insert(
+        "workspace".into(),
+        serde_json::json!({"min": grid.origin, "max": grid.max()}),
+    );
+    let grid_block = obj.entry("grid").or_insert_with(|| serde_json::json!({}));
+    match grid_block.as_object_mut() {
+        Some(g) => {
+            g.insert("cells".into(), serde_json::json!(grid.dims));
+        }
+        None => return Err(InputError::new("grid", "must be an object")),
+    }
+    let mut out: SceneSpec = crate::parse_json(&value.to_string())?;
+    out.map_grid = Some(std::sync::Arc::new(grid));
+    Ok(out)
 }
 
 impl SceneSpec {

@@ -118,6 +118,35 @@ impl VoxelMap {
         Ok(m)
     }
 
+    /// A map from a per-voxel occupancy mask in flat order (what map files give).
+    ///
+    /// # Errors
+    /// As [`VoxelMap::new`], and [`VoxelMapError::Dims`] when the mask's length is not the
+    /// number of voxels.
+    pub fn from_mask(
+        origin: [f64; 3],
+        size: f64,
+        dims: [usize; 3],
+        mask: Vec<bool>,
+    ) -> Result<Self, VoxelMapError> {
+        let mut m = Self::empty(origin, size, [1, 1, 1])?;
+        let total = dims.iter().try_fold(1usize, |n, &d| n.checked_mul(d));
+        if total != Some(mask.len()) || mask.len() > MAX_MAP_VOXELS || mask.is_empty() {
+            return Err(VoxelMapError::Dims {
+                dims: dims.to_vec(),
+                why: format!(
+                    "{} voxels, but the mask has {}",
+                    total.unwrap_or(0),
+                    mask.len()
+                ),
+            });
+        }
+        m.dims = dims;
+        m.occupied = mask;
+        m.finish();
+        Ok(m)
+    }
+
     fn empty(origin: [f64; 3], size: f64, dims: [usize; 3]) -> Result<Self, VoxelMapError> {
         if !(size.is_finite() && size > 0.0) {
             return Err(VoxelMapError::Size(size));

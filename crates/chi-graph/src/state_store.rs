@@ -1,0 +1,249 @@
+//! Where the enumerator keeps each (vertex, key) state's id and best cost.
+//!
+//! * [`DenseRows`]: each key id owns a row of state slots and costs over all vertices, so the
+//!   common relaxation (a neighbour already closed or as cheap) is one array read next to the
+//!   neighbours' entries. Fast, and right while keys × vertices is small (16³ to 64³ with
+//!   tens of keys).
+//! * [`SparseStates`]: a hash table from (key, vertex) to state id, costs per state: memory
+//!   grows with the states the search creates, whatever the number of keys or vertices (a
+//!   512² map whose paths see a thousand keys; a 62-million-cell voxel map).
+//!
+//! The enumerator starts dense when one row fits [`DENSE_BUDGET`] and moves its states to the
+//! sparse table the first time the rows would outgrow it ([`SparseStates::from_dense`]);
+//! results do not depend on which one holds them.
+
+use rustc_hash::FxHashMap;
+
+/// The cost recorded for a closed (expanded) state: no relaxation can beat it.
+pub(crate) const CLOSED: f64 = f64::NEG_INFINITY;
+
+/// No state.
+pub(crate) const NONE: u32 = u32::MAX;
+
+/// The most bytes the dense rows may take (also at most a quarter of the query's byte cap).
+pub const DENSE_BUDGET: usize = 256 << 20;
+
+/// Bytes per vertex of one key's dense row (state slot and best cost).
+pub(crate) const BYTES_PER_ROW_VERTEX: usize = 12;
+
+/// Bytes one state takes in the sparse table: its cost, and its slot in the hash table at
+/// the table's lowest load (8-byte key, 4-byte id, control byte, at 7/8 load after growth
+/// doubles it: counted at the capacity actually held, see [`SparseStates::bytes`]).
+pub(crate) const BYTES_PER_SPARSE_STATE: usize = 8;
+
+/// Where a (key, vertex) pair was found: read its cost first (the common relaxation stops
+/// there), its state id only when needed.
+pub(crate) trait Probe: Copy {
+    /// The best cost: ∞ if there is no state, [`CLOSED`] once expanded.
+    fn cost(self) -> f64;
+}
+
+/// The operations the relaxation loop needs, for both stores.
+pub(crate) trait StateStore {
+    /// A located (key, vertex) pair.
+    type At: Probe;
+    /// A key, located once for all the vertices the loop probes under it.
+    type Row: Copy;
+    /// Locates key `key`.
+    fn row(&self, key: u32) -> Self::Row;
+    /// Locates (key, v) in the row of its key.
+    fn probe_row(&self, row: Self::Row, v: usize) -> Self::At;
+    /// Locates (key, v).
+    #[inline]
+    fn probe(&self, key: u32, v: usize) -> Self::At {
+        self.probe_row(self.row(key), v)
+    }
+    /// The state id at a probe (`NONE` if there is none).
+    fn slot(&self, at: Self::At) -> u32;
+    /// The state of (key, v) and its best cost: (`NONE`, ∞) if there is none, cost
+    /// [`CLOSED`] once expanded.
+    fn get(&self, key: u32, v: usize) -> (u32, f64) {
+        let at = self.probe(key, v);
+        (self.slot(at), at.cost())
+    }
+    /// Records a new state `s` for (key, v) at cost g.
+    fn insert(&mut self, key: u32, v: usize, s: u32, g: f64);
+    /// Lowers the cost of state `s` = (key, v).
+    fn improve(&mut self, key: u32, v: usize, s: u32, g: f64);
+    /// Records a new state `s` at probe `at` (of (key, v)) at cost g.
+    fn insert_at(&mut self, at: Self::At, key: u32, v: usize, s: u32, g: f64);
+    /// Lowers the cost of state `s` at probe `at`.
+    fn improve_at(&mut self, at: Self::At, s: u32, g: f64);
+}
+
+/// Dense rows: index key · V + v.
+#[derive(Debug, Default)]
+pub(crate) struct DenseRows {
+    pub(crate) slots: Vec<u32>,
+    pub(crate) costs: Vec<f64>,
+    pub(crate) nv: usize,
+}
+
+impl DenseRows {
+    /// Rows for `keys` keys, if they fit `budget` bytes.
+    pub(crate) fn grow(&mut self, keys: usize, budget: usize) -> bool {
+        let n = keys.saturating_mul(self.nv);
+        if n.saturating_mul(BYTES_PER_ROW_VERTEX) > budget {
+            return false;
+        }
+        if self.slots.len() < n {
+            self.slots.resize(n, NONE);
+            self.costs.resize(n, f64::INFINITY);
+        }
+        true
+    }
+
+    /// Bytes held by the rows in use.
+    pub(crate) fn bytes(&self) -> usize {
+        self.slots.len() * BYTES_PER_ROW_VERTEX
+    }
+
+    /// Whether key `key` has its row.
+    #[inline]
+    pub(crate) fn has_row(&self, key: u32) -> bool {
+        (key as usize + 1) * self.nv <= self.slots.len()
+    }
+}
+
+/// A dense probe: the row index and the cost read there.
+#[derive(Clone, Copy)]
+pub(crate) struct DenseAt(usize, f64);
+
+impl Probe for DenseAt {
+    #[inline]
+    fn cost(self) -> f64 {
+        self.1
+    }
+}
+
+/// A sparse probe: the state and its cost, from one hash lookup.
+#[derive(Clone, Copy)]
+pub(crate) struct SparseAt(u32, f64);
+
+impl Probe for SparseAt {
+    #[inline]
+    fn cost(self) -> f64 {
+        self.1
+    }
+}
+
+impl StateStore for DenseRows {
+    type At = DenseAt;
+    type Row = usize;
+    #[inline]
+    fn row(&self, key: u32) -> usize {
+        key as usize * self.nv
+    }
+    #[inline]
+    fn probe_row(&self, row: usize, v: usize) -> DenseAt {
+        let i = row + v;
+        DenseAt(i, self.costs[i])
+    }
+    #[inline]
+    fn slot(&self, at: DenseAt) -> u32 {
+        self.slots[at.0]
+    }
+    #[inline]
+    fn insert(&mut self, key: u32, v: usize, s: u32, g: f64) {
+        let i = key as usize * self.nv + v;
+        self.slots[i] = s;
+        self.costs[i] = g;
+    }
+    #[inline]
+    fn improve(&mut self, key: u32, v: usize, _s: u32, g: f64) {
+        self.costs[key as usize * self.nv + v] = g;
+    }
+    #[inline]
+    fn insert_at(&mut self, at: DenseAt, _key: u32, _v: usize, s: u32, g: f64) {
+        self.slots[at.0] = s;
+        self.costs[at.0] = g;
+    }
+    #[inline]
+    fn improve_at(&mut self, at: DenseAt, _s: u32, g: f64) {
+        self.costs[at.0] = g;
+    }
+}
+
+/// The sparse table: (key, vertex) → state id, and each state's best cost.
+#[derive(Debug, Default)]
+pub(crate) struct SparseStates {
+    index: FxHashMap<u64, u32>,
+    /// Per state id, its best cost ([`CLOSED`] once expanded).
+    pub(crate) costs: Vec<f64>,
+}
+
+#[inline]
+fn pack(key: u32, v: usize) -> u64 {
+    (u64::from(key) << 32) | v as u64
+}
+
+impl SparseStates {
+    /// The states of the dense rows, moved: `states` lists each state's (key, vertex).
+    pub(crate) fn from_dense(
+        rows: &DenseRows,
+        states: impl ExactSizeIterator<Item = (u32, usize)>,
+    ) -> Self {
+        let mut s = Self {
+            index: FxHashMap::default(),
+            costs: Vec::with_capacity(states.len()),
+        };
+        s.index.reserve(states.len());
+        for (id, (key, v)) in states.enumerate() {
+            let (_, g) = rows.get(key, v);
+            s.costs.push(g);
+            s.index
+                .insert(pack(key, v), u32::try_from(id).unwrap_or(NONE));
+        }
+        s
+    }
+
+    /// Bytes held: the hash table at its capacity (12 bytes of entry and a control byte per
+    /// slot) and the costs.
+    pub(crate) fn bytes(&self) -> usize {
+        self.index.capacity() * 13 + self.costs.capacity() * BYTES_PER_SPARSE_STATE
+    }
+
+    /// Marks state `s` expanded.
+    #[inline]
+    pub(crate) fn close(&mut self, s: u32) {
+        self.costs[s as usize] = CLOSED;
+    }
+}
+
+impl StateStore for SparseStates {
+    type At = SparseAt;
+    type Row = u32;
+    #[inline]
+    fn row(&self, key: u32) -> u32 {
+        key
+    }
+    #[inline]
+    fn probe_row(&self, key: u32, v: usize) -> SparseAt {
+        match self.index.get(&pack(key, v)) {
+            Some(&s) => SparseAt(s, self.costs[s as usize]),
+            None => SparseAt(NONE, f64::INFINITY),
+        }
+    }
+    #[inline]
+    fn slot(&self, at: SparseAt) -> u32 {
+        at.0
+    }
+    #[inline]
+    fn insert(&mut self, key: u32, v: usize, s: u32, g: f64) {
+        self.index.insert(pack(key, v), s);
+        debug_assert_eq!(s as usize, self.costs.len(), "state ids are dense");
+        self.costs.push(g);
+    }
+    #[inline]
+    fn improve(&mut self, _key: u32, _v: usize, s: u32, g: f64) {
+        self.costs[s as usize] = g;
+    }
+    #[inline]
+    fn insert_at(&mut self, _at: SparseAt, key: u32, v: usize, s: u32, g: f64) {
+        self.insert(key, v, s, g);
+    }
+    #[inline]
+    fn improve_at(&mut self, _at: SparseAt, s: u32, g: f64) {
+        self.costs[s as usize] = g;
+    }
+}
