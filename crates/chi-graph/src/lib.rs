@@ -34,7 +34,8 @@ pub mod heuristic;
 mod key_space;
 pub mod lattice;
 mod open_list;
-pub mod state_store;
+mod state_store;
+pub use state_store::DENSE_BUDGET;
 
 /// The items most programs need.
 pub mod prelude {
