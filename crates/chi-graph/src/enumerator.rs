@@ -14,7 +14,7 @@
 //! The augmented graph is infinite (a path can wind around a loop any number of times), so the
 //! search is always bounded: by k, a cost limit, an expansion limit and a cap on stored states.
 //!
-//! Storage ([`crate::state_store`]): class keys are interned to small ids, stored sparsely
+//! Storage (the private `state_store` module): class keys are interned to small ids, stored sparsely
 //! (their non-zero entries); states live in dense rows per key while keys × vertices stays
 //! small, and in a hash table keyed by (key, vertex) once it would not — memory then grows
 //! with the states created, whatever the number of components or vertices. A closed state's
@@ -221,7 +221,7 @@ struct State {
     key: u32,
 }
 
-/// Where the states' slots and costs live (see [`crate::state_store`]).
+/// Where the states' slots and costs live (see the `state_store` module).
 #[derive(Debug)]
 enum Store {
     Dense(DenseRows),
