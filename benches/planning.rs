@@ -19,7 +19,11 @@ const SCENE: &str = include_str!("../examples/scenes/linked_tori.json");
 fn planning(c: &mut Criterion) {
     let spec = scene::parse(SCENE).unwrap();
     let mut planner = Planner::<3>::new(&spec).unwrap();
-    let lat = planner.lattice().clone();
+    let lat = planner
+        .lattice()
+        .as_csr()
+        .expect("a small lattice is a CSR one")
+        .clone();
     let s = lat
         .locate(&Point::<3>::from_column_slice(&spec.start))
         .unwrap();

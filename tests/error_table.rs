@@ -77,12 +77,19 @@ fn scene_cases() -> Vec<(String, &'static str)> {
             "positive cell counts",
         ),
         (
-            edit(|v| v["grid"]["cells"] = json!([1000, 1000, 1000])),
-            "lattice cells supported",
+            edit(|v| v["grid"]["cells"] = json!([2000, 2000, 2000])),
+            "lattice cells supported (vertex ids are 32-bit)",
         ),
         (
-            edit(|v| v["grid"]["cells"] = json!([300, 300, 300])),
-            "GiB supported",
+            edit(|v| v["grid"]["cells"] = json!([1200, 1200, 1200])),
+            "even as a bitset lattice, more than the 4.0 GiB supported",
+        ),
+        (
+            edit(|v| {
+                v["grid"]["cells"] = json!([300, 300, 300]);
+                v["collision"] = json!("swept");
+            }),
+            "GiB supported (swept-collision lattices store their edges)",
         ),
         (
             edit(|v| {

@@ -173,6 +173,76 @@ pub struct ClassKeys<const D: usize> {
     opts: KeyOptions,
     /// Apex per component (finite, D ≥ 3) or the direction at infinity (D = 2).
     apexes: Vec<Point<D>>,
+    /// D = 2 with every ray along one direction (the default): the rays sorted by their
+    /// offset along the normal, which finds the few an edge can cross by binary search.
+    /// (Their boxes reach infinity, so a BVH over them finds nearly all of them: on a map
+    /// with 16 541 holes every edge met thousands of boxes.)
+    rays: Option<RayIndex>,
+}
+
+/// Parallel rays in D = 2, indexed by p·n for their common normal n.
+#[derive(Debug, Clone)]
+struct RayIndex {
+    normal: [f64; 2],
+    /// (p·n, cone index), ascending.
+    sorted: Vec<(f64, usize)>,
+    /// The largest |p·n|, for the filter's rounding margin.
+    reach: f64,
+}
+
+impl RayIndex {
+    /// The index of `cones` if they are rays (D = 2) along one direction.
+    fn of<const D: usize>(cones: &[ConeSimplex<D>]) -> Option<Self> {
+        if D != 2 || cones.is_empty() {
+            return None;
+        }
+        // Row 0 of a ray is its direction (homogeneous weight 0), row 1 its point.
+        // Compared bit for bit: one direction means the very same numbers.
+        let dir = |c: &ConeSimplex<D>| {
+            [
+                c.rows[0].to_bits(),
+                c.rows[1].to_bits(),
+                c.rows[2].to_bits(),
+            ]
+        };
+        let d0 = dir(&cones[0]);
+        if d0[2] != 0.0f64.to_bits() || cones.iter().any(|c| c.rows.len() != 6 || dir(c) != d0) {
+            return None;
+        }
+        let d0 = [cones[0].rows[0], cones[0].rows[1]];
+        let normal = [-d0[1], d0[0]];
+        let mut sorted: Vec<(f64, usize)> = cones
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (c.rows[3] * normal[0] + c.rows[4] * normal[1], i))
+            .collect();
+        sorted.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let reach = sorted.iter().map(|r| r.0.abs()).fold(0.0, f64::max);
+        Some(Self {
+            normal,
+            sorted,
+            reach,
+        })
+    }
+
+    /// Calls `f` with every ray whose offset is within the segment a b's range of offsets,
+    /// widened by `margin` and by the rounding of the offsets (a conservative filter: the
+    /// exact predicates decide).
+    fn query(&self, a: &[f64], b: &[f64], margin: f64, mut f: impl FnMut(usize)) {
+        let (sa, sb) = (
+            a[0] * self.normal[0] + a[1] * self.normal[1],
+            b[0] * self.normal[0] + b[1] * self.normal[1],
+        );
+        let round = 16.0 * f64::EPSILON * (sa.abs().max(sb.abs()) + self.reach + 1.0);
+        let (lo, hi) = (sa.min(sb) - margin - round, sa.max(sb) + margin + round);
+        let start = self.sorted.partition_point(|r| r.0 < lo);
+        for &(s, i) in &self.sorted[start..] {
+            if s > hi {
+                break;
+            }
+            f(i);
+        }
+    }
 }
 
 /// A fixed generic direction: irrational-looking, no zero coordinate, unit length.
@@ -256,6 +326,7 @@ impl<const D: usize> ClassKeys<D> {
         };
         Ok(Self {
             bvh: Bvh::new(&boxes),
+            rays: RayIndex::of(&cones),
             cones,
             touch,
             components: singularities.len(),
@@ -308,7 +379,7 @@ impl<const D: usize> ClassKeys<D> {
         );
         let mut err = None;
         let first = out.len();
-        self.bvh.query(&qbox, |i| {
+        let visit = |i: usize| {
             if err.is_some() {
                 return;
             }
@@ -327,7 +398,11 @@ impl<const D: usize> ClassKeys<D> {
                 }
                 Err(e) => err = Some(e),
             }
-        });
+        };
+        match &self.rays {
+            Some(rays) => rays.query(&aa, &bb, t, visit),
+            None => self.bvh.query(&qbox, visit),
+        }
         if let Some(e) = err {
             out.truncate(first);
             return Err(e);
@@ -340,6 +415,8 @@ impl<const D: usize> ClassKeys<D> {
             }
         }
         out.truncate(w);
+        // Canonical order (the spatial index visits candidates in its own order).
+        out[first..].sort_unstable_by_key(|c| c.component);
         Ok(())
     }
 

@@ -32,10 +32,12 @@ const BLOCKED: u32 = 2;
 const FIRST: u32 = 3;
 
 /// The memo table: one `u32` per edge (unknown, zero, blocked, or an index into a pool of
-/// sparse deltas).
+/// sparse deltas) — a flat array for graphs of up to [`DENSE_EDGES`] edges, else a hash table
+/// holding only the edges a search has touched (an implicit 62-million-cell lattice has
+/// 1.6 billion edge slots).
 #[derive(Debug, Clone, Default)]
 pub struct EdgeKeys {
-    slot: Vec<u32>,
+    slot: Slots,
     /// Distinct non-zero deltas; edges with equal deltas share an entry, so a search can
     /// cache "key + delta" per entry.
     pool: Vec<Box<[Crossing]>>,
@@ -43,12 +45,49 @@ pub struct EdgeKeys {
     blocked: usize,
 }
 
+/// The most edges whose memo is a flat array (4 bytes an edge: 128 MiB).
+pub const DENSE_EDGES: usize = 1 << 25;
+
+/// Per-edge slots: a flat array (empty for large graphs), and a hash table for the edges
+/// beyond it.
+#[derive(Debug, Clone, Default)]
+struct Slots {
+    flat: Vec<u32>,
+    hashed: rustc_hash::FxHashMap<usize, u32>,
+}
+
+impl Slots {
+    #[inline]
+    fn get(&self, e: usize) -> u32 {
+        match self.flat.get(e) {
+            Some(&s) => s,
+            None => self.hashed.get(&e).copied().unwrap_or(UNKNOWN),
+        }
+    }
+    #[inline]
+    fn set(&mut self, e: usize, s: u32) {
+        match self.flat.get_mut(e) {
+            Some(slot) => *slot = s,
+            None => {
+                self.hashed.insert(e, s);
+            }
+        }
+    }
+}
+
 impl EdgeKeys {
     /// An empty table for `edges` edges.
     #[must_use]
     pub fn new(edges: usize) -> Self {
         Self {
-            slot: vec![UNKNOWN; edges],
+            slot: Slots {
+                flat: if edges <= DENSE_EDGES {
+                    vec![UNKNOWN; edges]
+                } else {
+                    Vec::new()
+                },
+                hashed: rustc_hash::FxHashMap::default(),
+            },
             pool: Vec::new(),
             pool_ids: std::collections::HashMap::new(),
             blocked: 0,
@@ -64,14 +103,26 @@ impl EdgeKeys {
     /// Number of edges whose delta is known.
     #[must_use]
     pub fn known(&self) -> usize {
-        self.slot.iter().filter(|&&s| s != UNKNOWN).count()
+        self.slot.flat.iter().filter(|&&s| s != UNKNOWN).count() + self.slot.hashed.len()
+    }
+
+    /// Approximate bytes held (the slots, and the pool of deltas).
+    #[must_use]
+    pub fn bytes(&self) -> usize {
+        let slots = self.slot.flat.len() * 4 + self.slot.hashed.capacity() * 17;
+        slots
+            + self
+                .pool
+                .iter()
+                .map(|p| 2 * (p.len() * 16 + 16))
+                .sum::<usize>()
     }
 
     /// Whether edge `e` is known to cross nothing (most edges): the search's fast path.
     #[inline]
     #[must_use]
     pub fn is_zero(&self, e: usize) -> bool {
-        self.slot[e] == ZERO
+        self.slot.get(e) == ZERO
     }
 
     /// The delta of edge `e` (leaving vertex `u`), computing and memoising it (and its
@@ -84,7 +135,7 @@ impl EdgeKeys {
         u: usize,
         e: usize,
     ) -> Delta<'_> {
-        match self.slot[e] {
+        match self.slot.get(e) {
             ZERO => return Delta::Zero,
             UNKNOWN => self.fill(g, keys, u, e),
             _ => {}
@@ -102,15 +153,15 @@ impl EdgeKeys {
         e: usize,
     ) {
         let (s, r) = self.compute(g, keys, u, e);
-        self.slot[e] = s;
+        self.slot.set(e, s);
         if let Some(rev) = g.reverse(e) {
-            self.slot[rev] = r;
+            self.slot.set(rev, r);
         }
     }
 
     #[inline]
     fn view(&self, e: usize) -> Delta<'_> {
-        match self.slot[e] {
+        match self.slot.get(e) {
             ZERO => Delta::Zero,
             BLOCKED => Delta::Blocked,
             s => Delta::Crossings(&self.pool[(s - FIRST) as usize], s),
@@ -162,10 +213,13 @@ impl EdgeKeys {
     ) {
         let results: Vec<(usize, Result<Vec<Crossing>, ChiError>)> = (0..g.vertex_count())
             .into_par_iter()
-            .flat_map_iter(|u| g.edges(u).map(move |e| (e, edge_delta(g, keys, u, e))))
+            .flat_map_iter(|u| {
+                g.out_edges(u)
+                    .map(move |(e, _, _)| (e, edge_delta(g, keys, u, e)))
+            })
             .collect();
         for (e, r) in results {
-            self.slot[e] = match r {
+            let s = match r {
                 Ok(c) if c.is_empty() => ZERO,
                 Ok(c) => self.intern(c),
                 Err(_) => {
@@ -173,6 +227,7 @@ impl EdgeKeys {
                     BLOCKED
                 }
             };
+            self.slot.set(e, s);
         }
     }
 }

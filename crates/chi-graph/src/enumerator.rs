@@ -28,7 +28,7 @@ use chi_core::prelude::{ClassKeys, Point};
 
 use crate::edge_keys::{Delta, EdgeKeys};
 use crate::graph::BaseGraph;
-use crate::heuristic::{Heuristic, heuristic_table};
+use crate::heuristic::{CostToGo, Heuristic};
 use crate::key_space::KeySpace;
 use crate::open_list::OpenList;
 use crate::state_store::{CLOSED, DENSE_BUDGET, DenseRows, NONE, Probe, SparseStates, StateStore};
@@ -132,7 +132,7 @@ impl Default for Query {
             max_states: 20_000_000,
             max_bytes: DEFAULT_MAX_BYTES,
             max_time: None,
-            heuristic: Heuristic::Exact,
+            heuristic: Heuristic::Auto,
             target: None,
             allowed: None,
             forbidden: Vec::new(),
@@ -359,7 +359,7 @@ pub struct ClassEnumerator<'a, const D: usize, G: BaseGraph<D>> {
     memo: &'a mut EdgeKeys,
     query: Query,
     goal: usize,
-    h: std::sync::Arc<[f64]>,
+    h: CostToGo,
     start_vertex: usize,
     /// Φ(goal) − Φ(start) per component: computed when the first class is reported, unless
     /// given ([`ClassEnumerator::with_chi_offset`]).
@@ -426,16 +426,16 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         goal: usize,
         query: &Query,
     ) -> Self {
-        let h: std::sync::Arc<[f64]> = heuristic_table(graph, goal, query.heuristic).into();
+        let h = CostToGo::new(graph, goal, query.heuristic);
         Self::with_heuristic(graph, keys, memo, start, goal, query, h)
     }
 
-    /// Like [`ClassEnumerator::new`] with the heuristic table given: `h[v]` must be a
-    /// consistent lower bound on the cost from v to `goal` (e.g.
-    /// [`crate::heuristic::heuristic_table`] for this goal, kept across queries).
+    /// Like [`ClassEnumerator::new`] with the heuristic given: h(v) must be a consistent
+    /// lower bound on the cost from v to `goal` (e.g. [`CostToGo::new`] for this goal, kept
+    /// across queries).
     ///
     /// # Panics
-    /// If `h` does not have one entry per vertex.
+    /// If `h` is a table without one entry per vertex.
     pub fn with_heuristic(
         graph: &'a G,
         keys: &'a ClassKeys<D>,
@@ -443,13 +443,15 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         start: usize,
         goal: usize,
         query: &Query,
-        h: std::sync::Arc<[f64]>,
+        h: CostToGo,
     ) -> Self {
-        assert_eq!(
-            h.len(),
-            graph.vertex_count(),
-            "one heuristic value per vertex"
-        );
+        if let CostToGo::Table(t) = &h {
+            assert_eq!(
+                t.len(),
+                graph.vertex_count(),
+                "one heuristic value per vertex"
+            );
+        }
         Self {
             graph,
             keys,
@@ -574,9 +576,9 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             self.stats.stop = StopReason::MemoryCap;
             return;
         }
-        if self.h[start].is_finite() && self.h[start] <= self.query.max_cost {
+        let h = self.h.at(self.graph, start);
+        if h.is_finite() && h <= self.query.max_cost {
             let s = self.new_state(start, 0, 0.0, NONE);
-            let h = self.h[start];
             self.push(s, 0.0, h);
         }
     }
@@ -836,7 +838,7 @@ struct Relaxation<'r, 'a, const D: usize, G: BaseGraph<D>> {
     keys: &'r ClassKeys<D>,
     memo: &'r mut EdgeKeys,
     query: &'r Query,
-    h: &'r [f64],
+    h: &'r CostToGo,
     space: &'r mut KeySpace,
     states: &'r mut Vec<State>,
     heap: &'r mut OpenList,
@@ -869,7 +871,15 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
         } = self;
         let graph: &G = graph;
         let query: &Query = query;
-        let h: &[f64] = h;
+        // The table as a plain slice, so that the loop keeps it in registers.
+        let (table, goal): (Option<&[f64]>, usize) = match h {
+            CostToGo::Table(t) => (Some(&t[..]), 0),
+            CostToGo::Octile { goal } => (None, *goal),
+        };
+        let h_at = |w: usize| match table {
+            Some(t) => t[w],
+            None => graph.octile(w, goal),
+        };
         let eps = query.epsilon;
         let limit = query.max_cost.min(f64::MAX);
         let row = store.row(key);
@@ -883,8 +893,9 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
             } else {
                 // Before the delta, which may have to be computed: skip edges that cannot
                 // help (over the limit, or the goal unreachable from w).
-                if ng + h[w] > limit {
-                    *pruned_by_cost |= h[w].is_finite();
+                let hw = h_at(w);
+                if ng + hw > limit {
+                    *pruned_by_cost |= hw.is_finite();
                     continue;
                 }
                 match memo.get(graph, keys, v, e) {
@@ -910,7 +921,7 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
             if ng >= at.cost() {
                 continue; // closed (−∞) or already as cheap
             }
-            let hw = h[w];
+            let hw = h_at(w);
             // Over the cost limit, or the goal is unreachable from w (h = ∞ > `limit` even
             // without a cost limit).
             if ng + hw > limit {

@@ -31,6 +31,12 @@ pub trait BaseGraph<const D: usize> {
     fn reverse(&self, e: usize) -> Option<usize>;
     /// Calls `f(u, w)` for every edge u → v (for backward searches).
     fn for_each_predecessor(&self, v: usize, f: &mut dyn FnMut(usize, f64));
+    /// A consistent lower bound on the cost from u to v computed from their places alone:
+    /// the straight-line distance, unless the graph knows better (lattices: the octile
+    /// distance of their moves).
+    fn octile(&self, u: usize, v: usize) -> f64 {
+        (self.position(u) - self.position(v)).norm()
+    }
 }
 
 /// A graph in compressed sparse row form, built from a successor closure in the spirit of

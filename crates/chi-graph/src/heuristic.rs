@@ -12,10 +12,75 @@ pub enum Heuristic {
     /// Straight-line distance to the goal: consistent when every edge weighs at least the
     /// distance it spans (true of lattices).
     Euclidean,
-    /// The exact cost-to-go on the base graph, from one backward Dijkstra: the best possible
-    /// consistent heuristic.
-    #[default]
+    /// The octile distance of the lattice's moves ([`BaseGraph::octile`]): the cost on an
+    /// empty lattice, computed per vertex with no table and no search (straight-line on
+    /// graphs that are not lattices).
+    Octile,
+    /// The exact cost-to-go on the base graph, from one backward Dijkstra (a table of one
+    /// value per vertex): the best possible consistent heuristic.
     Exact,
+    /// `Exact` on graphs of up to [`AUTO_EXACT_VERTICES`] vertices, `Octile` above (where
+    /// the backward search over the whole graph costs more than the search it guides, and
+    /// its table 8 bytes per vertex).
+    #[default]
+    Auto,
+}
+
+/// The most vertices for which [`Heuristic::Auto`] builds the exact table (4 Mi: 32 MB).
+pub const AUTO_EXACT_VERTICES: usize = 1 << 22;
+
+impl Heuristic {
+    /// The heuristic `self` means on a graph of `vertices` vertices (`Auto` resolved).
+    #[must_use]
+    pub fn resolve(self, vertices: usize) -> Heuristic {
+        match self {
+            Heuristic::Auto if vertices <= AUTO_EXACT_VERTICES => Heuristic::Exact,
+            Heuristic::Auto => Heuristic::Octile,
+            h => h,
+        }
+    }
+}
+
+/// A heuristic ready for one goal: a table of one value per vertex, or computed per vertex.
+#[derive(Debug, Clone)]
+pub enum CostToGo {
+    /// h(v) = `table[v]`.
+    Table(std::sync::Arc<[f64]>),
+    /// h(v) = the graph's octile distance from v to `goal`.
+    Octile {
+        /// The goal vertex.
+        goal: usize,
+    },
+}
+
+impl CostToGo {
+    /// h(v) on `graph`.
+    #[inline]
+    pub fn at<const D: usize, G: BaseGraph<D>>(&self, graph: &G, v: usize) -> f64 {
+        match self {
+            CostToGo::Table(t) => t[v],
+            CostToGo::Octile { goal } => graph.octile(v, *goal),
+        }
+    }
+
+    /// The heuristic `h` for `goal` on `graph`: a table (exact, Euclidean, zero) or the
+    /// octile distance computed per vertex (`Auto` resolved by the graph's size).
+    #[must_use]
+    pub fn new<const D: usize, G: BaseGraph<D>>(graph: &G, goal: usize, h: Heuristic) -> Self {
+        match h.resolve(graph.vertex_count()) {
+            Heuristic::Octile => CostToGo::Octile { goal },
+            h => CostToGo::Table(heuristic_table(graph, goal, h).into()),
+        }
+    }
+
+    /// Bytes held (the table, if any).
+    #[must_use]
+    pub fn bytes(&self) -> usize {
+        match self {
+            CostToGo::Table(t) => t.len() * 8,
+            CostToGo::Octile { .. } => 0,
+        }
+    }
 }
 
 /// Cost from every vertex to `goal` (∞ where unreachable): by Dijkstra on reversed edges, or,
@@ -87,7 +152,7 @@ pub fn heuristic_table<const D: usize, G: BaseGraph<D>>(
     goal: usize,
     h: Heuristic,
 ) -> Vec<f64> {
-    match h {
+    match h.resolve(g.vertex_count()) {
         Heuristic::Zero => vec![0.0; g.vertex_count()],
         Heuristic::Euclidean => {
             let q = g.position(goal);
@@ -95,7 +160,8 @@ pub fn heuristic_table<const D: usize, G: BaseGraph<D>>(
                 .map(|v| (g.position(v) - q).norm())
                 .collect()
         }
-        Heuristic::Exact => cost_to_go(g, goal),
+        Heuristic::Octile => (0..g.vertex_count()).map(|v| g.octile(v, goal)).collect(),
+        Heuristic::Exact | Heuristic::Auto => cost_to_go(g, goal),
     }
 }
 

@@ -50,6 +50,8 @@ pub struct Lattice<const D: usize> {
     cells: [usize; D],
     cell_of: Vec<u32>,
     vertex_of: Vec<u32>,
+    /// For a spatial lattice, its moves (for the octile distance); `None` for space-time.
+    moves: Option<Connectivity>,
 }
 
 const NONE: u32 = u32::MAX;
@@ -86,7 +88,9 @@ impl<const D: usize> Lattice<D> {
         mask: &[bool],
     ) -> Self {
         let offsets = neighbour_offsets::<D>(connectivity);
-        Self::build(min, max, cells, &offsets, &[1.0; D], mask)
+        let mut lat = Self::build(min, max, cells, &offsets, &[1.0; D], mask);
+        lat.moves = Some(connectivity);
+        lat
     }
 
     /// Builds the lattice from a free-cell mask with an exact edge rule instead of the box
@@ -119,7 +123,10 @@ impl<const D: usize> Lattice<D> {
         edge_free: impl Fn(&Point<D>, &Point<D>) -> bool + Sync,
     ) -> Self {
         let offsets = neighbour_offsets::<D>(connectivity);
-        Self::build_with(min, max, cells, &offsets, &[1.0; D], mask, Some(&edge_free))
+        let mut lat =
+            Self::build_with(min, max, cells, &offsets, &[1.0; D], mask, Some(&edge_free));
+        lat.moves = Some(connectivity);
+        lat
     }
 
     /// A space-time lattice: axes 0 … D − 2 are space, axis D − 1 is time, with one cell per
@@ -327,6 +334,7 @@ impl<const D: usize> Lattice<D> {
             cells,
             cell_of,
             vertex_of,
+            moves: None,
         }
     }
 
@@ -437,7 +445,7 @@ fn unflatten<const D: usize>(mut flat: usize, cells: &[usize; D]) -> [usize; D] 
     idx
 }
 
-fn neighbour_offsets<const D: usize>(c: Connectivity) -> Vec<[i64; D]> {
+pub(crate) fn neighbour_offsets<const D: usize>(c: Connectivity) -> Vec<[i64; D]> {
     let mut out = Vec::new();
     match c {
         Connectivity::Axis => {
@@ -519,6 +527,18 @@ impl<const D: usize> BaseGraph<D> for Lattice<D> {
     }
     fn for_each_predecessor(&self, v: usize, f: &mut dyn FnMut(usize, f64)) {
         self.graph.for_each_predecessor(v, f);
+    }
+    /// The octile distance of the lattice's moves; straight-line for a space-time lattice.
+    fn octile(&self, u: usize, v: usize) -> f64 {
+        match self.moves {
+            Some(conn) => crate::grid::octile_cells(
+                &unflatten(self.cell(u), &self.cells),
+                &unflatten(self.cell(v), &self.cells),
+                &self.h,
+                conn == Connectivity::Axis,
+            ),
+            None => (self.position(u) - self.position(v)).norm(),
+        }
     }
 }
 

@@ -30,6 +30,7 @@
 pub mod edge_keys;
 pub mod enumerator;
 pub mod graph;
+pub mod grid;
 pub mod heuristic;
 mod key_space;
 pub mod lattice;
@@ -45,6 +46,7 @@ pub mod prelude {
         StopReason, reference_key,
     };
     pub use crate::graph::{BaseGraph, CsrGraph};
-    pub use crate::heuristic::Heuristic;
+    pub use crate::grid::{AnyLattice, GridGraph};
+    pub use crate::heuristic::{CostToGo, Heuristic};
     pub use crate::lattice::{Connectivity, Lattice, LocateError, free_mask};
 }

@@ -47,8 +47,10 @@ impl OpenList {
         self.pos.clear();
     }
 
-    /// Inserts state `s` with priority `p`, or lowers its priority if it is already in the
-    /// heap. A state's priority only ever decreases (the enumerator pushes improvements).
+    /// Inserts state `s` with priority `p`, or moves it to priority `p` if it is already in
+    /// the heap. A state's priority usually decreases (the enumerator pushes improvements);
+    /// it may rise by a tie-break's worth (a cheaper g of equal f ranks as less deep), and
+    /// then the entry moves down.
     #[inline]
     pub(crate) fn push_or_decrease(&mut self, p: u64, s: u32) {
         let si = s as usize;
@@ -61,10 +63,11 @@ impl OpenList {
                 self.state.push(s);
                 self.prio.len() - 1
             }
-            i => {
-                debug_assert!(p <= self.prio[i as usize], "priorities only decrease");
-                i as usize
+            i if p > self.prio[i as usize] => {
+                self.sift_down_from(i as usize, p, s);
+                return;
             }
+            i => i as usize,
         };
         self.sift_up(i, p, s);
     }
@@ -110,8 +113,13 @@ impl OpenList {
     /// Fills the hole at the root with (p, s), moving the least child up level by level.
     #[inline]
     fn sift_down(&mut self, p: u64, s: u32) {
+        self.sift_down_from(0, p, s);
+    }
+
+    /// Fills the hole at index `i` with (p, s), moving the least child up level by level.
+    #[inline]
+    fn sift_down_from(&mut self, mut i: usize, p: u64, s: u32) {
         let n = self.prio.len();
-        let mut i = 0;
         loop {
             let first = i * ARITY + 1;
             if first >= n {
@@ -163,8 +171,8 @@ mod tests {
                         (got, least) => prop_assert!(false, "popped {got:?}, least {least:?}"),
                     }
                 } else {
-                    // Only improvements are pushed, as in the enumerator.
-                    let p = model.get(&s).map_or(p, |&old| p.min(old));
+                    // Mostly improvements, as in the enumerator; sometimes a rise.
+                    let p = if kind == 3 { p } else { model.get(&s).map_or(p, |&old| p.min(old)) };
                     heap.push_or_decrease(p, s);
                     model.insert(s, p);
                 }

@@ -20,8 +20,9 @@ pub(crate) const CLOSED: f64 = f64::NEG_INFINITY;
 /// No state.
 pub(crate) const NONE: u32 = u32::MAX;
 
-/// The most bytes the dense rows may take (also at most a quarter of the query's byte cap).
-pub const DENSE_BUDGET: usize = 256 << 20;
+/// The most bytes the dense rows may take (also at most a quarter of the query's byte cap):
+/// 32 MiB, a few keys' rows on a 512² map, tens of them on 16³–32³ lattices.
+pub const DENSE_BUDGET: usize = 32 << 20;
 
 /// Bytes per vertex of one key's dense row (state slot and best cost).
 pub(crate) const BYTES_PER_ROW_VERTEX: usize = 12;

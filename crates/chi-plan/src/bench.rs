@@ -27,7 +27,7 @@ pub struct BenchOptions {
     pub reps: usize,
     /// Paths Yen's algorithm may produce while looking for 10 classes.
     pub yen_paths: usize,
-    /// Include the 64³ grid and k = 100 (the slow rows).
+    /// Include the 64³ grid, k = 100 and the real maps (the slow rows).
     pub large: bool,
 }
 
@@ -147,7 +147,11 @@ pub fn run(opts: BenchOptions, mut progress: impl FnMut(&str)) -> Result<String,
     progress("16³: A*, k = 1, k = 10");
     let spec = scene::parse(LINKED_TORI)?;
     let mut planner = Planner::<3>::new(&spec)?;
-    let lat = planner.lattice().clone();
+    let lat = planner
+        .lattice()
+        .as_csr()
+        .ok_or_else(|| InputError::new("bench", "the 16³ lattice is a CSR one"))?
+        .clone();
     let locate = |p: &[f64]| {
         lat.locate(&Point::<3>::from_column_slice(p))
             .map_err(|e| InputError::new("bench", e))
@@ -362,6 +366,11 @@ pub fn run(opts: BenchOptions, mut progress: impl FnMut(&str)) -> Result<String,
                 out.classes.len()
             ),
         );
+    }
+    if opts.large {
+        // Real maps, one repetition each (the large ones take seconds).
+        t.push('\n');
+        t.push_str(&crate::bench_maps::table(1, |m| progress(m))?);
     }
     Ok(t)
 }

@@ -93,9 +93,32 @@ enum Command {
     /// Measures the planner on the shipped scenes and scaled variants, against pathfinding's
     /// A* and Yen, and prints one table (under two minutes; `--quick`: seconds).
     Bench {
-        /// Fewer repetitions, no 64³ grid, no k = 100.
+        /// Fewer repetitions, no 64³ grid, no k = 100, no real maps.
         #[arg(long)]
         quick: bool,
+        /// Only the real-map rows (the maps from CHI_MAPS or ../shared/maps).
+        #[arg(long)]
+        maps_only: bool,
+    },
+    /// Runs the problems of a MovingAI scenario file (.scen 2-D, .3dscen 3-D) and compares
+    /// each k = 1 cost with the published optimum; exits 1 if any differs by more than 1e-5
+    /// relative. The map is found as the file names it, then beside the scenario file, then
+    /// under --maps.
+    Scenarios {
+        /// The scenario file.
+        file: PathBuf,
+        /// At most this many problems (from the first).
+        #[arg(long)]
+        limit: Option<usize>,
+        /// Classes per problem (reported: their number and the k-th cost).
+        #[arg(long, default_value_t = 1)]
+        k: usize,
+        /// A folder holding the maps.
+        #[arg(long)]
+        maps: Option<PathBuf>,
+        /// `table` (default) or `json`.
+        #[arg(long, value_enum, default_value_t = ScenarioFormat::Table)]
+        format: ScenarioFormat,
     },
     /// Draws a saved plan result (the JSON `plan` prints) on its scene.
     Render {
@@ -110,6 +133,15 @@ enum Command {
         #[arg(long)]
         png: Option<PathBuf>,
     },
+}
+
+/// Output formats of `scenarios`.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum ScenarioFormat {
+    /// One row per problem and a summary.
+    Table,
+    /// {"problems": [...], "summary": "..."}.
+    Json,
 }
 
 /// Output formats of `plan`.
@@ -185,29 +217,7 @@ fn run(cli: Cli) -> Result<String, InputError> {
             tolerance,
             max_regions,
             pretty,
-        } => {
-            if !(tolerance.is_finite() && tolerance > 0.0) {
-                return Err(InputError::new("--tolerance", "must be a positive number"));
-            }
-            let text = read_input(&input)?;
-            let parsed = chi_command::parse(&text)?;
-            let opts = ChiOptions {
-                method: match method {
-                    MethodArg::Auto => Method::Auto,
-                    MethodArg::Quadrature => Method::Quadrature,
-                },
-                abs_tol: tolerance,
-                max_regions: max_regions.max(1),
-                ..ChiOptions::default()
-            };
-            let out = chi_command::run(&parsed, &opts)?;
-            let json = if pretty {
-                serde_json::to_string_pretty(&out)
-            } else {
-                serde_json::to_string(&out)
-            };
-            json.map_err(|e| InputError::new("output", e))
-        }
+        } => chi(&input, method, tolerance, max_regions, pretty),
         Command::Plan {
             scene,
             k,
@@ -235,7 +245,14 @@ fn run(cli: Cli) -> Result<String, InputError> {
             let format = if csv { Format::Csv } else { format };
             format_plan(&spec, &out, format, pretty, &frame_id, speed)
         }
-        Command::Bench { quick } => {
+        Command::Bench {
+            maps_only: true, ..
+        } => crate::bench_maps::table(1, |m| {
+            if !quiet {
+                eprintln!("bench: {m}");
+            }
+        }),
+        Command::Bench { quick, .. } => {
             let opts = if quick {
                 crate::bench::BenchOptions::quick()
             } else {
@@ -247,6 +264,13 @@ fn run(cli: Cli) -> Result<String, InputError> {
                 }
             })
         }
+        Command::Scenarios {
+            file,
+            limit,
+            k,
+            maps,
+            format,
+        } => scenarios(&file, limit, k, maps, format, quiet),
         Command::Render {
             scene,
             result,
@@ -368,6 +392,80 @@ fn run_planner<const D: usize>(
     planner.plan_with_progress(&spec.start, &spec.goal, &spec.query, &mut |st, found| {
         bar.search(st.expansions, found);
     })
+}
+
+/// `chi-plan chi`: χ of the input's chains as JSON.
+fn chi(
+    input: &PathBuf,
+    method: MethodArg,
+    tolerance: f64,
+    max_regions: usize,
+    pretty: bool,
+) -> Result<String, InputError> {
+    if !(tolerance.is_finite() && tolerance > 0.0) {
+        return Err(InputError::new("--tolerance", "must be a positive number"));
+    }
+    let text = read_input(input)?;
+    let parsed = chi_command::parse(&text)?;
+    let opts = ChiOptions {
+        method: match method {
+            MethodArg::Auto => Method::Auto,
+            MethodArg::Quadrature => Method::Quadrature,
+        },
+        abs_tol: tolerance,
+        max_regions: max_regions.max(1),
+        ..ChiOptions::default()
+    };
+    let out = chi_command::run(&parsed, &opts)?;
+    let json = if pretty {
+        serde_json::to_string_pretty(&out)
+    } else {
+        serde_json::to_string(&out)
+    };
+    json.map_err(|e| InputError::new("output", e))
+}
+
+/// `chi-plan scenarios`: the outcomes on stdout; an error (exit 1) when any k = 1 cost
+/// differs from its published optimum.
+fn scenarios(
+    file: &std::path::Path,
+    limit: Option<usize>,
+    k: usize,
+    maps: Option<PathBuf>,
+    format: ScenarioFormat,
+    quiet: bool,
+) -> Result<String, InputError> {
+    use crate::scenario;
+    if k == 0 {
+        return Err(InputError::new("--k", "must be at least 1"));
+    }
+    let bar = progress::Counter::new(quiet, "problems");
+    let outcomes = scenario::run(
+        file,
+        &scenario::RunOptions { limit, k, maps },
+        |done, total| bar.set(done, total),
+    )?;
+    bar.finish();
+    let text = match format {
+        ScenarioFormat::Table => scenario::table(&outcomes, k),
+        ScenarioFormat::Json => serde_json::json!({
+            "problems": outcomes,
+            "summary": scenario::summary(&outcomes),
+        })
+        .to_string(),
+    };
+    let differ = outcomes.iter().filter(|o| !o.matched()).count();
+    if differ > 0 {
+        println!("{text}");
+        return Err(InputError::new(
+            "scenarios",
+            format!(
+                "{differ} of {} problems differ from their published optimum",
+                outcomes.len()
+            ),
+        ));
+    }
+    Ok(text)
 }
 
 /// Runs the command line on the process's arguments: the binary's whole `main`.

@@ -21,6 +21,8 @@
 
 #[cfg(feature = "cli")]
 pub mod bench;
+#[cfg(feature = "cli")]
+pub mod bench_maps;
 pub mod chi_command;
 #[cfg(feature = "cli")]
 pub mod cli;

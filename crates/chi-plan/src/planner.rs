@@ -16,7 +16,7 @@ use crate::scene::{
 
 /// A planner for one scene in R^D (D = 2 or 3).
 pub struct Planner<const D: usize> {
-    lattice: Lattice<D>,
+    lattice: AnyLattice<D>,
     keys: ClassKeys<D>,
     memo: EdgeKeys,
     /// The obstacle each singularity component came from.
@@ -25,7 +25,7 @@ pub struct Planner<const D: usize> {
     singularities: Vec<Singularity<D>>,
     /// The heuristic table of the last (goal, heuristic) asked for: repeated queries to one
     /// goal skip the backward Dijkstra.
-    heuristic: Option<(usize, Heuristic, std::sync::Arc<[f64]>)>,
+    heuristic: Option<(usize, Heuristic, CostToGo)>,
     /// The last search's storage, reused by the next (no fresh pages per query).
     buffers: SearchBuffers,
     /// Φ per component at the vertices queried so far (start and goal cells).
@@ -508,12 +508,29 @@ fn shortest_cell(spec: &SceneSpec, smin: &[f64; 3], smax: &[f64; 3]) -> Result<f
 /// seconds to sample and found 60 284 contact patches.
 pub const MAX_CELL_ASPECT: f64 = 1000.0;
 
-/// The most lattice cells a scene may ask for (vertex ids are 32-bit).
-pub const MAX_LATTICE_CELLS: usize = 50_000_000;
+/// The most lattice cells a scene may ask for: vertex ids are 32-bit.
+pub const MAX_LATTICE_CELLS: usize = u32::MAX as usize - 1;
 
-/// Checks that the lattice `spec` asks for (`steps` time layers) is within
-/// [`MAX_LATTICE_CELLS`] and [`MAX_LATTICE_BYTES`], before anything is allocated.
-fn lattice_fits<const D: usize>(spec: &SceneSpec, steps: usize) -> Result<(), InputError> {
+/// A static cell-centre lattice whose edges in arrays (CSR) would take more than this is
+/// built implicitly instead (a bit per cell, successors on the fly): 32 MiB, about 40³ with
+/// 26 neighbours or 450² with 8. Measured end to end (scene to 10 classes), the implicit
+/// lattice is already the faster above that: 64³ linked tori 0.45 s and 91 MB against
+/// 0.81 s and 249 MB in arrays; the 512² rooms map 0.06 s and 42 MB against 0.23 s and
+/// 348 MB (most of the arrays' time is building them).
+pub const CSR_LIMIT_BYTES: usize = 32 << 20;
+
+/// How a scene's lattice is stored.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Storage {
+    /// Every edge in arrays.
+    Csr,
+    /// Successors generated from a free-cell bitset.
+    Implicit,
+}
+
+/// Decides how the lattice `spec` asks for (`steps` time layers) is stored and checks that
+/// its estimated memory is within [`MAX_LATTICE_BYTES`], before anything is allocated.
+fn lattice_storage<const D: usize>(spec: &SceneSpec, steps: usize) -> Result<Storage, InputError> {
     let too_big = |what: String| InputError::new("grid.cells", what);
     let cells = spec
         .grid
@@ -523,7 +540,7 @@ fn lattice_fits<const D: usize>(spec: &SceneSpec, steps: usize) -> Result<(), In
         .filter(|&n| n <= MAX_LATTICE_CELLS)
         .ok_or_else(|| {
             too_big(format!(
-                "{:?} × {steps} time steps is more than the {MAX_LATTICE_CELLS} lattice cells supported",
+                "{:?} × {steps} time steps is more than the {MAX_LATTICE_CELLS} lattice cells supported (vertex ids are 32-bit)",
                 spec.grid.cells
             ))
         })?;
@@ -534,17 +551,40 @@ fn lattice_fits<const D: usize>(spec: &SceneSpec, steps: usize) -> Result<(), In
         ConnectivitySpec::Full => 3usize.pow(u32::try_from(sd).unwrap_or(3)) - 1,
         ConnectivitySpec::Axis => 2 * sd,
     } + usize::from(spec.time.is_some());
-    // Per vertex: position (8·D), CSR start, cell ↔ vertex maps, heuristic; per edge:
+    // CSR, per vertex: position (8·D), CSR start, cell ↔ vertex maps, heuristic; per edge:
     // target, weight, reverse index, memoised delta slot.
-    let bytes = cells * (8 * D + 4 + 8 + 8) + cells * moves * (4 + 8 + 4 + 4);
-    if bytes > MAX_LATTICE_BYTES {
-        return Err(too_big(format!(
-            "{cells} cells with {moves} edges each need about {:.1} GiB, more than the {:.1} GiB supported",
-            bytes as f64 / f64::from(1u32 << 30),
-            MAX_LATTICE_BYTES as f64 / f64::from(1u32 << 30)
-        )));
+    let csr = cells
+        .saturating_mul(8 * D + 4 + 8 + 8)
+        .saturating_add(cells.saturating_mul(moves).saturating_mul(4 + 8 + 4 + 4));
+    // Implicit: the free-cell bitset, and while building the blocked-cell masks (a byte a
+    // cell each: the obstacles' mask, the voxel grid and its padded copy).
+    let implicit = cells.saturating_mul(3) + cells / 8;
+    let can_be_implicit = spec.time.is_none() && spec.collision == CollisionSpec::CellCentre;
+    let gib = |b: usize| b as f64 / f64::from(1u32 << 30);
+    if csr <= CSR_LIMIT_BYTES || (!can_be_implicit && csr <= MAX_LATTICE_BYTES) {
+        return Ok(Storage::Csr);
     }
-    Ok(())
+    if can_be_implicit && implicit <= MAX_LATTICE_BYTES {
+        return Ok(Storage::Implicit);
+    }
+    Err(too_big(if can_be_implicit {
+        format!(
+            "{cells} cells need about {:.1} GiB even as a bitset lattice, more than the {:.1} GiB supported",
+            gib(implicit),
+            gib(MAX_LATTICE_BYTES)
+        )
+    } else {
+        format!(
+            "{cells} cells with {moves} edges each need about {:.1} GiB, more than the {:.1} GiB supported ({} lattices store their edges)",
+            gib(csr),
+            gib(MAX_LATTICE_BYTES),
+            if spec.time.is_some() {
+                "space-time"
+            } else {
+                "swept-collision"
+            }
+        )
+    }))
 }
 
 /// The lattice over the free cells (space-time: over free (cell, step) pairs).
@@ -554,7 +594,8 @@ fn build_lattice<const D: usize>(
     span: Option<&(TimeSpan, f64, usize)>,
     (smin, smax): ([f64; 3], [f64; 3]),
     static_free: Option<&[bool]>,
-) -> Lattice<D> {
+    storage: Storage,
+) -> AnyLattice<D> {
     let sd = spec.workspace.min.len();
     let conn = match spec.grid.connectivity {
         ConnectivitySpec::Full => Connectivity::Full,
@@ -572,20 +613,28 @@ fn build_lattice<const D: usize>(
                 || free_mask(&min, &max, &cells, |c| !set.blocked(lift(c, sd))),
                 <[bool]>::to_vec,
             );
-            match spec.collision {
-                CollisionSpec::CellCentre => Lattice::from_mask(min, max, cells, conn, &free),
-                CollisionSpec::Swept => {
-                    Lattice::from_mask_with_edges(min, max, cells, conn, &free, |a, b| {
-                        !set.segment_blocked(lift(a, sd), lift(b, sd))
-                    })
+            match (spec.collision, storage) {
+                (CollisionSpec::CellCentre, Storage::Implicit) => {
+                    AnyLattice::Implicit(GridGraph::from_mask(min, max, cells, conn, &free))
                 }
+                (CollisionSpec::CellCentre, Storage::Csr) => {
+                    AnyLattice::Csr(Lattice::from_mask(min, max, cells, conn, &free))
+                }
+                (CollisionSpec::Swept, _) => AnyLattice::Csr(Lattice::from_mask_with_edges(
+                    min,
+                    max,
+                    cells,
+                    conn,
+                    &free,
+                    |a, b| !set.segment_blocked(lift(a, sd), lift(b, sd)),
+                )),
             }
         }
         Some((ts, weight, steps)) => {
             // Time cells centred on the lattice times.
             (min[sd], max[sd], cells[sd]) = (ts.first - ts.dt / 2.0, ts.last + ts.dt / 2.0, *steps);
             let free = |c: &Point<D>| !set.blocked_at(lift(c, sd), c[sd]);
-            match spec.collision {
+            AnyLattice::Csr(match spec.collision {
                 CollisionSpec::CellCentre => {
                     Lattice::space_time(min, max, cells, conn, *weight, free)
                 }
@@ -594,7 +643,7 @@ fn build_lattice<const D: usize>(
                         !set.segment_blocked_during((lift(a, sd), a[sd]), (lift(b, sd), b[sd]))
                     })
                 }
-            }
+            })
         }
     }
 }
@@ -620,7 +669,7 @@ impl<const D: usize> Planner<D> {
         let sd = spec.workspace.min.len();
         let (smin, smax) = workspace_box::<D>(spec)?;
         let span = time_span(spec)?;
-        lattice_fits::<D>(spec, span.as_ref().map_or(1, |s| s.2))?;
+        let storage = lattice_storage::<D>(spec, span.as_ref().map_or(1, |s| s.2))?;
         if !(spec.robot_radius.is_finite()
             && spec.robot_radius >= 0.0
             && spec.robot_radius <= crate::MAX_COORDINATE)
@@ -668,6 +717,7 @@ impl<const D: usize> Planner<D> {
                     span,
                     (smin, smax),
                     free.as_deref(),
+                    storage,
                 ));
             });
             progress("skeletons");
@@ -719,7 +769,7 @@ impl<const D: usize> Planner<D> {
         s: usize,
         g: usize,
         query: &Query,
-        h: std::sync::Arc<[f64]>,
+        h: CostToGo,
         reference: Option<Vec<Point<D>>>,
         progress: &mut dyn FnMut(&SearchStats, usize),
     ) -> Result<(Vec<PathClass>, SearchStats, Vec<f64>), InputError> {
@@ -747,36 +797,22 @@ impl<const D: usize> Planner<D> {
                 scope.spawn(move |_| *out = Some(potentials_of(keys, lattice, potentials, s, g)));
             }
             // Without the offset the search reports χ = key; the offset is added below.
-            let mut it =
-                ClassEnumerator::with_heuristic(lattice, keys, &mut self.memo, s, g, query, h)
-                    .with_buffers(std::mem::take(&mut self.buffers))
-                    .with_chi_offset(known.clone().unwrap_or_else(|| vec![0.0; m]));
-            if let Some(r) = reference {
-                it = it
-                    .same_class_as(&r)
-                    .map_err(|e| InputError::new("query.same_class_as", e))?;
+            let run = Enumeration {
+                keys,
+                memo: &mut self.memo,
+                buffers: std::mem::take(&mut self.buffers),
+                start: s,
+                goal: g,
+                query,
+                h,
+                offset: known.clone().unwrap_or_else(|| vec![0.0; m]),
+                reference,
+                progress,
+            };
+            match lattice {
+                AnyLattice::Csr(l) => run.on(l),
+                AnyLattice::Implicit(l) => run.on(l),
             }
-            let mut it = it.on_progress(|st| progress(st, st.returned));
-            // The returned paths count against the byte cap too: 10 000 classes winding
-            // thousands of times around one disc are gigabytes of points.
-            let mut found: Vec<PathClass> = Vec::new();
-            let mut out_bytes = 0usize;
-            let mut over = false;
-            while let Some(c) = it.next() {
-                let more = c.vertices.len() * BYTES_PER_PATH_POINT;
-                if it.stats().bytes + out_bytes + more > query.max_bytes {
-                    over = true;
-                    break;
-                }
-                out_bytes += more;
-                found.push(c);
-            }
-            let mut st = it.stats();
-            st.bytes += out_bytes;
-            if over {
-                st.stop = StopReason::MemoryCap;
-            }
-            Ok::<_, InputError>((found, st, it.into_buffers()))
         })?;
         // Keep at most 256 MiB between queries: one huge search should not pin its memory.
         if buffers.capacity_bytes() <= 256 << 20 {
@@ -823,9 +859,9 @@ impl<const D: usize> Planner<D> {
         &self.singularities
     }
 
-    /// The lattice.
+    /// The lattice (stored as a CSR graph, or implicitly for large static scenes).
     #[must_use]
-    pub fn lattice(&self) -> &Lattice<D> {
+    pub fn lattice(&self) -> &AnyLattice<D> {
         &self.lattice
     }
 
@@ -899,8 +935,10 @@ impl<const D: usize> Planner<D> {
         let h = match &self.heuristic {
             Some((goal, kind, table)) if *goal == g && *kind == query.heuristic => table.clone(),
             _ => {
-                let table: std::sync::Arc<[f64]> =
-                    chi_graph::heuristic::heuristic_table(&self.lattice, g, query.heuristic).into();
+                let table = match &self.lattice {
+                    AnyLattice::Csr(l) => CostToGo::new(l, g, query.heuristic),
+                    AnyLattice::Implicit(l) => CostToGo::new(l, g, query.heuristic),
+                };
                 self.heuristic = Some((g, query.heuristic, table.clone()));
                 table
             }
@@ -938,7 +976,7 @@ impl<const D: usize> Planner<D> {
                 bytes: st.bytes,
                 keys: st.keys,
                 blocked_edges: st.blocked_edges,
-                vertices: self.lattice.vertex_count(),
+                vertices: self.lattice.free_count(),
                 edges: self.lattice.edge_count(),
                 components: self.owners.clone(),
             },
@@ -1015,6 +1053,73 @@ pub fn verify_classes<const D: usize>(
     }
 }
 
+/// One run of the enumerator with everything but the lattice, which it runs [`on`]
+/// (either storage: the search is generic over the base graph).
+///
+/// [`on`]: Enumeration::on
+struct Enumeration<'a, 'p, const D: usize> {
+    keys: &'a ClassKeys<D>,
+    memo: &'a mut EdgeKeys,
+    buffers: SearchBuffers,
+    start: usize,
+    goal: usize,
+    query: &'a Query,
+    h: CostToGo,
+    offset: Vec<f64>,
+    reference: Option<Vec<Point<D>>>,
+    progress: &'p mut dyn FnMut(&SearchStats, usize),
+}
+
+impl<const D: usize> Enumeration<'_, '_, D> {
+    /// The classes, the statistics and the search's storage (for the next query).
+    fn on<G: BaseGraph<D>>(
+        self,
+        lattice: &G,
+    ) -> Result<(Vec<PathClass>, SearchStats, SearchBuffers), InputError> {
+        let Self {
+            keys,
+            memo,
+            buffers,
+            start,
+            goal,
+            query,
+            h,
+            offset,
+            reference,
+            progress,
+        } = self;
+        let mut it = ClassEnumerator::with_heuristic(lattice, keys, memo, start, goal, query, h)
+            .with_buffers(buffers)
+            .with_chi_offset(offset);
+        if let Some(r) = reference {
+            it = it
+                .same_class_as(&r)
+                .map_err(|e| InputError::new("query.same_class_as", e))?;
+        }
+        let mut it = it.on_progress(|st| progress(st, st.returned));
+        // The returned paths count against the byte cap too: 10 000 classes winding
+        // thousands of times around one disc are gigabytes of points.
+        let mut found: Vec<PathClass> = Vec::new();
+        let mut out_bytes = 0usize;
+        let mut over = false;
+        while let Some(c) = it.next() {
+            let more = c.vertices.len() * BYTES_PER_PATH_POINT;
+            if it.stats().bytes + out_bytes + more > query.max_bytes {
+                over = true;
+                break;
+            }
+            out_bytes += more;
+            found.push(c);
+        }
+        let mut st = it.stats();
+        st.bytes += out_bytes;
+        if over {
+            st.stop = StopReason::MemoryCap;
+        }
+        Ok((found, st, it.into_buffers()))
+    }
+}
+
 /// Bytes a returned path point takes in the output (its vertex id, its coordinates and the
 /// vector holding them), counted against [`Query::max_bytes`].
 pub const BYTES_PER_PATH_POINT: usize = 8 + 24 + 8 * 4;
@@ -1026,7 +1131,7 @@ pub const VERIFY_TOLERANCE: f64 = 1e-6;
 /// Φ per component at vertices s and g: cached values, or both evaluated in parallel.
 fn potentials_of<const D: usize>(
     keys: &ClassKeys<D>,
-    lattice: &Lattice<D>,
+    lattice: &AnyLattice<D>,
     cache: &std::collections::HashMap<usize, Vec<f64>>,
     s: usize,
     g: usize,
@@ -1101,7 +1206,31 @@ fn voxel_grid<const D: usize>(
         dims[k] = cells[k];
         size[k] = (smax[k] - smin[k]) / cells[k] as f64;
     }
-    let free = free_mask(&min, &max, &cells, |c| !set.blocked(lift(c, sd)));
+    let solid = match (spec.map_grid.is_some(), set.obstacles().split_last()) {
+        // The map is the last obstacle and its voxels are the lattice's cells: its blocked
+        // cells come from its occupied voxels outwards, the other obstacles cell by cell.
+        (true, Some((map, others))) => {
+            let Shape::Voxels(m) = map.shape() else {
+                unreachable!("the map obstacle is an occupancy map")
+            };
+            let mut solid = m.blocked_centres(set.robot_radius());
+            if !others.is_empty() {
+                let rest = ObstacleSet::new(
+                    others.iter().map(|o| o.shape().clone()).collect(),
+                    set.robot_radius(),
+                );
+                let free = free_mask(&min, &max, &cells, |c| !rest.blocked(lift(c, sd)));
+                for (s, f) in solid.iter_mut().zip(free) {
+                    *s |= !f;
+                }
+            }
+            solid
+        }
+        _ => free_mask(&min, &max, &cells, |c| !set.blocked(lift(c, sd)))
+            .into_iter()
+            .map(|f| !f)
+            .collect(),
+    };
     let mut origin = smin;
     if sd == 2 {
         origin[2] = 0.0;
@@ -1110,7 +1239,7 @@ fn voxel_grid<const D: usize>(
         min: origin,
         size,
         dims,
-        solid: free.into_iter().map(|f| !f).collect(),
+        solid,
         planar: sd == 2,
     }
 }
@@ -1390,13 +1519,17 @@ fn to_query(q: &QuerySpec) -> Result<Query, InputError> {
     }
     if let Some(h) = &q.heuristic {
         out.heuristic = match h.as_str() {
+            "auto" => Heuristic::Auto,
             "exact" => Heuristic::Exact,
+            "octile" => Heuristic::Octile,
             "euclidean" => Heuristic::Euclidean,
             "zero" => Heuristic::Zero,
             other => {
                 return Err(InputError::new(
                     "query.heuristic",
-                    format!("unknown heuristic `{other}`, expected exact, euclidean or zero"),
+                    format!(
+                        "unknown heuristic `{other}`, expected auto, exact, octile, euclidean or zero"
+                    ),
                 ));
             }
         };

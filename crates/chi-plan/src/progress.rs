@@ -77,3 +77,45 @@ impl Progress {
         self.bar.finish_and_clear();
     }
 }
+
+/// A progress bar counting items (benchmark problems), shown only on a terminal without
+/// `--quiet`, after half a second.
+pub struct Counter {
+    bar: ProgressBar,
+    started: Instant,
+    enabled: bool,
+    shown: std::cell::Cell<bool>,
+}
+
+impl Counter {
+    /// A counter of `what`.
+    #[must_use]
+    pub fn new(quiet: bool, what: &str) -> Self {
+        let bar = ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::hidden());
+        bar.set_style(
+            ProgressStyle::with_template(&format!("{{bar:40}} {{pos}}/{{len}} {what} {{elapsed}}"))
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        Self {
+            bar,
+            started: Instant::now(),
+            enabled: !quiet && std::io::stderr().is_terminal(),
+            shown: std::cell::Cell::new(false),
+        }
+    }
+
+    /// `done` of `total` items are done.
+    pub fn set(&self, done: usize, total: usize) {
+        if self.enabled && !self.shown.get() && self.started.elapsed() >= DELAY {
+            self.bar.set_draw_target(ProgressDrawTarget::stderr());
+            self.shown.set(true);
+        }
+        self.bar.set_length(total as u64);
+        self.bar.set_position(done as u64);
+    }
+
+    /// Clears the bar.
+    pub fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
+}

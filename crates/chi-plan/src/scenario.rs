@@ -160,3 +160,169 @@ pub fn resolve_map(name: &str, scenario: &Path, maps: Option<&Path>) -> Result<P
             ),
         })
 }
+
+/// What a scenario run plans: at most `limit` problems (all if `None`), the `k` cheapest
+/// classes of each (the first is the shortest path, compared with the published optimum).
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// At most this many problems, from the first.
+    pub limit: Option<usize>,
+    /// Classes per problem (≥ 1).
+    pub k: usize,
+    /// Where else to look for maps (see [`resolve_map`]).
+    pub maps: Option<PathBuf>,
+}
+
+/// One problem's outcome.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Outcome {
+    /// Its line in the scenario file.
+    pub line: usize,
+    /// Our cheapest cost (`None`: no path found).
+    pub cost: Option<f64>,
+    /// The published optimum.
+    pub optimal: f64,
+    /// |cost − optimal| / max(optimal, 1).
+    pub relative_difference: f64,
+    /// Wall time of the query (the planner is built once per map).
+    pub seconds: f64,
+    /// States expanded.
+    pub expansions: usize,
+    /// Classes found.
+    pub classes: usize,
+    /// The cost of the k-th class, when k > 1 and found.
+    pub kth_cost: Option<f64>,
+    /// Why the search stopped.
+    pub stop: &'static str,
+}
+
+/// The largest relative difference from a published optimum that counts as equal: the files
+/// print 5–8 significant digits.
+pub const MATCH_TOLERANCE: f64 = 1e-5;
+
+impl Outcome {
+    /// Whether our cost equals the published optimum (within [`MATCH_TOLERANCE`]).
+    #[must_use]
+    pub fn matched(&self) -> bool {
+        self.relative_difference <= MATCH_TOLERANCE
+    }
+}
+
+/// Plans the problems of scenario file `file`, each map's planner built once; `progress`
+/// hears (done, total) after each problem.
+///
+/// # Errors
+/// An [`crate::InputError`] for an unreadable scenario file, a map that cannot be found or
+/// read, or a problem whose start or goal the map blocks (naming its line).
+pub fn run(
+    file: &Path,
+    opts: &RunOptions,
+    mut progress: impl FnMut(usize, usize),
+) -> Result<Vec<Outcome>, crate::InputError> {
+    use crate::InputError;
+    let problems = read(file).map_err(|e| InputError::new("scenarios", e))?;
+    let take = opts.limit.unwrap_or(problems.len()).min(problems.len());
+    let mut planners: std::collections::HashMap<PathBuf, crate::planner::AnyPlanner> =
+        std::collections::HashMap::new();
+    let mut out = Vec::with_capacity(take);
+    let query = crate::scene::QuerySpec {
+        k: Some(opts.k.max(1)),
+        ..crate::scene::QuerySpec::default()
+    };
+    for (done, p) in problems.iter().take(take).enumerate() {
+        let map = resolve_map(&p.map, file, opts.maps.as_deref())
+            .map_err(|e| InputError::new("scenarios", e))?;
+        if !planners.contains_key(&map) {
+            let text = serde_json::json!({"map": {"file": map}, "start": p.start, "goal": p.goal})
+                .to_string();
+            let spec = crate::scene::parse(&text)?;
+            planners.insert(map.clone(), crate::planner::AnyPlanner::new(&spec)?);
+        }
+        let planner = planners
+            .get_mut(&map)
+            .ok_or_else(|| InputError::new("scenarios", "the planner was just built"))?;
+        let t = std::time::Instant::now();
+        let plan = planner
+            .plan(&p.start, &p.goal, &query)
+            .map_err(|e| InputError::new(format!("{}:{}", file.display(), p.line), e))?;
+        let seconds = t.elapsed().as_secs_f64();
+        let cost = plan.classes.first().map(|c| c.cost);
+        out.push(Outcome {
+            line: p.line,
+            cost,
+            optimal: p.optimal,
+            relative_difference: cost.map_or(f64::INFINITY, |c| {
+                (c - p.optimal).abs() / p.optimal.max(1.0)
+            }),
+            seconds,
+            expansions: plan.stats.expansions,
+            classes: plan.classes.len(),
+            kth_cost: (opts.k > 1)
+                .then(|| plan.classes.get(opts.k - 1).map(|c| c.cost))
+                .flatten(),
+            stop: plan.stats.stop,
+        });
+        progress(done + 1, take);
+    }
+    Ok(out)
+}
+
+/// A table of the outcomes and a summary line: problems, matched, the largest relative
+/// difference, median and total query time.
+#[must_use]
+pub fn table(outcomes: &[Outcome], k: usize) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let _ = write!(
+        s,
+        "{:>6}  {:>12}  {:>12}  {:>9}  {:>9}  {:>10}",
+        "line", "cost", "optimal", "rel diff", "ms", "expanded"
+    );
+    if k > 1 {
+        let _ = write!(s, "  {:>7}  {:>12}", "classes", format!("cost #{k}"));
+    }
+    s.push('\n');
+    for o in outcomes {
+        let cost = o
+            .cost
+            .map_or_else(|| "none".to_string(), |c| format!("{c:.6}"));
+        let _ = write!(
+            s,
+            "{:>6}  {cost:>12}  {:>12.6}  {:>9.1e}  {:>9.2}  {:>10}",
+            o.line,
+            o.optimal,
+            o.relative_difference,
+            o.seconds * 1e3,
+            o.expansions
+        );
+        if k > 1 {
+            let kth = o
+                .kth_cost
+                .map_or_else(|| "-".to_string(), |c| format!("{c:.6}"));
+            let _ = write!(s, "  {:>7}  {kth:>12}", o.classes);
+        }
+        s.push('\n');
+    }
+    let _ = write!(s, "{}", summary(outcomes));
+    s
+}
+
+/// The summary of a run, one line.
+#[must_use]
+pub fn summary(outcomes: &[Outcome]) -> String {
+    let matched = outcomes.iter().filter(|o| o.matched()).count();
+    let worst = outcomes
+        .iter()
+        .map(|o| o.relative_difference)
+        .fold(0.0, f64::max);
+    let mut times: Vec<f64> = outcomes.iter().map(|o| o.seconds).collect();
+    times.sort_by(f64::total_cmp);
+    let median = times.get(times.len() / 2).copied().unwrap_or(0.0);
+    let total: f64 = times.iter().sum();
+    format!(
+        "{} problems, {matched} equal to the published optimum (within {MATCH_TOLERANCE:e} relative); largest relative difference {worst:.1e}; query time median {:.2} ms, total {:.3} s",
+        outcomes.len(),
+        median * 1e3,
+        total
+    )
+}

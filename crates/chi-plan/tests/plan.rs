@@ -67,7 +67,10 @@ fn linked_tori_classes_are_consistent_with_direct_integrals() {
         }
     }
     // k = 1 is the base graph's optimum (pathfinding's A* on the same lattice).
-    let lat = planner.lattice();
+    let lat = planner
+        .lattice()
+        .as_csr()
+        .expect("a small lattice is a CSR one");
     let s = lat
         .locate(&Point::<3>::from_column_slice(&spec.start))
         .unwrap();

@@ -148,7 +148,10 @@ fn sampling_step_changes_no_lattice_edge_crossing() {
     let fine = sweep_loop(&pts, &m, &fine_times, 1.0).unwrap();
     assert!(fine.simplices().len() > 3 * coarse, "finer sweep");
     let fine_keys = ClassKeys::new(&[fine], KeyOptions::default()).unwrap();
-    let lat = planner.lattice();
+    let lat = planner
+        .lattice()
+        .as_csr()
+        .expect("a small lattice is a CSR one");
     // Keys depend on each sweep's own spanning cone; what is intrinsic is the linking number
     // of closed loops. Every lattice edge u → v is closed into a short loop u → v → w → u by a
     // next edge v → w and the chord w → u (two steps back in time, through the cells around
@@ -262,7 +265,11 @@ fn space_time_classes_match_brute_force_enumeration() {
     let mut planner = Planner::<3>::new(&spec).unwrap();
     let out = planner.plan(&spec.start, &spec.goal, &spec.query).unwrap();
     assert_eq!(out.stats.stop, "exhausted");
-    let lat = planner.lattice().clone();
+    let lat = planner
+        .lattice()
+        .as_csr()
+        .expect("a small lattice is a CSR one")
+        .clone();
     let sings = planner.singularities().to_vec();
     let locate = |p: &[f64], t: f64| lat.locate(&Point::<3>::new(p[0], p[1], t)).unwrap();
     let (s, g) = (locate(&spec.start, 0.0), locate(&spec.goal, 7.0));

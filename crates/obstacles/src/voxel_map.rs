@@ -188,6 +188,49 @@ impl VoxelMap {
             .collect();
     }
 
+    /// For every voxel of the map, whether its centre lies within `grow` of an occupied
+    /// voxel's closed box — [`VoxelMap::contains`] at each voxel centre, computed from the
+    /// occupied voxels outwards (time proportional to them, not to the map): the blocked
+    /// cells of a lattice whose cells are the map's voxels.
+    #[must_use]
+    pub fn blocked_centres(&self, grow: f64) -> Vec<bool> {
+        let mut out = vec![false; self.occupied.len()];
+        let reach = if grow.is_finite() {
+            (grow / self.size).ceil().max(0.0) + 1.0
+        } else {
+            f64::INFINITY
+        };
+        for &i in &self.list {
+            let c = self.coords(i);
+            let window: [(usize, usize); 3] = std::array::from_fn(|k| {
+                let top = self.dims[k] - 1;
+                #[expect(
+                    clippy::cast_possible_truncation,
+                    clippy::cast_sign_loss,
+                    reason = "clamped to 0 … dims − 1"
+                )]
+                let r = reach.min(top as f64) as usize;
+                (c[k].saturating_sub(r), (c[k] + r).min(top))
+            });
+            for z in window[2].0..=window[2].1 {
+                for y in window[1].0..=window[1].1 {
+                    for x in window[0].0..=window[0].1 {
+                        let j = (z * self.dims[1] + y) * self.dims[0] + x;
+                        if !out[j] && self.box_distance(self.centre([x, y, z]), c) <= grow {
+                            out[j] = true;
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// The centre of voxel `c`.
+    fn centre(&self, c: [usize; 3]) -> [f64; 3] {
+        std::array::from_fn(|k| self.origin[k] + (c[k] as f64 + 0.5) * self.size)
+    }
+
     /// The lower corner.
     #[must_use]
     pub fn origin(&self) -> [f64; 3] {
@@ -392,5 +435,36 @@ mod tests {
             VoxelMap::new([0.0; 3], 1.0, [1 << 20, 1 << 20, 1 << 20], &[]),
             Err(VoxelMapError::Dims { .. })
         ));
+    }
+}
+
+#[cfg(test)]
+mod blocked_centres_tests {
+    use super::*;
+
+    /// The dilation from the occupied voxels equals `contains` at every voxel centre, for
+    /// random maps and radii (0, within a voxel, across several).
+    #[test]
+    fn blocked_centres_equal_contains_at_every_centre() {
+        let mut x = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        for round in 0..12 {
+            let dims = [7, 5, 1 + round % 4];
+            let n = dims[0] * dims[1] * dims[2];
+            let occupied: Vec<u64> = (0..n as u64).filter(|_| next() % 10 == 0).collect();
+            let m = VoxelMap::new([0.5, -1.0, 2.0], 0.7, dims, &occupied).unwrap();
+            for grow in [0.0, 0.2, 0.35, 0.7, 1.3, 2.9] {
+                let mask = m.blocked_centres(grow);
+                for (i, &b) in mask.iter().enumerate() {
+                    let c = m.coords(i);
+                    assert_eq!(b, m.contains(m.centre(c), grow), "voxel {c:?}, grow {grow}");
+                }
+            }
+        }
     }
 }

@@ -1,0 +1,442 @@
+//! An implicit uniform lattice for large grids: a bit per cell, successors generated on the
+//! fly. [`crate::lattice::Lattice`] stores every edge (a CSR graph: fast to walk, about
+//! 20 bytes an edge); a 62-million-cell voxel map with 26 neighbours per cell would need
+//! 32 GB that way, and this needs 8 MB.
+//!
+//! Vertices are all cells (flat index, axis 0 fastest); blocked cells have no edges and are
+//! never reached. Edge ids are `cell · moves + move`, so that per-edge data (the crossing
+//! deltas) can still be keyed by edge. The edge rule is the lattice's: u → v between
+//! neighbours (`Full` or `Axis`) exists iff every cell of the axis-aligned box they span is
+//! free (no corner cutting); its weight is the Euclidean distance between the centres.
+
+use chi_core::prelude::Point;
+
+use crate::graph::BaseGraph;
+use crate::lattice::{Connectivity, LocateError, neighbour_offsets};
+
+/// An implicit lattice over a free-cell bitset.
+///
+/// ```
+/// use chi_graph::prelude::*;
+/// use chi_core::prelude::Point;
+/// // 3 × 3 cells, the middle one blocked: the corners' diagonals past it are cut.
+/// let free: Vec<bool> = (0..9).map(|c| c != 4).collect();
+/// let g = GridGraph::<2>::from_mask(Point::<2>::zeros(), Point::<2>::new(3.0, 3.0), [3, 3],
+///     Connectivity::Full, &free);
+/// let corner = g.locate(&Point::<2>::new(0.5, 0.5)).unwrap();
+/// let mut next: Vec<usize> = g.out_edges(corner).map(|(_, w, _)| w).collect();
+/// next.sort();
+/// assert_eq!(next, vec![1, 3]); // right and up; the diagonal to the centre is blocked
+/// ```
+#[derive(Debug, Clone)]
+pub struct GridGraph<const D: usize> {
+    min: Point<D>,
+    h: Point<D>,
+    cells: [usize; D],
+    stride: [usize; D],
+    free: Vec<u64>,
+    free_count: usize,
+    offsets: Vec<[i64; D]>,
+    /// Per move: the flat shift to the target.
+    shift: Vec<i64>,
+    /// Per move: its weight.
+    weights: Vec<f64>,
+    /// Per move: the opposite move.
+    mirror: Vec<usize>,
+    /// Per move: the flat shifts of the cells of its box besides its two ends.
+    corners: Vec<Vec<i64>>,
+}
+
+impl<const D: usize> GridGraph<D> {
+    /// The lattice of `cells` cells on [min, max] with free cells `free` (flat order, axis 0
+    /// fastest).
+    ///
+    /// # Panics
+    /// If `free.len()` is not the number of cells, or there are 2³² cells or more.
+    #[must_use]
+    pub fn from_mask(
+        min: Point<D>,
+        max: Point<D>,
+        cells: [usize; D],
+        connectivity: Connectivity,
+        free: &[bool],
+    ) -> Self {
+        let total: usize = cells.iter().product();
+        assert_eq!(free.len(), total, "mask length");
+        assert!(
+            total < u32::MAX as usize,
+            "lattice size {total} out of range"
+        );
+        let mut bits = vec![0u64; total.div_ceil(64)];
+        let mut free_count = 0;
+        for (c, &f) in free.iter().enumerate() {
+            if f {
+                bits[c / 64] |= 1 << (c % 64);
+                free_count += 1;
+            }
+        }
+        let h = Point::<D>::from_fn(|k, _| (max[k] - min[k]) / cells[k] as f64);
+        let stride: [usize; D] = std::array::from_fn(|k| cells[..k].iter().product());
+        let flat = |o: &[i64; D]| -> i64 {
+            (0..D)
+                .map(|k| o[k] * i64::try_from(stride[k]).unwrap_or(i64::MAX))
+                .sum()
+        };
+        let offsets = neighbour_offsets::<D>(connectivity);
+        let shift: Vec<i64> = offsets.iter().map(flat).collect();
+        let weights = offsets
+            .iter()
+            .map(|o| {
+                (0..D)
+                    .map(|k| (o[k] as f64 * h[k]).powi(2))
+                    .sum::<f64>()
+                    .sqrt()
+            })
+            .collect();
+        let mirror = offsets
+            .iter()
+            .map(|o| {
+                offsets
+                    .iter()
+                    .position(|p| (0..D).all(|k| p[k] == -o[k]))
+                    .unwrap_or(usize::MAX)
+            })
+            .collect();
+        // The box of move o: every combination of 0 or o[k] per axis, ends excluded.
+        let corners = offsets
+            .iter()
+            .map(|o| {
+                let moved: Vec<usize> = (0..D).filter(|&k| o[k] != 0).collect();
+                (1..(1usize << moved.len()) - 1)
+                    .map(|m| {
+                        let mut c = [0i64; D];
+                        for (b, &k) in moved.iter().enumerate() {
+                            if m & (1 << b) != 0 {
+                                c[k] = o[k];
+                            }
+                        }
+                        flat(&c)
+                    })
+                    .collect()
+            })
+            .collect();
+        Self {
+            min,
+            h,
+            cells,
+            stride,
+            free: bits,
+            free_count,
+            offsets,
+            shift,
+            weights,
+            mirror,
+            corners,
+        }
+    }
+
+    /// Whether cell `c` (flat index) is free.
+    #[inline]
+    #[must_use]
+    pub fn is_free(&self, c: usize) -> bool {
+        self.free[c / 64] & (1 << (c % 64)) != 0
+    }
+
+    /// Number of free cells.
+    #[must_use]
+    pub fn free_count(&self) -> usize {
+        self.free_count
+    }
+
+    /// The cell counts per axis.
+    #[must_use]
+    pub fn cells(&self) -> [usize; D] {
+        self.cells
+    }
+
+    /// The cell size per axis.
+    #[must_use]
+    pub fn cell_size(&self) -> Point<D> {
+        self.h
+    }
+
+    /// Moves per cell (the neighbour count of an interior cell).
+    #[must_use]
+    pub fn moves(&self) -> usize {
+        self.offsets.len()
+    }
+
+    /// Integer coordinates of flat cell `c`.
+    #[inline]
+    fn coords(&self, mut c: usize) -> [usize; D] {
+        std::array::from_fn(|k| {
+            let i = c % self.cells[k];
+            c /= self.cells[k];
+            i
+        })
+    }
+
+    /// The vertex (cell) holding `p`; cells are half-open, the upper faces of the box belong
+    /// to the last cells.
+    ///
+    /// # Errors
+    /// [`LocateError::Outside`] or [`LocateError::Blocked`].
+    pub fn locate(&self, p: &Point<D>) -> Result<usize, LocateError> {
+        let show = || format!("{:?}", p.iter().collect::<Vec<_>>());
+        let mut flat = 0usize;
+        for k in (0..D).rev() {
+            let x = (p[k] - self.min[k]) / self.h[k];
+            if !x.is_finite() || x < 0.0 || x > self.cells[k] as f64 {
+                return Err(LocateError::Outside(show()));
+            }
+            #[expect(
+                clippy::cast_possible_truncation,
+                clippy::cast_sign_loss,
+                reason = "x is finite, in [0, cells]"
+            )]
+            let i = (x.floor() as usize).min(self.cells[k] - 1);
+            flat = flat * self.cells[k] + i;
+        }
+        if self.is_free(flat) {
+            Ok(flat)
+        } else {
+            Err(LocateError::Blocked(show()))
+        }
+    }
+}
+
+/// The octile distance between the cells at integer coordinates a and b of a lattice with
+/// cells of size h and `axis` (face) or full moves: the cost of the cheapest move sequence
+/// on an empty lattice of cubic cells (Σ over the sorted per-axis cell differences
+/// d₁ ≥ d₂ ≥ … of (√j − √(j−1))·d_j, times the cell size) — a consistent lower bound on the
+/// cost to go. For `Axis` moves the Manhattan distance; for cells that are not cubic the
+/// Euclidean distance between the centres.
+pub(crate) fn octile_cells<const D: usize>(
+    a: &[usize; D],
+    b: &[usize; D],
+    h: &Point<D>,
+    axis: bool,
+) -> f64 {
+    if axis {
+        return (0..D).map(|k| a[k].abs_diff(b[k]) as f64 * h[k]).sum();
+    }
+    // Cubic cells only: the octile form assumes one move length per axis count.
+    if !(1..D).all(|k| h[k].to_bits() == h[0].to_bits()) {
+        return (0..D)
+            .map(|k| (a[k].abs_diff(b[k]) as f64 * h[k]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+    }
+    let mut d: [usize; D] = std::array::from_fn(|k| a[k].abs_diff(b[k]));
+    d.sort_unstable_by(|x, y| y.cmp(x));
+    let mut sum = 0.0;
+    for (j, &dj) in d.iter().enumerate() {
+        let j = j as f64 + 1.0;
+        sum += (j.sqrt() - (j - 1.0).sqrt()) * dj as f64;
+    }
+    sum * h[0]
+}
+
+impl<const D: usize> BaseGraph<D> for GridGraph<D> {
+    fn vertex_count(&self) -> usize {
+        self.cells.iter().product()
+    }
+    fn edge_count(&self) -> usize {
+        self.vertex_count() * self.offsets.len()
+    }
+    fn position(&self, v: usize) -> Point<D> {
+        let c = self.coords(v);
+        Point::<D>::from_fn(|k, _| self.min[k] + (c[k] as f64 + 0.5) * self.h[k])
+    }
+    /// Every move slot of v; the moves that exist are those [`BaseGraph::out_edges`] yields.
+    fn edges(&self, v: usize) -> std::ops::Range<usize> {
+        v * self.offsets.len()..(v + 1) * self.offsets.len()
+    }
+    fn target(&self, e: usize) -> usize {
+        let n = self.offsets.len();
+        let t = i64::try_from(e / n).unwrap_or(i64::MAX) + self.shift[e % n];
+        usize::try_from(t).unwrap_or(usize::MAX)
+    }
+    fn weight(&self, e: usize) -> f64 {
+        self.weights[e % self.offsets.len()]
+    }
+    #[inline]
+    fn out_edges(&self, v: usize) -> impl Iterator<Item = (usize, usize, f64)> + '_ {
+        let c = self.coords(v);
+        let n = self.offsets.len();
+        let base = i64::try_from(v).unwrap_or(i64::MAX);
+        (0..n).filter_map(move |m| {
+            let o = &self.offsets[m];
+            let inside = (0..D).all(|k| match o[k] {
+                -1 => c[k] > 0,
+                1 => c[k] + 1 < self.cells[k],
+                _ => true,
+            });
+            if !inside {
+                return None;
+            }
+            let free = |s: i64| usize::try_from(base + s).is_ok_and(|x| self.is_free(x));
+            let t = base + self.shift[m];
+            if !free(self.shift[m]) || !self.corners[m].iter().all(|&s| free(s)) {
+                return None;
+            }
+            #[expect(
+                clippy::cast_sign_loss,
+                clippy::cast_possible_truncation,
+                reason = "inside the lattice: 0 ≤ t < cells < 2³²"
+            )]
+            Some((v * n + m, t as usize, self.weights[m]))
+        })
+    }
+    fn reverse(&self, e: usize) -> Option<usize> {
+        let n = self.offsets.len();
+        let m = self.mirror[e % n];
+        (m != usize::MAX).then(|| self.target(e) * n + m)
+    }
+    fn for_each_predecessor(&self, v: usize, f: &mut dyn FnMut(usize, f64)) {
+        // Every move has its reverse with the same weight and box.
+        for (_, u, w) in self.out_edges(v) {
+            f(u, w);
+        }
+    }
+    /// The octile distance of the lattice's moves (see `octile_cells`).
+    fn octile(&self, u: usize, v: usize) -> f64 {
+        octile_cells(
+            &self.coords(u),
+            &self.coords(v),
+            &self.h,
+            self.offsets.len() == 2 * D,
+        )
+    }
+}
+
+impl<const D: usize> GridGraph<D> {
+    /// The stride of axis k in flat indices.
+    #[must_use]
+    pub fn stride(&self, k: usize) -> usize {
+        self.stride[k]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lattice::Lattice;
+
+    /// The implicit lattice has exactly the CSR lattice's edges and weights (the CSR numbers
+    /// free cells, this one all cells), on random masks in 2-D and 3-D, both connectivities.
+    #[test]
+    fn implicit_edges_equal_the_csr_lattice() {
+        let mut x = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut coin = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x % 10 < 7
+        };
+        for conn in [Connectivity::Full, Connectivity::Axis] {
+            let cells = [6, 5, 4];
+            let total = 120;
+            let mask: Vec<bool> = (0..total).map(|_| coin()).collect();
+            let (lo, hi) = (Point::<3>::zeros(), Point::<3>::new(6.0, 5.0, 2.0));
+            let csr = Lattice::<3>::from_mask(lo, hi, cells, conn, &mask);
+            let grid = GridGraph::<3>::from_mask(lo, hi, cells, conn, &mask);
+            for v in 0..csr.vertex_count() {
+                let c = csr.cell(v);
+                let mut a: Vec<(usize, u64)> = csr
+                    .out_edges(v)
+                    .map(|(_, w, wt)| (csr.cell(w), wt.to_bits()))
+                    .collect();
+                let mut b: Vec<(usize, u64)> = grid
+                    .out_edges(c)
+                    .map(|(_, w, wt)| (w, wt.to_bits()))
+                    .collect();
+                a.sort_unstable();
+                b.sort_unstable();
+                assert_eq!(a, b, "cell {c}");
+                for (e, w, _) in grid.out_edges(c) {
+                    assert_eq!(grid.target(e), w);
+                    let r = grid.reverse(e).unwrap();
+                    assert_eq!(grid.target(r), c);
+                    assert!(grid.out_edges(w).any(|(f, _, _)| f == r));
+                }
+                assert_eq!(csr.position(v), grid.position(c));
+            }
+        }
+    }
+
+    /// The octile distance is the shortest path length on an empty lattice (Dijkstra).
+    #[test]
+    fn octile_is_the_empty_lattice_distance() {
+        let cells = [7, 6, 5];
+        let free = vec![true; 210];
+        let (lo, hi) = (Point::<3>::zeros(), Point::<3>::new(7.0, 6.0, 5.0));
+        let grid = GridGraph::<3>::from_mask(lo, hi, cells, Connectivity::Full, &free);
+        let goal = grid.locate(&Point::<3>::new(1.5, 4.5, 2.5)).unwrap();
+        let d = crate::heuristic::cost_to_go(&grid, goal);
+        for (v, dv) in d.iter().enumerate() {
+            assert!((grid.octile(v, goal) - dv).abs() < 1e-12, "cell {v}");
+        }
+    }
+}
+
+/// A lattice stored either way: as a CSR graph ([`crate::lattice::Lattice`]: every edge in
+/// arrays, vertices numbered over the free cells; fastest to search) or implicitly
+/// ([`GridGraph`]: a bit per cell, vertices numbered over all cells; for lattices whose
+/// edges would not fit in memory). The planner picks by size.
+#[derive(Debug, Clone)]
+pub enum AnyLattice<const D: usize> {
+    /// Edges in arrays.
+    Csr(crate::lattice::Lattice<D>),
+    /// Edges generated on the fly.
+    Implicit(GridGraph<D>),
+}
+
+impl<const D: usize> AnyLattice<D> {
+    /// The vertex holding `p`.
+    ///
+    /// # Errors
+    /// [`LocateError::Outside`] or [`LocateError::Blocked`].
+    pub fn locate(&self, p: &Point<D>) -> Result<usize, LocateError> {
+        match self {
+            AnyLattice::Csr(l) => l.locate(p),
+            AnyLattice::Implicit(g) => g.locate(p),
+        }
+    }
+
+    /// Where vertex v sits.
+    #[must_use]
+    pub fn position(&self, v: usize) -> Point<D> {
+        match self {
+            AnyLattice::Csr(l) => l.position(v),
+            AnyLattice::Implicit(g) => g.position(v),
+        }
+    }
+
+    /// Number of free cells (the vertices a search can reach).
+    #[must_use]
+    pub fn free_count(&self) -> usize {
+        match self {
+            AnyLattice::Csr(l) => l.vertex_count(),
+            AnyLattice::Implicit(g) => g.free_count(),
+        }
+    }
+
+    /// Number of edges: stored (CSR), or move slots (implicit).
+    #[must_use]
+    pub fn edge_count(&self) -> usize {
+        match self {
+            AnyLattice::Csr(l) => l.edge_count(),
+            AnyLattice::Implicit(g) => g.edge_count(),
+        }
+    }
+
+    /// The CSR lattice, if it is one.
+    #[must_use]
+    pub fn as_csr(&self) -> Option<&crate::lattice::Lattice<D>> {
+        match self {
+            AnyLattice::Csr(l) => Some(l),
+            AnyLattice::Implicit(_) => None,
+        }
+    }
+}

@@ -1,0 +1,191 @@
+//! The real-map rows of `chi-plan bench`: the MovingAI 2-D and Warframe 3-D benchmark maps
+//! (shared/maps), each against `pathfinding::astar` on the same implicit grid (the same moves,
+//! the octile heuristic) in the same run, on the map's longest scenario problem.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use chi_core::prelude::Point;
+use chi_graph::prelude::*;
+use ordered_float::OrderedFloat;
+
+use crate::InputError;
+use crate::planner::AnyPlanner;
+use crate::scenario;
+use crate::scene::{self, QuerySpec};
+
+/// The maps measured, by scenario file under the maps folder.
+const SCENARIOS: &[&str] = &[
+    "movingai/Berlin_0_256.map.scen",
+    "movingai/16room_001.map.scen",
+    "movingai/random512-10-1.map.scen",
+    "warframe/Simple.3dmap.3dscen",
+    "warframe/DA1.3dmap.3dscen",
+];
+
+/// The shared maps folder: `CHI_MAPS`, else `../shared/maps` or `shared/maps` from the
+/// working directory, if there.
+#[must_use]
+pub fn maps_folder() -> Option<PathBuf> {
+    let env = std::env::var_os("CHI_MAPS").map(PathBuf::from);
+    env.into_iter()
+        .chain(["../shared/maps", "shared/maps"].map(PathBuf::from))
+        .find(|p| p.join("movingai").is_dir())
+}
+
+/// `pathfinding::astar` on the grid of `planner`'s lattice from `s` to `g` (octile
+/// heuristic): (seconds, cost, expansions).
+fn astar_on<const D: usize>(grid: &GridGraph<D>, s: usize, g: usize) -> (f64, f64, usize) {
+    let expansions = std::cell::Cell::new(0usize);
+    let t = Instant::now();
+    let found = pathfinding::prelude::astar(
+        &s,
+        |&v| {
+            expansions.set(expansions.get() + 1);
+            grid.out_edges(v)
+                .map(|(_, w, c)| (w, OrderedFloat(c)))
+                .collect::<Vec<_>>()
+        },
+        |&v| OrderedFloat(grid.octile(v, g)),
+        |&v| v == g,
+    );
+    let secs = t.elapsed().as_secs_f64();
+    (secs, found.map_or(f64::NAN, |(_, c)| c.0), expansions.get())
+}
+
+/// A `D`-dimensional grid with the map's blocked cells (for the baseline).
+fn grid_of<const D: usize>(map: &crate::map::OccupancyGrid) -> GridGraph<D> {
+    let mut cells = [1usize; D];
+    cells.copy_from_slice(&map.dims[..D]);
+    let min = Point::<D>::from_fn(|k, _| map.origin[k]);
+    let max = Point::<D>::from_fn(|k, _| map.max()[k]);
+    let free: Vec<bool> = map.blocked(true).into_iter().map(|b| !b).collect();
+    GridGraph::from_mask(min, max, cells, Connectivity::Full, &free)
+}
+
+/// One map's row: the longest problem of its scenario file, A* and the enumerator (k = 1 and
+/// k = 10, end to end and warm).
+fn row<const D: usize>(file: &Path, reps: usize) -> Result<String, InputError> {
+    let problems = scenario::read(file).map_err(|e| InputError::new("bench", e))?;
+    let p = problems
+        .last()
+        .ok_or_else(|| InputError::new("bench", "an empty scenario file"))?;
+    let map_file =
+        scenario::resolve_map(&p.map, file, None).map_err(|e| InputError::new("bench", e))?;
+    let text = serde_json::json!({"map": {"file": map_file}, "start": p.start, "goal": p.goal})
+        .to_string();
+    let spec = scene::parse(&text)?;
+    let map = spec
+        .map_grid
+        .clone()
+        .ok_or_else(|| InputError::new("bench", "the scene has its map"))?;
+    let grid = grid_of::<D>(&map);
+    let at = |x: &[f64]| grid.locate(&Point::<D>::from_column_slice(x));
+    let (s, g) = (
+        at(&p.start).map_err(|e| InputError::new("bench", e))?,
+        at(&p.goal).map_err(|e| InputError::new("bench", e))?,
+    );
+    let mut astar = (f64::INFINITY, f64::NAN, 0);
+    for _ in 0..reps.max(1) {
+        let r = astar_on(&grid, s, g);
+        if r.0 < astar.0 {
+            astar = r;
+        }
+    }
+    let query = |k: usize| QuerySpec {
+        k: Some(k),
+        ..QuerySpec::default()
+    };
+    // End to end: scene text to paths (map read, lattice, skeletons, keys, search).
+    let mut e2e = [f64::INFINITY; 2];
+    let mut warm = [f64::INFINITY; 2];
+    let mut outs = Vec::new();
+    for (i, k) in [1usize, 10].into_iter().enumerate() {
+        let mut last = None;
+        for _ in 0..reps.max(1) {
+            let t = Instant::now();
+            let spec = scene::parse(&text)?;
+            let mut planner = AnyPlanner::new(&spec)?;
+            let out = planner.plan(&p.start, &p.goal, &query(k))?;
+            e2e[i] = e2e[i].min(t.elapsed().as_secs_f64());
+            let t = Instant::now();
+            let again = planner.plan(&p.start, &p.goal, &query(k))?;
+            warm[i] = warm[i].min(t.elapsed().as_secs_f64());
+            last = Some((out, again));
+        }
+        outs.push(last.ok_or_else(|| InputError::new("bench", "no repetition ran"))?);
+    }
+    let (one, ten) = (&outs[0].1, &outs[1].1);
+    let name = file
+        .file_name()
+        .map(|n| {
+            n.to_string_lossy()
+                .replace(".map.scen", "")
+                .replace(".3dmap.3dscen", "")
+        })
+        .unwrap_or_default();
+    let [_, occupied, _] = map.counts();
+    let per_state =
+        |o: &crate::planner::PlanOut| o.stats.bytes as f64 / o.stats.states.max(1) as f64;
+    Ok(format!(
+        "| {name} ({} cells, {occupied} blocked, {} holes), line {} | {:.2} ms, cost {:.4} (published {}), {} expansions | {:.2} ms = {:.1} × A*, warm {:.2} ms; cost {:.4}, {} expansions, {:.1} MB, {:.0} B/state | {:.2} ms, warm {:.2} ms; 10th cost {:.4}, {} expansions, {:.1} MB, {:.0} B/state |",
+        dims(&map.dims),
+        one.stats.components.len(),
+        p.line,
+        astar.0 * 1e3,
+        astar.1,
+        p.optimal,
+        astar.2,
+        e2e[0] * 1e3,
+        e2e[0] / astar.0,
+        warm[0] * 1e3,
+        one.classes.first().map_or(f64::NAN, |c| c.cost),
+        one.stats.expansions,
+        one.stats.bytes as f64 / 1e6,
+        per_state(one),
+        e2e[1] * 1e3,
+        warm[1] * 1e3,
+        ten.classes.last().map_or(f64::NAN, |c| c.cost),
+        ten.stats.expansions,
+        ten.stats.bytes as f64 / 1e6,
+        per_state(ten),
+    ))
+}
+
+fn dims(d: &[usize]) -> String {
+    d.iter()
+        .map(ToString::to_string)
+        .collect::<Vec<_>>()
+        .join(" × ")
+}
+
+/// The real-map table, or a note that the maps are not there.
+///
+/// # Errors
+/// If a map or scenario file there fails to read or plan.
+pub fn table(reps: usize, mut progress: impl FnMut(&str)) -> Result<String, InputError> {
+    let Some(dir) = maps_folder() else {
+        return Ok("(real maps: no shared/maps folder found; set CHI_MAPS)\n".into());
+    };
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "| map, problem (its longest) | `pathfinding::astar`, same grid, octile | k = 1: scene → path | k = 10 |"
+    );
+    let _ = writeln!(t, "|---|---|---|---|");
+    for scen in SCENARIOS {
+        let file = dir.join(scen);
+        if !file.is_file() {
+            continue;
+        }
+        progress(scen);
+        let r = if scen.ends_with(".3dscen") {
+            row::<3>(&file, reps)?
+        } else {
+            row::<2>(&file, reps)?
+        };
+        let _ = writeln!(t, "{r}");
+    }
+    Ok(t)
+}
