@@ -182,25 +182,11 @@ impl<const D: usize> GridGraph<D> {
     /// # Errors
     /// [`LocateError::Outside`] or [`LocateError::Blocked`].
     pub fn locate(&self, p: &Point<D>) -> Result<usize, LocateError> {
-        let show = || format!("{:?}", p.iter().collect::<Vec<_>>());
-        let mut flat = 0usize;
-        for k in (0..D).rev() {
-            let x = (p[k] - self.min[k]) / self.h[k];
-            if !x.is_finite() || x < 0.0 || x > self.cells[k] as f64 {
-                return Err(LocateError::Outside(show()));
-            }
-            #[expect(
-                clippy::cast_possible_truncation,
-                clippy::cast_sign_loss,
-                reason = "x is finite, in [0, cells]"
-            )]
-            let i = (x.floor() as usize).min(self.cells[k] - 1);
-            flat = flat * self.cells[k] + i;
-        }
+        let flat = crate::lattice::cell_at(&self.min, &self.h, &self.cells, p)?;
         if self.is_free(flat) {
             Ok(flat)
         } else {
-            Err(LocateError::Blocked(show()))
+            Err(LocateError::Blocked(crate::lattice::show_point(p)))
         }
     }
 }

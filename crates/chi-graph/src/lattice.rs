@@ -344,23 +344,9 @@ impl<const D: usize> Lattice<D> {
     /// # Errors
     /// [`LocateError::Outside`] or [`LocateError::Blocked`].
     pub fn locate(&self, p: &Point<D>) -> Result<usize, LocateError> {
-        let show = || format!("{:?}", p.iter().collect::<Vec<_>>());
-        let mut flat = 0usize;
-        for k in (0..D).rev() {
-            let x = (p[k] - self.min[k]) / self.h[k];
-            if !x.is_finite() || x < 0.0 || x > self.cells[k] as f64 {
-                return Err(LocateError::Outside(show()));
-            }
-            #[expect(
-                clippy::cast_possible_truncation,
-                clippy::cast_sign_loss,
-                reason = "x is finite, in [0, cells]"
-            )]
-            let i = (x.floor() as usize).min(self.cells[k] - 1);
-            flat = flat * self.cells[k] + i;
-        }
+        let flat = cell_at(&self.min, &self.h, &self.cells, p)?;
         match self.vertex_of[flat] {
-            NONE => Err(LocateError::Blocked(show())),
+            NONE => Err(LocateError::Blocked(show_point(p))),
             v => Ok(v as usize),
         }
     }
@@ -388,6 +374,39 @@ impl<const D: usize> Lattice<D> {
     pub fn graph(&self) -> &CsrGraph<D> {
         &self.graph
     }
+}
+
+/// A point's coordinates, for messages.
+pub(crate) fn show_point<const D: usize>(p: &Point<D>) -> String {
+    format!("{:?}", p.iter().collect::<Vec<_>>())
+}
+
+/// The flat index of the cell holding `p` in the lattice of `cells` cells of size `h` from
+/// `min` (cells are half-open; the upper faces of the box belong to the last cells).
+///
+/// # Errors
+/// [`LocateError::Outside`] for a point outside the box (or not finite).
+pub(crate) fn cell_at<const D: usize>(
+    min: &Point<D>,
+    h: &Point<D>,
+    cells: &[usize; D],
+    p: &Point<D>,
+) -> Result<usize, LocateError> {
+    let mut flat = 0usize;
+    for k in (0..D).rev() {
+        let x = (p[k] - min[k]) / h[k];
+        if !x.is_finite() || x < 0.0 || x > cells[k] as f64 {
+            return Err(LocateError::Outside(show_point(p)));
+        }
+        #[expect(
+            clippy::cast_possible_truncation,
+            clippy::cast_sign_loss,
+            reason = "x is finite, in [0, cells]"
+        )]
+        let i = (x.floor() as usize).min(cells[k] - 1);
+        flat = flat * cells[k] + i;
+    }
+    Ok(flat)
 }
 
 /// The moves of a space-time lattice — one step forward in time, to the same cell or a
