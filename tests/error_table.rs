@@ -334,3 +334,82 @@ fn every_chi_input_error_in_the_readme_table_is_what_the_command_says() {
         );
     }
 }
+
+/// (file name, contents, message excerpt) for every map error in the table; the scene names
+/// the file in a `"map"` block.
+fn map_cases() -> Vec<(&'static str, Vec<u8>, &'static str)> {
+    let yaml = "image: m.pgm\nresolution: 0.5\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+    let mut bt = b"# Octomap OcTree binary file\nid OcTree\nsize 9\nres 0.1\ndata\n".to_vec();
+    bt.extend_from_slice(&[0xff, 0xff]);
+    vec![
+        ("gone.map", Vec::new(), "cannot read the map: No such file"),
+        (
+            "m.txt",
+            b"x".to_vec(),
+            "unknown map type \"txt\": expected .map (MovingAI), .3dmap (Warframe), .yaml (ROS map_server), .bt (OctoMap)",
+        ),
+        (
+            "short.map",
+            b"type octile\nheight 4\n".to_vec(),
+            ":3: the file ends before its `width` line",
+        ),
+        (
+            "rows.map",
+            b"type octile\nheight 3\nwidth 4\nmap\n....\n".to_vec(),
+            ":6: the file ends after 1 of its 3 rows",
+        ),
+        (
+            "huge.3dmap",
+            b"voxel 100000 100000 1000\n".to_vec(),
+            "needs about 37252.9 GiB to read and plan on (4 bytes a cell), more than the 4.0 GiB supported",
+        ),
+        (
+            "noimage.yaml",
+            yaml.replace("image: m.pgm\n", "").into_bytes(),
+            "has no `image` (map_server requires it)",
+        ),
+        (
+            "thresh.yaml",
+            yaml.replace("0.65", "1.65").into_bytes(),
+            ":5: `occupied_thresh` must be a number in [0, 1]",
+        ),
+        (
+            "yaw.yaml",
+            yaml.replace("0.0]", "0.5]").into_bytes(),
+            ":3: the origin's yaw is 0.5: rotated maps are not supported yet",
+        ),
+        ("cut.bt", bt, "inside a node at depth 1 (truncated file)"),
+        (
+            "tiny.map",
+            b"type octile\nheight 1\nwidth 3\nmap\n.@.\n".to_vec(),
+            "lies in map cell (1, 0) of",
+        ),
+    ]
+}
+
+#[test]
+fn every_map_error_in_the_readme_table_is_what_the_planner_says() {
+    let readme = readme();
+    let dir = std::env::temp_dir().join(format!("chi-error-table-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    for (name, contents, want) in map_cases() {
+        if !contents.is_empty() {
+            std::fs::write(dir.join(name), contents).unwrap();
+        }
+        let start = if name.ends_with("3dmap") || name.ends_with("bt") {
+            json!([0.05, 0.05, 0.05])
+        } else {
+            json!([1.5, 0.5])
+        };
+        let text = json!({"map": {"file": dir.join(name)}, "start": start, "goal": [0.5, 0.5]})
+            .to_string();
+        let got = scene_error(&text);
+        assert!(got.contains(want), "{name}: {want:?} not in {got:?}");
+        assert!(!got.contains('\n'), "{got:?} is not one line");
+        assert!(
+            readme.contains(want),
+            "README.md's error table lacks {want:?}"
+        );
+    }
+}

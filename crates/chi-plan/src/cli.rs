@@ -10,7 +10,7 @@ use std::fmt::Write;
 use chi_core::prelude::*;
 
 use crate::planner::{ClassOut, PlanOut, Planner};
-use crate::{InputError, chi_command, output, progress, render, scene};
+use crate::{InputError, chi_command, map_command, output, progress, render, scene};
 use clap::{Parser, Subcommand, ValueEnum};
 
 /// Homotopy-aware path planning with the χ invariant: the k cheapest paths in distinct
@@ -51,45 +51,7 @@ enum Command {
     /// The k cheapest homotopy classes of paths from start to goal in a scene: reads a scene
     /// file (or - for stdin), prints {"classes": [...], "stats": {...}} (or CSV, poses, a
     /// table) and optionally draws the classes.
-    Plan {
-        /// The scene file (see README: workspace, grid, obstacles, start, goal, query, time).
-        scene: PathBuf,
-        /// Number of classes (overrides query.k).
-        #[arg(long)]
-        k: Option<usize>,
-        /// Weighted A* inflation ε ≥ 1 (overrides query.epsilon).
-        #[arg(long)]
-        epsilon: Option<f64>,
-        /// Check χ of every returned path against its class key (always on in debug
-        /// builds); a disagreement is an error.
-        #[arg(long)]
-        verify: bool,
-        /// Stop the search after this many seconds, returning the classes found so far
-        /// (overrides query.max_seconds).
-        #[arg(long)]
-        max_seconds: Option<f64>,
-        /// Output format on stdout.
-        #[arg(long, value_enum, default_value_t = Format::Json)]
-        format: Format,
-        /// Shorthand for --format csv.
-        #[arg(long)]
-        csv: bool,
-        /// Pretty-print JSON output.
-        #[arg(long)]
-        pretty: bool,
-        /// Also draw the classes to this SVG file.
-        #[arg(long)]
-        svg: Option<PathBuf>,
-        /// Also draw the classes to this PNG file.
-        #[arg(long)]
-        png: Option<PathBuf>,
-        /// Poses format: the frame id.
-        #[arg(long, default_value = "map")]
-        frame_id: String,
-        /// Poses format, static scenes: the speed (world units per second) that times a path.
-        #[arg(long, default_value_t = 1.0)]
-        speed: f64,
-    },
+    Plan(PlanArgs),
     /// Measures the planner on the shipped scenes and scaled variants, against pathfinding's
     /// A* and Yen, and prints one table (under two minutes; `--quick`: seconds).
     Bench {
@@ -120,6 +82,15 @@ enum Command {
         #[arg(long, value_enum, default_value_t = ScenarioFormat::Table)]
         format: ScenarioFormat,
     },
+    /// What a map file holds: cells, resolution, bounds, occupied/free/unknown counts and
+    /// the number of holes a plan tells apart.
+    MapInfo {
+        /// The map file (.map, .3dmap, .yaml, .bt).
+        file: PathBuf,
+        /// `text` (default) or `json`.
+        #[arg(long, value_enum, default_value_t = InfoFormat::Text)]
+        format: InfoFormat,
+    },
     /// Draws a saved plan result (the JSON `plan` prints) on its scene.
     Render {
         /// The scene the result was planned on.
@@ -133,6 +104,84 @@ enum Command {
         #[arg(long)]
         png: Option<PathBuf>,
     },
+}
+
+/// `chi-plan plan`'s arguments.
+#[derive(clap::Args)]
+struct PlanArgs {
+    /// The scene file (see README: workspace, grid, obstacles, start, goal, query, time),
+    /// or - for stdin; leave it out with --map.
+    #[arg(required_unless_present = "map", conflicts_with = "map")]
+    scene: Option<PathBuf>,
+    /// Plan on this map file instead of a scene (.map, .3dmap, .yaml, .bt): one lattice
+    /// cell per map cell, full connectivity; needs --start and --goal.
+    #[arg(long, requires_all = ["start", "goal"])]
+    map: Option<PathBuf>,
+    /// The start, X,Y or X,Y,Z in world coordinates (overrides the scene's).
+    #[arg(long, allow_hyphen_values = true)]
+    start: Option<String>,
+    /// The goal, X,Y or X,Y,Z (overrides the scene's).
+    #[arg(long, allow_hyphen_values = true)]
+    goal: Option<String>,
+    /// With --map: whether cells the map does not know are blocked or free.
+    #[arg(long, value_enum, default_value_t = UnknownArg::Blocked, requires = "map")]
+    unknown: UnknownArg,
+    /// With --map: the robot's radius (blocked cells grow by it).
+    #[arg(long, default_value_t = 0.0, requires = "map")]
+    robot_radius: f64,
+    /// Number of classes (overrides query.k).
+    #[arg(long)]
+    k: Option<usize>,
+    /// Weighted A* inflation ε ≥ 1 (overrides query.epsilon).
+    #[arg(long)]
+    epsilon: Option<f64>,
+    /// Check χ of every returned path against its class key (always on in debug
+    /// builds); a disagreement is an error.
+    #[arg(long)]
+    verify: bool,
+    /// Stop the search after this many seconds, returning the classes found so far
+    /// (overrides query.max_seconds).
+    #[arg(long)]
+    max_seconds: Option<f64>,
+    /// Output format on stdout.
+    #[arg(long, value_enum, default_value_t = Format::Json)]
+    format: Format,
+    /// Shorthand for --format csv.
+    #[arg(long)]
+    csv: bool,
+    /// Pretty-print JSON output.
+    #[arg(long)]
+    pretty: bool,
+    /// Also draw the classes to this SVG file.
+    #[arg(long)]
+    svg: Option<PathBuf>,
+    /// Also draw the classes to this PNG file.
+    #[arg(long)]
+    png: Option<PathBuf>,
+    /// Poses format: the frame id.
+    #[arg(long, default_value = "map")]
+    frame_id: String,
+    /// Poses format, static scenes: the speed (world units per second) that times a path.
+    #[arg(long, default_value_t = 1.0)]
+    speed: f64,
+}
+
+/// What `plan --map` makes of unknown cells.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum UnknownArg {
+    /// Obstacles (the safe reading).
+    Blocked,
+    /// Free space.
+    Free,
+}
+
+/// Output formats of `map-info`.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum InfoFormat {
+    /// Aligned lines.
+    Text,
+    /// One JSON object.
+    Json,
 }
 
 /// Output formats of `scenarios`.
@@ -218,33 +267,7 @@ fn run(cli: Cli) -> Result<String, InputError> {
             max_regions,
             pretty,
         } => chi(&input, method, tolerance, max_regions, pretty),
-        Command::Plan {
-            scene,
-            k,
-            epsilon,
-            verify,
-            max_seconds,
-            format,
-            csv,
-            pretty,
-            svg,
-            png,
-            frame_id,
-            speed,
-        } => {
-            let text = read_input(&scene)?;
-            let mut spec = scene::parse_with_base(&text, scene_folder(&scene).as_deref())?;
-            override_query(&mut spec.query, k, epsilon, verify, max_seconds);
-            if !(speed.is_finite() && speed > 0.0) {
-                return Err(InputError::new("--speed", "must be a positive number"));
-            }
-            let out = plan(&spec, quiet)?;
-            for file in svg.iter().chain(png.iter()) {
-                render::render(&spec, &out.classes, file)?;
-            }
-            let format = if csv { Format::Csv } else { format };
-            format_plan(&spec, &out, format, pretty, &frame_id, speed)
-        }
+        Command::Plan(args) => plan_command(args, quiet),
         Command::Bench {
             maps_only: true, ..
         } => crate::bench_maps::table(1, |m| {
@@ -271,6 +294,15 @@ fn run(cli: Cli) -> Result<String, InputError> {
             maps,
             format,
         } => scenarios(&file, limit, k, maps, format, quiet),
+        Command::MapInfo { file, format } => {
+            let info = map_command::info(&file)?;
+            match format {
+                InfoFormat::Text => Ok(info.text()),
+                InfoFormat::Json => {
+                    serde_json::to_string(&info).map_err(|e| InputError::new("output", e))
+                }
+            }
+        }
         Command::Render {
             scene,
             result,
@@ -286,12 +318,75 @@ fn run(cli: Cli) -> Result<String, InputError> {
                     "give --svg FILE and/or --png FILE",
                 ));
             }
+            // The picture shows the planner's skeletons and map: build it (no search).
+            let layers = crate::planner::AnyPlanner::new(&spec)?.layers();
             for file in svg.iter().chain(png.iter()) {
-                render::render(&spec, &saved.classes, file)?;
+                render::render(&spec, &layers, &saved.classes, file)?;
             }
             Ok(String::new())
         }
     }
+}
+
+/// `chi-plan plan`: a scene file or `--map`, start and goal overrides, the query options;
+/// prints the plan and draws the pictures asked for.
+fn plan_command(args: PlanArgs, quiet: bool) -> Result<String, InputError> {
+    let PlanArgs {
+        scene,
+        map,
+        start,
+        goal,
+        unknown,
+        robot_radius,
+        k,
+        epsilon,
+        verify,
+        max_seconds,
+        format,
+        csv,
+        pretty,
+        svg,
+        png,
+        frame_id,
+        speed,
+    } = args;
+    let start = start
+        .map(|s| map_command::parse_point("--start", &s))
+        .transpose()?;
+    let goal = goal
+        .map(|s| map_command::parse_point("--goal", &s))
+        .transpose()?;
+    let mut spec = match (&scene, &map) {
+        (_, Some(file)) => map_command::scene(&map_command::MapScene {
+            map: file,
+            start: start.as_deref().unwrap_or_default(),
+            goal: goal.as_deref().unwrap_or_default(),
+            unknown_free: unknown == UnknownArg::Free,
+            robot_radius,
+        })?,
+        (Some(scene), None) => {
+            let text = read_input(scene)?;
+            let mut spec = scene::parse_with_base(&text, scene_folder(scene).as_deref())?;
+            if let Some(s) = start {
+                spec.start = s;
+            }
+            if let Some(g) = goal {
+                spec.goal = g;
+            }
+            spec
+        }
+        (None, None) => return Err(InputError::new("plan", "give a scene or --map")),
+    };
+    override_query(&mut spec.query, k, epsilon, verify, max_seconds);
+    if !(speed.is_finite() && speed > 0.0) {
+        return Err(InputError::new("--speed", "must be a positive number"));
+    }
+    let (out, layers) = plan(&spec, quiet)?;
+    for file in svg.iter().chain(png.iter()) {
+        render::render(&spec, &layers, &out.classes, file)?;
+    }
+    let format = if csv { Format::Csv } else { format };
+    format_plan(&spec, &out, format, pretty, &frame_id, speed)
 }
 
 /// The part of a saved plan result that `render` reads.
@@ -306,11 +401,11 @@ const DEFAULT_SCENE: &str = include_str!("../../../examples/scenes/linked_tori.j
 /// The main job: plan the default scene, print the table, draw `out/linked_tori.{svg,png}`.
 fn default_job(quiet: bool) -> Result<String, InputError> {
     let spec = scene::parse(DEFAULT_SCENE)?;
-    let out = plan(&spec, quiet)?;
+    let (out, layers) = plan(&spec, quiet)?;
     std::fs::create_dir_all("out").map_err(|e| InputError::new("out", e))?;
     let mut table = output::table(&out, 3);
     for file in ["out/linked_tori.svg", "out/linked_tori.png"] {
-        render::render(&spec, &out.classes, std::path::Path::new(file))?;
+        render::render(&spec, &layers, &out.classes, std::path::Path::new(file))?;
         let _ = writeln!(table, "wrote {file}");
     }
     Ok(table.trim_end().to_string())
@@ -366,8 +461,12 @@ mod erased {
     }
 }
 
-/// Builds the planner for the scene's dimension and plans, with a progress display.
-fn plan(spec: &scene::SceneSpec, quiet: bool) -> Result<PlanOut, InputError> {
+/// Builds the planner for the scene's dimension and plans, with a progress display; returns
+/// the plan and what a picture of it draws.
+fn plan(
+    spec: &scene::SceneSpec,
+    quiet: bool,
+) -> Result<(PlanOut, crate::layers::Layers), InputError> {
     let mut bar = progress::Progress::new(quiet);
     let sd = spec.workspace.min.len();
     let out = match sd + usize::from(spec.time.is_some()) {
@@ -386,12 +485,14 @@ fn plan(spec: &scene::SceneSpec, quiet: bool) -> Result<PlanOut, InputError> {
 fn run_planner<const D: usize>(
     spec: &scene::SceneSpec,
     bar: &mut progress::Progress,
-) -> Result<PlanOut, InputError> {
+) -> Result<(PlanOut, crate::layers::Layers), InputError> {
     let mut planner = Planner::<D>::new_with_progress(spec, &mut |phase| bar.phase(phase))?;
     bar.phase("search");
-    planner.plan_with_progress(&spec.start, &spec.goal, &spec.query, &mut |st, found| {
-        bar.search(st.expansions, found);
-    })
+    let out =
+        planner.plan_with_progress(&spec.start, &spec.goal, &spec.query, &mut |st, found| {
+            bar.search(st.expansions, found);
+        })?;
+    Ok((out, planner.layers()))
 }
 
 /// `chi-plan chi`: χ of the input's chains as JSON.

@@ -2,9 +2,10 @@
 //!
 //! Wires the crates together for a scene file: [`scene`] (the JSON format), [`planner`] (a
 //! scene → lattice, skeletons, class keys; repeated queries), [`render`] (pictures),
-//! [`output`] (table, CSV, stamped poses), [`chi_command`] (χ of given chains) and [`cli`]
-//! (the `chi-plan` command line, with [`progress`]). The last three need the default `cli`
-//! feature (plotters, indicatif, clap).
+//! [`output`] (table, CSV, stamped poses), [`chi_command`] (χ of given chains), [`map`]
+//! (map files), [`scenario`] (benchmark scenario files) and [`cli`] (the `chi-plan` command
+//! line, with [`progress`] and [`map_command`]). `cli`, `render`, `progress`, `map_command`
+//! and the benches need the default `cli` feature (plotters, indicatif, clap).
 //!
 //! ```
 //! use chi_plan::{planner::Planner, scene};
@@ -26,7 +27,10 @@ pub mod bench_maps;
 pub mod chi_command;
 #[cfg(feature = "cli")]
 pub mod cli;
+pub mod layers;
 pub mod map;
+#[cfg(feature = "cli")]
+pub mod map_command;
 pub mod output;
 pub mod planner;
 #[cfg(feature = "cli")]

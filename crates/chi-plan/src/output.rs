@@ -32,6 +32,25 @@ pub const TABLE_FULL_KEYS: usize = 8;
 /// The non-zero entries of a long key, at most `TABLE_ENTRIES` of them.
 const TABLE_ENTRIES: usize = 6;
 
+/// A class key for a label: `[a, b, …]` up to [`TABLE_FULL_KEYS`] components, else its
+/// non-zero entries `{component: count, …}`, at most `entries` of them.
+#[must_use]
+pub fn compact_key(class: &[i64], entries: usize) -> String {
+    if class.len() <= TABLE_FULL_KEYS {
+        let k: Vec<String> = class.iter().map(ToString::to_string).collect();
+        return format!("[{}]", k.join(", "));
+    }
+    let nonzero: Vec<String> = (0..class.len())
+        .filter(|&j| class[j] != 0)
+        .map(|j| format!("{j}: {}", class[j]))
+        .collect();
+    let more = if nonzero.len() > entries { ", …" } else { "" };
+    format!(
+        "{{{}{more}}}",
+        nonzero[..nonzero.len().min(entries)].join(", ")
+    )
+}
+
 /// The class and χ cells of the table for class `c`.
 fn key_cells(c: &ClassOut) -> (String, String) {
     if c.class.len() <= TABLE_FULL_KEYS {

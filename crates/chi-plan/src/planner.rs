@@ -33,6 +33,10 @@ pub struct Planner<const D: usize> {
     /// Space-time scenes: the lattice times (start at the first, goal at the last) and the
     /// time weight.
     time: Option<(TimeSpan, f64)>,
+    /// The scene's map and whether its unknown cells are blocked (pictures, messages).
+    map: Option<(std::sync::Arc<crate::map::OccupancyGrid>, bool)>,
+    /// The number of obstacles listed in the scene (the map, if any, comes after them).
+    listed_obstacles: usize,
 }
 
 /// One returned class, as written to the output.
@@ -759,7 +763,78 @@ impl<const D: usize> Planner<D> {
             buffers: SearchBuffers::default(),
             potentials: std::collections::HashMap::new(),
             time: span.map(|(ts, w, _)| (ts, w)),
+            map: spec.map_grid.clone().zip(
+                spec.map
+                    .as_ref()
+                    .map(|m| m.unknown == crate::scene::UnknownSpec::Blocked),
+            ),
+            listed_obstacles: spec.obstacles.len(),
         })
+    }
+
+    /// Why a blocked point of a map scene is blocked, naming its map cell.
+    #[expect(
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss,
+        reason = "a cell index, clamped to the grid"
+    )]
+    fn why_blocked(&self, p: &[f64]) -> String {
+        let Some((grid, unknown_blocked)) = &self.map else {
+            return "lies in a blocked cell".into();
+        };
+        let cell: Vec<usize> = p
+            .iter()
+            .zip(&grid.origin)
+            .zip(&grid.dims)
+            .map(|((x, o), &n)| {
+                let c = ((x - o) / grid.resolution).floor();
+                (c.max(0.0) as usize).min(n - 1)
+            })
+            .collect();
+        let named: Vec<String> = cell.iter().map(ToString::to_string).collect();
+        let what = match grid.get(grid.index(&cell)) {
+            crate::map::Cell::Occupied => "occupied".to_string(),
+            crate::map::Cell::Unknown if *unknown_blocked => {
+                "unknown (unknown cells are blocked: \"unknown\": \"free\" in the map block, or --unknown free, says otherwise)".to_string()
+            }
+            _ => "free on the map, but within the robot radius of an occupied cell or inside another obstacle".to_string(),
+        };
+        format!(
+            "lies in map cell ({}) of {}, which is {what}",
+            named.join(", "),
+            grid.file.display()
+        )
+    }
+
+    /// What a picture of this planner draws: its singularity components (world
+    /// coordinates, padded to x, y, z, t) and its map.
+    #[must_use]
+    pub fn layers(&self) -> crate::layers::Layers {
+        let space = if self.time.is_some() { D - 1 } else { D };
+        let skeletons = self
+            .singularities
+            .iter()
+            .zip(&self.owners)
+            .map(|(s, &obstacle)| crate::layers::SkeletonLayer {
+                obstacle,
+                simplices: s
+                    .simplices()
+                    .iter()
+                    .map(|simplex| {
+                        simplex
+                            .vertices()
+                            .iter()
+                            .map(|v| crate::layers::pad(v.as_slice(), space))
+                            .collect()
+                    })
+                    .collect(),
+            })
+            .collect();
+        crate::layers::Layers {
+            skeletons,
+            map: self.map.clone(),
+            map_obstacle: self.map.as_ref().map(|_| self.listed_obstacles),
+        }
     }
 
     /// Runs the enumeration, with Φ at start and goal evaluated alongside when not cached;
@@ -904,6 +979,9 @@ impl<const D: usize> Planner<D> {
                     name,
                     format!("{at} is blocked at time t = {t} (an obstacle occupies the cell then)"),
                 ),
+                (LocateError::Blocked(at), None) if self.map.is_some() => {
+                    InputError::new(name, format!("{at} {}", self.why_blocked(p)))
+                }
                 (e, _) => InputError::new(name, e),
             })
         };
@@ -1596,6 +1674,16 @@ impl AnyPlanner {
             Self::D2(_) => 2,
             Self::D3(_) => 3,
             Self::D4(_) => 4,
+        }
+    }
+
+    /// As [`Planner::layers`].
+    #[must_use]
+    pub fn layers(&self) -> crate::layers::Layers {
+        match self {
+            Self::D2(p) => p.layers(),
+            Self::D3(p) => p.layers(),
+            Self::D4(p) => p.layers(),
         }
     }
 

@@ -29,10 +29,14 @@ struct Planner {
 
 #[pymethods]
 impl Planner {
-    /// Builds the planner with the GIL released (large scenes take a while).
+    /// Builds the planner with the GIL released (large scenes take a while). A relative
+    /// `"map"` file resolves against `base` (the scene file's folder), else the working
+    /// directory.
     #[new]
-    fn new(py: Python<'_>, scene_json: &str) -> PyResult<Self> {
-        let spec = chi_plan::scene::parse(scene_json).map_err(|e| err(&e))?;
+    #[pyo3(signature = (scene_json, base=None))]
+    fn new(py: Python<'_>, scene_json: &str, base: Option<&str>) -> PyResult<Self> {
+        let spec = chi_plan::scene::parse_with_base(scene_json, base.map(std::path::Path::new))
+            .map_err(|e| err(&e))?;
         let inner = py.detach(|| AnyPlanner::new(&spec)).map_err(|e| err(&e))?;
         Ok(Self { spec, inner })
     }
@@ -117,10 +121,26 @@ fn chi_json(input_json: &str) -> PyResult<String> {
     serde_json::to_string(&out).map_err(|e| err(&InputError::new("output", e)))
 }
 
+/// A map as `read_map` returns it: dims, origin, resolution, the cell codes.
+type MapParts = (Vec<usize>, Vec<f64>, f64, Py<pyo3::types::PyBytes>);
+
+/// Reads a map file (`.map`, `.3dmap`, `.yaml`, `.bt`): its cells per axis, the lower
+/// corner, the cell edge, the file's name and its cells in flat order (x fastest), one byte
+/// each (0 free, 1 occupied, 2 unknown).
+#[pyfunction]
+fn read_map(py: Python<'_>, path: &str) -> PyResult<MapParts> {
+    let g = py
+        .detach(|| chi_plan::map::read(std::path::Path::new(path)))
+        .map_err(|e| err(&InputError::new("map", e)))?;
+    let bytes = pyo3::types::PyBytes::new(py, g.codes()).unbind();
+    Ok((g.dims.clone(), g.origin.clone(), g.resolution, bytes))
+}
+
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Planner>()?;
     m.add_function(wrap_pyfunction!(chi_json, m)?)?;
+    m.add_function(wrap_pyfunction!(read_map, m)?)?;
     m.add("ChiError", m.py().get_type::<ChiError>())?;
     Ok(())
 }

@@ -24,9 +24,19 @@ import numpy as np
 from . import _native
 from ._native import ChiError
 
-__all__ = ["ChiError", "PathClass", "Plan", "Planner", "plan", "chi"]
+__all__ = ["ChiError", "OccupancyMap", "PathClass", "Plan", "Planner", "plan", "chi", "read_map"]
 
 Scene = Union[Dict[str, Any], str, "os.PathLike[str]"]
+
+
+def _scene_base(scene: Scene) -> Optional[str]:
+    """The folder a scene file's relative map path resolves against (None: the working
+    directory)."""
+    if isinstance(scene, os.PathLike) or (
+        isinstance(scene, str) and not scene.lstrip().startswith("{")
+    ):
+        return os.path.dirname(os.path.abspath(os.fspath(scene)))
+    return None
 
 
 def _scene_json(scene: Scene) -> str:
@@ -107,7 +117,7 @@ class Planner:
     from one thread at a time; distinct planners may run in parallel."""
 
     def __init__(self, scene: Scene) -> None:
-        self._p = _native._Planner(_scene_json(scene))
+        self._p = _native._Planner(_scene_json(scene), _scene_base(scene))
 
     @property
     def dim(self) -> int:
@@ -182,6 +192,36 @@ class Planner:
         if len(r) != 3:
             raise ChiError("rotation: give an axis-angle vector of 3 numbers")
         self._p.set_obstacle_pose(int(index), [float(x) for x in translation], r)
+
+
+FREE = 0
+"""A free cell in :attr:`OccupancyMap.cells`."""
+OCCUPIED = 1
+"""An occupied cell."""
+UNKNOWN = 2
+"""A cell the map does not know."""
+
+
+@dataclass(frozen=True)
+class OccupancyMap:
+    """A map file read by chi (the same reader a scene's ``"map"`` block uses)."""
+
+    cells: np.ndarray
+    """uint8 codes (FREE, OCCUPIED, UNKNOWN) indexed [y, x] in 2-D, [z, y, x] in 3-D: cell
+    (x, y[, z]) covers origin + (x, y[, z])·resolution up to one resolution more."""
+    origin: np.ndarray
+    """The lower corner of cell 0, in world coordinates."""
+    resolution: float
+    """The cell edge."""
+
+
+def read_map(path: Union[str, "os.PathLike[str]"]) -> OccupancyMap:
+    """Reads a map file: MovingAI ``.map``, Warframe ``.3dmap``, ROS map_server ``.yaml``
+    (with its PGM or PNG), OctoMap ``.bt``. Bad files raise :class:`ChiError` naming the
+    file and line."""
+    dims, origin, resolution, data = _native.read_map(os.fspath(path))
+    cells = np.frombuffer(data, dtype=np.uint8).reshape(tuple(reversed(dims)))
+    return OccupancyMap(cells=cells, origin=np.asarray(origin, dtype=float), resolution=resolution)
 
 
 def plan(scene: Scene, k: Optional[int] = None, **options: Any) -> Plan:

@@ -59,3 +59,14 @@ def chi(singularities: Sequence[Any], chains: Sequence[Any]) -> np.ndarray: ...
 def chi(
     singularities: Sequence[Any], chains: Sequence[Any], *, with_error: bool
 ) -> Union[np.ndarray, Tuple[np.ndarray, np.ndarray]]: ...
+
+FREE: int
+OCCUPIED: int
+UNKNOWN: int
+
+class OccupancyMap:
+    cells: np.ndarray
+    origin: np.ndarray
+    resolution: float
+
+def read_map(path: Union[str, os.PathLike[str]]) -> OccupancyMap: ...
