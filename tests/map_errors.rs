@@ -6,8 +6,9 @@ use std::process::{Command, Stdio};
 
 const BIN: &str = env!("CARGO_BIN_EXE_chi-plan");
 
-fn scratch() -> PathBuf {
-    let d = std::env::temp_dir().join(format!("chi-map-errors-{}", std::process::id()));
+/// A fresh folder per test (tests run in parallel in one process).
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("chi-map-errors-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
@@ -60,7 +61,7 @@ const YAML: &str = "image: m.pgm\nresolution: 0.5\norigin: [0.0, 0.0, 0.0]\nnega
 
 #[test]
 fn bad_maps_are_one_line_naming_the_file_and_line() {
-    let dir = scratch();
+    let dir = scratch("maps");
     // A 4 × 3 image, white (free) but for one black (occupied) and one grey (unknown) pixel.
     let mut pgm = b"P5\n4 3\n255\n".to_vec();
     pgm.extend_from_slice(&[255, 255, 255, 255, 255, 0, 205, 255, 255, 255, 255, 255]);
@@ -165,7 +166,7 @@ fn bad_maps_are_one_line_naming_the_file_and_line() {
 
 #[test]
 fn a_scenario_naming_a_missing_map_is_refused() {
-    let dir = scratch();
+    let dir = scratch("lost");
     std::fs::write(
         dir.join("lost.map.scen"),
         "version 1\n0\tnowhere.map\t4\t4\t0\t0\t3\t3\t4.24264069\n",
@@ -175,4 +176,30 @@ fn a_scenario_naming_a_missing_map_is_refused() {
     assert_eq!(code, 1, "{err}");
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     assert!(err.contains("nowhere.map"), "{err}");
+}
+
+#[test]
+fn scenarios_exits_1_when_a_published_optimum_is_perturbed() {
+    // The first 20 problems of arena.map.scen, its map found with --maps; then the same with
+    // one optimum 1e-4 off (relative): the run must fail, naming how many differ.
+    let dir = scratch("perturbed");
+    let maps = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/maps/movingai");
+    let text = std::fs::read_to_string(maps.join("arena.map.scen")).unwrap();
+    let lines: Vec<&str> = text.lines().take(21).collect();
+    std::fs::write(dir.join("ok.scen"), lines.join("\n")).unwrap();
+    let maps_arg = maps.display().to_string();
+    let (code, err) = run(&dir, &["scenarios", "ok.scen", "--maps", &maps_arg]);
+    assert_eq!(code, 0, "{err}");
+    let mut bad: Vec<String> = lines.iter().map(ToString::to_string).collect();
+    let mut fields: Vec<String> = bad[10].split('\t').map(ToString::to_string).collect();
+    let optimal: f64 = fields[8].parse().unwrap();
+    fields[8] = format!("{}", optimal * (1.0 + 1e-4));
+    bad[10] = fields.join("\t");
+    std::fs::write(dir.join("bad.scen"), bad.join("\n")).unwrap();
+    let (code, err) = run(&dir, &["scenarios", "bad.scen", "--maps", &maps_arg]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("1 of 20 problems differ from their published optimum"),
+        "{err}"
+    );
 }

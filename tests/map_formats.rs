@@ -190,3 +190,28 @@ fn the_octomap_decoder_agrees_with_octomaps_own_reader() {
         assert_eq!(g.get(g.index(&[*x, *y, *z])), want, "voxel ({x}, {y}, {z})");
     }
 }
+
+#[test]
+fn map_info_counts_cells_and_the_holes_the_maps_are_known_to_have() {
+    // Berlin_0_256 has 18 holes (shared/maps/README.md); the TurtleBot3 world is an arena
+    // with a 3 × 3 grid of pillars: 9 holes inside its walls (unknown space outside blocked).
+    for (file, holes) in [
+        ("movingai/Berlin_0_256.map", 18),
+        ("ros/turtlebot3_world.yaml", 9),
+    ] {
+        let info = chi_plan::map_command::info(&maps().join(file)).unwrap();
+        let g = map::read(&maps().join(file)).unwrap();
+        let [free, occupied, unknown] = g.counts();
+        assert_eq!(
+            (info.free, info.occupied, info.unknown),
+            (free, occupied, unknown),
+            "{file}"
+        );
+        assert_eq!(info.holes, Some(holes), "{file}: {}", info.holes_note);
+        assert!(
+            info.text().contains(&format!("holes      {holes} ")),
+            "{}",
+            info.text()
+        );
+    }
+}
