@@ -215,3 +215,22 @@ fn map_info_counts_cells_and_the_holes_the_maps_are_known_to_have() {
         );
     }
 }
+
+#[test]
+fn a_ros_map_may_be_a_png_with_alpha_in_scale_mode() {
+    // 3 × 1 RGBA: opaque black (occupied), opaque white (free), transparent black (unknown
+    // in scale mode, as nav2's map_io says).
+    let dir = std::env::temp_dir().join(format!("chi-png-map-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let img = image::RgbaImage::from_raw(3, 1, vec![0, 0, 0, 255, 255, 255, 255, 255, 0, 0, 0, 0])
+        .unwrap();
+    img.save(dir.join("m.png")).unwrap();
+    std::fs::write(
+        dir.join("m.yaml"),
+        "image: m.png\nmode: scale\nresolution: 1.0\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n",
+    )
+    .unwrap();
+    let g = map::read(&dir.join("m.yaml")).unwrap();
+    let cells: Vec<Cell> = (0..3).map(|i| g.get(i)).collect();
+    assert_eq!(cells, vec![Cell::Occupied, Cell::Free, Cell::Unknown]);
+}

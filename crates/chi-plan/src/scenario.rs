@@ -49,10 +49,29 @@ pub fn read(path: &Path) -> Result<Vec<Problem>, MapError> {
             ));
         }
     };
-    let mut lines = text.lines().enumerate();
-    match lines.next() {
-        Some((_, l)) if l.split_whitespace().collect::<Vec<_>>() == ["version", "1"] => {}
-        Some((_, l)) => return Err(fail(1, format!("expected `version 1`, found {l:?}"))),
+    let mut lines = text.lines().enumerate().peekable();
+    // `version 1` (or `1.0`); the oldest 2-D files have no version line and start with a
+    // problem.
+    match lines
+        .peek()
+        .map(|(_, l)| l.split_whitespace().collect::<Vec<_>>())
+    {
+        Some(w) if w.first() == Some(&"version") => {
+            if w.len() != 2 || w[1].parse::<f64>().ok() != Some(1.0) {
+                return Err(fail(
+                    1,
+                    format!("expected `version 1`, found {:?}", w.join(" ")),
+                ));
+            }
+            lines.next();
+        }
+        Some(_) if !three => {}
+        Some(w) => {
+            return Err(fail(
+                1,
+                format!("expected `version 1`, found {:?}", w.join(" ")),
+            ));
+        }
         None => return Err(fail(1, "the file is empty: expected `version 1`".into())),
     }
     let map3d = if three {
@@ -69,7 +88,9 @@ pub fn read(path: &Path) -> Result<Vec<Problem>, MapError> {
             continue;
         }
         let at = n + 1;
-        let words: Vec<&str> = if three {
+        // 2-D fields are tab-separated (a map's name may then hold spaces); files without
+        // tabs are split at whitespace.
+        let words: Vec<&str> = if three || !line.contains('\t') {
             line.split_whitespace().collect()
         } else {
             line.split('\t').collect()
@@ -325,4 +346,39 @@ pub fn summary(outcomes: &[Outcome]) -> String {
         median * 1e3,
         total
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn problems(name: &str, text: &str) -> Result<Vec<Problem>, MapError> {
+        let dir = std::env::temp_dir().join(format!("chi-scen-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join(name);
+        std::fs::write(&file, text).unwrap();
+        read(&file)
+    }
+
+    #[test]
+    fn version_lines_old_files_and_spaces_all_read() {
+        let line = "0\tarena.map\t49\t49\t1\t11\t1\t12\t1";
+        for (name, text) in [
+            ("v1.scen", format!("version 1\n{line}\n")),
+            ("v10.scen", format!("version 1.0\n{line}\n")),
+            ("old.scen", format!("{line}\n")),
+            (
+                "spaces.scen",
+                format!("version 1\n{}\n", line.replace('\t', " ")),
+            ),
+            ("crlf.scen", format!("version 1\r\n{line}\r\n")),
+        ] {
+            let p = problems(name, &text).unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert_eq!(p.len(), 1, "{name}");
+            assert_eq!(p[0].start, vec![1.5, 11.5], "{name}");
+            assert_eq!(p[0].map, "arena.map", "{name}");
+        }
+        let e = problems("v2.scen", &format!("version 2\n{line}\n")).unwrap_err();
+        assert_eq!(e.line, 1);
+    }
 }
