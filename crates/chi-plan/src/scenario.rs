@@ -26,6 +26,29 @@ pub struct Problem {
     pub optimal: f64,
 }
 
+/// Skips the `version 1` (or `1.0`) line; the oldest 2-D files have none and start with a
+/// problem.
+fn skip_version<'a>(
+    lines: &mut std::iter::Peekable<impl Iterator<Item = (usize, &'a str)>>,
+    three: bool,
+) -> Result<(), (usize, String)> {
+    let words = lines
+        .peek()
+        .map(|(_, l)| l.split_whitespace().collect::<Vec<_>>());
+    match words {
+        Some(w) if w.first() == Some(&"version") => {
+            if w.len() != 2 || w[1].parse::<f64>().ok() != Some(1.0) {
+                return Err((1, format!("expected `version 1`, found {:?}", w.join(" "))));
+            }
+            lines.next();
+            Ok(())
+        }
+        Some(_) if !three => Ok(()),
+        Some(w) => Err((1, format!("expected `version 1`, found {:?}", w.join(" ")))),
+        None => Err((1, "the file is empty: expected `version 1`".into())),
+    }
+}
+
 /// Reads a scenario file (`.scen` or `.3dscen`, by extension).
 ///
 /// # Errors
@@ -50,30 +73,7 @@ pub fn read(path: &Path) -> Result<Vec<Problem>, MapError> {
         }
     };
     let mut lines = text.lines().enumerate().peekable();
-    // `version 1` (or `1.0`); the oldest 2-D files have no version line and start with a
-    // problem.
-    match lines
-        .peek()
-        .map(|(_, l)| l.split_whitespace().collect::<Vec<_>>())
-    {
-        Some(w) if w.first() == Some(&"version") => {
-            if w.len() != 2 || w[1].parse::<f64>().ok() != Some(1.0) {
-                return Err(fail(
-                    1,
-                    format!("expected `version 1`, found {:?}", w.join(" ")),
-                ));
-            }
-            lines.next();
-        }
-        Some(_) if !three => {}
-        Some(w) => {
-            return Err(fail(
-                1,
-                format!("expected `version 1`, found {:?}", w.join(" ")),
-            ));
-        }
-        None => return Err(fail(1, "the file is empty: expected `version 1`".into())),
-    }
+    skip_version(&mut lines, three).map_err(|(l, m)| fail(l, m))?;
     let map3d = if three {
         match lines.next() {
             Some((_, name)) if !name.trim().is_empty() => Some(name.trim().to_string()),
