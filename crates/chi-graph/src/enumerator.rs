@@ -120,6 +120,24 @@ pub struct Query {
     /// around anything twice"). Applied to the real χ, which does not depend on the spanning
     /// chains.
     pub max_abs_chi: Option<Vec<f64>>,
+    /// Where the search keeps its states (default [`StateStorage::Auto`]). Results do not
+    /// depend on it; `tests/state_storage.rs` checks that on every shipped scene.
+    pub storage: StateStorage,
+}
+
+/// Where a search keeps its states: dense rows (a slot and a cost per vertex, one row per
+/// class key: fastest while few keys exist) or a hash table keyed by (key, vertex) whose
+/// size follows the states created.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum StateStorage {
+    /// Dense rows while they fit [`DENSE_BUDGET`] (and a quarter of `max_bytes`), then the
+    /// table.
+    #[default]
+    Auto,
+    /// Dense rows while they fit a quarter of `max_bytes`, then the table.
+    Dense,
+    /// The table from the start.
+    Sparse,
 }
 
 impl Default for Query {
@@ -137,6 +155,7 @@ impl Default for Query {
             allowed: None,
             forbidden: Vec::new(),
             max_abs_chi: None,
+            storage: StateStorage::Auto,
         }
     }
 }
@@ -306,7 +325,11 @@ fn state_limit_for<S: StoreRows>(store: &S, space: &KeySpace, query: &Query) -> 
 
 /// The dense rows may take at most this many bytes under `query`.
 fn dense_budget(query: &Query) -> usize {
-    DENSE_BUDGET.min(query.max_bytes / 4)
+    match query.storage {
+        StateStorage::Auto => DENSE_BUDGET.min(query.max_bytes / 4),
+        StateStorage::Dense => query.max_bytes / 4,
+        StateStorage::Sparse => 0,
+    }
 }
 
 /// How many states fit beside `fixed` bytes (dense rows, keys) within the query's caps, each

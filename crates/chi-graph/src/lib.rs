@@ -43,7 +43,7 @@ pub mod prelude {
     pub use crate::edge_keys::EdgeKeys;
     pub use crate::enumerator::{
         ClassEnumerator, ClassKey, PathClass, Query, ReferenceError, SearchBuffers, SearchStats,
-        StopReason, reference_key,
+        StateStorage, StopReason, reference_key,
     };
     pub use crate::graph::{BaseGraph, CsrGraph};
     pub use crate::grid::{AnyLattice, GridGraph};

@@ -1588,6 +1588,13 @@ fn to_query(q: &QuerySpec) -> Result<Query, InputError> {
     if let Some(x) = q.max_bytes {
         out.max_bytes = x;
     }
+    if let Some(s) = q.state_storage {
+        out.storage = match s {
+            crate::scene::StateStorageSpec::Auto => StateStorage::Auto,
+            crate::scene::StateStorageSpec::Dense => StateStorage::Dense,
+            crate::scene::StateStorageSpec::Sparse => StateStorage::Sparse,
+        };
+    }
     if let Some(t) = q.max_seconds {
         if t.is_nan() || t < 0.0 {
             return Err(InputError::new("query.max_seconds", "must be a number ≥ 0"));

@@ -179,6 +179,22 @@ pub struct QuerySpec {
     /// Check χ of every returned path against its class key (always on in debug builds;
     /// `--verify` on the command line). A disagreement is an error.
     pub verify: Option<bool>,
+    /// Where the search keeps its states: `auto` (default: dense rows while they fit 32 MiB,
+    /// then a hash table), `dense` (rows up to a quarter of `max_bytes`) or `sparse` (the
+    /// table from the start). Results are the same; time and memory differ.
+    pub state_storage: Option<StateStorageSpec>,
+}
+
+/// `query.state_storage`.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum StateStorageSpec {
+    /// Dense rows while they fit 32 MiB, then a hash table.
+    Auto,
+    /// Dense rows while they fit a quarter of `max_bytes`.
+    Dense,
+    /// A hash table from the start.
+    Sparse,
 }
 
 impl QuerySpec {
@@ -203,6 +219,7 @@ impl QuerySpec {
             max_abs_chi,
             same_class_as,
             verify,
+            state_storage,
         } = over;
         let base = self.clone();
         QuerySpec {
@@ -220,6 +237,7 @@ impl QuerySpec {
             max_abs_chi: max_abs_chi.or(base.max_abs_chi),
             same_class_as: same_class_as.or(base.same_class_as),
             verify: verify.or(base.verify),
+            state_storage: state_storage.or(base.state_storage),
         }
     }
 }

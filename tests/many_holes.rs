@@ -1,0 +1,290 @@
+//! A 2-D map with thousands of holes (a 256² random map, 10 % blocked): the planner's k
+//! cheapest classes against an independent enumeration written here — A* over (cell,
+//! signature) states, whose signature counts signed crossings of rays going *up* from one
+//! blocked cell of each hole (the planner's rays share another direction and are its own
+//! code) — and its memory against what one dense row per class key would take.
+
+use std::cmp::Reverse;
+use std::collections::{BinaryHeap, HashMap};
+
+use chi_plan::planner::AnyPlanner;
+use chi_plan::scene;
+use ordered_float::OrderedFloat;
+
+const W: usize = 256;
+const H: usize = 256;
+const K: usize = 10;
+const START: (usize, usize) = (3, 4);
+const GOAL: (usize, usize) = (250, 247);
+
+/// The map: a fixed pseudo-random 10 % of cells blocked (an LCG), start and goal free.
+fn blocked() -> Vec<bool> {
+    let mut x: u64 = 0x2026_1215;
+    let mut b: Vec<bool> = (0..W * H)
+        .map(|_| {
+            x = x
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (x >> 33).is_multiple_of(10)
+        })
+        .collect();
+    for (cx, cy) in [START, GOAL] {
+        b[cy * W + cx] = false;
+    }
+    b
+}
+
+/// One cell of each 8-connected blocked component, by flood fill: (column, row).
+fn hole_cells(b: &[bool]) -> Vec<(usize, usize)> {
+    let mut seen = vec![false; W * H];
+    let mut reps = Vec::new();
+    for start in 0..W * H {
+        if !b[start] || seen[start] {
+            continue;
+        }
+        reps.push((start % W, start / W));
+        let mut stack = vec![start];
+        seen[start] = true;
+        while let Some(i) = stack.pop() {
+            for dy in -1..=1 {
+                for dx in -1..=1 {
+                    if let Some((nx, ny)) = step(i % W, i / W, dx, dy) {
+                        let j = ny * W + nx;
+                        if b[j] && !seen[j] {
+                            seen[j] = true;
+                            stack.push(j);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    reps
+}
+
+/// The cell (x + dx, y + dy), if it is on the map.
+fn step(x: usize, y: usize, dx: isize, dy: isize) -> Option<(usize, usize)> {
+    let (nx, ny) = (x.checked_add_signed(dx)?, y.checked_add_signed(dy)?);
+    (nx < W && ny < H).then_some((nx, ny))
+}
+
+/// The moves: 8-connected, a diagonal only if both cells beside it are free; costs 1, √2.
+fn moves(b: &[bool], x: usize, y: usize) -> Vec<(usize, usize, f64)> {
+    let free = |dx: isize, dy: isize| step(x, y, dx, dy).filter(|&(nx, ny)| !b[ny * W + nx]);
+    let mut out = Vec::new();
+    for dy in -1..=1 {
+        for dx in -1..=1 {
+            let Some((nx, ny)) = free(dx, dy) else {
+                continue;
+            };
+            if (dx, dy) == (0, 0)
+                || (dx != 0 && dy != 0 && (free(dx, 0).is_none() || free(0, dy).is_none()))
+            {
+                continue;
+            }
+            let cost = if dx != 0 && dy != 0 { 2f64.sqrt() } else { 1.0 };
+            out.push((nx, ny, cost));
+        }
+    }
+    out
+}
+
+/// The holes whose upward ray the move from cell a to cell b crosses, with the sign (+1
+/// left to right). The ray of the hole at cell (c, r) is the half-line x = c + ¾, y > r + ½;
+/// moves join cell centres (x + ½, y + ½), so they cross x = c + ¾ at quarter points, never
+/// at a ray's foot.
+fn crossed(
+    by_column: &[Vec<(usize, u32)>],
+    a: (usize, usize),
+    b: (usize, usize),
+) -> (Vec<u32>, i32) {
+    if a.0 == b.0 {
+        return (Vec::new(), 0);
+    }
+    let c = a.0.min(b.0);
+    let (ax, ay) = (a.0 as f64 + 0.5, a.1 as f64 + 0.5);
+    let (bx, by) = (b.0 as f64 + 0.5, b.1 as f64 + 0.5);
+    let x = c as f64 + 0.75;
+    let y = ay + (by - ay) * (x - ax) / (bx - ax);
+    let holes = by_column[c]
+        .iter()
+        .filter(|&&(r, _)| y > r as f64 + 0.5)
+        .map(|&(_, h)| h)
+        .collect();
+    (holes, if b.0 > a.0 { 1 } else { -1 })
+}
+
+/// A signature: (hole, signed crossings), non-zero entries by hole.
+type Signature = Vec<(u32, i32)>;
+
+fn add(sig: &Signature, holes: &[u32], sign: i32) -> Signature {
+    let mut m: std::collections::BTreeMap<u32, i32> = sig.iter().copied().collect();
+    for &h in holes {
+        *m.entry(h).or_default() += sign;
+    }
+    m.into_iter().filter(|&(_, n)| n != 0).collect()
+}
+
+/// The exact cost to the goal of every cell (Dijkstra from the goal; the moves are
+/// symmetric), ∞ where it cannot be reached.
+fn cost_to_goal(b: &[bool]) -> Vec<f64> {
+    let mut d = vec![f64::INFINITY; W * H];
+    let g = GOAL.1 * W + GOAL.0;
+    d[g] = 0.0;
+    let mut heap = BinaryHeap::from([Reverse((OrderedFloat(0.0), g))]);
+    while let Some(Reverse((OrderedFloat(c), i))) = heap.pop() {
+        if c > d[i] {
+            continue;
+        }
+        for (nx, ny, cost) in moves(b, i % W, i / W) {
+            let j = ny * W + nx;
+            if c + cost < d[j] {
+                d[j] = c + cost;
+                heap.push(Reverse((OrderedFloat(d[j]), j)));
+            }
+        }
+    }
+    d
+}
+
+/// The k cheapest classes by A* over (cell, signature) with the exact cost to the goal as
+/// heuristic (so only states on near-cheapest paths are expanded): (cost, signature).
+fn independent(b: &[bool], by_column: &[Vec<(usize, u32)>], k: usize) -> Vec<(f64, Signature)> {
+    let to_goal = cost_to_goal(b);
+    let h = |x: usize, y: usize| to_goal[y * W + x];
+    let mut sigs: Vec<Signature> = vec![Vec::new()];
+    let mut ids: HashMap<Signature, u32> = HashMap::from([(Vec::new(), 0)]);
+    let mut best: HashMap<(usize, u32), f64> = HashMap::new();
+    let mut heap = BinaryHeap::new();
+    let s = START.1 * W + START.0;
+    best.insert((s, 0), 0.0);
+    heap.push(Reverse((
+        OrderedFloat(h(START.0, START.1)),
+        OrderedFloat(0.0),
+        s,
+        0u32,
+    )));
+    let mut found = Vec::new();
+    while let Some(Reverse((_, OrderedFloat(g), cell, sig))) = heap.pop() {
+        if best.get(&(cell, sig)).is_some_and(|&b| b < g) {
+            continue;
+        }
+        let (x, y) = (cell % W, cell / W);
+        if (x, y) == GOAL {
+            found.push((g, sigs[sig as usize].clone()));
+            if found.len() == k {
+                return found;
+            }
+            continue;
+        }
+        for (nx, ny, cost) in moves(b, x, y) {
+            let (holes, sign) = crossed(by_column, (x, y), (nx, ny));
+            let nsig = if holes.is_empty() {
+                sig
+            } else {
+                let s = add(&sigs[sig as usize], &holes, sign);
+                *ids.entry(s.clone()).or_insert_with(|| {
+                    sigs.push(s);
+                    u32::try_from(sigs.len() - 1).unwrap()
+                })
+            };
+            let ng = g + cost;
+            let j = ny * W + nx;
+            if !to_goal[j].is_finite() {
+                continue;
+            }
+            if best.get(&(j, nsig)).is_none_or(|&b| ng < b - 1e-12) {
+                best.insert((j, nsig), ng);
+                heap.push(Reverse((
+                    OrderedFloat(ng + h(nx, ny)),
+                    OrderedFloat(ng),
+                    j,
+                    nsig,
+                )));
+            }
+        }
+    }
+    found
+}
+
+/// The cell whose centre is at coordinate `x` (a path point).
+#[expect(
+    clippy::cast_possible_truncation,
+    clippy::cast_sign_loss,
+    reason = "path points are cell centres inside the map"
+)]
+fn cell_of(x: f64) -> usize {
+    x.floor() as usize
+}
+
+#[test]
+fn k_classes_on_thousands_of_holes_match_an_independent_enumeration_in_little_memory() {
+    let b = blocked();
+    let reps = hole_cells(&b);
+    let mut by_column: Vec<Vec<(usize, u32)>> = vec![Vec::new(); W];
+    for (h, &(c, r)) in reps.iter().enumerate() {
+        by_column[c].push((r, u32::try_from(h).unwrap()));
+    }
+    let occupied: Vec<usize> = (0..W * H).filter(|&i| b[i]).collect();
+    let text = serde_json::json!({
+        "workspace": {"min": [0, 0], "max": [W, H]}, "grid": {"cells": [W, H]},
+        "obstacles": [{"type": "voxels", "origin": [0, 0], "voxel_size": 1, "dims": [W, H],
+                       "occupied": occupied}],
+        "start": [START.0 as f64 + 0.5, START.1 as f64 + 0.5],
+        "goal": [GOAL.0 as f64 + 0.5, GOAL.1 as f64 + 0.5],
+        "query": {"k": K}
+    })
+    .to_string();
+    let spec = scene::parse(&text).unwrap();
+    let mut planner = AnyPlanner::new(&spec).unwrap();
+    assert!(
+        planner.components() > 2000,
+        "{} holes",
+        planner.components()
+    );
+    let out = planner.plan(&spec.start, &spec.goal, &spec.query).unwrap();
+    let want = independent(&b, &by_column, K);
+    assert_eq!(out.classes.len(), K);
+    assert_eq!(want.len(), K);
+    for (i, (c, (cost, _))) in out.classes.iter().zip(&want).enumerate() {
+        assert!(
+            (c.cost - cost).abs() < 1e-9,
+            "class {i}: {} against {cost}",
+            c.cost
+        );
+    }
+    // Each planner path's own signature, by the rays here: pairwise distinct, and one of the
+    // independent classes (below the k-th cost, where ties cannot swap classes in or out).
+    let kth = want[K - 1].0;
+    let mut seen = Vec::new();
+    for c in &out.classes {
+        let cells: Vec<(usize, usize)> = c
+            .path
+            .iter()
+            .map(|p| (cell_of(p[0]), cell_of(p[1])))
+            .collect();
+        let mut sig = Vec::new();
+        for w in cells.windows(2) {
+            let (holes, sign) = crossed(&by_column, w[0], w[1]);
+            sig = add(&sig, &holes, sign);
+        }
+        assert!(!seen.contains(&sig), "two returned paths are in one class");
+        if c.cost < kth - 1e-9 {
+            assert!(
+                want.iter().any(|(_, s)| *s == sig),
+                "cost {}: not an independent class",
+                c.cost
+            );
+        }
+        seen.push(sig);
+    }
+    // Memory: one dense row per class key would take 12 bytes a vertex per key.
+    let dense = out.stats.keys * out.stats.vertices * 12;
+    assert!(
+        out.stats.bytes * 100 < dense && out.stats.bytes < 64 << 20,
+        "{} bytes for {} states and {} keys (dense rows: {dense})",
+        out.stats.bytes,
+        out.stats.states,
+        out.stats.keys
+    );
+}

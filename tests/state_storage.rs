@@ -1,0 +1,70 @@
+//! Where the search keeps its states (dense rows per class key, or a hash table keyed by
+//! (key, vertex)) does not change what it returns: every shipped scene and two real maps
+//! give the same classes — costs, keys and paths — with `auto`, `dense` and `sparse`.
+
+use std::path::PathBuf;
+
+use chi_plan::planner::{AnyPlanner, ClassOut};
+use chi_plan::scene::{self, SceneSpec, StateStorageSpec};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn classes(spec: &SceneSpec, storage: StateStorageSpec) -> Result<Vec<ClassOut>, String> {
+    let mut q = spec.query.clone();
+    q.state_storage = Some(storage);
+    let mut planner = AnyPlanner::new(spec).map_err(|e| e.to_string())?;
+    planner
+        .plan(&spec.start, &spec.goal, &q)
+        .map(|o| o.classes)
+        .map_err(|e| e.to_string())
+}
+
+/// Checks the three storages agree; returns how many classes came back (0 for a scene whose
+/// query is refused, identically).
+fn same_everywhere(name: &str, spec: &SceneSpec) -> usize {
+    let auto = classes(spec, StateStorageSpec::Auto);
+    for storage in [StateStorageSpec::Dense, StateStorageSpec::Sparse] {
+        assert_eq!(
+            classes(spec, storage),
+            auto,
+            "{name}: {storage:?} against auto"
+        );
+    }
+    auto.map_or(0, |c| c.len())
+}
+
+#[test]
+fn shipped_scenes_give_the_same_classes_in_dense_and_sparse_storage() {
+    for folder in ["examples/scenes", "tests/scenes/adversarial"] {
+        for entry in std::fs::read_dir(root().join(folder)).unwrap() {
+            let path = entry.unwrap().path();
+            let mut spec = scene::parse(&std::fs::read_to_string(&path).unwrap()).unwrap();
+            // Enough classes for many keys; some adversarial scenes ask for thousands.
+            spec.query.k = Some(spec.query.k.unwrap_or(10).min(20));
+            let n = same_everywhere(&path.display().to_string(), &spec);
+            if folder == "examples/scenes" {
+                assert!(n > 1, "{}: {n} classes", path.display());
+            }
+        }
+    }
+}
+
+#[test]
+fn real_maps_give_the_same_classes_in_dense_and_sparse_storage() {
+    let maps = root().join("../shared/maps/movingai");
+    for (map, start, goal) in [
+        ("Berlin_0_256.map", [3.5, 3.5], [250.5, 250.5]),
+        ("random512-10-1.map", [10.5, 20.5], [500.5, 480.5]),
+    ] {
+        let text = serde_json::json!({"map": {"file": maps.join(map)}, "start": start,
+                                      "goal": goal, "query": {"k": 10}})
+        .to_string();
+        assert_eq!(
+            same_everywhere(map, &scene::parse(&text).unwrap()),
+            10,
+            "{map}"
+        );
+    }
+}
