@@ -449,7 +449,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         goal: usize,
         query: &Query,
     ) -> Self {
-        let h = CostToGo::new(graph, goal, query.heuristic);
+        let h = CostToGo::for_query(graph, start, goal, query.heuristic);
         Self::with_heuristic(graph, keys, memo, start, goal, query, h)
     }
 
@@ -898,10 +898,17 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
         let (table, goal): (Option<&[f64]>, usize) = match h {
             CostToGo::Table(t) => (Some(&t[..]), 0),
             CostToGo::Octile { goal } => (None, *goal),
+            CostToGo::Lazy(_) => (None, 0),
         };
-        let h_at = |w: usize| match table {
-            Some(t) => t[w],
-            None => graph.octile(w, goal),
+        // The lazy heuristic is locked once per expansion, not per edge.
+        let mut lazy = match h {
+            CostToGo::Lazy(l) => Some(crate::heuristic::lock(l)),
+            _ => None,
+        };
+        let mut h_at = |w: usize| match (table, lazy.as_mut()) {
+            (Some(t), _) => t[w],
+            (None, Some(l)) => l.at(graph, w),
+            (None, None) => graph.octile(w, goal),
         };
         let eps = query.epsilon;
         let limit = query.max_cost.min(f64::MAX);

@@ -408,6 +408,16 @@ impl<const D: usize> AnyLattice<D> {
         }
     }
 
+    /// Number of vertex ids (CSR: the free cells; implicit: every cell), the length of a
+    /// per-vertex table.
+    #[must_use]
+    pub fn vertex_count(&self) -> usize {
+        match self {
+            AnyLattice::Csr(l) => l.vertex_count(),
+            AnyLattice::Implicit(g) => BaseGraph::vertex_count(g),
+        }
+    }
+
     /// Number of edges: stored (CSR), or move slots (implicit).
     #[must_use]
     pub fn edge_count(&self) -> usize {

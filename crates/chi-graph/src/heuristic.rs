@@ -19,6 +19,11 @@ pub enum Heuristic {
     /// The exact cost-to-go on the base graph, from one backward Dijkstra (a table of one
     /// value per vertex): the best possible consistent heuristic.
     Exact,
+    /// The exact cost-to-go, computed on demand ([`LazyExact`]): a backward A* from the
+    /// goal toward the start, resumed whenever the search asks for a vertex it has not
+    /// closed yet. The same values as `Exact`, for the cost of the part of the graph the
+    /// search looks at. Needs the start ([`CostToGo::for_query`]); without one it is `Exact`.
+    Lazy,
     /// `Exact` on graphs of up to [`AUTO_EXACT_VERTICES`] vertices, `Octile` above (where
     /// the backward search over the whole graph costs more than the search it guides, and
     /// its table 8 bytes per vertex).
@@ -29,6 +34,12 @@ pub enum Heuristic {
 /// The most vertices for which [`Heuristic::Auto`] builds the exact table (4 Mi: 32 MB).
 pub const AUTO_EXACT_VERTICES: usize = 1 << 22;
 
+/// Up to this many vertices (64 Ki) a whole exact table costs a few milliseconds once and
+/// is then the fastest to read: planners that choose between the table and [`LazyExact`]
+/// (chi-plan's `auto`) take the table here, the lazy search above. On the 16³ scene the
+/// lazy search's lock and closed-bit test cost k = 10 warm 1.64 ms against the table's 1.4.
+pub const AUTO_TABLE_VERTICES: usize = 1 << 16;
+
 impl Heuristic {
     /// The heuristic `self` means on a graph of `vertices` vertices (`Auto` resolved).
     #[must_use]
@@ -36,6 +47,7 @@ impl Heuristic {
         match self {
             Heuristic::Auto if vertices <= AUTO_EXACT_VERTICES => Heuristic::Exact,
             Heuristic::Auto => Heuristic::Octile,
+            Heuristic::Lazy => Heuristic::Exact,
             h => h,
         }
     }
@@ -51,6 +63,8 @@ pub enum CostToGo {
         /// The goal vertex.
         goal: usize,
     },
+    /// h(v) = the exact cost-to-go, found on demand and kept (shared by the clones).
+    Lazy(std::sync::Arc<std::sync::Mutex<LazyExact>>),
 }
 
 impl CostToGo {
@@ -60,6 +74,25 @@ impl CostToGo {
         match self {
             CostToGo::Table(t) => t[v],
             CostToGo::Octile { goal } => graph.octile(v, *goal),
+            CostToGo::Lazy(l) => lock(l).at(graph, v),
+        }
+    }
+
+    /// The heuristic `h` for a query from `start` to `goal`: as [`CostToGo::new`], and
+    /// [`Heuristic::Lazy`] as a [`LazyExact`] aimed at `start`.
+    #[must_use]
+    pub fn for_query<const D: usize, G: BaseGraph<D>>(
+        graph: &G,
+        start: usize,
+        goal: usize,
+        h: Heuristic,
+    ) -> Self {
+        if h == Heuristic::Lazy {
+            CostToGo::Lazy(std::sync::Arc::new(std::sync::Mutex::new(LazyExact::new(
+                graph, start, goal,
+            ))))
+        } else {
+            CostToGo::new(graph, goal, h)
         }
     }
 
@@ -79,7 +112,98 @@ impl CostToGo {
         match self {
             CostToGo::Table(t) => t.len() * 8,
             CostToGo::Octile { .. } => 0,
+            CostToGo::Lazy(l) => lock(l).bytes(),
         }
+    }
+}
+
+/// The lazy heuristic, locked (a panic elsewhere leaves its values valid: each is final
+/// once its vertex is closed).
+pub(crate) fn lock(l: &std::sync::Mutex<LazyExact>) -> std::sync::MutexGuard<'_, LazyExact> {
+    l.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// The exact cost-to-go on demand: a backward A* from the goal whose heuristic is the octile
+/// distance to the start (consistent, as edges weigh at least their octile span), resumed
+/// until the vertex asked for is closed. A closed vertex's distance is final; vertices the
+/// search never reaches are ∞. Asking only near the start-goal corridor closes only that
+/// corridor (a Warframe map of 1.45 M cells: 111 expansions forward, a few thousand backward,
+/// instead of a Dijkstra over every cell).
+#[derive(Debug, Clone)]
+pub struct LazyExact {
+    start: usize,
+    /// Best known distance to the goal per vertex (∞ unknown).
+    dist: Vec<f64>,
+    /// Closed vertices, a bit each.
+    closed: Vec<u64>,
+    open: OpenList,
+    /// Vertices closed so far.
+    settled: usize,
+}
+
+impl LazyExact {
+    /// A backward search from `goal`, aimed at `start`, not yet run.
+    #[must_use]
+    pub fn new<const D: usize, G: BaseGraph<D>>(graph: &G, start: usize, goal: usize) -> Self {
+        let n = graph.vertex_count();
+        let mut dist = vec![f64::INFINITY; n];
+        dist[goal] = 0.0;
+        let mut open = OpenList::default();
+        #[expect(
+            clippy::cast_possible_truncation,
+            reason = "vertex ids are below u32::MAX (the graph stores them as u32)"
+        )]
+        open.push_or_decrease(graph.octile(goal, start).to_bits(), goal as u32);
+        Self {
+            start,
+            dist,
+            closed: vec![0; n.div_ceil(64)],
+            open,
+            settled: 0,
+        }
+    }
+
+    fn is_closed(&self, v: usize) -> bool {
+        self.closed[v / 64] >> (v % 64) & 1 == 1
+    }
+
+    /// The cost from `v` to the goal, searching on until `v` is closed.
+    pub fn at<const D: usize, G: BaseGraph<D>>(&mut self, graph: &G, v: usize) -> f64 {
+        while !self.is_closed(v) {
+            let Some(u) = self.open.pop() else {
+                return f64::INFINITY;
+            };
+            let u = u as usize;
+            self.closed[u / 64] |= 1 << (u % 64);
+            self.settled += 1;
+            let d = self.dist[u];
+            let (dist, closed, open, start) =
+                (&mut self.dist, &self.closed, &mut self.open, self.start);
+            graph.for_each_predecessor(u, &mut |p, w| {
+                let nd = d + w;
+                if nd < dist[p] && closed[p / 64] >> (p % 64) & 1 == 0 {
+                    dist[p] = nd;
+                    #[expect(
+                        clippy::cast_possible_truncation,
+                        reason = "vertex ids are below u32::MAX (the graph stores them as u32)"
+                    )]
+                    open.push_or_decrease((nd + graph.octile(p, start)).to_bits(), p as u32);
+                }
+            });
+        }
+        self.dist[v]
+    }
+
+    /// Vertices closed so far.
+    #[must_use]
+    pub fn settled(&self) -> usize {
+        self.settled
+    }
+
+    /// Bytes held.
+    #[must_use]
+    pub fn bytes(&self) -> usize {
+        self.dist.len() * 8 + self.closed.len() * 8 + self.open.capacity_bytes()
     }
 }
 
@@ -161,7 +285,7 @@ pub fn heuristic_table<const D: usize, G: BaseGraph<D>>(
                 .collect()
         }
         Heuristic::Octile => (0..g.vertex_count()).map(|v| g.octile(v, goal)).collect(),
-        Heuristic::Exact | Heuristic::Auto => cost_to_go(g, goal),
+        Heuristic::Exact | Heuristic::Auto | Heuristic::Lazy => cost_to_go(g, goal),
     }
 }
 
@@ -196,5 +320,38 @@ mod tests {
             reached += a.iter().filter(|x| x.is_finite() && **x > 0.0).count();
         }
         assert!(reached > n, "the goals are reached from many vertices");
+    }
+
+    /// The lazy backward A* gives the exact table's values at every vertex, asked in any
+    /// order (vertices the goal cannot be reached from: ∞), on a 2-D lattice with a wall
+    /// and pillars, from several starts and goals.
+    #[test]
+    fn lazy_exact_equals_the_exact_table() {
+        let lat = Lattice::<2>::new(
+            Point::<2>::zeros(),
+            Point::<2>::new(30.0, 20.0),
+            [30, 20],
+            Connectivity::Full,
+            |p: &Point<2>| {
+                let wall = (p.x - 15.0).abs() < 1.0 && p.y > 4.0;
+                let pillar = ((p.x * 0.7).sin() * (p.y * 0.9).cos()) > 0.8;
+                !(wall || pillar)
+            },
+        );
+        let n = lat.vertex_count();
+        for (start, goal) in [(0, n - 1), (n / 3, 7), (n - 1, n / 2)] {
+            let table = cost_to_go(&lat, goal);
+            let mut lazy = LazyExact::new(&lat, start, goal);
+            // The start first (the corridor), then the rest scattered.
+            let order = std::iter::once(start).chain((0..n).map(|i| (i * 7919) % n));
+            for v in order {
+                let (a, b) = (lazy.at(&lat, v), table[v]);
+                assert!(
+                    a.to_bits() == b.to_bits() || (a - b).abs() <= 1e-12 * b.abs(),
+                    "vertex {v}: lazy {a}, table {b}"
+                );
+            }
+            assert!(lazy.settled() <= n);
+        }
     }
 }
