@@ -449,7 +449,7 @@ pub fn parse_with_base(
     text: &str,
     base: Option<&std::path::Path>,
 ) -> Result<SceneSpec, InputError> {
-    let Ok(mut value) = serde_json::from_str::<serde_json::Value>(text) else {
+    let Ok(value) = serde_json::from_str::<serde_json::Value>(text) else {
         // Not JSON: the typed parse reports where.
         return crate::parse_json(text);
     };
@@ -463,6 +463,48 @@ pub fn parse_with_base(
         _ => spec.file.clone(),
     };
     let grid = crate::map::read(&file).map_err(|e| InputError::new("map.file", e))?;
+    with_map(value, grid)
+}
+
+/// Parses a scene (JSON text without a `"map"` block) on an occupancy grid given in memory
+/// (a numpy array from Python, a ROS message): as a `"map"` block naming a file would, the
+/// grid sets `workspace` and `grid.cells`, and `unknown` says what its unknown cells are.
+///
+/// # Errors
+/// An [`InputError`] at the offending path, `map` if the text has a `"map"` block too.
+pub fn parse_with_grid(
+    text: &str,
+    grid: crate::map::OccupancyGrid,
+    unknown: UnknownSpec,
+) -> Result<SceneSpec, InputError> {
+    let Ok(mut value) = serde_json::from_str::<serde_json::Value>(text) else {
+        return crate::parse_json(text);
+    };
+    if value.get("map").is_some() {
+        return Err(InputError::new(
+            "map",
+            "the map is given as a grid: leave the \"map\" block out",
+        ));
+    }
+    let unknown = match unknown {
+        UnknownSpec::Blocked => "blocked",
+        UnknownSpec::Free => "free",
+    };
+    if let Some(obj) = value.as_object_mut() {
+        obj.insert(
+            "map".into(),
+            serde_json::json!({"file": grid.file, "unknown": unknown}),
+        );
+    }
+    with_map(value, grid)
+}
+
+/// A scene's JSON with its `"map"` block read into `grid`: the map's box and cells put in,
+/// the rest parsed.
+fn with_map(
+    mut value: serde_json::Value,
+    grid: crate::map::OccupancyGrid,
+) -> Result<SceneSpec, InputError> {
     for (key, what) in [("workspace", "workspace"), ("cells", "grid.cells")] {
         let given = if key == "cells" {
             value.get("grid").and_then(|g| g.get("cells")).is_some()

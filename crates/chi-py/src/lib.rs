@@ -41,6 +41,34 @@ impl Planner {
         Ok(Self { spec, inner })
     }
 
+    /// A planner on an occupancy grid in memory: `codes` in flat order, x fastest (0 free,
+    /// 1 occupied, 2 unknown), `dims` [nx, ny(, nz)]; `scene_json` holds the rest of the
+    /// scene (no `"map"`, `"workspace"` or `grid.cells`: the grid sets them).
+    #[staticmethod]
+    #[pyo3(signature = (scene_json, dims, origin, resolution, codes, unknown_blocked))]
+    fn from_grid(
+        py: Python<'_>,
+        scene_json: &str,
+        dims: Vec<usize>,
+        origin: Vec<f64>,
+        resolution: f64,
+        codes: &[u8],
+        unknown_blocked: bool,
+    ) -> PyResult<Self> {
+        let grid =
+            chi_plan::map::OccupancyGrid::from_codes(dims, origin, resolution, codes.to_vec())
+                .map_err(|e| err(&InputError::new("grid", e)))?;
+        let unknown = if unknown_blocked {
+            chi_plan::scene::UnknownSpec::Blocked
+        } else {
+            chi_plan::scene::UnknownSpec::Free
+        };
+        let spec =
+            chi_plan::scene::parse_with_grid(scene_json, grid, unknown).map_err(|e| err(&e))?;
+        let inner = py.detach(|| AnyPlanner::new(&spec)).map_err(|e| err(&e))?;
+        Ok(Self { spec, inner })
+    }
+
     /// Plans; `start`/`goal` default to the scene's; `query_json` overrides the scene's query
     /// fields it names. Returns the plan as JSON. The GIL is released while planning, so
     /// planners on other threads run in parallel.

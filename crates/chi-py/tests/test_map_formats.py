@@ -86,3 +86,46 @@ def test_a_scene_files_relative_map_resolves_against_its_folder(tmp_path):
     assert len(plan) == 2
     assert plan[0].cost == pytest.approx(2 + 2 * 2**0.5)
     assert plan[1].cost == pytest.approx(plan[0].cost)
+
+
+def test_from_occupancy_plans_as_the_map_file_does():
+    # The ROS map read into numpy, handed back as a bool array (row 0 at the origin), as
+    # int8 ROS values and as uint8 values: the same classes as planning on the .yaml itself.
+    path = os.path.join(MAPS, "ros", "turtlebot3_world.yaml")
+    m = chi_plan.read_map(path)
+    start, goal = (-2.0, -0.5), (2.0, 0.5)
+    want = chi_plan.Planner.from_map(path).plan(start, goal, k=4)
+    assert len(want) == 4
+    ros = np.where(m.cells == chi_plan.UNKNOWN, -1, np.where(m.cells == chi_plan.OCCUPIED, 100, 0)).astype(np.int8)
+    grids = [
+        (m.cells == chi_plan.OCCUPIED) | (m.cells == chi_plan.UNKNOWN),
+        ros,
+        np.where(ros < 0, 100, ros).astype(np.uint8),
+    ]
+    for grid in grids:
+        got = chi_plan.Planner.from_occupancy(grid, m.resolution, m.origin).plan(start, goal, k=4)
+        assert [c.cost for c in got] == pytest.approx([c.cost for c in want])
+        for a, b in zip(got, want):
+            assert np.array_equal(a.class_key, b.class_key)
+            assert np.allclose(a.path, b.path)
+
+
+def test_from_occupancy_in_3d_and_bad_grids():
+    grid = np.zeros((4, 6, 8), dtype=bool)  # [z, y, x]
+    grid[:, 3, 4] = True  # a pillar through every layer at x = 4, y = 3
+    p = chi_plan.Planner.from_occupancy(grid, 0.5, (1.0, 2.0, 3.0))
+    plan = p.plan((1.25, 3.75, 4.0), (4.75, 3.75, 4.0), k=2)
+    assert len(plan) == 2 and plan[0].path.shape[1] == 3
+    # The path points are cell centres of the given origin and resolution.
+    assert np.allclose((plan[0].path - (1.25, 2.25, 3.25)) / 0.5 % 1.0, 0.0)
+    with pytest.raises(chi_plan.ChiError, match="start, goal"):
+        p.plan()
+    with pytest.raises(chi_plan.ChiError, match="2-D"):
+        chi_plan.Planner.from_occupancy(np.zeros(5, dtype=bool))
+    with pytest.raises(chi_plan.ChiError, match="resolution"):
+        chi_plan.Planner.from_occupancy(np.zeros((3, 3), dtype=bool), 0.0)
+    with pytest.raises(chi_plan.ChiError, match="dtype"):
+        chi_plan.Planner.from_occupancy(np.zeros((3, 3)))
+    with pytest.raises(chi_plan.ChiError, match="map cell"):
+        blocked = np.ones((3, 3), dtype=bool)
+        chi_plan.Planner.from_occupancy(blocked).plan((0.5, 0.5), (2.5, 2.5))

@@ -131,6 +131,55 @@ impl OccupancyGrid {
         }
     }
 
+    /// A grid from cell codes in flat order, x fastest (0 free, 1 occupied, 2 unknown): a
+    /// map held in memory (a numpy array, a ROS message).
+    ///
+    /// # Errors
+    /// A message for 2 or 3 dims with a zero, codes of another length or value, a resolution
+    /// that is not positive and finite, an origin of another length or not finite, a grid
+    /// too large ([`check_size`]).
+    pub fn from_codes(
+        dims: Vec<usize>,
+        origin: Vec<f64>,
+        resolution: f64,
+        codes: Vec<u8>,
+    ) -> Result<Self, String> {
+        if !(2..=3).contains(&dims.len()) || dims.contains(&0) {
+            return Err(format!("a map has 2 or 3 positive sizes, not {dims:?}"));
+        }
+        let n = check_size(&dims)?;
+        if codes.len() != n {
+            return Err(format!(
+                "{} cells given for a {dims:?} grid of {n}",
+                codes.len()
+            ));
+        }
+        if let Some(i) = codes.iter().position(|&c| c > UNKNOWN) {
+            return Err(format!(
+                "cell {i} has code {}: 0 free, 1 occupied, 2 unknown",
+                codes[i]
+            ));
+        }
+        if !(resolution.is_finite() && resolution > 0.0) {
+            return Err(format!(
+                "the resolution must be a positive number, not {resolution}"
+            ));
+        }
+        if origin.len() != dims.len() || origin.iter().any(|o| !o.is_finite()) {
+            return Err(format!(
+                "the origin must be {} finite numbers, not {origin:?}",
+                dims.len()
+            ));
+        }
+        Ok(Self {
+            dims,
+            origin,
+            resolution,
+            file: PathBuf::from("<grid>"),
+            cells: codes,
+        })
+    }
+
     /// Number of cells.
     #[must_use]
     pub fn len(&self) -> usize {

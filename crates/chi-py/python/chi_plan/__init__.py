@@ -118,6 +118,81 @@ class Planner:
 
     def __init__(self, scene: Scene) -> None:
         self._p = _native._Planner(_scene_json(scene), _scene_base(scene))
+        self._points_given = True
+
+    @classmethod
+    def from_occupancy(
+        cls,
+        grid: Any,
+        resolution: float = 1.0,
+        origin: Optional[Sequence[float]] = None,
+        *,
+        unknown: str = "blocked",
+        occupied_threshold: int = 65,
+        robot_radius: float = 0.0,
+        connectivity: str = "full",
+    ) -> "Planner":
+        """A planner on an occupancy grid held as a numpy array: 2-D indexed [row, column],
+        3-D indexed [z, y, x], element [j, i] the cell whose centre is origin + ((i + ½)·r,
+        (j + ½)·r) — row 0 at the origin, as nav_msgs and :func:`read_map` have it. dtype
+        bool: True is occupied; signed integers: the ROS convention (−1 unknown, 0–100,
+        occupied iff ≥ `occupied_threshold`); unsigned: occupied iff ≥ `occupied_threshold`.
+        `unknown` is ``"blocked"`` or ``"free"``. Give `start` and `goal` to :meth:`plan`.
+
+        >>> import numpy as np
+        >>> grid = np.zeros((5, 7), dtype=bool)
+        >>> grid[2, 3] = True                       # one blocked cell, centre (3.5, 2.5)
+        >>> p = Planner.from_occupancy(grid)
+        >>> below, above = p.plan((0.5, 2.5), (6.5, 2.5), k=2)   # around it on either side
+        >>> round(below.cost, 4), round(above.cost, 4)
+        (6.8284, 6.8284)
+        """
+        a = np.asarray(grid)
+        if a.ndim not in (2, 3) or 0 in a.shape:
+            raise ChiError(f"grid: give a 2-D [row, column] or 3-D [z, y, x] array, not shape {a.shape}")
+        if unknown not in ("blocked", "free"):
+            raise ChiError(f"unknown: \"blocked\" or \"free\", not {unknown!r}")
+        t = int(occupied_threshold)
+        if a.dtype == np.bool_:
+            codes = a.astype(np.uint8)
+        elif np.issubdtype(a.dtype, np.signedinteger):
+            codes = np.where(a < 0, 2, np.where(a >= t, 1, 0)).astype(np.uint8)
+        elif np.issubdtype(a.dtype, np.unsignedinteger):
+            codes = (a >= t).astype(np.uint8)
+        else:
+            raise ChiError(f"grid: dtype {a.dtype} is not bool or an integer type (ROS values)")
+        dims = [int(n) for n in reversed(a.shape)]
+        o = [0.0] * a.ndim if origin is None else [float(x) for x in origin]
+        centre = [o[k] + dims[k] * float(resolution) / 2 for k in range(len(o))] if len(o) == a.ndim else o
+        scene = {"start": centre, "goal": centre, "robot_radius": float(robot_radius),
+                 "grid": {"connectivity": connectivity}}
+        self = cls.__new__(cls)
+        self._p = _native._Planner.from_grid(
+            json.dumps(scene), dims, o, float(resolution),
+            np.ascontiguousarray(codes).tobytes(), unknown == "blocked")
+        self._points_given = False
+        return self
+
+    @classmethod
+    def from_map(
+        cls,
+        path: Union[str, "os.PathLike[str]"],
+        *,
+        unknown: str = "blocked",
+        robot_radius: float = 0.0,
+        connectivity: str = "full",
+    ) -> "Planner":
+        """A planner on a map file (the formats :func:`read_map` reads: ``.map``, ``.3dmap``,
+        ``.yaml`` with its image, ``.bt``), one lattice cell per map cell. Give `start` and
+        `goal` to :meth:`plan`."""
+        m = read_map(path)
+        centre = [float(o + n * m.resolution / 2) for o, n in zip(m.origin, reversed(m.cells.shape))]
+        scene = {"map": {"file": os.path.abspath(os.fspath(path)), "unknown": unknown},
+                 "start": centre, "goal": centre, "robot_radius": float(robot_radius),
+                 "grid": {"connectivity": connectivity}}
+        self = cls(scene)
+        self._points_given = False
+        return self
 
     @property
     def dim(self) -> int:
@@ -175,6 +250,8 @@ class Planner:
             same_class_as=same_class_as,
             verify=verify,
         )
+        if not self._points_given and (start is None or goal is None):
+            raise ChiError("start, goal: a planner made from a map or grid needs both")
         s = None if start is None else [float(x) for x in start]
         g = None if goal is None else [float(x) for x in goal]
         return _plan_from_json(self._p.plan(s, g, q))

@@ -23,6 +23,27 @@ class Plan(List[PathClass]):
 
 class Planner:
     def __init__(self, scene: Scene) -> None: ...
+    @classmethod
+    def from_occupancy(
+        cls,
+        grid: Any,
+        resolution: float = ...,
+        origin: Optional[Sequence[float]] = ...,
+        *,
+        unknown: str = ...,
+        occupied_threshold: int = ...,
+        robot_radius: float = ...,
+        connectivity: str = ...,
+    ) -> "Planner": ...
+    @classmethod
+    def from_map(
+        cls,
+        path: Union[str, os.PathLike[str]],
+        *,
+        unknown: str = ...,
+        robot_radius: float = ...,
+        connectivity: str = ...,
+    ) -> "Planner": ...
     @property
     def dim(self) -> int: ...
     def plan(
