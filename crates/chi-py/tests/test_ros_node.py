@@ -287,6 +287,15 @@ def test_node_plans_on_a_live_map_and_shows_markers():
         want2 = astar_cost(walled, res, origin, s, g)
         assert got2["costs"][0] == pytest.approx(want2, rel=1e-9)
         assert want2 > got["costs"][0] + 0.1
+        # A goal that is not a finite point: the reason, and the node lives on.
+        n = len(client.summary)
+        nan_goal = PoseStamped()
+        nan_goal.header.frame_id = "odom"
+        nan_goal.pose.position.x = float("nan")
+        client.goal.publish(nan_goal)
+        client.spin(1.5)
+        assert node.poll() is None
+        assert any("not a finite point" in json.loads(x).get("error", "") for x in client.summary[n:])
         # Bad input: a map whose size does not match its data; the node says why, lives on.
         bad = grid_msg(values, res, origin)
         bad.info.width = 10
