@@ -189,7 +189,7 @@ fn an_edge_grazing_a_skeleton_at_1e_12() {
         out.classes[0].cost
     );
     let mut forced = spec.clone();
-    forced.skeleton = chi_plan::scene::SkeletonSpec::Primitive;
+    forced.skeleton.method = chi_plan::scene::SkeletonSpec::Primitive;
     let e = Planner::<2>::new(&forced)
         .err()
         .expect("refused")

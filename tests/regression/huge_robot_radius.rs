@@ -53,7 +53,7 @@ fn a_robot_radius_covering_the_workspace_is_answered_at_once() {
     ] {
         let mut spec = flat_scene(4_294_967_295.0, time);
         if primitive {
-            spec.skeleton = scene::SkeletonSpec::Primitive;
+            spec.skeleton.method = scene::SkeletonSpec::Primitive;
         }
         let m = answer(&spec);
         assert!(m.contains(want), "{m}");

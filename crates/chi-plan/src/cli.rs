@@ -129,6 +129,10 @@ struct PlanArgs {
     /// With --map: the robot's radius (blocked cells grow by it).
     #[arg(long, default_value_t = 0.0, requires = "map")]
     robot_radius: f64,
+    /// Holes smaller than this (area in 2-D, volume in 3-D, world units) carry no class key
+    /// (overrides skeleton.min_size).
+    #[arg(long)]
+    min_hole: Option<f64>,
     /// Number of classes (overrides query.k).
     #[arg(long)]
     k: Option<usize>,
@@ -338,6 +342,7 @@ fn plan_command(args: PlanArgs, quiet: bool) -> Result<String, InputError> {
         goal,
         unknown,
         robot_radius,
+        min_hole,
         k,
         epsilon,
         verify,
@@ -377,6 +382,12 @@ fn plan_command(args: PlanArgs, quiet: bool) -> Result<String, InputError> {
         }
         (None, None) => return Err(InputError::new("plan", "give a scene or --map")),
     };
+    if let Some(m) = min_hole {
+        if !(m.is_finite() && m >= 0.0) {
+            return Err(InputError::new("--min-hole", "must be a number ≥ 0"));
+        }
+        spec.skeleton.min_size = m;
+    }
     override_query(&mut spec.query, k, epsilon, verify, max_seconds);
     if !(speed.is_finite() && speed > 0.0) {
         return Err(InputError::new("--speed", "must be a positive number"));

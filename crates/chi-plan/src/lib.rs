@@ -27,6 +27,7 @@ pub mod bench_maps;
 pub mod chi_command;
 #[cfg(feature = "cli")]
 pub mod cli;
+pub mod holes;
 pub mod layers;
 pub mod map;
 #[cfg(feature = "cli")]

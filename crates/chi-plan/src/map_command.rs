@@ -87,6 +87,53 @@ pub struct MapInfo {
     pub holes: Option<usize>,
     /// Why `holes` is missing, or which skeletons counted them.
     pub holes_note: String,
+    /// The sizes of the blocked components (unknown cells blocked; 2-D: 8-connected, those
+    /// not touching the border, the holes; 3-D: 26-connected), in cells: (smallest, largest,
+    /// how many) per power-of-two bucket. A `skeleton.min_size` (`--min-hole`) of s world
+    /// units keeps those of at least s / resolution^D cells.
+    pub component_sizes: Vec<(usize, usize, usize)>,
+}
+
+/// The sizes of the map's blocked components, bucketed by powers of two (see
+/// [`MapInfo::component_sizes`]).
+fn component_sizes(grid: &OccupancyGrid) -> Vec<(usize, usize, usize)> {
+    let sd = grid.dims.len();
+    let mut dims = [1usize; 3];
+    dims[..sd].copy_from_slice(&grid.dims);
+    let g = obstacles::voxel::VoxelGrid {
+        min: [0.0; 3],
+        size: [1.0; 3],
+        dims,
+        solid: grid.blocked(true),
+        planar: sd == 2,
+    };
+    let (labels, n) = obstacles::betti::solid_components(&g, obstacles::voxel::Adjacency::Closed);
+    let mut count = vec![0usize; n];
+    let mut border = vec![false; n];
+    for (i, &l) in labels.iter().enumerate() {
+        if l == u32::MAX {
+            continue;
+        }
+        count[l as usize] += 1;
+        let c = g.coords(i);
+        if sd == 2 && (c[0] == 0 || c[1] == 0 || c[0] + 1 == dims[0] || c[1] + 1 == dims[1]) {
+            border[l as usize] = true;
+        }
+    }
+    let mut buckets: Vec<(usize, usize, usize)> = Vec::new();
+    for (l, &c) in count.iter().enumerate() {
+        if border[l] {
+            continue;
+        }
+        let b = usize::BITS - 1 - c.leading_zeros();
+        let lo = 1usize << b;
+        match buckets.iter_mut().find(|(a, _, _)| *a == lo) {
+            Some(e) => e.2 += 1,
+            None => buckets.push((lo, 2 * lo - 1, 1)),
+        }
+    }
+    buckets.sort_unstable();
+    buckets
 }
 
 /// Reads a map and counts its cells and holes.
@@ -111,6 +158,7 @@ pub fn info(file: &Path) -> Result<MapInfo, InputError> {
         unknown,
         holes,
         holes_note,
+        component_sizes: component_sizes(&grid),
     })
 }
 
@@ -150,8 +198,19 @@ impl MapInfo {
         let holes = self
             .holes
             .map_or_else(|| "unknown".to_string(), |n| n.to_string());
+        let sizes: Vec<String> = self
+            .component_sizes
+            .iter()
+            .map(|(lo, hi, n)| {
+                if lo == hi {
+                    format!("{lo}: {n}")
+                } else {
+                    format!("{lo}–{hi}: {n}")
+                }
+            })
+            .collect();
         format!(
-            "map        {}\ncells      {} ({} in all), resolution {}\nbounds     {} to {}\noccupied   {} ({:.1} %)\nfree       {} ({:.1} %)\nunknown    {} ({:.1} %)\nholes      {holes} ({})",
+            "map        {}\ncells      {} ({} in all), resolution {}\nbounds     {} to {}\noccupied   {} ({:.1} %)\nfree       {} ({:.1} %)\nunknown    {} ({:.1} %)\nholes      {holes} ({})\nsizes      {} (blocked components, cells each: how many)",
             self.file,
             dims.join(" × "),
             self.occupied + self.free + self.unknown,
@@ -165,6 +224,11 @@ impl MapInfo {
             self.unknown,
             pct(self.unknown),
             self.holes_note,
+            if sizes.is_empty() {
+                "none".to_string()
+            } else {
+                sizes.join(", ")
+            },
         )
     }
 }

@@ -37,6 +37,17 @@ pub struct Planner<const D: usize> {
     map: Option<(std::sync::Arc<crate::map::OccupancyGrid>, bool)>,
     /// The number of obstacles listed in the scene (the map, if any, comes after them).
     listed_obstacles: usize,
+    /// Skeleton components left out of the keys (`skeleton.min_size`, `skeleton.ignore`).
+    dropped: Vec<crate::holes::DroppedOut>,
+}
+
+/// The scene's map and whether its unknown cells are blocked.
+fn map_layer(spec: &SceneSpec) -> Option<(std::sync::Arc<crate::map::OccupancyGrid>, bool)> {
+    let unknown_blocked = spec
+        .map
+        .as_ref()
+        .map(|m| m.unknown == crate::scene::UnknownSpec::Blocked);
+    spec.map_grid.clone().zip(unknown_blocked)
 }
 
 /// What a cached heuristic was built for: the goal, the kind, and for the lazy one the
@@ -99,6 +110,10 @@ pub struct StatsOut {
     pub edges: usize,
     /// The obstacle each χ component belongs to.
     pub components: Vec<usize>,
+    /// Components left out of the keys by `skeleton.min_size` or `skeleton.ignore` (absent
+    /// when none were).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub dropped: Vec<crate::holes::DroppedOut>,
 }
 
 /// The output of `chi-plan plan`.
@@ -716,7 +731,7 @@ impl<const D: usize> Planner<D> {
             set.check_speeds(&ws, ts.dt)
                 .map_err(|e| InputError::new("obstacles", e))?;
         }
-        if span.is_some() && sd == 3 && spec.skeleton == SkeletonSpec::Voxel {
+        if span.is_some() && sd == 3 && spec.skeleton.method == SkeletonSpec::Voxel {
             return Err(InputError::new(
                 "skeleton",
                 "\"voxel\" skeletons are for static and 2-D + time scenes; 3-D + time scenes sweep the primitive skeletons",
@@ -749,6 +764,13 @@ impl<const D: usize> Planner<D> {
             });
             progress("skeletons");
             let (owners, sings) = skeletons_of::<D>(spec, set, &ws, h, span, voxels.as_ref())?;
+            let (owners, sings, dropped) = crate::holes::holes_that_count(
+                spec,
+                set.obstacles().len(),
+                owners,
+                sings,
+                voxels.as_ref(),
+            )?;
             progress("class keys");
             // The touch tolerance scales with the lattice's box as well as the skeletons', so
             // that every edge given a key has a defined χ (what `verify` checks).
@@ -769,9 +791,9 @@ impl<const D: usize> Planner<D> {
             )
             .map_err(|e| InputError::new("obstacles", e))?;
             progress("lattice");
-            Ok::<_, InputError>((owners, sings, keys))
+            Ok::<_, InputError>((owners, sings, keys, dropped))
         });
-        let (owners, sings, keys) = built?;
+        let (owners, sings, keys, dropped) = built?;
         let Some(lattice) = lattice else {
             unreachable!("the scope ends after the lattice job")
         };
@@ -786,12 +808,9 @@ impl<const D: usize> Planner<D> {
             buffers: SearchBuffers::default(),
             potentials: std::collections::HashMap::new(),
             time: span.map(|(ts, w, _)| (ts, w)),
-            map: spec.map_grid.clone().zip(
-                spec.map
-                    .as_ref()
-                    .map(|m| m.unknown == crate::scene::UnknownSpec::Blocked),
-            ),
+            map: map_layer(spec),
             listed_obstacles: spec.obstacles.len(),
+            dropped,
         })
     }
 
@@ -1086,6 +1105,7 @@ impl<const D: usize> Planner<D> {
                 vertices: self.lattice.free_count(),
                 edges: self.lattice.edge_count(),
                 components: self.owners.clone(),
+                dropped: self.dropped.clone(),
             },
         })
     }
@@ -1416,7 +1436,7 @@ fn skeletons_of<const D: usize>(
             );
             let adjacency = adjacency_of(spec.collision);
             let sk = pick(
-                spec.skeleton,
+                spec.skeleton.method,
                 false,
                 || set.skeletons_space_time_2d(ws, h, ts),
                 || set.skeletons_voxel_space_time_2d(&g, adjacency),
@@ -1448,7 +1468,7 @@ fn static_skeletons<const D: usize>(
     g: &VoxelGrid,
 ) -> Result<(Vec<usize>, Vec<Singularity<D>>), InputError> {
     let err = |e| InputError::new("obstacles", e);
-    let method = spec.skeleton;
+    let method = spec.skeleton.method;
     let adjacency = adjacency_of(spec.collision);
     let general = set.obstacles().iter().any(|o| !o.shape().is_primitive());
     // Primitive skeletons are kept only if they carry exactly the blocked cells' holes.
@@ -1479,7 +1499,7 @@ fn static_skeletons<const D: usize>(
 /// The voxel topology that matches a collision rule: swept edges may pass between blocked
 /// cells that touch only at a corner, so the voxel skeleton then joins face neighbours only,
 /// which no edge crosses.
-fn adjacency_of(collision: CollisionSpec) -> Adjacency {
+pub(crate) fn adjacency_of(collision: CollisionSpec) -> Adjacency {
     match collision {
         CollisionSpec::CellCentre => Adjacency::Closed,
         CollisionSpec::Swept => Adjacency::Face,

@@ -266,9 +266,9 @@ pub struct SceneSpec {
     /// Present in space-time scenes: the lattice's time axis.
     #[serde(default)]
     pub time: Option<TimeSpec>,
-    /// How skeletons are built (default `auto`).
+    /// How skeletons are built (default `auto`), and which holes count.
     #[serde(default)]
-    pub skeleton: SkeletonSpec,
+    pub skeleton: SkeletonChoice,
     /// Which edges are free (default `cell-centre`).
     #[serde(default)]
     pub collision: CollisionSpec,
@@ -328,6 +328,62 @@ pub enum SkeletonSpec {
     Primitive,
     /// The blocked lattice cells thinned to a cycle basis: any obstacle union (static scenes).
     Voxel,
+}
+
+/// A scene's `"skeleton"`: a method (`"auto"`, `"primitive"`, `"voxel"`), or
+/// `{"method": …, "min_size": 300.0, "ignore": [2, 5]}`: holes smaller than `min_size` (the
+/// area in 2-D, the volume in 3-D, of the blocked component a skeleton lies in; 0 = all)
+/// and the skeletons of the obstacles listed in `ignore` still block cells but carry no
+/// class key, so paths around them on either side are one class.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SkeletonChoice {
+    /// How skeletons are built.
+    pub method: SkeletonSpec,
+    /// Holes smaller than this carry no key (static scenes; 0 = every hole counts).
+    pub min_size: f64,
+    /// Obstacles (scene indices) whose skeletons carry no key.
+    pub ignore: Vec<usize>,
+}
+
+impl<'de> Deserialize<'de> for SkeletonChoice {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        #[derive(Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct Full {
+            #[serde(default)]
+            method: SkeletonSpec,
+            #[serde(default)]
+            min_size: f64,
+            #[serde(default)]
+            ignore: Vec<usize>,
+        }
+        let value = serde_json::Value::deserialize(d)?;
+        if value.is_string() {
+            let method = SkeletonSpec::deserialize(value).map_err(D::Error::custom)?;
+            return Ok(Self {
+                method,
+                ..Self::default()
+            });
+        }
+        if !value.is_object() {
+            return Err(D::Error::custom(
+                "expected a method (\"auto\", \"primitive\", \"voxel\") or {\"method\", \"min_size\", \"ignore\"}",
+            ));
+        }
+        let f = Full::deserialize(value).map_err(D::Error::custom)?;
+        if !(f.min_size.is_finite() && f.min_size >= 0.0) {
+            return Err(D::Error::custom(format!(
+                "min_size must be a number ≥ 0, not {}",
+                f.min_size
+            )));
+        }
+        Ok(Self {
+            method: f.method,
+            min_size: f.min_size,
+            ignore: f.ignore,
+        })
+    }
 }
 
 /// The time axis of a space-time scene: lattice times t_j = j·dt, j = 0 … steps − 1.

@@ -129,3 +129,16 @@ def test_from_occupancy_in_3d_and_bad_grids():
     with pytest.raises(chi_plan.ChiError, match="map cell"):
         blocked = np.ones((3, 3), dtype=bool)
         chi_plan.Planner.from_occupancy(blocked).plan((0.5, 0.5), (2.5, 2.5))
+
+
+def test_min_hole_drops_small_holes_from_python():
+    path = os.path.join(MAPS, "movingai", "random512-10-1.map")
+    m = chi_plan.read_map(path)
+    plain = chi_plan.Planner.from_map(path).plan((10.5, 20.5), (500.5, 480.5), k=1)
+    coarse = chi_plan.Planner.from_occupancy(m.cells == chi_plan.OCCUPIED, min_hole=5).plan(
+        (10.5, 20.5), (500.5, 480.5), k=1
+    )
+    assert len(plain.stats["components"]) == 16694
+    assert len(coarse.stats["components"]) == 430
+    assert coarse.stats["dropped"][0]["reason"] == "min_size"
+    assert coarse[0].cost == pytest.approx(plain[0].cost)

@@ -131,13 +131,15 @@ class Planner:
         occupied_threshold: int = 65,
         robot_radius: float = 0.0,
         connectivity: str = "full",
+        min_hole: float = 0.0,
     ) -> "Planner":
         """A planner on an occupancy grid held as a numpy array: 2-D indexed [row, column],
         3-D indexed [z, y, x], element [j, i] the cell whose centre is origin + ((i + ½)·r,
         (j + ½)·r) — row 0 at the origin, as nav_msgs and :func:`read_map` have it. dtype
         bool: True is occupied; signed integers: the ROS convention (−1 unknown, 0–100,
         occupied iff ≥ `occupied_threshold`); unsigned: occupied iff ≥ `occupied_threshold`.
-        `unknown` is ``"blocked"`` or ``"free"``. Give `start` and `goal` to :meth:`plan`.
+        `unknown` is ``"blocked"`` or ``"free"``; holes smaller than `min_hole` (area or
+        volume, world units) carry no class key. Give `start` and `goal` to :meth:`plan`.
 
         >>> import numpy as np
         >>> grid = np.zeros((5, 7), dtype=bool)
@@ -165,7 +167,8 @@ class Planner:
         o = [0.0] * a.ndim if origin is None else [float(x) for x in origin]
         centre = [o[k] + dims[k] * float(resolution) / 2 for k in range(len(o))] if len(o) == a.ndim else o
         scene = {"start": centre, "goal": centre, "robot_radius": float(robot_radius),
-                 "grid": {"connectivity": connectivity}}
+                 "grid": {"connectivity": connectivity},
+                 "skeleton": {"method": "auto", "min_size": float(min_hole)}}
         self = cls.__new__(cls)
         self._p = _native._Planner.from_grid(
             json.dumps(scene), dims, o, float(resolution),
@@ -181,6 +184,7 @@ class Planner:
         unknown: str = "blocked",
         robot_radius: float = 0.0,
         connectivity: str = "full",
+        min_hole: float = 0.0,
     ) -> "Planner":
         """A planner on a map file (the formats :func:`read_map` reads: ``.map``, ``.3dmap``,
         ``.yaml`` with its image, ``.bt``), one lattice cell per map cell. Give `start` and
@@ -189,7 +193,8 @@ class Planner:
         centre = [float(o + n * m.resolution / 2) for o, n in zip(m.origin, reversed(m.cells.shape))]
         scene = {"map": {"file": os.path.abspath(os.fspath(path)), "unknown": unknown},
                  "start": centre, "goal": centre, "robot_radius": float(robot_radius),
-                 "grid": {"connectivity": connectivity}}
+                 "grid": {"connectivity": connectivity},
+                 "skeleton": {"method": "auto", "min_size": float(min_hole)}}
         self = cls(scene)
         self._points_given = False
         return self

@@ -34,6 +34,7 @@ class Planner:
         occupied_threshold: int = ...,
         robot_radius: float = ...,
         connectivity: str = ...,
+        min_hole: float = ...,
     ) -> "Planner": ...
     @classmethod
     def from_map(
@@ -43,6 +44,7 @@ class Planner:
         unknown: str = ...,
         robot_radius: float = ...,
         connectivity: str = ...,
+        min_hole: float = ...,
     ) -> "Planner": ...
     @property
     def dim(self) -> int: ...

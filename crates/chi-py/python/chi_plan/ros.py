@@ -7,7 +7,8 @@ Parameters:
   the QoS map_server publishes (reliable, transient local), and rebuilds its planner on every
   new map: origin, resolution, row-major data with row 0 at the origin's y, −1 unknown, a
   value occupied from ``occupied_threshold`` (65 on the 0–100 scale); ``unknown``
-  (``blocked``, the default, or ``free``) and ``robot_radius`` say the rest.
+  (``blocked``, the default, or ``free``), ``robot_radius`` and ``min_hole`` (holes smaller
+  than this area carry no class key) say the rest.
 * ``k`` (classes, 3), ``frame_id`` (default: the map's frame; ``map`` for scenes),
   ``keep_class`` (false), ``replan_period`` (seconds; 0 plans only on a new goal or map),
   ``max_seconds`` (a time limit on each search; 0 none), ``epsilon`` (1).
@@ -100,7 +101,7 @@ class ChiPlanNode(Node):
         super().__init__("chi_plan_node")
         for name, default in [
             ("scene", ""), ("map_topic", "map"), ("k", 3), ("frame_id", ""),
-            ("occupied_threshold", 65), ("unknown", "blocked"), ("robot_radius", 0.0),
+            ("occupied_threshold", 65), ("unknown", "blocked"), ("robot_radius", 0.0), ("min_hole", 0.0),
             ("keep_class", False), ("replan_period", 0.0), ("max_seconds", 0.0), ("epsilon", 1.0),
         ]:
             self.declare_parameter(name, default)
@@ -116,6 +117,7 @@ class ChiPlanNode(Node):
             "unknown": str(param("unknown")),
             "occupied_threshold": int(param("occupied_threshold")),
             "robot_radius": float(param("robot_radius")),
+            "min_hole": float(param("min_hole")),
         }
         self._planner: Optional[Planner] = None
         self._start: Optional[List[float]] = None
