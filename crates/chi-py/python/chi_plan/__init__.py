@@ -156,7 +156,8 @@ class Planner:
             raise ChiError(f"unknown: \"blocked\" or \"free\", not {unknown!r}")
         t = int(occupied_threshold)
         if a.dtype == np.bool_:
-            codes = a.astype(np.uint8)
+            # False/True are the bytes 0/1, the free/occupied codes: a view, no conversion.
+            codes = a.view(np.uint8)
         elif np.issubdtype(a.dtype, np.signedinteger):
             codes = np.where(a < 0, 2, np.where(a >= t, 1, 0)).astype(np.uint8)
         elif np.issubdtype(a.dtype, np.unsignedinteger):
@@ -172,6 +173,8 @@ class Planner:
         self = cls.__new__(cls)
         self._p = _native._Planner.from_grid(
             json.dumps(scene), dims, o, float(resolution),
+            # The codes cross to the planner once (abi3 before Python 3.11 has no buffer
+            # protocol); the planner builds its own structures from them.
             np.ascontiguousarray(codes).tobytes(), unknown == "blocked")
         self._points_given = False
         return self
