@@ -230,10 +230,13 @@ class MapClient(Client):
         self.markers = []
         self.node.create_subscription(MarkerArray, "chi/markers", self.markers.append, 10)
 
-    def send(self, node, s, g, count, timeout=60):
-        """RViz's way: an initial pose, then a goal, until `count` summaries arrived."""
+    def send(self, node, s, g, count, timeout=60, ready=lambda summary: True):
+        """RViz's way: an initial pose, then a goal, until `count` summaries arrived and the
+        latest satisfies `ready` (the node may not have the newest map yet: maps and poses
+        travel on different topics)."""
         deadline = time.time() + timeout
-        while time.time() < deadline and len(self.summary) < count:
+        done = lambda: len(self.summary) >= count and ready(json.loads(self.summary[-1]))
+        while time.time() < deadline and not done():
             assert node.poll() is None, node.stderr.read()
             start = PoseWithCovarianceStamped()
             start.header.frame_id = "odom"
@@ -245,9 +248,22 @@ class MapClient(Client):
             goal.pose.position.x, goal.pose.position.y = g
             self.goal.publish(goal)
             self.spin(0.5)
-        assert len(self.summary) >= count, f"no plan from the node within {timeout} s"
+        assert done(), f"no such plan from the node within {timeout} s: {self.summary[-1:]}"
         self.spin(1.0)
         return json.loads(self.summary[-1])
+
+    def wait_for(self, node, ready, timeout=30):
+        """Spins until the latest summary satisfies `ready`."""
+        deadline = time.time() + timeout
+        while time.time() < deadline and not (self.summary and ready(json.loads(self.summary[-1]))):
+            assert node.poll() is None, node.stderr.read()
+            self.spin(0.1)
+        assert self.summary and ready(json.loads(self.summary[-1])), self.summary[-1:]
+        return json.loads(self.summary[-1])
+
+
+def has_map(summary):
+    return "no valid map" not in summary.get("error", "")
 
 
 def test_node_plans_on_a_live_map_and_shows_markers():
@@ -260,7 +276,7 @@ def test_node_plans_on_a_live_map_and_shows_markers():
     s, g = [-2.0, -0.5], [2.0, 0.5]
     try:
         client.map.publish(grid_msg(values, res, origin))
-        got = client.send(node, s, g, 1)
+        got = client.send(node, s, g, 1, ready=has_map)
         assert "error" not in got, got
         assert len(got["costs"]) == K
         assert got["costs"][0] == pytest.approx(astar_cost(values, res, origin, s, g), rel=1e-9)
@@ -281,38 +297,30 @@ def test_node_plans_on_a_live_map_and_shows_markers():
         walled = values.copy()
         i0 = int((0.5 - origin[0]) / res)
         walled[: int((0.7 - origin[1]) / res), i0 : i0 + 2] = 100
-        n = len(client.summary)
-        client.map.publish(grid_msg(walled, res, origin))
-        got2 = client.send(node, s, g, n + 1)
         want2 = astar_cost(walled, res, origin, s, g)
+        client.map.publish(grid_msg(walled, res, origin))
+        # The node replans to the last goal when the map arrives.
+        got2 = client.wait_for(node, lambda r: bool(r.get("costs")) and abs(r["costs"][0] - want2) < 1e-9 * want2)
         assert got2["costs"][0] == pytest.approx(want2, rel=1e-9)
         assert want2 > got["costs"][0] + 0.1
         # A goal that is not a finite point: the reason, and the node lives on.
-        n = len(client.summary)
         nan_goal = PoseStamped()
         nan_goal.header.frame_id = "odom"
         nan_goal.pose.position.x = float("nan")
         client.goal.publish(nan_goal)
-        client.spin(1.5)
-        assert node.poll() is None
-        assert any("not a finite point" in json.loads(x).get("error", "") for x in client.summary[n:])
+        client.wait_for(node, lambda r: "not a finite point" in r.get("error", ""))
         # Bad input: a map whose size does not match its data; the node says why, lives on.
         bad = grid_msg(values, res, origin)
         bad.info.width = 10
-        n = len(client.summary)
         client.map.publish(bad)
-        client.spin(2.0)
-        assert node.poll() is None
-        assert any("width × height" in json.loads(x).get("error", "") for x in client.summary[n:])
+        client.wait_for(node, lambda r: "width × height" in r.get("error", ""))
         # A goal with no valid map is answered with the reason.
         err = client.send(node, s, g, len(client.summary) + 1)
         assert "no valid map" in err["error"], err
         # The good map again (the node replans to the last goal), then a goal off the map:
         # an error, and the classes' markers are deleted.
-        n = len(client.summary)
         client.map.publish(grid_msg(values, res, origin))
-        client.spin(3.0)
-        assert len(client.summary) > n and json.loads(client.summary[-1])["costs"] == got["costs"]
+        client.wait_for(node, lambda r: r.get("costs") == got["costs"])
         err = client.send(node, s, [50.0, 50.0], len(client.summary) + 1)
         assert "outside" in err["error"], err
         deleted = [m for m in client.markers[-1].markers if m.action == Marker.DELETE]
