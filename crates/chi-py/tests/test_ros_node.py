@@ -99,6 +99,22 @@ def test_node_publishes_the_k_cheapest_classes():
         stop(node)
 
 
+def assert_kept_class(first, second, s2, g2):
+    """`second`, planned from s2 to g2 after `first` was published, is in first's class, and a
+    plain plan from s2 is not. The reference the node keeps: from s2 to the followed path's
+    nearest point, along it, to g2; joined to the new path's ends (the start and goal cell
+    centres), so same class ⇔ equal χ around every hole."""
+    nearest = min(range(len(first)), key=lambda i: (first[i][0] - s2[0]) ** 2 + (first[i][1] - s2[1]) ** 2)
+    reference = [second[0], s2] + first[nearest:] + [g2, second[-1]]
+    plain = chi_plan.plan(SCENE, k=1, start=s2, goal=g2)[0].path
+    scene = json.loads(SCENE.read_text())
+    holes = [o["center"] for o in scene["obstacles"][:4]]
+    x = chi_plan.chi(holes, [second, reference, plain])
+    assert abs(x[0] - x[1]).max() < 1e-9, x
+    # Without the guard the plan would have switched class here.
+    assert abs(x[2] - x[1]).max() > 0.5, x
+
+
 @pytest.mark.parametrize(
     "s2, g2",
     [
@@ -127,18 +143,7 @@ def test_keep_class_replans_in_the_followed_class(s2, g2):
         # the discs differently.
         client.request(node, s2, g2, 2)
         second = [[p.pose.position.x, p.pose.position.y] for p in client.paths[0].poses]
-        # The reference the node keeps: from s2 to the followed path's nearest point, along
-        # it, to g2; joined to the new path's ends (the start and goal cell centres), so
-        # same class ⇔ equal χ around every hole.
-        nearest = min(range(len(first)), key=lambda i: (first[i][0] - s2[0]) ** 2 + (first[i][1] - s2[1]) ** 2)
-        reference = [second[0], s2] + first[nearest:] + [g2, second[-1]]
-        plain = chi_plan.plan(SCENE, k=1, start=s2, goal=g2)[0].path
-        scene = json.loads(SCENE.read_text())
-        holes = [o["center"] for o in scene["obstacles"][:4]]
-        x = chi_plan.chi(holes, [second, reference, plain])
-        assert abs(x[0] - x[1]).max() < 1e-9, x
-        # Without the guard the plan would have switched class here.
-        assert abs(x[2] - x[1]).max() > 0.5, x
+        assert_kept_class(first, second, s2, g2)
     finally:
         client.node.destroy_node()
         rclpy.shutdown()
@@ -352,14 +357,7 @@ def test_replanning_at_a_period_keeps_the_followed_class():
         assert len(client.summary) >= n + 2, "the node replans at its period"
         second = [[p.pose.position.x, p.pose.position.y] for p in client.paths[0].poses]
         assert abs(second[0][0] - s2[0]) < 0.5 and abs(second[0][1] - s2[1]) < 0.5
-        nearest = min(range(len(first)), key=lambda i: (first[i][0] - s2[0]) ** 2 + (first[i][1] - s2[1]) ** 2)
-        reference = [second[0], s2] + first[nearest:] + [g, second[-1]]
-        plain = chi_plan.plan(SCENE, k=1, start=s2, goal=g)[0].path
-        scene = json.loads(SCENE.read_text())
-        holes = [o["center"] for o in scene["obstacles"][:4]]
-        x = chi_plan.chi(holes, [second, reference, plain])
-        assert abs(x[0] - x[1]).max() < 1e-9, x
-        assert abs(x[2] - x[1]).max() > 0.5, x
+        assert_kept_class(first, second, s2, g)
     finally:
         client.node.destroy_node()
         rclpy.shutdown()
