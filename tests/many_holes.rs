@@ -288,3 +288,44 @@ fn k_classes_on_thousands_of_holes_match_an_independent_enumeration_in_little_me
         out.stats.keys
     );
 }
+
+/// The bytes a stored search state costs do not grow with the number of holes. Class keys
+/// used to be stored as their non-zero entries (a path's key on this map has hundreds: every
+/// hole whose ray it crossed), so a wide search held about 4 kB per state, and the memo of
+/// every (key, edge delta) transition another 40 B. Here a deliberately wide search (the
+/// plain octile heuristic, which does not see the walls, and 40 000 expansions) meets tens of
+/// thousands of keys on a map with thousands of holes; everything it holds — state records,
+/// the state index, open list, keys and transition tables — stays under 64 bytes per state.
+#[test]
+fn wide_search_on_thousands_of_holes_stays_under_64_bytes_per_state() {
+    let b = blocked();
+    let occupied: Vec<usize> = (0..W * H).filter(|&i| b[i]).collect();
+    let text = serde_json::json!({
+        "workspace": {"min": [0, 0], "max": [W, H]}, "grid": {"cells": [W, H]},
+        "obstacles": [{"type": "voxels", "origin": [0, 0], "voxel_size": 1, "dims": [W, H],
+                       "occupied": occupied}],
+        "start": [START.0 as f64 + 0.5, START.1 as f64 + 0.5],
+        "goal": [GOAL.0 as f64 + 0.5, GOAL.1 as f64 + 0.5],
+        "query": {"k": 1000, "heuristic": "octile", "max_expansions": 400_000,
+                  "state_storage": "sparse"}
+    })
+    .to_string();
+    let spec = scene::parse(&text).unwrap();
+    let mut planner = AnyPlanner::new(&spec).unwrap();
+    let out = planner.plan(&spec.start, &spec.goal, &spec.query).unwrap();
+    let s = &out.stats;
+    assert!(
+        s.keys > 20_000 && planner.components() > 2000,
+        "{} keys, {} holes: not the wide search this test is about",
+        s.keys,
+        planner.components()
+    );
+    let per_state = s.bytes as f64 / s.states as f64;
+    assert!(
+        per_state <= 64.0,
+        "{per_state:.1} bytes per state ({} bytes, {} states, {} keys)",
+        s.bytes,
+        s.states,
+        s.keys
+    );
+}

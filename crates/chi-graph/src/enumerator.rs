@@ -31,7 +31,9 @@ use crate::graph::BaseGraph;
 use crate::heuristic::{CostToGo, Heuristic};
 use crate::key_space::KeySpace;
 use crate::open_list::OpenList;
-use crate::state_store::{CLOSED, DENSE_BUDGET, DenseRows, NONE, Probe, SparseStates, StateStore};
+use crate::state_store::{
+    CLOSED, DENSE_BUDGET, DenseRows, NONE, Probe, SparseStates, State, StateStore,
+};
 
 /// A class key: signed crossing counts, one per singularity component.
 pub type ClassKey = Vec<i64>;
@@ -175,9 +177,9 @@ const BYTES_PER_OPEN: usize = 12;
 pub const BYTES_PER_STATE: usize = std::mem::size_of::<State>() + std::mem::size_of::<u32>();
 
 /// An upper bound on the bytes of a state in the sparse table beyond [`BYTES_PER_STATE`]
-/// and its open-list entry: its cost (8) and its hash slot (13) at the lowest load the table
-/// reaches (just after doubling: about 3/7), for the state cap.
-const SPARSE_STATE_BOUND: usize = 8 + 31;
+/// and its open-list entry: its cost (8) and its index slot (5 bytes) at the lowest load the
+/// table reaches (just after doubling: 7/16), for the state cap.
+const SPARSE_STATE_BOUND: usize = 8 + 12;
 
 /// One returned class.
 #[derive(Debug, Clone, PartialEq)]
@@ -230,14 +232,6 @@ pub struct SearchStats {
     pub bytes: usize,
     /// Why it stopped.
     pub stop: StopReason,
-}
-
-/// One search state (vertex, class key).
-#[derive(Debug, Clone, Copy)]
-struct State {
-    parent: u32,
-    vertex: u32,
-    key: u32,
 }
 
 /// Where the states' slots and costs live (see the `state_store` module).
@@ -671,10 +665,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
     /// budget).
     fn go_sparse(&mut self) {
         if let Store::Dense(rows) = &self.store {
-            let sparse = SparseStates::from_dense(
-                rows,
-                self.states.iter().map(|st| (st.key, st.vertex as usize)),
-            );
+            let sparse = SparseStates::from_dense(rows, &self.states);
             self.store = Store::Sparse(sparse);
         }
         self.state_limit = self.limit();
@@ -688,8 +679,8 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             key,
         });
         match &mut self.store {
-            Store::Dense(rows) => rows.insert(key, v, id, g),
-            Store::Sparse(sp) => sp.insert(key, v, id, g),
+            Store::Dense(rows) => rows.insert(key, v, id, g, &self.states),
+            Store::Sparse(sp) => sp.insert(key, v, id, g, &self.states),
         }
         id
     }
@@ -792,7 +783,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             let st = self.states[si];
             let (v, key) = (st.vertex as usize, st.key);
             let g = match &self.store {
-                Store::Dense(rows) => rows.probe(key, v).cost(),
+                Store::Dense(rows) => rows.probe(key, v, &self.states).cost(),
                 Store::Sparse(sp) => sp.costs[si],
             };
             debug_assert!(g != CLOSED, "the open list holds one entry per open state");
@@ -947,7 +938,7 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
                     }
                 }
             };
-            let at = store.probe_row(nrow, w);
+            let at = store.probe_row(nrow, w, states);
             if ng >= at.cost() {
                 continue; // closed (−∞) or already as cheap
             }
@@ -973,7 +964,7 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
                     vertex: w as u32,
                     key: nkey,
                 });
-                store.insert_at(at, nkey, w, t, ng);
+                store.insert_at(at, nkey, w, t, ng, states);
                 t
             } else {
                 states[slot as usize].parent = s;

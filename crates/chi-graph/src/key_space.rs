@@ -1,75 +1,175 @@
-//! Class keys interned to dense ids, stored sparsely: a key is the sorted list of its
-//! non-zero entries, so its size is the number of components the path crossed the spanning
-//! chains of a different number of times, not the number of components (a map with 16 000
-//! holes has 16 000 components; a path's key has a few dozen non-zero entries). The
-//! "key + edge delta → key" transitions are memoised per (key, delta) pair.
+//! Class keys interned to dense ids in constant space each, compared exactly.
+//!
+//! A key is an integer vector with one entry per singularity component; on a map with 16 000
+//! holes a path's key has hundreds of non-zero entries, and a search meets thousands of keys.
+//! Storing each key's entries would make the bytes per search state grow with the number of
+//! components. Here a key is stored as where it was first reached from: its parent key and the
+//! edge delta added (a pool slot of the edge memo), plus a 64-bit *fingerprint*, a linear
+//! function of the key,
+//!
+//! fp(K) = Σ_c K_c · r_c  (mod 2⁶⁴),  r_c pseudo-random per component,
+//!
+//! so fp(parent + δ) = fp(parent) + fp(δ): one addition per new key, whatever the key's
+//! length. Keys are looked up by fingerprint, and a fingerprint match is *verified* exactly
+//! (the two keys' entries compared, walking both origin chains to their common ancestor),
+//! so distinct keys are never merged even if fingerprints collide: a collision only costs a
+//! second key with the same fingerprint (and a walk when it is looked up). Recent transitions
+//! "key + slot → key" are cached, so the common relaxation reads one table entry.
+//!
+//! Bytes per key: its fingerprint (8), origin (8), a slot in the fingerprint table (5 to 12
+//! with the table's load); plus bounded transition tables and the deltas met. See
+//! [`KeySpace::bytes`].
 
 use chi_core::prelude::Crossing;
+use hashbrown::HashTable;
 use rustc_hash::FxHashMap;
 
-/// A key's non-zero entries: (component, count), ascending by component.
-pub(crate) type SparseKey = Box<[(u32, i32)]>;
+/// A delta's non-zero entries: (component, count), ascending by component.
+type SparseDelta = Box<[(u32, i32)]>;
+
+/// No key (the zero key's parent).
+const NONE: u32 = u32::MAX;
 
 /// The keys seen by one enumeration.
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub(crate) struct KeySpace {
-    /// Per key id, its entries.
-    table: Vec<SparseKey>,
-    /// Key → id.
-    ids: FxHashMap<SparseKey, u32>,
+    /// Per key id, its fingerprint (masked by `mask`).
+    prints: Vec<u64>,
+    /// Per key id: the key it was first reached from and the index in `deltas` of the delta
+    /// added; (`NONE`, `NONE`) for the zero key, id 0.
+    origin: Vec<(u32, u32)>,
+    /// Key ids, hashed by fingerprint.
+    ids: HashTable<u32>,
+    /// Edge-memo slot → index in `deltas`.
+    slot_delta: FxHashMap<u32, u32>,
+    /// The distinct deltas met: fingerprint and non-zero entries, ascending by component.
+    deltas: Vec<(u64, SparseDelta)>,
     /// (key id, delta slot of the edge memo) → the key reached, for the first
     /// [`DENSE_KEYS`] keys and [`DENSE_SLOTS`] slots: a flat table (index key · DENSE_SLOTS
     /// + slot, `u32::MAX` unknown), one read on the search's crossing edges.
     near: Vec<u32>,
-    /// The other transitions.
-    transitions: FxHashMap<(u32, u32), u32>,
-    /// Entries stored over all keys (for the byte count).
-    entries: usize,
+    /// The other transitions, cached direct-mapped ([`Transition`] entries, the slot chosen
+    /// by hashing (key, slot)): a bounded cache, not a memo, since on a map with thousands
+    /// of holes nearly every (key, slot) pair is met once and a memo of them all would be the
+    /// largest thing the search holds. A miss costs a fingerprint lookup.
+    cache: Vec<Transition>,
+    /// The fingerprint bits kept: all 64, fewer in tests that force collisions.
+    mask: u64,
+    /// Scratch for [`KeySpace::equal_to_sum`]: component → summed count.
+    scratch: FxHashMap<u32, i64>,
 }
 
 /// Keys and delta slots whose transitions live in the flat table (the common case: a few
-/// keys, a few distinct edge deltas).
-const DENSE_KEYS: u32 = 1 << 16;
+/// keys, a few distinct edge deltas). 1 024 keys × 32 slots × 4 bytes = 128 KiB at most.
+const DENSE_KEYS: u32 = 1 << 10;
 /// See [`DENSE_KEYS`].
 const DENSE_SLOTS: u32 = 32;
 
-/// Bytes one key takes besides its entries: its box in the table and in the map, the map's
-/// slot.
-const BYTES_PER_KEY: usize = 2 * 16 + 8;
+/// Bytes one key takes: fingerprint, origin, and its slot in the fingerprint table (4-byte
+/// id and a control byte, at the table's lowest load of 7/16).
+const BYTES_PER_KEY: usize = 8 + 8 + 12;
 
-/// Bytes one memoised transition takes (its map slot).
-const BYTES_PER_TRANSITION: usize = 16;
+/// One cached transition: key + slot → to.
+#[derive(Debug, Clone, Copy)]
+struct Transition {
+    key: u32,
+    slot: u32,
+    to: u32,
+}
+
+/// An empty cache entry.
+const EMPTY: Transition = Transition {
+    key: NONE,
+    slot: NONE,
+    to: NONE,
+};
+
+/// The transition cache grows with the keys (one to two entries per key, by doubling), up
+/// to this many entries (2²⁰ × 12 bytes = 12 MiB).
+const MAX_CACHE: usize = 1 << 20;
+
+/// The transition cache's first size.
+const MIN_CACHE: usize = 1 << 8;
+
+/// Component `c`'s pseudo-random weight r_c: two rounds of SplitMix64 (a bijection of the
+/// 64-bit integers with good avalanche), so distinct components get unrelated weights.
+fn weight(c: u32) -> u64 {
+    fn mix(mut z: u64) -> u64 {
+        z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    mix(mix(u64::from(c)) ^ 0xD1B5_4A32_D192_ED03)
+}
+
+/// The fingerprint of sparse entries.
+fn fingerprint(entries: &[(u32, i32)]) -> u64 {
+    entries.iter().fold(0u64, |acc, &(c, n)| {
+        // n as a 64-bit two's-complement integer: the sum is linear modulo 2⁶⁴.
+        acc.wrapping_add(weight(c).wrapping_mul(i64::from(n).cast_unsigned()))
+    })
+}
+
+/// The cache entry of (key, slot) in a cache of `len` entries (a power of two).
+#[inline]
+fn cache_index(key: u32, slot: u32, len: usize) -> usize {
+    let h = (u64::from(key) << 32 | u64::from(slot)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    (h >> 32) as usize & (len - 1)
+}
+
+/// The table hash of a fingerprint (already well mixed; the table reads its top bits for
+/// control bytes and low bits for the bucket).
+#[inline]
+fn hash_of(fp: u64) -> u64 {
+    fp
+}
 
 impl KeySpace {
     /// A space holding only the zero key, id 0.
     pub(crate) fn new() -> Self {
-        let mut s = Self::default();
-        s.intern(Box::new([]));
+        Self::with_fingerprint_bits(64)
+    }
+
+    /// Like [`KeySpace::new`], keeping only the low `bits` bits of each fingerprint: with few
+    /// bits distinct keys collide often, which tests use to check that collisions are
+    /// resolved exactly.
+    pub(crate) fn with_fingerprint_bits(bits: u32) -> Self {
+        let mask = if bits >= 64 {
+            u64::MAX
+        } else {
+            (1u64 << bits) - 1
+        };
+        let mut s = Self {
+            prints: vec![0],
+            origin: vec![(NONE, NONE)],
+            ids: HashTable::new(),
+            slot_delta: FxHashMap::default(),
+            deltas: Vec::new(),
+            near: Vec::new(),
+            cache: Vec::new(),
+            mask,
+            scratch: FxHashMap::default(),
+        };
+        s.ids.insert_unique(hash_of(0), 0, |_| hash_of(0));
         s
     }
 
     /// Number of keys.
     pub(crate) fn len(&self) -> usize {
-        self.table.len()
+        self.prints.len()
     }
 
-    /// Approximate bytes held.
+    /// Approximate bytes held: per key its fingerprint, origin and table slot; the transition
+    /// tables (bounded); the deltas met (their entries). None of it depends on the number of
+    /// components.
     pub(crate) fn bytes(&self) -> usize {
-        self.table.len() * BYTES_PER_KEY
-            + self.entries * 2 * std::mem::size_of::<(u32, i32)>()
-            + self.transitions.len() * BYTES_PER_TRANSITION
+        let entries: usize = self.deltas.iter().map(|(_, d)| 16 + 16 + d.len() * 8).sum();
+        self.prints.len() * BYTES_PER_KEY
+            + self.cache.len() * std::mem::size_of::<Transition>()
+            + self.slot_delta.capacity() * 9
+            + entries
             + self.near.len() * 4
-    }
-
-    fn intern(&mut self, k: SparseKey) -> u32 {
-        if let Some(&id) = self.ids.get(&k) {
-            return id;
-        }
-        let id = u32::try_from(self.table.len()).unwrap_or(u32::MAX);
-        self.entries += k.len();
-        self.table.push(k.clone());
-        self.ids.insert(k, id);
-        id
     }
 
     /// The key reached from `key` over an edge whose delta is pool entry `slot` of the edge
@@ -81,8 +181,11 @@ impl KeySpace {
                 .get((key * DENSE_SLOTS + slot) as usize)
                 .copied()
                 .filter(|&k| k != u32::MAX)
+        } else if self.cache.is_empty() {
+            None
         } else {
-            self.transitions.get(&(key, slot)).copied()
+            let t = self.cache[cache_index(key, slot, self.cache.len())];
+            (t.key == key && t.slot == slot).then_some(t.to)
         };
         match known {
             Some(k) => k,
@@ -93,8 +196,8 @@ impl KeySpace {
     #[cold]
     #[inline(never)]
     fn add_transition(&mut self, key: u32, slot: u32, crossings: &[Crossing]) -> u32 {
-        let k = add(&self.table[key as usize], crossings);
-        let id = self.intern(k);
+        let d = self.delta_of(slot, crossings);
+        let id = self.sum(key, d);
         if key < DENSE_KEYS && slot < DENSE_SLOTS {
             let i = (key * DENSE_SLOTS + slot) as usize;
             if self.near.len() <= i {
@@ -103,76 +206,148 @@ impl KeySpace {
             }
             self.near[i] = id;
         } else {
-            self.transitions.insert((key, slot), id);
+            let want = self
+                .prints
+                .len()
+                .next_power_of_two()
+                .clamp(MIN_CACHE, MAX_CACHE);
+            if self.cache.len() < want {
+                // Regrown empty: the cache only saves work, it never decides a key.
+                self.cache.clear();
+                self.cache.resize(want, EMPTY);
+            }
+            let i = cache_index(key, slot, self.cache.len());
+            self.cache[i] = Transition { key, slot, to: id };
         }
         id
     }
 
-    /// The key with id `key` as a dense vector of `m` entries.
+    /// The index in `deltas` of the memo slot's delta (added on first use).
+    fn delta_of(&mut self, slot: u32, crossings: &[Crossing]) -> u32 {
+        if let Some(&d) = self.slot_delta.get(&slot) {
+            return d;
+        }
+        let entries = canonical(crossings.iter().map(|c| {
+            (
+                u32::try_from(c.component).unwrap_or(u32::MAX),
+                i64::from(c.delta),
+            )
+        }));
+        let d = u32::try_from(self.deltas.len()).unwrap_or(NONE);
+        self.deltas.push((fingerprint(&entries), entries));
+        self.slot_delta.insert(slot, d);
+        d
+    }
+
+    /// The id of key `key` + delta `d`, interned.
+    fn sum(&mut self, key: u32, d: u32) -> u32 {
+        let (dfp, entries) = &self.deltas[d as usize];
+        if entries.is_empty() {
+            return key;
+        }
+        let fp = self.prints[key as usize].wrapping_add(*dfp) & self.mask;
+        let h = hash_of(fp);
+        let candidates: Vec<u32> = self
+            .ids
+            .iter_hash(h)
+            .copied()
+            .filter(|&id| self.prints[id as usize] == fp)
+            .collect();
+        for id in candidates {
+            if self.origin[id as usize] == (key, d) || self.equal_to_sum(id, key, d) {
+                return id;
+            }
+        }
+        let id = u32::try_from(self.prints.len()).unwrap_or(NONE);
+        self.prints.push(fp);
+        self.origin.push((key, d));
+        let prints = &self.prints;
+        self.ids
+            .insert_unique(h, id, |&i| hash_of(prints[i as usize]));
+        id
+    }
+
+    /// Whether key `a` equals key `b` + delta `d`, exactly: the deltas on the origin chains
+    /// of `a` and `b` up to their common ancestor, summed (+ for `a`'s side, − for `b`'s and
+    /// for `d`), must cancel. Parents have smaller ids than their children, so walking up
+    /// from the larger id meets the common ancestor.
+    fn equal_to_sum(&mut self, a: u32, b: u32, d: u32) -> bool {
+        let Self {
+            origin,
+            deltas,
+            scratch,
+            ..
+        } = self;
+        scratch.clear();
+        let mut add = |d: u32, sign: i64| {
+            for &(c, n) in &deltas[d as usize].1 {
+                *scratch.entry(c).or_insert(0) += sign * i64::from(n);
+            }
+        };
+        add(d, -1);
+        let (mut a, mut b) = (a, b);
+        while a != b {
+            if a > b {
+                let (p, da) = origin[a as usize];
+                add(da, 1);
+                a = p;
+            } else {
+                let (p, db) = origin[b as usize];
+                add(db, -1);
+                b = p;
+            }
+        }
+        scratch.values().all(|&n| n == 0)
+    }
+
+    /// The key with id `key` as a dense vector of `m` entries (its origin chain summed).
     pub(crate) fn dense(&self, key: u32, m: usize) -> Vec<i64> {
         let mut out = vec![0i64; m];
-        for &(c, n) in &self.table[key as usize] {
-            out[c as usize] = i64::from(n);
+        let mut k = key;
+        while k != 0 && k != NONE {
+            let (p, d) = self.origin[k as usize];
+            for &(c, n) in &self.deltas[d as usize].1 {
+                out[c as usize] += i64::from(n);
+            }
+            k = p;
         }
         out
     }
 }
 
-/// `key` plus the crossings (summed per component), as a sparse key: zero entries dropped.
-fn add(key: &[(u32, i32)], crossings: &[Crossing]) -> SparseKey {
-    let mut delta: Vec<(u32, i32)> = crossings
-        .iter()
-        .map(|c| (u32::try_from(c.component).unwrap_or(u32::MAX), c.delta))
-        .collect();
-    delta.sort_unstable_by_key(|&(c, _)| c);
-    let mut out: Vec<(u32, i32)> = Vec::with_capacity(key.len() + delta.len());
-    let (mut i, mut j) = (0, 0);
-    while i < key.len() || j < delta.len() {
-        let next = match (key.get(i), delta.get(j)) {
-            (Some(&a), Some(&b)) if a.0 < b.0 => {
-                i += 1;
-                a
-            }
-            (Some(&a), Some(&b)) if b.0 < a.0 => {
-                j += 1;
-                b
-            }
-            (Some(&a), Some(&b)) => {
-                i += 1;
-                j += 1;
-                (a.0, a.1 + b.1)
-            }
-            (Some(&a), None) => {
-                i += 1;
-                a
-            }
-            (None, Some(&b)) => {
-                j += 1;
-                b
-            }
-            (None, None) => unreachable!("the loop runs while either list has entries"),
-        };
-        match out.last_mut() {
-            Some(last) if last.0 == next.0 => last.1 += next.1,
-            _ => out.push(next),
+/// Entries summed per component, zeros dropped, ascending by component.
+fn canonical(entries: impl Iterator<Item = (u32, i64)>) -> SparseDelta {
+    let mut v: Vec<(u32, i64)> = entries.collect();
+    v.sort_unstable_by_key(|&(c, _)| c);
+    let mut out: Vec<(u32, i32)> = Vec::with_capacity(v.len());
+    let mut i = 0;
+    while i < v.len() {
+        let c = v[i].0;
+        let mut n = 0i64;
+        while i < v.len() && v[i].0 == c {
+            n += v[i].1;
+            i += 1;
+        }
+        if n != 0 {
+            out.push((c, i32::try_from(n).unwrap_or(i32::MAX)));
         }
     }
-    out.retain(|&(_, n)| n != 0);
     out.into_boxed_slice()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::collections::BTreeMap;
 
     fn c(component: usize, delta: i32) -> Crossing {
         Crossing { component, delta }
     }
 
-    /// Sparse addition against dense vectors, and equal keys interned once whatever the
-    /// order of the crossings that built them.
+    /// Equal keys interned once whatever the order of the crossings that built them, and the
+    /// dense form is the sum of the deltas along the way.
     #[test]
-    fn sparse_keys_add_like_dense_ones_and_intern_once() {
+    fn keys_add_like_dense_vectors_and_intern_once() {
         let mut s = KeySpace::new();
         let a = s.next(0, 7, &[c(5, 1), c(2, -1)]);
         let b = s.next(a, 3, &[c(5, -1)]);
@@ -184,9 +359,64 @@ mod tests {
         let z = s.next(b, 4, &[c(2, 1)]);
         assert_eq!(z, 0);
         assert_eq!(s.next(0, 7, &[]), a, "the transition is memoised");
-        assert_eq!(
-            add(&[(1, 2), (4, -1)], &[c(4, 1), c(1, 1), c(1, -3)]).as_ref(),
-            &[]
-        );
+        // A delta whose crossings cancel leaves the key as it is.
+        assert_eq!(s.next(a, 40, &[c(1, 2), c(1, -2)]), a);
+        assert_eq!(s.len(), 3);
+    }
+
+    /// Fingerprints are only a lookup aid: with 2-bit fingerprints nearly every pair of keys
+    /// collides, and interning must still give equal ids exactly to equal keys. Random walks
+    /// over random deltas are checked against keys kept in full (a `BTreeMap` per key, the
+    /// obvious representation), both ways: same id ⇔ same entries.
+    #[test]
+    fn colliding_fingerprints_never_merge_distinct_keys() {
+        let mut rng = 0x2545_F491_4F6C_DD1Du64;
+        let mut next = move || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            rng
+        };
+        for bits in [1, 2, 4, 64] {
+            let mut s = KeySpace::with_fingerprint_bits(bits);
+            // 40 slots, each a fixed delta over 6 components.
+            let slots: Vec<Vec<Crossing>> = (0..40)
+                .map(|_| {
+                    (0..=next() % 3)
+                        .map(|_| c((next() % 6) as usize, (next() % 5) as i32 - 2))
+                        .collect()
+                })
+                .collect();
+            let mut full: Vec<BTreeMap<usize, i64>> = vec![BTreeMap::new()];
+            let mut by_id: BTreeMap<u32, BTreeMap<usize, i64>> = BTreeMap::new();
+            by_id.insert(0, BTreeMap::new());
+            let mut ids = vec![0u32];
+            for _ in 0..4000 {
+                let i = usize::try_from(next() % ids.len() as u64).unwrap();
+                let slot = (next() % 40) as u32;
+                let id = s.next(ids[i], slot, &slots[slot as usize]);
+                let mut key = full[i].clone();
+                for x in &slots[slot as usize] {
+                    *key.entry(x.component).or_insert(0) += i64::from(x.delta);
+                }
+                key.retain(|_, n| *n != 0);
+                if let Some(k) = by_id.get(&id) {
+                    assert_eq!(k, &key, "{bits} bits: id {id} names two keys");
+                } else {
+                    assert!(
+                        !by_id.values().any(|k| k == &key),
+                        "{bits} bits: one key under two ids"
+                    );
+                    by_id.insert(id, key.clone());
+                }
+                let dense = s.dense(id, 6);
+                for (comp, n) in dense.iter().enumerate() {
+                    assert_eq!(*n, key.get(&comp).copied().unwrap_or(0));
+                }
+                full.push(key);
+                ids.push(id);
+            }
+            assert_eq!(s.len(), by_id.len());
+        }
     }
 }

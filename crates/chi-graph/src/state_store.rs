@@ -12,7 +12,15 @@
 //! sparse table the first time the rows would outgrow it ([`SparseStates::from_dense`]);
 //! results do not depend on which one holds them.
 
-use rustc_hash::FxHashMap;
+use hashbrown::HashTable;
+
+/// One search state (vertex, class key) and the state it was reached from.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct State {
+    pub(crate) parent: u32,
+    pub(crate) vertex: u32,
+    pub(crate) key: u32,
+}
 
 /// The cost recorded for a closed (expanded) state: no relaxation can beat it.
 pub(crate) const CLOSED: f64 = f64::NEG_INFINITY;
@@ -27,10 +35,12 @@ pub const DENSE_BUDGET: usize = 32 << 20;
 /// Bytes per vertex of one key's dense row (state slot and best cost).
 pub(crate) const BYTES_PER_ROW_VERTEX: usize = 12;
 
-/// Bytes one state takes in the sparse table: its cost, and its slot in the hash table at
-/// the table's lowest load (8-byte key, 4-byte id, control byte, at 7/8 load after growth
-/// doubles it: counted at the capacity actually held, see [`SparseStates::bytes`]).
+/// Bytes one state takes in the sparse table besides its slot in the index: its cost.
 pub(crate) const BYTES_PER_SPARSE_STATE: usize = 8;
+
+/// Bytes one slot of the sparse index takes: a 4-byte state id and a control byte. The
+/// (key, vertex) it stands for is read from the state's record, not stored again.
+pub(crate) const BYTES_PER_INDEX_SLOT: usize = 5;
 
 /// Where a (key, vertex) pair was found: read its cost first (the common relaxation stops
 /// there), its state id only when needed.
@@ -47,27 +57,28 @@ pub(crate) trait StateStore {
     type Row: Copy;
     /// Locates key `key`.
     fn row(&self, key: u32) -> Self::Row;
-    /// Locates (key, v) in the row of its key.
-    fn probe_row(&self, row: Self::Row, v: usize) -> Self::At;
+    /// Locates (key, v) in the row of its key; `states` are the search's state records.
+    fn probe_row(&self, row: Self::Row, v: usize, states: &[State]) -> Self::At;
     /// Locates (key, v).
     #[inline]
-    fn probe(&self, key: u32, v: usize) -> Self::At {
-        self.probe_row(self.row(key), v)
+    fn probe(&self, key: u32, v: usize, states: &[State]) -> Self::At {
+        self.probe_row(self.row(key), v, states)
     }
     /// The state id at a probe (`NONE` if there is none).
     fn slot(&self, at: Self::At) -> u32;
     /// The state of (key, v) and its best cost: (`NONE`, ∞) if there is none, cost
     /// [`CLOSED`] once expanded.
-    fn get(&self, key: u32, v: usize) -> (u32, f64) {
-        let at = self.probe(key, v);
+    fn get(&self, key: u32, v: usize, states: &[State]) -> (u32, f64) {
+        let at = self.probe(key, v, states);
         (self.slot(at), at.cost())
     }
-    /// Records a new state `s` for (key, v) at cost g.
-    fn insert(&mut self, key: u32, v: usize, s: u32, g: f64);
+    /// Records a new state `s` for (key, v) at cost g; `states` holds its record already.
+    fn insert(&mut self, key: u32, v: usize, s: u32, g: f64, states: &[State]);
     /// Lowers the cost of state `s` = (key, v).
     fn improve(&mut self, key: u32, v: usize, s: u32, g: f64);
-    /// Records a new state `s` at probe `at` (of (key, v)) at cost g.
-    fn insert_at(&mut self, at: Self::At, key: u32, v: usize, s: u32, g: f64);
+    /// Records a new state `s` at probe `at` (of (key, v)) at cost g; `states` holds its
+    /// record already.
+    fn insert_at(&mut self, at: Self::At, key: u32, v: usize, s: u32, g: f64, states: &[State]);
     /// Lowers the cost of state `s` at probe `at`.
     fn improve_at(&mut self, at: Self::At, s: u32, g: f64);
 }
@@ -136,7 +147,7 @@ impl StateStore for DenseRows {
         key as usize * self.nv
     }
     #[inline]
-    fn probe_row(&self, row: usize, v: usize) -> DenseAt {
+    fn probe_row(&self, row: usize, v: usize, _states: &[State]) -> DenseAt {
         let i = row + v;
         DenseAt(i, self.costs[i])
     }
@@ -145,7 +156,7 @@ impl StateStore for DenseRows {
         self.slots[at.0]
     }
     #[inline]
-    fn insert(&mut self, key: u32, v: usize, s: u32, g: f64) {
+    fn insert(&mut self, key: u32, v: usize, s: u32, g: f64, _states: &[State]) {
         let i = key as usize * self.nv + v;
         self.slots[i] = s;
         self.costs[i] = g;
@@ -155,7 +166,7 @@ impl StateStore for DenseRows {
         self.costs[key as usize * self.nv + v] = g;
     }
     #[inline]
-    fn insert_at(&mut self, at: DenseAt, _key: u32, _v: usize, s: u32, g: f64) {
+    fn insert_at(&mut self, at: DenseAt, _key: u32, _v: usize, s: u32, g: f64, _states: &[State]) {
         self.slots[at.0] = s;
         self.costs[at.0] = g;
     }
@@ -165,43 +176,58 @@ impl StateStore for DenseRows {
     }
 }
 
-/// The sparse table: (key, vertex) → state id, and each state's best cost.
+/// The sparse table: (key, vertex) → state id, and each state's best cost. The index holds
+/// state ids only, hashed by their (key, vertex) read from the state records.
 #[derive(Debug, Default)]
 pub(crate) struct SparseStates {
-    index: FxHashMap<u64, u32>,
+    index: HashTable<u32>,
     /// Per state id, its best cost ([`CLOSED`] once expanded).
     pub(crate) costs: Vec<f64>,
 }
 
+/// The index hash of (key, vertex): a folded 128-bit multiply, so that both halves reach
+/// the low bits (the bucket) and the high bits (the control byte).
 #[inline]
-fn pack(key: u32, v: usize) -> u64 {
-    (u64::from(key) << 32) | v as u64
+fn hash(key: u32, v: usize) -> u64 {
+    let x = (u64::from(key) << 32) | v as u64;
+    let m = u128::from(x ^ 0x243F_6A88_85A3_08D3) * 0x9E37_79B9_7F4A_7C15;
+    #[expect(
+        clippy::cast_possible_truncation,
+        reason = "the product's halves folded into 64 bits"
+    )]
+    let h = (m as u64) ^ ((m >> 64) as u64);
+    h
+}
+
+/// The index hash of the state with id `s`.
+#[inline]
+fn hash_state(states: &[State], s: u32) -> u64 {
+    let st = &states[s as usize];
+    hash(st.key, st.vertex as usize)
 }
 
 impl SparseStates {
-    /// The states of the dense rows, moved: `states` lists each state's (key, vertex).
-    pub(crate) fn from_dense(
-        rows: &DenseRows,
-        states: impl ExactSizeIterator<Item = (u32, usize)>,
-    ) -> Self {
+    /// The states of the dense rows, moved.
+    pub(crate) fn from_dense(rows: &DenseRows, states: &[State]) -> Self {
         let mut s = Self {
-            index: FxHashMap::default(),
+            index: HashTable::with_capacity(states.len()),
             costs: Vec::with_capacity(states.len()),
         };
-        s.index.reserve(states.len());
-        for (id, (key, v)) in states.enumerate() {
-            let (_, g) = rows.get(key, v);
+        for (id, st) in states.iter().enumerate() {
+            let (key, v) = (st.key, st.vertex as usize);
+            let (_, g) = rows.get(key, v, states);
             s.costs.push(g);
+            let id = u32::try_from(id).unwrap_or(NONE);
             s.index
-                .insert(pack(key, v), u32::try_from(id).unwrap_or(NONE));
+                .insert_unique(hash(key, v), id, |&i| hash_state(states, i));
         }
         s
     }
 
-    /// Bytes held: the hash table at its capacity (12 bytes of entry and a control byte per
-    /// slot) and the costs.
+    /// Bytes held: the index at its capacity and the costs.
     pub(crate) fn bytes(&self) -> usize {
-        self.index.capacity() * 13 + self.costs.capacity() * BYTES_PER_SPARSE_STATE
+        self.index.capacity() * BYTES_PER_INDEX_SLOT
+            + self.costs.capacity() * BYTES_PER_SPARSE_STATE
     }
 
     /// Marks state `s` expanded.
@@ -219,8 +245,12 @@ impl StateStore for SparseStates {
         key
     }
     #[inline]
-    fn probe_row(&self, key: u32, v: usize) -> SparseAt {
-        match self.index.get(&pack(key, v)) {
+    fn probe_row(&self, key: u32, v: usize, states: &[State]) -> SparseAt {
+        let found = self.index.find(hash(key, v), |&s| {
+            let st = &states[s as usize];
+            st.key == key && st.vertex as usize == v
+        });
+        match found {
             Some(&s) => SparseAt(s, self.costs[s as usize]),
             None => SparseAt(NONE, f64::INFINITY),
         }
@@ -230,8 +260,9 @@ impl StateStore for SparseStates {
         at.0
     }
     #[inline]
-    fn insert(&mut self, key: u32, v: usize, s: u32, g: f64) {
-        self.index.insert(pack(key, v), s);
+    fn insert(&mut self, key: u32, v: usize, s: u32, g: f64, states: &[State]) {
+        self.index
+            .insert_unique(hash(key, v), s, |&i| hash_state(states, i));
         debug_assert_eq!(s as usize, self.costs.len(), "state ids are dense");
         self.costs.push(g);
     }
@@ -240,8 +271,8 @@ impl StateStore for SparseStates {
         self.costs[s as usize] = g;
     }
     #[inline]
-    fn insert_at(&mut self, _at: SparseAt, key: u32, v: usize, s: u32, g: f64) {
-        self.insert(key, v, s, g);
+    fn insert_at(&mut self, _at: SparseAt, key: u32, v: usize, s: u32, g: f64, states: &[State]) {
+        self.insert(key, v, s, g, states);
     }
     #[inline]
     fn improve_at(&mut self, _at: SparseAt, s: u32, g: f64) {
