@@ -133,7 +133,8 @@ pub struct Query {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum StateStorage {
     /// Dense rows while they fit [`DENSE_BUDGET`] (and a quarter of `max_bytes`), then the
-    /// table.
+    /// table; the table from the start if the rows of 4 keys per singularity component (and
+    /// one) would not fit.
     #[default]
     Auto,
     /// Dense rows while they fit a quarter of `max_bytes`, then the table.
@@ -268,8 +269,8 @@ enum Relax {
 trait StoreRows: StateStore {
     /// Whether key id `key` has room.
     fn has_key(&self, key: u32) -> bool;
-    /// Makes room for `keys` keys within `budget` bytes; false if they do not fit.
-    fn add_key(&mut self, keys: usize, budget: usize) -> bool;
+    /// Makes room for `keys` keys within `query`'s budget for rows; false if they do not fit.
+    fn add_key(&mut self, keys: usize, query: &Query) -> bool;
     /// Bytes held besides the per-state ones.
     fn fixed_bytes(&self) -> usize;
     /// Bytes per state besides its record and open-list entry (for the state cap).
@@ -281,8 +282,8 @@ impl StoreRows for DenseRows {
     fn has_key(&self, key: u32) -> bool {
         self.has_row(key)
     }
-    fn add_key(&mut self, keys: usize, budget: usize) -> bool {
-        self.grow(keys, budget)
+    fn add_key(&mut self, keys: usize, query: &Query) -> bool {
+        self.grow(keys, dense_budget(query))
     }
     fn fixed_bytes(&self) -> usize {
         self.bytes()
@@ -297,7 +298,7 @@ impl StoreRows for SparseStates {
     fn has_key(&self, _key: u32) -> bool {
         true
     }
-    fn add_key(&mut self, _keys: usize, _budget: usize) -> bool {
+    fn add_key(&mut self, _keys: usize, _query: &Query) -> bool {
         true
     }
     fn fixed_bytes(&self) -> usize {
@@ -316,6 +317,13 @@ fn state_limit_for<S: StoreRows>(store: &S, space: &KeySpace, query: &Query) -> 
         query,
     )
 }
+
+/// Under [`StateStorage::Auto`] the search starts with dense rows only if the rows of
+/// `ROWS_PER_COMPONENT` · components + 1 keys fit the rows' budget: the keys a search meets
+/// grow with the components its paths wind around (12 keys for the two linked tori, 78 for
+/// a city map's 18 holes, 1 092 for a random map's 16 541), and rows that will not all fit
+/// would be faulted in only to be moved to the sparse table.
+const ROWS_PER_COMPONENT: usize = 4;
 
 /// The dense rows may take at most this many bytes under `query`.
 fn dense_budget(query: &Query) -> usize {
@@ -577,13 +585,18 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             .query
             .max_time
             .and_then(|t| std::time::Instant::now().checked_add(t));
-        // Dense rows while one fits the budget; the sparse table from the start otherwise.
+        // Dense rows while those of the keys expected fit the budget (one row, if the
+        // storage is forced dense); the sparse table from the start otherwise.
         let nv = self.graph.vertex_count();
         let budget = dense_budget(&self.query);
+        let expected = match self.query.storage {
+            StateStorage::Auto => self.keys.len().saturating_mul(ROWS_PER_COMPONENT) + 1,
+            StateStorage::Dense | StateStorage::Sparse => 1,
+        };
         let dense = match std::mem::take(&mut self.store) {
             Store::Dense(mut rows) => {
                 rows.nv = nv;
-                rows.grow(1, budget).then_some(rows)
+                (rows.fits(expected, budget) && rows.grow(1, budget)).then_some(rows)
             }
             Store::Sparse(_) => None,
         };
@@ -926,7 +939,7 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
                         let nkey = space.next(key, slot, c);
                         if !store.has_key(nkey) {
                             // A new key: its row, if it fits.
-                            if !store.add_key(space.len(), dense_budget(query)) {
+                            if !store.add_key(space.len(), query) {
                                 return Err(Relax::RowsFull);
                             }
                             *state_limit = state_limit_for(store, space, query);

@@ -92,12 +92,19 @@ pub(crate) struct DenseRows {
 }
 
 impl DenseRows {
+    /// Whether rows for `keys` keys fit `budget` bytes.
+    pub(crate) fn fits(&self, keys: usize, budget: usize) -> bool {
+        keys.saturating_mul(self.nv)
+            .saturating_mul(BYTES_PER_ROW_VERTEX)
+            <= budget
+    }
+
     /// Rows for `keys` keys, if they fit `budget` bytes.
     pub(crate) fn grow(&mut self, keys: usize, budget: usize) -> bool {
-        let n = keys.saturating_mul(self.nv);
-        if n.saturating_mul(BYTES_PER_ROW_VERTEX) > budget {
+        if !self.fits(keys, budget) {
             return false;
         }
+        let n = keys * self.nv;
         if self.slots.len() < n {
             self.slots.resize(n, NONE);
             self.costs.resize(n, f64::INFINITY);
