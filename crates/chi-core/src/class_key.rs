@@ -299,19 +299,37 @@ impl<const D: usize> ClassKeys<D> {
         if D < 2 {
             return Err(ChiError::Unsupported("class keys need D ≥ 2".into()));
         }
-        let mut cones = Vec::new();
-        let mut apexes = Vec::new();
-        for (ci, s) in singularities.iter().enumerate() {
-            if s.simplex_dim() != D - 2 {
-                return Err(ChiError::Unsupported(format!(
-                    "class keys are for paths (N = 2): singularity {ci} has simplex dimension {} but R^{D} needs {}",
-                    s.simplex_dim(),
-                    D - 2
-                )));
-            }
-            let (apex, built) = build_cone(ci, s, given.map(|g| g[ci]))?;
+        if let Some((ci, s)) = singularities
+            .iter()
+            .enumerate()
+            .find(|(_, s)| s.simplex_dim() != D - 2)
+        {
+            return Err(ChiError::Unsupported(format!(
+                "class keys are for paths (N = 2): singularity {ci} has simplex dimension {} but R^{D} needs {}",
+                s.simplex_dim(),
+                D - 2
+            )));
+        }
+        // Components are independent: their cones are built in parallel (a map has
+        // thousands), then concatenated in component order; the first error in that order
+        // is the one reported.
+        let built: Vec<Result<(Point<D>, Vec<ConeSimplex<D>>), ChiError>> = singularities
+            .par_iter()
+            .enumerate()
+            .with_min_len(64)
+            .map(|(ci, s)| build_cone(ci, s, given.map(|g| g[ci])))
+            .collect();
+        let mut cones = Vec::with_capacity(
+            built
+                .iter()
+                .map(|b| b.as_ref().map_or(0, |b| b.1.len()))
+                .sum(),
+        );
+        let mut apexes = Vec::with_capacity(built.len());
+        for b in built {
+            let (apex, c) = b?;
             apexes.push(apex);
-            cones.extend(built);
+            cones.extend(c);
         }
         let boxes: Vec<Aabb<D>> = cones.iter().map(cone_box).collect();
         let all: Vec<Point<D>> = singularities
