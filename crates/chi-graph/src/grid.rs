@@ -160,6 +160,12 @@ impl<const D: usize> GridGraph<D> {
         self.h
     }
 
+    /// The lower corner of the box.
+    #[must_use]
+    pub fn origin(&self) -> Point<D> {
+        self.min
+    }
+
     /// Moves per cell (the neighbour count of an interior cell).
     #[must_use]
     pub fn moves(&self) -> usize {
@@ -424,6 +430,32 @@ impl<const D: usize> AnyLattice<D> {
         match self {
             AnyLattice::Csr(l) => l.edge_count(),
             AnyLattice::Implicit(g) => g.edge_count(),
+        }
+    }
+
+    /// The lower corner of the box, the cell size and the cell counts per axis.
+    #[must_use]
+    pub fn geometry(&self) -> (Point<D>, Point<D>, [usize; D]) {
+        match self {
+            AnyLattice::Csr(l) => (l.origin(), l.cell_size(), l.cells()),
+            AnyLattice::Implicit(g) => (g.origin(), g.cell_size(), g.cells()),
+        }
+    }
+
+    /// Whether the cell with per-axis indices `idx` is free (false outside the box).
+    #[must_use]
+    pub fn cell_free(&self, idx: [usize; D]) -> bool {
+        let (_, _, cells) = self.geometry();
+        let mut flat = 0usize;
+        for k in (0..D).rev() {
+            if idx[k] >= cells[k] {
+                return false;
+            }
+            flat = flat * cells[k] + idx[k];
+        }
+        match self {
+            AnyLattice::Csr(l) => l.is_free(flat),
+            AnyLattice::Implicit(g) => g.is_free(flat),
         }
     }
 

@@ -369,6 +369,19 @@ impl<const D: usize> Lattice<D> {
         self.cells
     }
 
+    /// The lower corner of the box.
+    #[must_use]
+    pub fn origin(&self) -> Point<D> {
+        self.min
+    }
+
+    /// Whether cell `c` (flat index, axis 0 fastest) is free.
+    #[inline]
+    #[must_use]
+    pub fn is_free(&self, c: usize) -> bool {
+        self.vertex_of[c] != NONE
+    }
+
     /// The underlying graph.
     #[must_use]
     pub fn graph(&self) -> &CsrGraph<D> {

@@ -224,6 +224,40 @@ pub fn run(opts: BenchOptions, mut progress: impl FnMut(&str)) -> Result<String,
             out10.stats.bytes as f64 / out10.stats.states as f64
         ),
     );
+    let mut qs = spec.query.clone();
+    qs.smooth = Some(true);
+    let (k10s, out10s) = best(opts.reps * 5, || planner.plan(&spec.start, &spec.goal, &qs))?;
+    let lattice_total: f64 = out10.classes.iter().map(|c| c.cost).sum();
+    let smooth_total: f64 = out10s.classes.iter().map(|c| c.cost).sum();
+    row(
+        &mut t,
+        "k = 10 smoothed within each class (`query.smooth`, warm)",
+        format!(
+            "{:.3} ms: smoothing adds {:.3} ms = {:.0} % of the search; total length {:.2} → {:.2} ({:.1} % shorter)",
+            ms(k10s),
+            ms(k10s) - ms(k10),
+            100.0 * (ms(k10s) - ms(k10)) / ms(k10),
+            lattice_total,
+            smooth_total,
+            100.0 * (1.0 - smooth_total / lattice_total)
+        ),
+    );
+    qs.smooth_rounds = Some(3);
+    let (k10r, out10r) = best(opts.reps * 5, || planner.plan(&spec.start, &spec.goal, &qs))?;
+    let relaxed_total: f64 = out10r.classes.iter().map(|c| c.cost).sum();
+    row(
+        &mut t,
+        "k = 10 smoothed with 3 relaxation rounds (`query.smooth_rounds`, warm)",
+        format!(
+            "{:.3} ms: smoothing adds {:.3} ms = {:.0} % of the search; total length {:.2} → {:.2} ({:.1} % shorter)",
+            ms(k10r),
+            ms(k10r) - ms(k10),
+            100.0 * (ms(k10r) - ms(k10)) / ms(k10),
+            lattice_total,
+            relaxed_total,
+            100.0 * (1.0 - relaxed_total / lattice_total)
+        ),
+    );
     let (e2e, _) = best(opts.reps, || {
         let spec = scene::parse(LINKED_TORI)?;
         Planner::<3>::new(&spec)?.plan(&spec.start, &spec.goal, &spec.query)

@@ -117,6 +117,22 @@ fn row<const D: usize>(file: &Path, reps: usize) -> Result<String, InputError> {
         outs.push(last.ok_or_else(|| InputError::new("bench", "no repetition ran"))?);
     }
     let (one, ten) = (&outs[0].1, &outs[1].1);
+    // Smoothing the ten classes, warm, against the same warm search.
+    let mut smoothed = f64::INFINITY;
+    {
+        let spec = scene::parse(&text)?;
+        let mut planner = AnyPlanner::new(&spec)?;
+        let q = QuerySpec {
+            smooth: Some(true),
+            ..query(10)
+        };
+        planner.plan(&p.start, &p.goal, &q)?;
+        for _ in 0..reps.max(1) {
+            let t = Instant::now();
+            planner.plan(&p.start, &p.goal, &q)?;
+            smoothed = smoothed.min(t.elapsed().as_secs_f64());
+        }
+    }
     let name = file
         .file_name()
         .map(|n| {
@@ -129,7 +145,7 @@ fn row<const D: usize>(file: &Path, reps: usize) -> Result<String, InputError> {
     let per_state =
         |o: &crate::planner::PlanOut| o.stats.bytes as f64 / o.stats.states.max(1) as f64;
     Ok(format!(
-        "| {name} ({} cells, {occupied} blocked, {} holes), line {} | {:.2} ms, cost {:.4} (published {}), {} expansions | {:.2} ms = {:.1} × A*, warm {:.2} ms; cost {:.4}, {} expansions, {:.1} MB, {:.0} B/state | {:.2} ms, warm {:.2} ms; 10th cost {:.4}, {} expansions, {:.1} MB, {:.0} B/state |",
+        "| {name} ({} cells, {occupied} blocked, {} holes), line {} | {:.2} ms, cost {:.4} (published {}), {} expansions | {:.2} ms = {:.1} × A*, warm {:.2} ms; cost {:.4}, {} expansions, {:.1} MB, {:.0} B/state | {:.2} ms, warm {:.2} ms; 10th cost {:.4}, {} expansions, {:.1} MB, {:.0} B/state; smoothed: +{:.2} ms = {:.0} % of the warm search |",
         dims(&map.dims),
         one.stats.components.len(),
         p.line,
@@ -150,6 +166,8 @@ fn row<const D: usize>(file: &Path, reps: usize) -> Result<String, InputError> {
         ten.stats.expansions,
         ten.stats.bytes as f64 / 1e6,
         per_state(ten),
+        (smoothed - warm[1]) * 1e3,
+        100.0 * (smoothed - warm[1]) / warm[1],
     ))
 }
 

@@ -108,6 +108,10 @@ enum Command {
 
 /// `chi-plan plan`'s arguments.
 #[derive(clap::Args)]
+#[expect(
+    clippy::struct_excessive_bools,
+    reason = "independent command-line flags"
+)]
 struct PlanArgs {
     /// The scene file (see README: workspace, grid, obstacles, start, goal, query, time),
     /// or - for stdin; leave it out with --map.
@@ -147,6 +151,15 @@ struct PlanArgs {
     /// (overrides query.max_seconds).
     #[arg(long)]
     max_seconds: Option<f64>,
+    /// Shorten each path within its class (any-angle shortcuts, kept only if collision-free
+    /// and of the same class); cost is then the smoothed length, lattice_cost the lattice
+    /// path's (sets query.smooth).
+    #[arg(long)]
+    smooth: bool,
+    /// With --smooth: rounds of continuous relaxation after the shortcuts (overrides
+    /// query.smooth_rounds).
+    #[arg(long, requires = "smooth")]
+    smooth_rounds: Option<usize>,
     /// Output format on stdout.
     #[arg(long, value_enum, default_value_t = Format::Json)]
     format: Format,
@@ -347,6 +360,8 @@ fn plan_command(args: PlanArgs, quiet: bool) -> Result<String, InputError> {
         epsilon,
         verify,
         max_seconds,
+        smooth,
+        smooth_rounds,
         format,
         csv,
         pretty,
@@ -389,6 +404,12 @@ fn plan_command(args: PlanArgs, quiet: bool) -> Result<String, InputError> {
         spec.skeleton.min_size = m;
     }
     override_query(&mut spec.query, k, epsilon, verify, max_seconds);
+    if smooth {
+        spec.query.smooth = Some(true);
+    }
+    if smooth_rounds.is_some() {
+        spec.query.smooth_rounds = smooth_rounds;
+    }
     if !(speed.is_finite() && speed > 0.0) {
         return Err(InputError::new("--speed", "must be a positive number"));
     }

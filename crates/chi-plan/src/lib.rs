@@ -40,6 +40,7 @@ pub mod progress;
 pub mod render;
 pub mod scenario;
 pub mod scene;
+mod smooth;
 
 use std::fmt;
 

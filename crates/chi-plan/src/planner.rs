@@ -39,6 +39,8 @@ pub struct Planner<const D: usize> {
     listed_obstacles: usize,
     /// Skeleton components left out of the keys (`skeleton.min_size`, `skeleton.ignore`).
     dropped: Vec<crate::holes::DroppedOut>,
+    /// The obstacles (smoothing tests its segments against them exactly).
+    set: ObstacleSet,
 }
 
 /// The scene's map and whether its unknown cells are blocked.
@@ -76,14 +78,22 @@ fn resolve_heuristic(kind: Heuristic, space_time: bool, vertices: usize) -> Heur
 /// One returned class, as written to the output.
 #[derive(Debug, Clone, Serialize, serde::Deserialize, PartialEq)]
 pub struct ClassOut {
-    /// Path cost.
+    /// Path cost: the sum of its moves' lattice weights (the length of the smoothed path
+    /// when `query.smooth` is on).
     pub cost: f64,
     /// χ per component.
     pub chi: Vec<f64>,
     /// Integer class key.
     pub class: Vec<i64>,
-    /// Cell centres from start to goal.
+    /// Cell centres from start to goal (the smoothed path's points when smoothed).
     pub path: Vec<Vec<f64>>,
+    /// Smoothed classes only: the cost of the lattice path the search found.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lattice_cost: Option<f64>,
+    /// Smoothed classes only: the class's place (from 0) in the search's order, by lattice
+    /// cost; smoothed classes are sorted by their smoothed `cost`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lattice_rank: Option<usize>,
 }
 
 /// Search statistics, as written to the output.
@@ -811,6 +821,7 @@ impl<const D: usize> Planner<D> {
             map: map_layer(spec),
             listed_obstacles: spec.obstacles.len(),
             dropped,
+            set,
         })
     }
 
@@ -1070,24 +1081,12 @@ impl<const D: usize> Planner<D> {
             }
         };
         let (found, st, offset) = self.search(s, g, &query, h, reference, progress)?;
-        let classes = found
-            .into_iter()
-            .map(|c| ClassOut {
-                cost: c.cost,
-                chi: c
-                    .class
-                    .iter()
-                    .zip(&offset)
-                    .map(|(k, o)| *k as f64 + o)
-                    .collect(),
-                class: c.class,
-                path: c
-                    .vertices
-                    .iter()
-                    .map(|&v| self.lattice.position(v).iter().copied().collect())
-                    .collect(),
-            })
-            .collect::<Vec<ClassOut>>();
+        let classes = self.class_outs(found, &offset);
+        let classes = if q.smooth == Some(true) {
+            self.smoothed(classes, q.smooth_rounds.unwrap_or(0))
+        } else {
+            classes
+        };
         if cfg!(debug_assertions) || q.verify == Some(true) {
             self.verify(&classes)?;
         }
@@ -1112,6 +1111,64 @@ impl<const D: usize> Planner<D> {
 }
 
 impl<const D: usize> Planner<D> {
+    /// The enumerator's classes as written out: χ = key + `offset`, paths as points.
+    fn class_outs(&self, found: Vec<PathClass>, offset: &[f64]) -> Vec<ClassOut> {
+        found
+            .into_iter()
+            .map(|c| ClassOut {
+                cost: c.cost,
+                chi: c
+                    .class
+                    .iter()
+                    .zip(offset)
+                    .map(|(k, o)| *k as f64 + o)
+                    .collect(),
+                class: c.class,
+                path: c
+                    .vertices
+                    .iter()
+                    .map(|&v| self.lattice.position(v).iter().copied().collect())
+                    .collect(),
+                lattice_cost: None,
+                lattice_rank: None,
+            })
+            .collect()
+    }
+
+    /// Each class's path shortened within its class (see [`crate::smooth`]), its lattice
+    /// cost and rank kept, the classes re-sorted by the smoothed cost (ties in lattice
+    /// order).
+    fn smoothed(&self, classes: Vec<ClassOut>, rounds: usize) -> Vec<ClassOut> {
+        let smoother = crate::smooth::Smoother::new(
+            &self.lattice,
+            &self.keys,
+            &self.set,
+            self.time.as_ref().map(|(_, w)| *w),
+            rounds,
+        );
+        let mut out: Vec<ClassOut> = classes
+            .into_iter()
+            .enumerate()
+            .map(|(rank, c)| {
+                let pts: Vec<Point<D>> = c
+                    .path
+                    .iter()
+                    .map(|p| Point::<D>::from_column_slice(p))
+                    .collect();
+                let short = smoother.smooth(&pts);
+                ClassOut {
+                    cost: smoother.cost(&short),
+                    path: short.iter().map(|p| p.iter().copied().collect()).collect(),
+                    lattice_cost: Some(c.cost),
+                    lattice_rank: Some(rank),
+                    ..c
+                }
+            })
+            .collect();
+        out.sort_by(|a, b| a.cost.total_cmp(&b.cost));
+        out
+    }
+
     /// [`verify_classes`] against this planner's singularities.
     fn verify(&self, classes: &[ClassOut]) -> Result<(), InputError> {
         verify_classes(classes, &self.singularities)

@@ -183,6 +183,15 @@ pub struct QuerySpec {
     /// then a hash table), `dense` (rows up to a quarter of `max_bytes`) or `sparse` (the
     /// table from the start). Results are the same; time and memory differ.
     pub state_storage: Option<StateStorageSpec>,
+    /// Shorten each returned path within its class (any-angle shortcuts and a continuous
+    /// relaxation, each step kept only if collision-free and of the same class delta): the
+    /// class's `cost` is then the smoothed length, `lattice_cost` the lattice path's, and
+    /// classes are re-sorted by `cost` with `lattice_rank` their place in lattice order.
+    pub smooth: Option<bool>,
+    /// With `smooth`: rounds of continuous relaxation after the shortcuts (default 0; each
+    /// round splits long segments, moves points towards their neighbours' midpoints and
+    /// shortcuts again — shorter paths in 3-D, at several times the shortcuts' cost).
+    pub smooth_rounds: Option<usize>,
 }
 
 /// `query.state_storage`.
@@ -220,6 +229,8 @@ impl QuerySpec {
             same_class_as,
             verify,
             state_storage,
+            smooth,
+            smooth_rounds,
         } = over;
         let base = self.clone();
         QuerySpec {
@@ -238,6 +249,8 @@ impl QuerySpec {
             same_class_as: same_class_as.or(base.same_class_as),
             verify: verify.or(base.verify),
             state_storage: state_storage.or(base.state_storage),
+            smooth: smooth.or(base.smooth),
+            smooth_rounds: smooth_rounds.or(base.smooth_rounds),
         }
     }
 }

@@ -66,6 +66,11 @@ class PathClass:
     """The integer class key (int64), one entry per component."""
     path: np.ndarray
     """The path's points, an (n, D) float array (space-time scenes: the last column is t)."""
+    lattice_cost: Optional[float] = None
+    """Smoothed plans only: the cost of the lattice path the search found (``cost`` is then
+    the smoothed length)."""
+    lattice_rank: Optional[int] = None
+    """Smoothed plans only: the class's place (from 0) in the search's lattice-cost order."""
 
 
 class Plan(list):
@@ -105,6 +110,8 @@ def _plan_from_json(text: str) -> Plan:
             chi=np.asarray(c["chi"], dtype=float),
             class_key=np.asarray(c["class"], dtype=np.int64),
             path=np.asarray(c["path"], dtype=float),
+            lattice_cost=c.get("lattice_cost"),
+            lattice_rank=c.get("lattice_rank"),
         )
         for c in out["classes"]
     ]
@@ -226,14 +233,18 @@ class Planner:
         max_abs_chi: Optional[Sequence[float]] = None,
         same_class_as: Optional[Any] = None,
         verify: Optional[bool] = None,
+        smooth: Optional[bool] = None,
+        smooth_rounds: Optional[int] = None,
     ) -> Plan:
         """The k cheapest classes from `start` to `goal` (default: the scene's). Options
         override the scene's query (README.md, "Query"): `heuristic` is ``"exact"``,
         ``"euclidean"`` or ``"zero"``; `max_abs_chi` bounds |χ| per component;
         `same_class_as` (an (n, D) array, e.g. the rest of the path being followed, starting
         at the robot's pose) keeps the class of that path; `verify` checks χ of every
-        returned path, integrated afresh, against its class key. The GIL is released while
-        the planner runs.
+        returned path, integrated afresh, against its class key; `smooth` shortens each path
+        within its class (``cost`` becomes the smoothed length, ``lattice_cost`` the lattice
+        path's; classes re-sorted), with `smooth_rounds` rounds of relaxation after the
+        shortcuts. The GIL is released while the planner runs.
 
         >>> p = Planner({"workspace": {"min": [0, 0], "max": [11, 11]}, "grid": {"cells": [11, 11]},
         ...              "obstacles": [{"type": "ball", "center": [5.5, 5.5], "radius": 1.2}],
@@ -257,6 +268,8 @@ class Planner:
             max_abs_chi=None if max_abs_chi is None else [float(x) for x in max_abs_chi],
             same_class_as=same_class_as,
             verify=verify,
+            smooth=smooth,
+            smooth_rounds=smooth_rounds,
         )
         if not self._points_given and (start is None or goal is None):
             raise ChiError("start, goal: a planner made from a map or grid needs both")

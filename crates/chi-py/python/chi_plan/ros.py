@@ -11,7 +11,8 @@ Parameters:
   than this area carry no class key) say the rest.
 * ``k`` (classes, 3), ``frame_id`` (default: the map's frame; ``map`` for scenes),
   ``keep_class`` (false), ``replan_period`` (seconds; 0 plans only on a new goal or map),
-  ``max_seconds`` (a time limit on each search; 0 none), ``epsilon`` (1).
+  ``max_seconds`` (a time limit on each search; 0 none), ``epsilon`` (1), ``smooth`` (false:
+  shorten each path within its class, see ``query.smooth``) and ``smooth_rounds`` (0).
 
 Subscribes to ``start_pose`` (geometry_msgs/PoseStamped), ``initialpose``
 (PoseWithCovarianceStamped, what RViz's "2D Pose Estimate" sends) and ``goal_pose``
@@ -103,6 +104,7 @@ class ChiPlanNode(Node):
             ("scene", ""), ("map_topic", "map"), ("k", 3), ("frame_id", ""),
             ("occupied_threshold", 65), ("unknown", "blocked"), ("robot_radius", 0.0), ("min_hole", 0.0),
             ("keep_class", False), ("replan_period", 0.0), ("max_seconds", 0.0), ("epsilon", 1.0),
+            ("smooth", False), ("smooth_rounds", 0),
         ]:
             self.declare_parameter(name, default)
         param = lambda name: self.get_parameter(name).value  # noqa: E731
@@ -112,6 +114,8 @@ class ChiPlanNode(Node):
         self._options = {
             "max_seconds": float(param("max_seconds")) or None,
             "epsilon": float(param("epsilon")),
+            "smooth": bool(param("smooth")) or None,
+            "smooth_rounds": int(param("smooth_rounds")) or None,
         }
         self._map_options = {
             "unknown": str(param("unknown")),
