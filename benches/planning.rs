@@ -4,7 +4,9 @@
 //! * the k = 10 enumeration with a warm edge memo (a planner answering repeated queries);
 //! * the k = 10 enumeration from a cold memo (first query on a scene);
 //! * filling the whole edge-key table up front in parallel (the alternative to the lazy memo);
-//! * end to end: scene text in, 10 paths out (parse, lattice, skeletons, keys, search).
+//! * end to end: scene text in, 10 paths out (parse, lattice, skeletons, keys, search);
+//! * real maps (shared/maps): `pathfinding::astar` on the map, our k = 1 end to end, k = 10
+//!   warm, and k = 10 smoothed.
 
 use chi_core::prelude::Point;
 use chi_graph::prelude::*;
@@ -131,9 +133,58 @@ fn space_time(c: &mut Criterion) {
     group.finish();
 }
 
+/// Real maps (shared/maps, if present): a 512² rooms map with 553 holes and a 512² random map
+/// with 16 694, on the longest problem of each scenario file. Beside each, the baseline a
+/// user would pick: `pathfinding::astar` on the same implicit grid with the octile heuristic.
+fn real_maps(c: &mut Criterion) {
+    let Some(dir) = chi_plan::bench_maps::maps_folder() else {
+        eprintln!("real maps: no shared/maps folder (set CHI_MAPS); skipped");
+        return;
+    };
+    for name in ["16room_001", "random512-10-1"] {
+        let scen = dir.join(format!("movingai/{name}.map.scen"));
+        let Ok(problems) = chi_plan::scenario::read(&scen) else {
+            continue;
+        };
+        let p = problems.last().expect("a scenario file lists problems");
+        let map_file = dir.join(format!("movingai/{name}.map"));
+        let text = serde_json::json!({"map": {"file": map_file}, "start": p.start, "goal": p.goal})
+            .to_string();
+        let spec = scene::parse(&text).unwrap();
+        let map = spec.map_grid.clone().expect("a map scene has its grid");
+        let grid = chi_plan::bench_maps::grid_of::<2>(&map);
+        let at = |x: &[f64]| grid.locate(&Point::<2>::from_column_slice(x)).unwrap();
+        let (s, g) = (at(&p.start), at(&p.goal));
+        let mut group = c.benchmark_group(format!("map_{name}"));
+        group.bench_function("pathfinding_astar_octile", |b| {
+            b.iter(|| black_box(chi_plan::bench_maps::astar_on(&grid, s, g)));
+        });
+        let q = |k: usize, smooth: bool| scene::QuerySpec {
+            k: Some(k),
+            smooth: smooth.then_some(true),
+            ..scene::QuerySpec::default()
+        };
+        group.bench_function("k1_end_to_end_scene_to_path", |b| {
+            b.iter(|| {
+                let spec = scene::parse(&text).unwrap();
+                let mut planner = Planner::<2>::new(&spec).unwrap();
+                black_box(planner.plan(&p.start, &p.goal, &q(1, false)).unwrap())
+            });
+        });
+        let mut planner = Planner::<2>::new(&spec).unwrap();
+        group.bench_function("k10_warm", |b| {
+            b.iter(|| black_box(planner.plan(&p.start, &p.goal, &q(10, false)).unwrap()));
+        });
+        group.bench_function("k10_warm_smoothed", |b| {
+            b.iter(|| black_box(planner.plan(&p.start, &p.goal, &q(10, true)).unwrap()));
+        });
+        group.finish();
+    }
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20).warm_up_time(std::time::Duration::from_secs(1)).measurement_time(std::time::Duration::from_secs(3));
-    targets = planning, space_time
+    targets = planning, space_time, real_maps
 }
 criterion_main!(benches);

@@ -17,8 +17,8 @@ fn quick_bench_prints_one_filled_table() {
     assert!(out.stderr.is_empty(), "--quiet prints nothing on stderr");
     let table = String::from_utf8(out.stdout).unwrap();
     let rows: Vec<&str> = table.lines().filter(|l| l.starts_with("| ")).collect();
-    // Header plus 16 measurements, each "| what | figure |" with a figure.
-    assert_eq!(rows.len(), 17, "{table}");
+    // Header plus 18 measurements, each "| what | figure |" with a figure.
+    assert_eq!(rows.len(), 19, "{table}");
     for r in &rows {
         let cells: Vec<&str> = r.split(" | ").collect();
         assert!(

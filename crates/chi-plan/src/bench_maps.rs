@@ -34,9 +34,10 @@ pub fn maps_folder() -> Option<PathBuf> {
         .find(|p| p.join("movingai").is_dir())
 }
 
-/// `pathfinding::astar` on the grid of `planner`'s lattice from `s` to `g` (octile
-/// heuristic): (seconds, cost, expansions).
-fn astar_on<const D: usize>(grid: &GridGraph<D>, s: usize, g: usize) -> (f64, f64, usize) {
+/// `pathfinding::astar` on `grid` from vertex `s` to `g` (octile heuristic, the grid's
+/// moves): (seconds, cost, expansions). The baseline of the real-map rows.
+#[must_use]
+pub fn astar_on<const D: usize>(grid: &GridGraph<D>, s: usize, g: usize) -> (f64, f64, usize) {
     let expansions = std::cell::Cell::new(0usize);
     let t = Instant::now();
     let found = pathfinding::prelude::astar(
@@ -54,8 +55,10 @@ fn astar_on<const D: usize>(grid: &GridGraph<D>, s: usize, g: usize) -> (f64, f6
     (secs, found.map_or(f64::NAN, |(_, c)| c.0), expansions.get())
 }
 
-/// A `D`-dimensional grid with the map's blocked cells (for the baseline).
-fn grid_of<const D: usize>(map: &crate::map::OccupancyGrid) -> GridGraph<D> {
+/// A `D`-dimensional grid with the map's blocked cells (unknown cells blocked), all moves:
+/// the baseline's graph.
+#[must_use]
+pub fn grid_of<const D: usize>(map: &crate::map::OccupancyGrid) -> GridGraph<D> {
     let mut cells = [1usize; D];
     cells.copy_from_slice(&map.dims[..D]);
     let min = Point::<D>::from_fn(|k, _| map.origin[k]);
@@ -117,22 +120,7 @@ fn row<const D: usize>(file: &Path, reps: usize) -> Result<String, InputError> {
         outs.push(last.ok_or_else(|| InputError::new("bench", "no repetition ran"))?);
     }
     let (one, ten) = (&outs[0].1, &outs[1].1);
-    // Smoothing the ten classes, warm, against the same warm search.
-    let mut smoothed = f64::INFINITY;
-    {
-        let spec = scene::parse(&text)?;
-        let mut planner = AnyPlanner::new(&spec)?;
-        let q = QuerySpec {
-            smooth: Some(true),
-            ..query(10)
-        };
-        planner.plan(&p.start, &p.goal, &q)?;
-        for _ in 0..reps.max(1) {
-            let t = Instant::now();
-            planner.plan(&p.start, &p.goal, &q)?;
-            smoothed = smoothed.min(t.elapsed().as_secs_f64());
-        }
-    }
+    let smooth_txt = smoothing(&text, p, warm[1], reps)?;
     let name = file
         .file_name()
         .map(|n| {
@@ -145,7 +133,7 @@ fn row<const D: usize>(file: &Path, reps: usize) -> Result<String, InputError> {
     let per_state =
         |o: &crate::planner::PlanOut| o.stats.bytes as f64 / o.stats.states.max(1) as f64;
     Ok(format!(
-        "| {name} ({} cells, {occupied} blocked, {} holes), line {} | {:.2} ms, cost {:.4} (published {}), {} expansions | {:.2} ms = {:.1} × A*, warm {:.2} ms; cost {:.4}, {} expansions, {:.1} MB, {:.0} B/state | {:.2} ms, warm {:.2} ms; 10th cost {:.4}, {} expansions, {:.1} MB, {:.0} B/state; smoothed: +{:.2} ms = {:.0} % of the warm search |",
+        "| {name} ({} cells, {occupied} blocked, {} holes), line {} | {:.2} ms, cost {:.4} (published {}), {} expansions | {:.2} ms = {:.1} × A*, warm {:.2} ms; cost {:.4}, {} expansions, {:.1} MB, {:.0} B/state | {:.2} ms, warm {:.2} ms; 10th cost {:.4}, {} expansions, {:.1} MB, {:.0} B/state; {smooth_txt} |",
         dims(&map.dims),
         one.stats.components.len(),
         p.line,
@@ -166,8 +154,38 @@ fn row<const D: usize>(file: &Path, reps: usize) -> Result<String, InputError> {
         ten.stats.expansions,
         ten.stats.bytes as f64 / 1e6,
         per_state(ten),
-        (smoothed - warm[1]) * 1e3,
-        100.0 * (smoothed - warm[1]) / warm[1],
+    ))
+}
+
+/// Smoothing the ten classes of problem `p` of the map scene `text`, warm, against the warm
+/// search time `search` (not timed where that search takes seconds; the text says so).
+fn smoothing(
+    text: &str,
+    p: &scenario::Problem,
+    search: f64,
+    reps: usize,
+) -> Result<String, InputError> {
+    if search >= 2.0 {
+        return Ok("smoothing not timed (the search alone takes seconds)".into());
+    }
+    let spec = scene::parse(text)?;
+    let mut planner = AnyPlanner::new(&spec)?;
+    let q = QuerySpec {
+        k: Some(10),
+        smooth: Some(true),
+        ..QuerySpec::default()
+    };
+    planner.plan(&p.start, &p.goal, &q)?;
+    let mut best = f64::INFINITY;
+    for _ in 0..reps.max(1) {
+        let t = Instant::now();
+        planner.plan(&p.start, &p.goal, &q)?;
+        best = best.min(t.elapsed().as_secs_f64());
+    }
+    Ok(format!(
+        "smoothed: +{:.2} ms = {:.0} % of the warm search",
+        (best - search) * 1e3,
+        100.0 * (best - search) / search
     ))
 }
 
