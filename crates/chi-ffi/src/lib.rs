@@ -100,6 +100,13 @@ pub struct ChiQuery {
     /// Wall-clock limit on the search in seconds (INFINITY: none). Hitting it returns the
     /// classes found so far with stop reason `time_limit`.
     pub max_seconds: f64,
+    /// Shorten each path within its class (`query.smooth`; README "Smoothing"): the cost is
+    /// then the smoothed path's, [`chi_result_lattice_cost`] the lattice path's, and classes
+    /// are re-sorted. False: the scene's `query.smooth`.
+    pub smooth: bool,
+    /// With `smooth`: rounds of continuous relaxation after the shortcuts (0: the scene's
+    /// `query.smooth_rounds`, else none).
+    pub smooth_rounds: usize,
 }
 
 fn status_of(e: &InputError) -> ChiStatus {
@@ -296,6 +303,8 @@ pub extern "C" fn chi_query_default() -> ChiQuery {
         same_class_as_points: 0,
         max_bytes: 0,
         max_seconds: f64::INFINITY,
+        smooth: false,
+        smooth_rounds: 0,
     }
 }
 
@@ -355,6 +364,12 @@ pub unsafe extern "C" fn chi_plan(
         spec.max_expansions = (q.max_expansions > 0).then_some(q.max_expansions);
         spec.max_bytes = (q.max_bytes > 0).then_some(q.max_bytes);
         spec.max_seconds = (q.max_seconds != f64::INFINITY).then_some(q.max_seconds);
+        if q.smooth {
+            spec.smooth = Some(true);
+        }
+        if q.smooth_rounds > 0 {
+            spec.smooth_rounds = Some(q.smooth_rounds);
+        }
         // SAFETY: the query's arrays are as documented.
         let target = unsafe { slice(q.target, q.target_len, "query.target") }?;
         spec.target = (!target.is_empty()).then(|| target.to_vec());
@@ -508,6 +523,26 @@ pub unsafe extern "C" fn chi_result_cost(
         let (r, i) = unsafe { class(r, i) }?;
         // SAFETY: out NULL or one writable double.
         unsafe { write(&[r.out.classes[i].cost], out, 1, "out") }
+    })
+}
+
+/// The lattice cost of class `i` into `*out`: the cost of the path the search found before
+/// smoothing (equal to [`chi_result_cost`] when the query did not smooth).
+///
+/// # Safety
+/// `r` NULL or live; `out` NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn chi_result_lattice_cost(
+    r: *const ChiResult,
+    i: usize,
+    out: *mut f64,
+) -> ChiStatus {
+    guard(ptr::null_mut(), || {
+        // SAFETY: as documented.
+        let (r, i) = unsafe { class(r, i) }?;
+        let c = &r.out.classes[i];
+        // SAFETY: out NULL or one writable double.
+        unsafe { write(&[c.lattice_cost.unwrap_or(c.cost)], out, 1, "out") }
     })
 }
 

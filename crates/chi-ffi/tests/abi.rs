@@ -310,3 +310,90 @@ fn chi_of_given_polylines() {
     assert_eq!(s, ChiStatus::InvalidInput);
     assert!(message(err).starts_with("singularity 0"));
 }
+
+/// The shortest path around a disc of radius `r` centred at `c` from `a` to `b`, passing on
+/// the side `side` (+1: left of a → b): tangent, arc, tangent.
+fn around_disc(a: [f64; 2], b: [f64; 2], c: [f64; 2], r: f64, side: f64) -> f64 {
+    let d = |p: [f64; 2]| ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2)).sqrt();
+    let (da, db) = (d(a), d(b));
+    let ang = |p: [f64; 2]| (p[1] - c[1]).atan2(p[0] - c[0]);
+    // The angle swept around the centre from a's to b's direction on the chosen side.
+    let mut sweep = side * (ang(b) - ang(a));
+    while sweep < 0.0 {
+        sweep += std::f64::consts::TAU;
+    }
+    let sweep = std::f64::consts::TAU - sweep;
+    let arc = sweep - (r / da).acos() - (r / db).acos();
+    (da * da - r * r).sqrt() + (db * db - r * r).sqrt() + r * arc.max(0.0)
+}
+
+/// `smooth` through the C ABI: each class keeps its key, its cost is the smoothed length
+/// (never more than `chi_result_lattice_cost`, never less than the true shortest path of its
+/// class around the disc), and the lattice cost is the unsmoothed query's cost.
+#[test]
+fn smoothing_through_the_abi_shortens_within_the_class() {
+    let p = planner();
+    let (start, goal) = ([1.0, 5.0], [9.0, 5.0]);
+    let run = |smooth: bool| {
+        let mut q = chi_query_default();
+        q.k = 2;
+        q.smooth = smooth;
+        let (mut out, mut err) = (ptr::null_mut(), ptr::null_mut());
+        let mut rows = Vec::new();
+        // SAFETY: valid pointers throughout; the result freed once.
+        unsafe {
+            let st = chi_plan(
+                p,
+                start.as_ptr(),
+                goal.as_ptr(),
+                &raw const q,
+                &raw mut out,
+                &raw mut err,
+            );
+            assert_eq!(st, ChiStatus::Ok);
+            for i in 0..chi_result_count(out) {
+                let (mut cost, mut lattice) = (0.0, 0.0);
+                let mut key = [0i64];
+                chi_result_cost(out, i, &raw mut cost);
+                chi_result_lattice_cost(out, i, &raw mut lattice);
+                chi_result_class_key(out, i, key.as_mut_ptr(), 1);
+                rows.push((key[0], cost, lattice));
+            }
+            chi_result_free(out);
+        }
+        rows.sort_by_key(|r| r.0);
+        rows
+    };
+    let (plain, smooth) = (run(false), run(true));
+    assert_eq!(plain.len(), 2);
+    assert_eq!(smooth.len(), 2);
+    for ((kp, cp, lp), (ks, cs, ls)) in plain.iter().zip(&smooth) {
+        assert_eq!(kp, ks, "same classes");
+        assert!(
+            (cp - lp).abs() < 1e-12,
+            "unsmoothed: lattice cost is the cost"
+        );
+        assert!(
+            (ls - cp).abs() < 1e-9,
+            "smoothed lattice cost {ls} is the plain cost {cp}"
+        );
+        assert!(cs < ls, "smoothing shortened {ls} to {cs}");
+    }
+    // The two sides: the analytic shortest lengths bound the smoothed costs from below.
+    let sides = [
+        around_disc(start, goal, [5.25, 5.25], 1.5, 1.0),
+        around_disc(start, goal, [5.25, 5.25], 1.5, -1.0),
+    ];
+    let (lo, hi) = (sides[0].min(sides[1]), sides[0].max(sides[1]));
+    let (mut a, mut b) = (smooth[0].1, smooth[1].1);
+    if a > b {
+        std::mem::swap(&mut a, &mut b);
+    }
+    assert!(
+        a >= lo - 1e-9 && b >= hi - 1e-9,
+        "{a}, {b} vs shortest {lo}, {hi}"
+    );
+    assert!(b < hi * 1.05, "{b} within 5 % of {hi} on a 20² grid");
+    // SAFETY: p live, freed once.
+    unsafe { chi_planner_free(p) };
+}
