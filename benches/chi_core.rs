@@ -4,7 +4,9 @@
 //! * integer class keys: every edge of a 16³ 26-connected lattice against the cones of two
 //!   linked 96-segment loops (target ≤ 5 ms);
 //! * the general quadrature in D = 4: solid angles of tetrahedra in R^4, and the same
-//!   D = 3 pairs by quadrature, for the cost ratio of the general method.
+//!   D = 3 pairs by quadrature, for the cost ratio of the general method;
+//! * exact χ of closed candidates: the paper's section 4.1 (D = 5, N = 3) three spheres
+//!   (528 triangles each) against the 1 920-triangle torus (target ≤ 1 s for the three).
 
 use chi_core::prelude::*;
 use chi_core::quadrature::QuadratureOptions;
@@ -164,9 +166,93 @@ fn quadrature(c: &mut Criterion) {
     g.finish();
 }
 
+/// The paper's section 4.1 torus (x1 = x2 = 0) on an nt × np grid of (θ', φ').
+fn paper_torus(nt: usize, np: usize) -> Singularity<5> {
+    let (big_r, r) = (1.6, 0.8);
+    let p = |i: usize, j: usize| {
+        let th = TAU * (i % nt) as f64 / nt as f64;
+        let ph = TAU * (j % np) as f64 / np as f64;
+        let rho = big_r + r * ph.cos();
+        Point::<5>::from_column_slice(&[
+            0.0,
+            0.0,
+            rho * th.cos() - (big_r + r),
+            rho * th.sin(),
+            r * ph.sin(),
+        ])
+    };
+    let mut out = Vec::new();
+    for i in 0..nt {
+        for j in 0..np {
+            out.push(Simplex::new(vec![p(i, j), p(i + 1, j), p(i + 1, j + 1)]));
+            out.push(Simplex::new(vec![p(i, j), p(i + 1, j + 1), p(i, j + 1)]));
+        }
+    }
+    Singularity::new(out).unwrap()
+}
+
+/// A UV 2-sphere of radius `r` in x4 = 0, x5 = `x5`: 2 · sectors · (bands − 1) triangles.
+fn uv_sphere5(r: f64, x5: f64, bands: usize, sectors: usize) -> Chain<5> {
+    let p = |i: usize, j: usize| {
+        let th = -TAU / 4.0 + TAU / 2.0 * i as f64 / bands as f64;
+        let ph = TAU * (j % sectors) as f64 / sectors as f64;
+        let (x, y, z) = match i {
+            0 => (0.0, 0.0, -r),
+            _ if i == bands => (0.0, 0.0, r),
+            _ => (
+                r * th.cos() * ph.cos(),
+                r * th.cos() * ph.sin(),
+                r * th.sin(),
+            ),
+        };
+        Point::<5>::from_column_slice(&[x, y, z, 0.0, x5])
+    };
+    let mut tris = Vec::new();
+    for j in 0..sectors {
+        tris.push(Simplex::new(vec![p(0, 0), p(1, j + 1), p(1, j)]));
+        tris.push(Simplex::new(vec![
+            p(bands - 1, j),
+            p(bands - 1, j + 1),
+            p(bands, 0),
+        ]));
+        for i in 1..bands - 1 {
+            tris.push(Simplex::new(vec![p(i, j), p(i, j + 1), p(i + 1, j + 1)]));
+            tris.push(Simplex::new(vec![p(i, j), p(i + 1, j + 1), p(i + 1, j)]));
+        }
+    }
+    Chain::new(tris).unwrap()
+}
+
+fn intersection(c: &mut Criterion) {
+    let torus = [paper_torus(40, 24)];
+    let spheres = [
+        uv_sphere5(1.0, 0.0, 12, 24),
+        uv_sphere5(2.0, 0.0, 12, 24),
+        uv_sphere5(2f64.sqrt(), 1.0, 12, 24),
+    ];
+    let mut g = c.benchmark_group("intersection");
+    let pairs =
+        spheres.iter().map(|s| s.simplices().len()).sum::<usize>() * torus[0].simplices().len();
+    g.throughput(Throughput::Elements(pairs as u64));
+    g.bench_function("paper_d5_three_spheres_1920_torus_triangles", |bch| {
+        bch.iter(|| {
+            let v: Vec<i64> = spheres
+                .iter()
+                .map(|s| {
+                    chi_core::intersection::chi_intersection(s, &torus, &ChiOptions::default())
+                        .unwrap()[0]
+                })
+                .collect();
+            assert!(v[0].abs() == 1 && v[1] == 0 && v[2] == 0, "{v:?}");
+            black_box(v)
+        });
+    });
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20).warm_up_time(std::time::Duration::from_secs(1)).measurement_time(std::time::Duration::from_secs(3));
-    targets = closed_form, class_keys, quadrature
+    targets = closed_form, class_keys, quadrature, intersection
 }
 criterion_main!(benches);

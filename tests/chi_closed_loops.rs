@@ -8,8 +8,15 @@ use chi_core::prelude::*;
 use common::{embed, ring, uv_sphere, xz_loop};
 use std::f64::consts::TAU;
 
+/// The integral of ψ (closed forms, quadrature) even on closed chains, which the default
+/// method would count exactly by intersection: these tests check the integrals against
+/// physics (tests/paper_d5.rs and crates/chi-core/tests/intersection.rs check the
+/// intersection numbers against them).
 fn opts() -> ChiOptions {
-    ChiOptions::default()
+    ChiOptions {
+        method: Method::Integral,
+        ..ChiOptions::default()
+    }
 }
 
 /// Ampère: the unit-current field of a ring of radius R integrated along its axis from the

@@ -61,6 +61,48 @@ fn linked_rings_give_linking_numbers() {
     );
 }
 
+/// Closed chains are counted exactly (`method: intersection`, error 0) and equal the
+/// integral's values rounded (`--method integral` evaluates the same chains by closed forms
+/// and quadrature); an open chain under `--method intersection` is refused naming the face
+/// without its opposite.
+#[test]
+fn closed_chains_are_exact_intersection_numbers() {
+    for file in [
+        "examples/chi/linked_rings.json",
+        "examples/chi/sphere_4d.json",
+    ] {
+        let (code, out, err) = run(&["chi", file], None);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let (_, integral, err) = run(&["chi", "--method", "integral", file], None);
+        let w: serde_json::Value = serde_json::from_str(&integral).expect(&err);
+        for (i, method) in v["method"].as_array().unwrap().iter().enumerate() {
+            let (exact, approx) = (&v["chi"][i], &w["chi"][i]);
+            if method == "intersection" {
+                for (j, x) in exact.as_array().unwrap().iter().enumerate() {
+                    let (x, y) = (x.as_f64().unwrap(), approx[j].as_f64().unwrap());
+                    assert!(x.fract() == 0.0 && v["error"][i][j] == 0.0, "{out}");
+                    assert!(
+                        (x - y).abs() < 1e-6,
+                        "{file} chain {i}: {x} vs integral {y}"
+                    );
+                }
+            } else {
+                assert_eq!(exact, approx, "{file} chain {i}: open chains as before");
+            }
+            assert_ne!(w["method"][i], "intersection");
+        }
+    }
+    let open = r#"{"singularities": [{"points": [[0, 0]]}],
+        "chains": [{"polyline": [[1, 1], [-1, 1], [-1, -1]]}]}"#;
+    let (code, _, err) = run(&["chi", "--method", "intersection", "-"], Some(open));
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("chains[0]") && err.contains("not closed") && err.contains("face [(1, 1)]"),
+        "{err}"
+    );
+}
+
 #[test]
 fn two_dimensional_and_four_dimensional_inputs() {
     let (code, out, err) = run(&["chi", "examples/chi/winding_2d.json"], None);

@@ -73,9 +73,14 @@ pub fn embed<const D: usize>(
 /// (θ', φ'):
 /// x3 = (R + r cos φ') cos θ' − (R + r), x4 = (R + r cos φ') sin θ', x5 = r sin φ'.
 pub fn paper_torus(big_r: f64, r: f64, n: usize) -> Vec<Simplex<5>> {
+    paper_torus_grid(big_r, r, n, n)
+}
+
+/// [`paper_torus`] on an `nt` × `np` grid of (θ', φ'): 2 nt np triangles.
+pub fn paper_torus_grid(big_r: f64, r: f64, nt: usize, np: usize) -> Vec<Simplex<5>> {
     let p = |i: usize, j: usize| -> Point<5> {
-        let th = TAU * (i % n) as f64 / n as f64;
-        let ph = TAU * (j % n) as f64 / n as f64;
+        let th = TAU * (i % nt) as f64 / nt as f64;
+        let ph = TAU * (j % np) as f64 / np as f64;
         let rho = big_r + r * ph.cos();
         Point::<5>::from_column_slice(&[
             0.0,
@@ -86,8 +91,8 @@ pub fn paper_torus(big_r: f64, r: f64, n: usize) -> Vec<Simplex<5>> {
         ])
     };
     let mut out = Vec::new();
-    for i in 0..n {
-        for j in 0..n {
+    for i in 0..nt {
+        for j in 0..np {
             out.push(Simplex::new(vec![p(i, j), p(i + 1, j), p(i + 1, j + 1)]));
             out.push(Simplex::new(vec![p(i, j), p(i + 1, j + 1), p(i, j + 1)]));
         }

@@ -84,6 +84,32 @@ impl<const D: usize> Chain<D> {
         &self.simplices
     }
 
+    /// Whether the chain is a cycle (its boundary cancels: every (N − 2)-face appears with
+    /// opposite orientations equally often, vertices shared by exact coordinates). A closed
+    /// polyline is one; a 0-chain (N = 1) never is (points carry no orientation here).
+    ///
+    /// # Errors
+    /// [`ChiError::OpenChain`] naming the first unmatched face.
+    pub fn check_closed(&self) -> Result<(), ChiError> {
+        if self.simplex_dim() == 0 {
+            return Err(ChiError::OpenChain {
+                face: "()".into(),
+                net: 1,
+                simplex: 0,
+            });
+        }
+        match crate::singularity::open_face(&self.simplices) {
+            Some((face, net, simplex)) => Err(ChiError::OpenChain { face, net, simplex }),
+            None => Ok(()),
+        }
+    }
+
+    /// True when [`Chain::check_closed`] passes.
+    #[must_use]
+    pub fn is_closed(&self) -> bool {
+        self.check_closed().is_ok()
+    }
+
     /// The chain simplex dimension N − 1.
     #[must_use]
     pub fn simplex_dim(&self) -> usize {

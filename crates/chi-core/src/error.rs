@@ -60,6 +60,19 @@ pub enum ChiError {
         /// A simplex that contains the face.
         simplex: usize,
     },
+    /// A chain given as closed (or evaluated by intersection) is not a cycle: a face of its
+    /// simplices lacks its opposite.
+    #[error(
+        "chain is not closed: face {face} appears with net orientation {net} (first in simplex {simplex}); χ by intersection needs a cycle (every face matched by an opposite one)"
+    )]
+    OpenChain {
+        /// The face, as its vertex coordinates.
+        face: String,
+        /// The net signed count of the face (non-zero).
+        net: i64,
+        /// A simplex that contains the face.
+        simplex: usize,
+    },
     /// An open polyline was given as a singularity.
     #[error(
         "an open polyline cannot be a singularity: its ends {first} and {last} are a boundary; close it"

@@ -22,14 +22,55 @@ use crate::solid_angle::{
     sphere_area,
 };
 
-/// Which evaluation of the per-pair solid angles to use.
+/// Which evaluation of χ to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Method {
-    /// Exact closed forms in D = 2 and D = 3, quadrature otherwise.
+    /// A closed chain (a cycle, N ≥ 2): the exact intersection number
+    /// ([`crate::intersection`]). Otherwise the closed forms in D = 2 and D = 3, and the
+    /// quadrature in higher D.
     #[default]
     Auto,
+    /// The integral of ψ_S for every chain, closed or not: closed forms in D ≤ 3, the
+    /// quadrature above (what `Auto` did before closed chains had an exact path).
+    Integral,
     /// The paper's general quadrature in every dimension (for cross-checks).
     Quadrature,
+    /// The exact intersection number; a chain that is not a cycle is an error.
+    Intersection,
+}
+
+/// How [`chi`] evaluates a given chain: what [`Method::Auto`] resolves to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Evaluation {
+    /// An exact integer: the intersection number with a spanning chain (error 0).
+    Intersection,
+    /// Closed-form solid angles (D ≤ 3), exact up to rounding.
+    ClosedForm,
+    /// The adaptive quadrature, with its error estimate.
+    Quadrature,
+}
+
+impl Evaluation {
+    /// The name used in outputs: `intersection`, `closed-form`, `quadrature`.
+    #[must_use]
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Intersection => "intersection",
+            Self::ClosedForm => "closed-form",
+            Self::Quadrature => "quadrature",
+        }
+    }
+}
+
+/// The evaluation [`chi`] applies to `chain` under `method`.
+#[must_use]
+pub fn evaluation<const D: usize>(chain: &Chain<D>, method: Method) -> Evaluation {
+    match method {
+        Method::Intersection => Evaluation::Intersection,
+        Method::Auto if chain.is_closed() => Evaluation::Intersection,
+        Method::Auto | Method::Integral if D <= 3 => Evaluation::ClosedForm,
+        Method::Auto | Method::Integral | Method::Quadrature => Evaluation::Quadrature,
+    }
 }
 
 /// Options of a χ evaluation.
@@ -68,7 +109,11 @@ impl Default for ChiOptions {
 
 /// The touch tolerance in force for these inputs: `rel_touch_tolerance` × the diagonal of the
 /// bounding box of all chain and singularity vertices.
-fn touch_tolerance<const D: usize>(chain: &Chain<D>, sings: &[Singularity<D>], rel: f64) -> f64 {
+pub(crate) fn touch_tolerance<const D: usize>(
+    chain: &Chain<D>,
+    sings: &[Singularity<D>],
+    rel: f64,
+) -> f64 {
     let mut pts: Vec<Point<D>> = chain
         .simplices()
         .iter()
@@ -81,7 +126,7 @@ fn touch_tolerance<const D: usize>(chain: &Chain<D>, sings: &[Singularity<D>], r
     rel * (hi - lo).norm()
 }
 
-fn check_dims<const D: usize>(
+pub(crate) fn check_dims<const D: usize>(
     chain: &Chain<D>,
     s: &Singularity<D>,
     component: usize,
@@ -101,7 +146,8 @@ fn check_dims<const D: usize>(
     Ok(())
 }
 
-/// χ_S of `chain` for one component S, with an error estimate.
+/// χ_S of `chain` for one component S, with an error estimate (exact, error 0, when the
+/// chain is closed and `opts.method` is `Auto` or `Intersection`: see [`evaluation`]).
 ///
 /// `component` only names S in errors.
 ///
@@ -115,8 +161,55 @@ pub fn chi_component<const D: usize>(
     component: usize,
     opts: &ChiOptions,
 ) -> Result<Estimate, ChiError> {
+    if evaluation(chain, opts.method) == Evaluation::Intersection {
+        return exact_chi(chain, std::slice::from_ref(s), opts)
+            .map(|v| v[0])
+            .map_err(|e| match e {
+                ChiError::TouchesSingularity {
+                    chain_simplex,
+                    singularity_simplex,
+                    distance,
+                    tolerance,
+                    ..
+                } => ChiError::TouchesSingularity {
+                    chain_simplex,
+                    component,
+                    singularity_simplex,
+                    distance,
+                    tolerance,
+                },
+                ChiError::DimensionMismatch {
+                    d,
+                    chain_dim,
+                    n,
+                    singularity_dim,
+                    expected,
+                    ..
+                } => ChiError::DimensionMismatch {
+                    d,
+                    chain_dim,
+                    n,
+                    component,
+                    singularity_dim,
+                    expected,
+                },
+                other => other,
+            });
+    }
     let tol = touch_tolerance(chain, std::slice::from_ref(s), opts.rel_touch_tolerance);
     chi_component_with(chain, s, component, opts, tol)
+}
+
+fn exact_chi<const D: usize>(
+    chain: &Chain<D>,
+    singularities: &[Singularity<D>],
+    opts: &ChiOptions,
+) -> Result<Vec<Estimate>, ChiError> {
+    let counts = crate::intersection::chi_intersection(chain, singularities, opts)?;
+    Ok(counts
+        .into_iter()
+        .map(|c| Estimate::exact(c as f64))
+        .collect())
 }
 
 fn chi_component_with<const D: usize>(
@@ -192,7 +285,7 @@ fn pair_solid_angle<const D: usize>(
     quad: &QuadratureOptions,
 ) -> Estimate {
     let (a, b) = (e.vertices(), sigma.vertices());
-    if D <= 3 && method == Method::Auto {
+    if D <= 3 && method != Method::Quadrature {
         let value = if D == 3 && a.len() == 2 && b.len() == 2 {
             let p = |x: &Point<D>| Point::<3>::from_iterator(x.iter().copied());
             segment_pair_3d(&p(&a[0]), &p(&a[1]), &p(&b[0]), &p(&b[1]))
@@ -218,8 +311,8 @@ fn pair_solid_angle<const D: usize>(
             *slot = a[j] - b[i];
         }
         let omega = match method {
-            Method::Auto => simplex_solid_angle(&w, quad),
             Method::Quadrature => simplex_quadrature(&w, quad),
+            Method::Auto | Method::Integral | Method::Intersection => simplex_solid_angle(&w, quad),
         };
         sum += omega * f64::from(st.sign);
     }
@@ -250,6 +343,8 @@ fn pair_gap<const D: usize>(e: &Simplex<D>, sigma: &Simplex<D>) -> f64 {
 
 /// The χ vector [χ_S1, …, χ_Sm] of `chain`, one estimate per component, in input order.
 ///
+/// A closed chain under [`Method::Auto`] gets exact integers (the intersection number,
+/// error 0); an open one the closed forms or the quadrature ([`evaluation`] tells which).
 /// Components are independent and are evaluated in parallel (rayon) when the work is large.
 ///
 /// # Errors
@@ -259,6 +354,9 @@ pub fn chi<const D: usize>(
     singularities: &[Singularity<D>],
     opts: &ChiOptions,
 ) -> Result<Vec<Estimate>, ChiError> {
+    if evaluation(chain, opts.method) == Evaluation::Intersection {
+        return exact_chi(chain, singularities, opts);
+    }
     let touch = touch_tolerance(chain, singularities, opts.rel_touch_tolerance);
     let work: usize = singularities
         .iter()

@@ -32,6 +32,7 @@ pub mod chain;
 pub mod class_key;
 pub mod distance;
 pub mod error;
+pub mod intersection;
 pub mod invariant;
 pub mod predicates;
 pub mod product;
@@ -45,7 +46,7 @@ pub mod prelude {
     pub use crate::chain::Chain;
     pub use crate::class_key::{ClassKeys, Crossing, KeyOptions};
     pub use crate::error::ChiError;
-    pub use crate::invariant::{ChiOptions, Method, chi, chi_component};
+    pub use crate::invariant::{ChiOptions, Evaluation, Method, chi, chi_component, evaluation};
     pub use crate::quadrature::Estimate;
     pub use crate::simplex::{Point, Simplex};
     pub use crate::singularity::Singularity;

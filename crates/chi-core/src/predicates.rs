@@ -318,6 +318,60 @@ pub(crate) fn perturbed_sign(m: &mut [f64], n: usize, row: usize) -> i8 {
     0
 }
 
+/// Sign of the determinant of the homogeneous point rows `m` ((D + 1) × (D + 1), row-major,
+/// n = D + 1, the last column the weights) under Simulation of Simplicity: point `ids[r]`'s
+/// coordinate k moves by ε^(2^(ids[r]·D + k)) for an infinitesimal ε > 0 (weights stay). The
+/// perturbed determinant is Σ_S Π ε · det(m with row r replaced by e_k for (r, k) ∈ S) over
+/// sets S of distinct rows and columns; its sign is that of the first non-zero coefficient in
+/// increasing order of the exponent, which is binary counting over the positions sorted by
+/// priority. Rows with distinct ids never give an identically zero polynomial (perturbed
+/// points are affinely independent), so this is never 0; `None` only if `budget` subsets
+/// were tried without a non-zero term (a pathological input, reported by the caller).
+pub(crate) fn sos_sign(m: &[f64], n: usize, ids: &[usize], budget: u64) -> Option<i8> {
+    let s = det_sign(m, n);
+    if s != 0 {
+        return Some(s);
+    }
+    let d = n - 1;
+    // Positions (row, column) by priority: lower id·D + k is a larger perturbation.
+    let mut pos: Vec<(usize, usize)> = (0..n).flat_map(|r| (0..d).map(move |k| (r, k))).collect();
+    pos.sort_unstable_by_key(|&(r, k)| ids[r] * d + k);
+    let bits = pos.len().min(63);
+    let mut work = m.to_vec();
+    for mask in 1..(1u64 << bits).min(budget.saturating_add(1)) {
+        let (mut rows, mut cols) = (0u64, 0u64);
+        let mut ok = true;
+        let mut rest = mask;
+        while rest != 0 {
+            let (r, k) = pos[rest.trailing_zeros() as usize];
+            rest &= rest - 1;
+            if rows >> r & 1 == 1 || cols >> k & 1 == 1 {
+                ok = false;
+                break;
+            }
+            rows |= 1 << r;
+            cols |= 1 << k;
+        }
+        if !ok {
+            continue;
+        }
+        work.copy_from_slice(m);
+        let mut rest = mask;
+        while rest != 0 {
+            let (r, k) = pos[rest.trailing_zeros() as usize];
+            rest &= rest - 1;
+            for c in 0..n {
+                work[r * n + c] = if c == k { 1.0 } else { 0.0 };
+            }
+        }
+        let s = det_sign(&work, n);
+        if s != 0 {
+            return Some(s);
+        }
+    }
+    None
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -236,9 +236,12 @@ fn sort_with_parity(v: &mut [usize]) -> i64 {
 /// Net orientation, first simplex holding the face, the vertex it drops, occurrences.
 type FaceTally = (i64, usize, usize, usize);
 
-fn check_boundary<const D: usize>(simplices: &[Simplex<D>]) -> Result<(), ChiError> {
+/// The first face (in simplex order) whose signed count in the boundary of `simplices` is not
+/// zero: (the face as vertex coordinates, its net count, the first simplex holding it). None
+/// when the boundary cancels, i.e. the simplices form a cycle.
+pub(crate) fn open_face<const D: usize>(simplices: &[Simplex<D>]) -> Option<(String, i64, usize)> {
     let ids = vertex_ids(simplices);
-    // face (sorted vertex ids) -> (net orientation, first simplex, vertex coordinates)
+    // face (sorted vertex ids) -> (net orientation, first simplex, dropped vertex, count)
     let mut faces: HashMap<Vec<usize>, FaceTally> = HashMap::new();
     for (si, s) in ids.iter().enumerate() {
         for drop in 0..s.len() {
@@ -257,21 +260,22 @@ fn check_boundary<const D: usize>(simplices: &[Simplex<D>]) -> Result<(), ChiErr
     }
     let mut bad: Vec<(&Vec<usize>, &FaceTally)> = faces.iter().filter(|(_, v)| v.0 != 0).collect();
     bad.sort_by_key(|(_, v)| (v.1, v.2));
-    if let Some(&(_, &(net, si, drop, _))) = bad.first() {
-        let verts: Vec<String> = simplices[si]
-            .vertices()
-            .iter()
-            .enumerate()
-            .filter(|(j, _)| *j != drop)
-            .map(|(_, v)| format_point(v))
-            .collect();
-        return Err(ChiError::OpenBoundary {
-            face: format!("[{}]", verts.join(", ")),
-            net,
-            simplex: si,
-        });
+    let &(_, &(net, si, drop, _)) = bad.first()?;
+    let verts: Vec<String> = simplices[si]
+        .vertices()
+        .iter()
+        .enumerate()
+        .filter(|(j, _)| *j != drop)
+        .map(|(_, v)| format_point(v))
+        .collect();
+    Some((format!("[{}]", verts.join(", ")), net, si))
+}
+
+fn check_boundary<const D: usize>(simplices: &[Simplex<D>]) -> Result<(), ChiError> {
+    match open_face(simplices) {
+        Some((face, net, simplex)) => Err(ChiError::OpenBoundary { face, net, simplex }),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 /// A point as `(x, y, …)` for messages.

@@ -8,8 +8,10 @@
 //!                      {"simplices": [[[..],[..],[..]], ...]} ] }
 //! ```
 //! Each singularity entry is one component; each chain one row of the output
-//! `{"chi": [[χ_1, …, χ_m], …], "error": [[…], …]}` (values and error estimates, rows per
-//! chain in input order, one column per component).
+//! `{"chi": [[χ_1, …, χ_m], …], "error": [[…], …], "method": ["intersection", …]}` (values
+//! and error estimates, rows per chain in input order, one column per component; how each
+//! chain was evaluated: `intersection` — a closed chain's exact integer, error 0 —,
+//! `closed-form` or `quadrature`).
 
 use chi_core::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -62,8 +64,11 @@ pub struct ChiInput {
 pub struct ChiOutput {
     /// χ values, `chi[chain][component]`.
     pub chi: Vec<Vec<f64>>,
-    /// Error estimates of the same shape (rounding-level for the closed forms).
+    /// Error estimates of the same shape (rounding-level for the closed forms, 0 for the
+    /// intersection numbers).
     pub error: Vec<Vec<f64>>,
+    /// How each chain was evaluated ([`Evaluation::as_str`]).
+    pub method: Vec<&'static str>,
 }
 
 /// Parses the input text, reporting the JSON path of a type error or unknown field.
@@ -209,6 +214,7 @@ fn run_d<const D: usize>(input: &ChiInput, opts: &ChiOptions) -> Result<ChiOutpu
     let mut out = ChiOutput {
         chi: Vec::new(),
         error: Vec::new(),
+        method: Vec::new(),
     };
     for (i, e) in input.chains.iter().enumerate() {
         let path = format!("chains[{i}]");
@@ -223,6 +229,7 @@ fn run_d<const D: usize>(input: &ChiInput, opts: &ChiOptions) -> Result<ChiOutpu
                 ),
             ));
         }
+        out.method.push(evaluation(&c, opts.method).as_str());
         out.chi.push(row.iter().map(|x| x.value).collect());
         out.error.push(row.iter().map(|x| x.error).collect());
     }

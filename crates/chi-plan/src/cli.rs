@@ -34,7 +34,10 @@ enum Command {
     Chi {
         /// The input file ({"singularities": [...], "chains": [...]}), or - for stdin.
         input: PathBuf,
-        /// closed forms where they exist (D = 2, 3) or the general quadrature everywhere.
+        /// auto: the exact intersection number for closed chains, else closed forms
+        /// (D = 2, 3) or the quadrature; integral: closed forms or quadrature for every chain;
+        /// quadrature: the general quadrature everywhere; intersection: exact, closed chains
+        /// only.
         #[arg(long, value_enum, default_value_t = MethodArg::Auto)]
         method: MethodArg,
         /// Target for the summed quadrature error estimate of each χ value.
@@ -226,7 +229,9 @@ enum Format {
 #[derive(Clone, Copy, ValueEnum)]
 enum MethodArg {
     Auto,
+    Integral,
     Quadrature,
+    Intersection,
 }
 
 /// The folder a scene file's relative map path resolves against (none for stdin: the working
@@ -543,7 +548,9 @@ fn chi(
     let opts = ChiOptions {
         method: match method {
             MethodArg::Auto => Method::Auto,
+            MethodArg::Integral => Method::Integral,
             MethodArg::Quadrature => Method::Quadrature,
+            MethodArg::Intersection => Method::Intersection,
         },
         abs_tol: tolerance,
         max_regions: max_regions.max(1),
