@@ -5,7 +5,7 @@ The fixture holds what OctoMap itself says about shared/maps/octomap/geb079.bt: 
 resolution, metric bounding box, node and leaf counts, the occupied and free voxel counts
 per x, y and z layer of the voxel grid over that box, and the state of 4000 sampled voxels
 (occupied, free, or unknown = no node) found with OcTree.search. The Rust test
-(tests/map_formats.rs) checks chi's own .bt decoder against it.
+(tests/integration/map_formats.rs) checks chi's own .bt decoder against it.
 
     pip install octomap-python numpy
     python3 scripts/octomap_oracle.py [path/to/geb079.bt] [out.json]

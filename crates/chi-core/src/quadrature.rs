@@ -9,7 +9,7 @@
 //! singularity can force splits before an estimate is trusted
 //! ([`integrate_simplex_separated`]).
 //!
-//! The estimate is a-posteriori, not a rigorous bound; `tests/quadrature_calibration.rs`
+//! The estimate is a-posteriori, not a rigorous bound; `tests/integration/quadrature_calibration.rs`
 //! measures how often it falls short (README, "How it is computed"). A result is flagged
 //! [`Estimate::converged`] = false when regions the caller marked as too close to the
 //! singularity remain unsplit at the end, since their estimates mean nothing.
@@ -118,7 +118,7 @@ pub const FORCED_BUDGET: usize = 16;
 const ORDER: usize = 5;
 
 /// The refinement difference is multiplied by this (calibrated by
-/// `tests/quadrature_calibration.rs`).
+/// `tests/integration/quadrature_calibration.rs`).
 const SAFETY: f64 = 4.0;
 
 /// Gauss–Legendre nodes and weights on [0, 1] of order `n` (Newton on P_n).

@@ -214,8 +214,9 @@ void chi_result_free(struct chi_result *r);
 // `sing_points` holds all singularity points back to back (dim doubles each), `sing_counts`
 // the number of points of each of the `n_sing` singularities; likewise `chain_points` /
 // `chain_counts` / `n_chains` for the (open) polylines. `out` receives n_chains × n_sing
-// values, row-major (one row per chain). In D = 2 and 3 the closed forms are used; otherwise
-// quadrature with the default tolerance.
+// values, row-major (one row per chain). A polyline that ends at its first point is a cycle
+// and gets its exact intersection number (an integer); otherwise the closed forms are used in
+// D = 2 and 3, and the quadrature with the default tolerance above.
 //
 // # Safety
 // Every pointer NULL or pointing to as many elements as the counts say; `err` NULL or valid.

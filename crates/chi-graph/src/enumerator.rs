@@ -123,7 +123,7 @@ pub struct Query {
     /// chains.
     pub max_abs_chi: Option<Vec<f64>>,
     /// Where the search keeps its states (default [`StateStorage::Auto`]). Results do not
-    /// depend on it; `tests/state_storage.rs` checks that on every shipped scene.
+    /// depend on it; `tests/integration/state_storage.rs` checks that on every shipped scene.
     pub storage: StateStorage,
 }
 

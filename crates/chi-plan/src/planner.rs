@@ -1180,7 +1180,7 @@ impl<const D: usize> Planner<D> {
 /// chi-core (closed forms in D ≤ 3, quadrature in D = 4), must equal the class's χ (integer
 /// key plus Φ(goal) − Φ(start)) within [`VERIFY_TOLERANCE`] plus four times the integral's
 /// error bound. A wrong key is off by a whole winding, far beyond that. This is what
-/// `query.verify` (`--verify`) runs on every plan; `tests/regression/verify_catches_wrong_keys.rs`
+/// `query.verify` (`--verify`) runs on every plan; `tests/integration/regression/verify_catches_wrong_keys.rs`
 /// shows it failing on a wrong edge delta and on a dropped skeleton.
 ///
 /// # Errors

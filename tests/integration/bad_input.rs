@@ -1,9 +1,7 @@
 //! Bad input is a typed error naming what is wrong, never a panic or a silent value.
 
-mod common;
-
+use crate::common::ring;
 use chi_core::prelude::*;
-use common::ring;
 
 #[test]
 fn an_open_polyline_is_not_a_singularity() {

@@ -4,7 +4,7 @@
 //! Van Oosterom–Strackee closed form. Counts the cases whose true error exceeds the
 //! returned estimate, and by how much.
 //!
-//! `cargo test --release --test quadrature_calibration -- --nocapture` prints the README's
+//! `cargo test --release --test integration quadrature_calibration:: -- --nocapture` prints the README's
 //! figures (20 000 cases, under a second).
 
 use chi_core::distance::simplex_distance;

@@ -1,13 +1,11 @@
 //! Property tests (proptest): additivity, integrality, deformation invariance, closed form
 //! against quadrature, and integer keys against χ, on random inputs.
 
-mod common;
-
+use crate::common::{ring, xz_loop};
 use chi_core::distance::simplex_distance;
 use chi_core::prelude::*;
 use chi_core::quadrature::QuadratureOptions;
 use chi_core::solid_angle::{segment_pair_3d, simplex_quadrature, triangle_3d};
-use common::{ring, xz_loop};
 use proptest::prelude::*;
 
 fn rings() -> Vec<Singularity<3>> {
@@ -38,11 +36,16 @@ fn clearance(pts: &[Point<3>], closed: bool, s: &[Singularity<3>]) -> f64 {
     d
 }
 
+/// χ by the integral (closed forms), even of closed chains: these properties are the
+/// integral's. (The default method counts closed chains exactly by intersection.)
 fn chi_of(pts: &[Point<3>], closed: bool, s: &[Singularity<3>]) -> Vec<Estimate> {
     chi(
         &Chain::polyline(pts, closed).unwrap(),
         s,
-        &ChiOptions::default(),
+        &ChiOptions {
+            method: Method::Integral,
+            ..ChiOptions::default()
+        },
     )
     .unwrap()
 }
@@ -71,8 +74,15 @@ proptest! {
         let mut lp = pts.clone();
         lp.push(pts[0]);
         let key = keys.path_key(&lp).unwrap();
-        for (c, k) in chi.iter().zip(&key) {
+        let exact = chi_core::intersection::chi_intersection(
+            &Chain::polyline(&pts, true).unwrap(),
+            &s,
+            &ChiOptions::default(),
+        )
+        .unwrap();
+        for ((c, k), e) in chi.iter().zip(&key).zip(&exact) {
             prop_assert!((c.value - *k as f64).abs() < 1e-9, "χ {chi:?} key {key:?}");
+            prop_assert_eq!(k, e, "keys {:?} vs intersection {:?}", key, exact);
         }
     }
 

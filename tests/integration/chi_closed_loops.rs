@@ -2,15 +2,13 @@
 //! on a ring's axis, Gauss linking numbers, winding numbers, Gauss's law, and a 2-sphere
 //! linked by a loop in R^4.
 
-mod common;
-
+use crate::common::{embed, ring, uv_sphere, xz_loop};
 use chi_core::prelude::*;
-use common::{embed, ring, uv_sphere, xz_loop};
 use std::f64::consts::TAU;
 
 /// The integral of ψ (closed forms, quadrature) even on closed chains, which the default
 /// method would count exactly by intersection: these tests check the integrals against
-/// physics (tests/paper_d5.rs and crates/chi-core/tests/intersection.rs check the
+/// physics (tests/integration/paper_d5.rs and crates/chi-core/tests/intersection.rs check the
 /// intersection numbers against them).
 fn opts() -> ChiOptions {
     ChiOptions {

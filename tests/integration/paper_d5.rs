@@ -8,10 +8,8 @@
 //! paper reports χ(ω(1.0)) = ±1, χ(ω(2.0)) = 0 and χ(ω'(1.0)) = 0: the balls they bound meet
 //! S once (at the origin), twice with opposite signs (origin and x3 = −2r), and not at all.
 
-mod common;
-
+use crate::common::{embed, paper_torus, paper_torus_grid, uv_sphere};
 use chi_core::prelude::*;
-use common::{embed, paper_torus, paper_torus_grid, uv_sphere};
 
 fn torus() -> Singularity<5> {
     Singularity::new(paper_torus(1.6, 0.8, 6)).unwrap()

@@ -11,9 +11,18 @@
 //!   distance to S; 1e-8 from a ring vertex the true error was 40 000 times that. The bound
 //!   is now 64ε·(1 + scale/d) per pair, d the pair's distance.
 //!
-//! The truth in both is an integer: χ of a closed chain is a linking number.
+//! The truth in both is an integer: χ of a closed chain is a linking number. Closed chains now
+//! get it exactly by default (the intersection number); these tests ask for the integrals
+//! (`Method::Integral`), whose error bars are what they check.
 
-use chi_core::prelude::{Chain, ChiOptions, Point, Simplex, Singularity, chi};
+use chi_core::prelude::{Chain, ChiOptions, Method, Point, Simplex, Singularity, chi};
+
+fn integral() -> ChiOptions {
+    ChiOptions {
+        method: Method::Integral,
+        ..ChiOptions::default()
+    }
+}
 
 /// The octahedron with vertices ±e₁, ±e₂, ±e₃ of R⁴, outward oriented.
 fn octahedron() -> Singularity<4> {
@@ -56,14 +65,20 @@ fn threading_loop(gap: f64) -> Chain<4> {
 fn a_loop_grazing_a_sphere_in_r4_gets_an_error_bar_that_holds() {
     let s = octahedron();
     for gap in [1e-3, 1e-5, 1e-7] {
-        let x = chi(
+        let x = chi(&threading_loop(gap), std::slice::from_ref(&s), &integral()).unwrap()[0];
+        assert!(x.converged, "gap {gap}: {x:?}");
+        assert!((x.value.abs() - 1.0).abs() <= x.error, "gap {gap}: {x:?}");
+        // The default method counts the same loop exactly, and agrees.
+        let exact = chi(
             &threading_loop(gap),
             std::slice::from_ref(&s),
             &ChiOptions::default(),
         )
         .unwrap()[0];
-        assert!(x.converged, "gap {gap}: {x:?}");
-        assert!((x.value.abs() - 1.0).abs() <= x.error, "gap {gap}: {x:?}");
+        assert!(
+            exact.error == 0.0 && (exact.value - x.value.round()).abs() < 1e-12,
+            "gap {gap}: {exact:?}"
+        );
     }
 }
 
@@ -72,7 +87,7 @@ fn a_budget_too_small_is_reported_not_hidden() {
     let s = octahedron();
     let opts = ChiOptions {
         max_regions: 4,
-        ..ChiOptions::default()
+        ..integral()
     };
     let x = chi(&threading_loop(1e-7), std::slice::from_ref(&s), &opts).unwrap()[0];
     // Either not converged, or converged with an error bar that holds.
@@ -110,7 +125,7 @@ fn the_closed_form_error_holds_next_to_a_ring_vertex() {
         let x = chi(
             &Chain::polyline(&pts, true).unwrap(),
             std::slice::from_ref(&s),
-            &ChiOptions::default(),
+            &integral(),
         )
         .unwrap()[0];
         let truth = x.value.round();

@@ -27,15 +27,28 @@ fn scratch(name: &str) -> PathBuf {
 
 /// Plans `spec` (k as given) and draws it to `file`.
 fn draw(spec: &SceneSpec, file: &Path) -> (chi_plan::planner::PlanOut, Picture) {
+    let (out, mut pictures) = draw_each(spec, &[file]);
+    (out, pictures.remove(0))
+}
+
+/// Plans once and renders the result to every file (one planning for the SVG and the PNG).
+fn draw_each(spec: &SceneSpec, files: &[&Path]) -> (chi_plan::planner::PlanOut, Vec<Picture>) {
     let mut planner = AnyPlanner::new(spec).unwrap();
     let out = planner.plan(&spec.start, &spec.goal, &spec.query).unwrap();
-    let picture = render::render(spec, &planner.layers(), &out.classes, file).unwrap();
-    assert!(
-        std::fs::metadata(file).unwrap().len() > 5_000,
-        "{}",
-        file.display()
-    );
-    (out, picture)
+    let layers = planner.layers();
+    let pictures = files
+        .iter()
+        .map(|file| {
+            let picture = render::render(spec, &layers, &out.classes, file).unwrap();
+            assert!(
+                std::fs::metadata(file).unwrap().len() > 5_000,
+                "{}",
+                file.display()
+            );
+            picture
+        })
+        .collect();
+    (out, pictures)
 }
 
 fn map_scene(file: &str, start: &[f64], goal: &[f64], k: usize) -> SceneSpec {
@@ -93,10 +106,9 @@ fn a_map_of_each_format_renders() {
         ),
     ] {
         let spec = map_scene(file, &start, &goal, 3);
-        for ext in ["svg", "png"] {
-            let (out, _) = draw(&spec, &dir.join(format!("map.{ext}")));
-            assert!(!out.classes.is_empty(), "{file}");
-        }
+        let (svg, png) = (dir.join("map.svg"), dir.join("map.png"));
+        let (out, _) = draw_each(&spec, &[&svg, &png]);
+        assert!(!out.classes.is_empty(), "{file}");
     }
     // The OctoMap scan with unknown space free (its skeleton is smaller than with it
     // blocked), drawn once.

@@ -5,10 +5,8 @@
 //! on the lines and planes of S, edges through the cone's apex) neither double-count nor
 //! miss a crossing; an edge through S is an error.
 
-mod common;
-
+use crate::common::{embed, ring, uv_sphere, xz_loop};
 use chi_core::prelude::*;
-use common::{embed, ring, uv_sphere, xz_loop};
 use std::f64::consts::TAU;
 
 fn direct<const D: usize>(pts: &[Point<D>], closed: bool, s: &[Singularity<D>]) -> Vec<Estimate> {
