@@ -202,7 +202,9 @@ pub enum StopReason {
     Running,
     /// k classes were returned.
     FoundK,
-    /// Every reachable state was expanded: no more classes exist.
+    /// Every reachable state was expanded: no more classes exist (or the filters admit
+    /// none: `same_class_as` names a class that `forbidden`, `allowed` or `max_abs_chi`
+    /// refuses).
     Exhausted,
     /// Every state within the cost limit was expanded; more classes may exist beyond it.
     MaxCost,
@@ -789,6 +791,24 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         }
         if self.stats.returned >= self.query.k {
             self.stats.stop = StopReason::FoundK;
+            return None;
+        }
+        // A reference class the other filters refuse (forbidden, outside `allowed`, over
+        // max_abs_chi) admits nothing: say so now rather than search every class up to the
+        // expansion limit (a fuzz case spent 10 M expansions, 15 s, on a 10 × 10 grid).
+        let refused = match self.target.clone() {
+            Some(t) => {
+                let chi: Vec<f64> = t
+                    .iter()
+                    .zip(self.chi_offset())
+                    .map(|(k, o)| *k as f64 + o)
+                    .collect();
+                !self.admitted(&t, &chi)
+            }
+            None => false,
+        };
+        if refused {
+            self.stats.stop = StopReason::Exhausted;
             return None;
         }
         while let Some(s) = self.heap.pop() {

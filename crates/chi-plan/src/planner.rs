@@ -1342,7 +1342,7 @@ fn describe_stop(stop: StopReason, query: &Query) -> (&'static str, String) {
         ),
         StopReason::Exhausted => (
             "exhausted",
-            "no further classes exist (every reachable state was expanded)".to_string(),
+            "no further classes exist that the filters admit (every reachable state was expanded, or same_class_as names a class the other filters refuse)".to_string(),
         ),
         StopReason::MaxCost => (
             "max_cost",

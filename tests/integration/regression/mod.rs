@@ -9,6 +9,7 @@ mod huge_time_limit;
 mod motion_faster_than_the_workspace;
 mod newline_in_field_name;
 mod primitive_skeleton_missing_a_hole;
+mod reference_class_refused_by_the_filters;
 mod reference_off_the_cell_centre;
 mod sliver_workspace;
 mod solid_angle_branch_next_to_a_face;
