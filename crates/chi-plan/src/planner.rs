@@ -1191,7 +1191,12 @@ pub fn verify_classes<const D: usize>(
     singularities: &[Singularity<D>],
 ) -> Result<(), InputError> {
     {
-        let opts = chi_core::prelude::ChiOptions::default();
+        // The integral, as for any path: a class path that returns to its start is a cycle, and
+        // the exact count refuses its zero-length back-and-forth segments (fuzz seed 1797499291).
+        let opts = chi_core::prelude::ChiOptions {
+            method: chi_core::prelude::Method::Integral,
+            ..chi_core::prelude::ChiOptions::default()
+        };
         for (i, c) in classes.iter().enumerate() {
             if c.path.len() < 2 {
                 // A path that stays put winds around nothing.
