@@ -9,8 +9,9 @@
 //!   its lower bound clears the tube; pieces shorter than 1e-12 of the segment that cannot
 //!   be decided, and bisections past [`MAX_BISECTION_STEPS`], count as a contact
 //!   (conservative, never optimistic);
-//! * occupancy maps: the exact segment–box distance for the occupied voxels near the
-//!   segment.
+//! * occupancy maps: the exact segment–box distance (a convex piecewise quadratic minimised
+//!   in closed form) for the occupied voxels in the segment's corridor
+//!   ([`crate::voxel_map::VoxelMap::segment_within`]).
 //!
 //! An axis-aligned box around each obstacle (grown by the radius) skips far obstacles
 //! first.
@@ -26,7 +27,7 @@
 
 use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::query::NonlinearRigidMotion;
-use parry3d_f64::shape::{Ball, Cuboid, Segment};
+use parry3d_f64::shape::{Ball, Segment};
 
 use crate::motion::Motion;
 
@@ -86,18 +87,7 @@ impl Obstacle {
                 major,
                 minor,
             } => segment_near_circle(a, b, (*center, *axis, *major), minor + grow),
-            Shape::Voxels(m) => {
-                let lo: [f64; 3] = std::array::from_fn(|k| a[k].min(b[k]) - grow);
-                let hi: [f64; 3] = std::array::from_fn(|k| a[k].max(b[k]) + grow);
-                let seg = Segment::new(v(a), v(b));
-                let half = m.voxel_size() / 2.0;
-                let cube = Cuboid::new(Vector::splat(half));
-                m.voxels_meeting(lo, hi).any(|c| {
-                    let pose = Pose::from_translation(v(c));
-                    parry3d_f64::query::distance(&Pose::identity(), &seg, &pose, &cube)
-                        .map_or(true, |d| d.distance <= grow)
-                })
-            }
+            Shape::Voxels(m) => m.segment_within(a, b, grow),
             _ => {
                 let seg = Segment::new(v(a), v(b));
                 self.parry_parts().any(|(pose, shape)| {

@@ -377,6 +377,100 @@ impl VoxelMap {
         )
     }
 
+    /// Whether the segment a–b passes within `grow` of an occupied voxel's closed box (the
+    /// robot ball of radius `grow` swept along it meets the map), exactly: each candidate
+    /// voxel's distance is the minimum of a convex piecewise quadratic, found in closed form
+    /// ([`segment_box_distance_sq`]). Only the voxels of the segment's corridor are read: per
+    /// slab of voxels across the segment's longest axis, the window around the piece of the
+    /// segment within `grow` of that slab, one voxel wider each side. The time is
+    /// proportional to the segment's length in voxels times (1 + 2·grow / voxel)^(d − 1),
+    /// whatever the map's size.
+    ///
+    /// ```
+    /// use obstacles::voxel_map::VoxelMap;
+    /// // One occupied voxel, the unit box [1, 2] × [1, 2] × [0, 1].
+    /// let m = VoxelMap::new([0.0; 3], 1.0, [4, 4, 1], &[5]).unwrap();
+    /// assert!(m.segment_within([0.5, 0.5, 0.5], [2.5, 2.5, 0.5], 0.0)); // through it
+    /// assert!(m.segment_within([0.5, 0.5, 0.5], [1.5, 0.5, 0.5], 0.5)); // touches the face
+    /// assert!(!m.segment_within([0.5, 0.5, 0.5], [3.5, 0.5, 0.5], 0.49));
+    /// ```
+    #[must_use]
+    pub fn segment_within(&self, a: [f64; 3], b: [f64; 3], grow: f64) -> bool {
+        let d: [f64; 3] = std::array::from_fn(|k| b[k] - a[k]);
+        if !(grow.is_finite() && a.iter().chain(&b).all(|x| x.is_finite())) {
+            // An infinite reach (or a point at infinity) meets any occupied voxel.
+            return !self.list.is_empty();
+        }
+        let m = (0..3)
+            .max_by(|&i, &j| d[i].abs().total_cmp(&d[j].abs()))
+            .unwrap_or(0);
+        let index_range = |lo: f64, hi: f64, k: usize| -> Option<(usize, usize)> {
+            let x = ((lo - self.origin[k]) / self.size).floor() - 1.0;
+            let y = ((hi - self.origin[k]) / self.size).floor() + 1.0;
+            let top = (self.dims[k] - 1) as f64;
+            if !(y >= 0.0 && x <= top) {
+                return None;
+            }
+            #[expect(
+                clippy::cast_possible_truncation,
+                clippy::cast_sign_loss,
+                reason = "clamped to 0 … dims − 1"
+            )]
+            Some((x.max(0.0) as usize, y.min(top) as usize))
+        };
+        let Some((s0, s1)) = index_range(a[m].min(b[m]) - grow, a[m].max(b[m]) + grow, m) else {
+            return false;
+        };
+        let at = |t: f64| -> [f64; 3] { std::array::from_fn(|k| a[k] + d[k] * t) };
+        for slab in s0..=s1 {
+            // The part of the segment within `grow` of this slab (one voxel wider each side).
+            let x0 = self.origin[m] + (slab as f64 - 1.0) * self.size - grow;
+            let x1 = self.origin[m] + (slab as f64 + 2.0) * self.size + grow;
+            let (t0, t1) = if d[m] == 0.0 {
+                (0.0, 1.0)
+            } else {
+                let (u, w) = ((x0 - a[m]) / d[m], (x1 - a[m]) / d[m]);
+                (u.min(w).max(0.0), u.max(w).min(1.0))
+            };
+            if t0 > t1 {
+                continue;
+            }
+            let (p, q) = (at(t0), at(t1));
+            let mut win = [(0usize, 0usize); 3];
+            let mut empty = false;
+            for (k, w) in win.iter_mut().enumerate() {
+                if k == m {
+                    *w = (slab, slab);
+                    continue;
+                }
+                match index_range(p[k].min(q[k]) - grow, p[k].max(q[k]) + grow, k) {
+                    Some(r) => *w = r,
+                    None => empty = true,
+                }
+            }
+            if empty {
+                continue;
+            }
+            for z in win[2].0..=win[2].1 {
+                for y in win[1].0..=win[1].1 {
+                    for x in win[0].0..=win[0].1 {
+                        if !self.occupied[(z * self.dims[1] + y) * self.dims[0] + x] {
+                            continue;
+                        }
+                        let lo: [f64; 3] = std::array::from_fn(|k| {
+                            self.origin[k] + [x, y, z][k] as f64 * self.size
+                        });
+                        let hi: [f64; 3] = std::array::from_fn(|k| lo[k] + self.size);
+                        if segment_box_distance_sq(a, b, lo, hi) <= grow * grow {
+                            return true;
+                        }
+                    }
+                }
+            }
+        }
+        false
+    }
+
     /// Distance from `p` to the occupied voxels (0 inside; infinite for an empty map).
     #[must_use]
     pub fn distance(&self, p: [f64; 3]) -> f64 {
@@ -385,6 +479,66 @@ impl VoxelMap {
             .map(|&i| self.box_distance(p, self.coords(i)))
             .fold(f64::INFINITY, f64::min)
     }
+}
+
+/// The squared distance from the segment a–b to the closed box [lo, hi]. The squared
+/// distance from the point a + t·(b − a) to the box is Σₖ max(0, loₖ − xₖ(t), xₖ(t) − hiₖ)²,
+/// a convex piecewise quadratic in t whose pieces end where a coordinate crosses a face
+/// plane; its minimum over [0, 1] is at an end of a piece or at a piece's stationary point,
+/// and the function is evaluated at each of those (at most 14) directly.
+#[must_use]
+pub fn segment_box_distance_sq(a: [f64; 3], b: [f64; 3], lo: [f64; 3], hi: [f64; 3]) -> f64 {
+    let d: [f64; 3] = std::array::from_fn(|k| b[k] - a[k]);
+    let f = |t: f64| -> f64 {
+        (0..3)
+            .map(|k| {
+                let x = a[k] + d[k] * t;
+                (lo[k] - x).max(x - hi[k]).max(0.0).powi(2)
+            })
+            .sum()
+    };
+    let mut ts = [0.0f64; 8];
+    let mut n = 0;
+    ts[n] = 0.0;
+    n += 1;
+    ts[n] = 1.0;
+    n += 1;
+    for k in 0..3 {
+        if d[k] != 0.0 {
+            for plane in [lo[k], hi[k]] {
+                let t = (plane - a[k]) / d[k];
+                if t > 0.0 && t < 1.0 {
+                    ts[n] = t;
+                    n += 1;
+                }
+            }
+        }
+    }
+    let ts = &mut ts[..n];
+    ts.sort_unstable_by(f64::total_cmp);
+    let mut best = ts.iter().map(|&t| f(t)).fold(f64::INFINITY, f64::min);
+    for w in ts.windows(2) {
+        // On this piece the axes outside their slab stay outside on the same side: the
+        // quadratic Σ (aₖ + dₖ t − planeₖ)² over them is least at its stationary point.
+        let mid = 0.5 * (w[0] + w[1]);
+        let (mut num, mut den) = (0.0, 0.0);
+        for k in 0..3 {
+            let x = a[k] + d[k] * mid;
+            let plane = if x < lo[k] {
+                lo[k]
+            } else if x > hi[k] {
+                hi[k]
+            } else {
+                continue;
+            };
+            num += d[k] * (plane - a[k]);
+            den += d[k] * d[k];
+        }
+        if den > 0.0 {
+            best = best.min(f((num / den).clamp(w[0], w[1])));
+        }
+    }
+    best
 }
 
 #[cfg(test)]
@@ -465,6 +619,124 @@ mod blocked_centres_tests {
                     assert_eq!(b, m.contains(m.centre(c), grow), "voxel {c:?}, grow {grow}");
                 }
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod segment_tests {
+    use super::*;
+    use parry3d_f64::math::{Pose, Vector};
+    use parry3d_f64::shape::{Cuboid, Segment};
+
+    /// parry's GJK distance from the segment to every occupied voxel (the brute force).
+    fn parry_distance(m: &VoxelMap, a: [f64; 3], b: [f64; 3]) -> f64 {
+        let v = |p: [f64; 3]| Vector::new(p[0], p[1], p[2]);
+        let seg = Segment::new(v(a), v(b));
+        let cube = Cuboid::new(Vector::splat(m.voxel_size() / 2.0));
+        m.occupied()
+            .iter()
+            .map(|&i| {
+                let c = m.centre(m.coords(i));
+                parry3d_f64::query::distance(
+                    &Pose::identity(),
+                    &seg,
+                    &Pose::from_translation(v(c)),
+                    &cube,
+                )
+                .unwrap()
+                .distance
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The corridor walk with the closed-form distance agrees with parry's distance to every
+    /// occupied voxel, on random maps, segments (long, short, axis-parallel, points) and
+    /// radii, wherever parry's distance is not within 1e-9 of the radius (a tie either may
+    /// round).
+    #[test]
+    fn segment_within_agrees_with_parry_over_every_voxel() {
+        let mut x = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let mut unit = move || (next() >> 11) as f64 / (1u64 << 53) as f64;
+        let mut checked = [0usize; 2];
+        for round in 0..40 {
+            let dims = [9, 7, if round % 3 == 0 { 1 } else { 5 }];
+            let n = dims[0] * dims[1] * dims[2];
+            let occupied: Vec<u64> = (0..n as u64).filter(|_| unit() < 0.08).collect();
+            let m = VoxelMap::new([0.5, -1.0, 2.0], 0.7, dims, &occupied).unwrap();
+            for case in 0..60 {
+                let mut pt = || -> [f64; 3] {
+                    std::array::from_fn(|k| {
+                        m.origin[k] - 1.0 + unit() * (dims[k] as f64 * 0.7 + 2.0)
+                    })
+                };
+                let a = pt();
+                let mut b = match case % 4 {
+                    0 => a,
+                    1 => {
+                        let mut b = a;
+                        b[case % 3] = pt()[case % 3];
+                        b
+                    }
+                    _ => pt(),
+                };
+                if dims[2] == 1 {
+                    b[2] = a[2];
+                }
+                let grow = [0.0, 0.1, 0.35, 0.9, 2.0][case % 5];
+                let exact = parry_distance(&m, a, b);
+                if (exact - grow).abs() < 1e-9 {
+                    continue;
+                }
+                assert_eq!(
+                    m.segment_within(a, b, grow),
+                    exact <= grow,
+                    "round {round} case {case}: {a:?} → {b:?}, grow {grow}, parry {exact}"
+                );
+                checked[usize::from(exact <= grow)] += 1;
+            }
+        }
+        // Both answers were met many times.
+        assert!(checked.iter().all(|&c| c > 300), "{checked:?}");
+    }
+
+    /// The closed-form distance equals parry's on random segments and boxes.
+    #[test]
+    fn segment_box_distance_equals_parry() {
+        let mut x = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64 * 6.0 - 3.0
+        };
+        let v = |p: [f64; 3]| Vector::new(p[0], p[1], p[2]);
+        for _ in 0..20_000 {
+            let a: [f64; 3] = std::array::from_fn(|_| next());
+            let b: [f64; 3] = std::array::from_fn(|_| next());
+            let c: [f64; 3] = std::array::from_fn(|_| next() / 3.0);
+            let h: [f64; 3] = std::array::from_fn(|_| next().abs() / 3.0 + 0.01);
+            let lo: [f64; 3] = std::array::from_fn(|k| c[k] - h[k]);
+            let hi: [f64; 3] = std::array::from_fn(|k| c[k] + h[k]);
+            let ours = segment_box_distance_sq(a, b, lo, hi).sqrt();
+            let theirs = parry3d_f64::query::distance(
+                &Pose::identity(),
+                &Segment::new(v(a), v(b)),
+                &Pose::from_translation(v(c)),
+                &Cuboid::new(v(h)),
+            )
+            .unwrap()
+            .distance;
+            assert!(
+                (ours - theirs).abs() < 1e-9,
+                "{a:?} {b:?} box {lo:?} {hi:?}: {ours} vs {theirs}"
+            );
         }
     }
 }
