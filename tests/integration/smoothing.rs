@@ -175,7 +175,7 @@ proptest! {
     /// back sorted by smoothed cost with their lattice ranks a permutation.
     #[test]
     fn smoothing_never_lengthens_or_changes_class_on_random_discs(
-        discs in proptest::collection::vec((8.0f64..32.0, 8.0f64..32.0, 1.0f64..4.0), 1..5),
+        discs in proptest::collection::vec((8.0f64..32.0, 8.0f64..32.0, 1.0f64..4.0), 1..9),
         rounds in 0usize..3,
     ) {
         let obstacles: Vec<serde_json::Value> = discs
@@ -215,4 +215,120 @@ proptest! {
         let costs: Vec<f64> = smoothed.classes.iter().map(|c| c.cost).collect();
         prop_assert!(costs.windows(2).all(|w| w[0] <= w[1]));
     }
+}
+
+/// Whether the segment a → b meets the closed unit box [x, x + 1] × [y, y + 1], by clipping
+/// the segment's parameter to each slab (Liang–Barsky; the smoother walks grid planes).
+fn meets_cell(a: &[f64], b: &[f64], x: f64, y: f64) -> bool {
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for k in 0..2 {
+        let (lo, hi) = if k == 0 { (x, x + 1.0) } else { (y, y + 1.0) };
+        let d = b[k] - a[k];
+        if d == 0.0 {
+            if a[k] < lo || a[k] > hi {
+                return false;
+            }
+        } else {
+            let (u, w) = ((lo - a[k]) / d, (hi - a[k]) / d);
+            t0 = t0.max(u.min(w));
+            t1 = t1.min(u.max(w));
+        }
+    }
+    t0 <= t1
+}
+
+/// Smooths the k cheapest classes on an N × N occupancy map (one voxel per cell) and checks
+/// them from the geometry alone: every smoothed segment misses every blocked cell's closed
+/// box (a slab test), and the smoothed path winds about every blocked cell centre exactly as
+/// the lattice path does (so about every hole: the class), while no longer. Returns the
+/// summed lattice and smoothed costs and the number of holes.
+fn check_map(
+    n: usize,
+    blocked: &[bool],
+    start: (usize, usize),
+    goal: (usize, usize),
+    k: usize,
+) -> (f64, f64, usize) {
+    let occupied: Vec<usize> = (0..n * n).filter(|&i| blocked[i]).collect();
+    let scene = |smooth: bool| {
+        serde_json::json!({
+            "workspace": {"min": [0, 0], "max": [n, n]}, "grid": {"cells": [n, n]},
+            "obstacles": [{"type": "voxels", "origin": [0, 0], "voxel_size": 1, "dims": [n, n],
+                           "occupied": occupied}],
+            "start": [start.0 as f64 + 0.5, start.1 as f64 + 0.5],
+            "goal": [goal.0 as f64 + 0.5, goal.1 as f64 + 0.5],
+            "query": {"k": k, "smooth": smooth}
+        })
+        .to_string()
+    };
+    let lattice = plan(&scene(false));
+    let smoothed = plan(&scene(true));
+    assert_eq!(smoothed.classes.len(), k);
+    let cells: Vec<(f64, f64)> = occupied
+        .iter()
+        .map(|&i| ((i % n) as f64, (i / n) as f64))
+        .collect();
+    let (mut before, mut after) = (0.0, 0.0);
+    for s in &smoothed.classes {
+        let l = &lattice.classes[s.lattice_rank.unwrap()];
+        assert!(s.cost <= l.cost + 1e-9, "{} > {}", s.cost, l.cost);
+        (before, after) = (before + l.cost, after + s.cost);
+        for w in s.path.windows(2) {
+            for &(cx, cy) in &cells {
+                assert!(
+                    !meets_cell(&w[0], &w[1], cx, cy),
+                    "segment {:?} → {:?} meets blocked cell ({cx}, {cy})",
+                    w[0],
+                    w[1]
+                );
+            }
+        }
+        for &(cx, cy) in &cells {
+            let c = [cx + 0.5, cy + 0.5];
+            let turn = winding(&s.path, c) - winding(&l.path, c);
+            assert!(
+                turn.abs() < 1e-6,
+                "the class changed about cell ({cx}, {cy}): {turn}"
+            );
+        }
+    }
+    (before, after, lattice.stats.components.len())
+}
+
+/// Maps: smoothing there may skip the exact obstacle test (the cells imply it) and compares
+/// classes only over the holes near each shortcut ([`check_map`] checks both from the
+/// geometry). A 96² random map with hundreds of holes, where the classes differ by which
+/// pebbles they pass; and a cluster of pebbles in an open map, where the costlier classes
+/// loop around some of them and a shortcut across a loop would change the class.
+#[test]
+fn smoothing_on_maps_keeps_every_class_and_misses_every_cell() {
+    const N: usize = 96;
+    const M: usize = 24;
+    let mut x: u64 = 0x5eed_2026;
+    let mut blocked: Vec<bool> = (0..N * N)
+        .map(|_| {
+            x = x
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (x >> 33).is_multiple_of(10)
+        })
+        .collect();
+    let (start, goal) = ((2, 3), (92, 90));
+    for (cx, cy) in [start, goal] {
+        blocked[cy * N + cx] = false;
+    }
+    let (before, after, holes) = check_map(N, &blocked, start, goal, 6);
+    assert!(holes > 300, "{holes} holes");
+    assert!(
+        after < before * 0.99,
+        "shortened by < 1 %: {before} → {after}"
+    );
+    // A cluster of six pebbles in the middle of a 24² map: loops around the cluster hold
+    // more of them than smoothing compares one by one.
+    let mut cluster = vec![false; M * M];
+    for (cx, cy) in [(10, 10), (12, 10), (14, 10), (10, 13), (12, 13), (14, 13)] {
+        cluster[cy * M + cx] = true;
+    }
+    let (_, _, holes) = check_map(M, &cluster, (2, 11), (21, 12), 12);
+    assert_eq!(holes, 6);
 }

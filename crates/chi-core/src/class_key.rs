@@ -178,6 +178,12 @@ pub struct ClassKeys<const D: usize> {
     /// (Their boxes reach infinity, so a BVH over them finds nearly all of them: on a map
     /// with 16 541 holes every edge met thousands of boxes.)
     rays: Option<RayIndex>,
+    /// Per component, the bounding box of its singularity, and a BVH over them (for
+    /// [`ClassKeys::components_meeting`]).
+    component_boxes: Vec<Aabb<D>>,
+    component_bvh: Bvh<D>,
+    /// Component c's cone simplices are `cones[first_cone[c]..first_cone[c + 1]]`.
+    first_cone: Vec<usize>,
 }
 
 /// Parallel rays in D = 2, indexed by p·n for their common normal n.
@@ -326,11 +332,14 @@ impl<const D: usize> ClassKeys<D> {
                 .sum(),
         );
         let mut apexes = Vec::with_capacity(built.len());
+        let mut first_cone = Vec::with_capacity(built.len() + 1);
         for b in built {
             let (apex, c) = b?;
             apexes.push(apex);
+            first_cone.push(cones.len());
             cones.extend(c);
         }
+        first_cone.push(cones.len());
         let boxes: Vec<Aabb<D>> = cones.iter().map(cone_box).collect();
         let all: Vec<Point<D>> = singularities
             .iter()
@@ -342,9 +351,28 @@ impl<const D: usize> ClassKeys<D> {
         } else {
             opts.rel_touch_tolerance * ((hi - lo).norm() + opts.scale.max(0.0))
         };
+        let component_boxes: Vec<Aabb<D>> = singularities
+            .iter()
+            .map(|s| {
+                let v: Vec<Point<D>> = s.vertices().copied().collect();
+                let (lo, hi) = bounding_box(&v);
+                (to_array(&lo), to_array(&hi))
+            })
+            .collect();
+        // Rays along one direction are found through their index; a BVH over their boxes
+        // (which reach infinity) would not be read.
+        let rays = RayIndex::of(&cones);
+        let bvh = if rays.is_some() {
+            Bvh::new(&[])
+        } else {
+            Bvh::new(&boxes)
+        };
         Ok(Self {
-            bvh: Bvh::new(&boxes),
-            rays: RayIndex::of(&cones),
+            bvh,
+            rays,
+            component_bvh: Bvh::new(&component_boxes),
+            component_boxes,
+            first_cone,
             cones,
             touch,
             components: singularities.len(),
@@ -389,6 +417,109 @@ impl<const D: usize> ClassKeys<D> {
         b: &Point<D>,
         out: &mut Vec<Crossing>,
     ) -> Result<(), ChiError> {
+        self.crossings_in(a, b, out)
+    }
+
+    /// Appends to `out` the components whose singularity's bounding box meets the box
+    /// [lo, hi] widened by the touch tolerance, ascending.
+    ///
+    /// What it is for: the class delta of a *closed* polyline L (the difference of two paths
+    /// with the same ends) is zero for every component whose singularity misses L's bounding
+    /// box — it is the linking of L with the component, which is the intersection of the
+    /// component with the cone over L from one of L's points, and that cone lies in the box.
+    /// So two paths with the same ends are in one class iff their crossings agree for the
+    /// components meeting the box around both ([`ClassKeys::component_crossings`]), and the
+    /// far components need not be visited: on a map with thousands of holes an edge crosses
+    /// the rays of hundreds, a box around a short detour holds a few.
+    ///
+    /// ```
+    /// use chi_core::prelude::*;
+    /// // Two holes; the path below both and the path above both differ by a loop around
+    /// // both, each one's rays crossed once.
+    /// let holes = [Point::<2>::new(0.0, 0.0), Point::<2>::new(10.0, 0.0)];
+    /// let s: Vec<_> = holes.iter().map(|p| Singularity::point(*p, 1.0).unwrap()).collect();
+    /// let keys = ClassKeys::new(&s, Default::default()).unwrap();
+    /// let mut near = Vec::new();
+    /// keys.components_meeting((&Point::<2>::new(-2.0, -2.0), &Point::<2>::new(2.0, 2.0)), &mut near);
+    /// assert_eq!(near, [0]);
+    /// let (a, b) = (Point::<2>::new(-1.0, -50.0), Point::<2>::new(11.0, 50.0));
+    /// let all = keys.crossings(&a, &b).unwrap();
+    /// assert_eq!(keys.component_crossings(&a, &b, 0).unwrap(), all[0]);
+    /// ```
+    pub fn components_meeting(&self, (lo, hi): (&Point<D>, &Point<D>), out: &mut Vec<usize>) {
+        let t = self.touch;
+        let region: Aabb<D> = (
+            std::array::from_fn(|k| lo[k] - t),
+            std::array::from_fn(|k| hi[k] + t),
+        );
+        let first = out.len();
+        self.component_bvh.query(&region, |c| {
+            let bx = &self.component_boxes[c];
+            if (0..D).all(|k| bx.0[k] <= region.1[k] && region.0[k] <= bx.1[k]) {
+                out.push(c);
+            }
+        });
+        out[first..].sort_unstable();
+    }
+
+    /// The crossing count of the edge a → b with component `c`'s spanning chain (its entry
+    /// of [`ClassKeys::crossings`]), visiting that component's simplices only.
+    ///
+    /// # Errors
+    /// As [`ClassKeys::edge_crossings`]. Panics if `c` is not a component.
+    pub fn component_crossings(
+        &self,
+        a: &Point<D>,
+        b: &Point<D>,
+        c: usize,
+    ) -> Result<i32, ChiError> {
+        let (aa, bb) = (to_array(a), to_array(b));
+        let t = self.touch;
+        let qbox: Aabb<D> = (
+            std::array::from_fn(|k| aa[k].min(bb[k]) - t),
+            std::array::from_fn(|k| aa[k].max(bb[k]) + t),
+        );
+        self.cones[self.first_cone[c]..self.first_cone[c + 1]]
+            .iter()
+            .try_fold(0i32, |n, cone| {
+                Ok(n + self.cone_crossing(cone, a, b, &aa, &bb, &qbox)?)
+            })
+    }
+
+    /// [`ClassKeys::edge_crossings`] for only the components `keep` admits: the same
+    /// candidates are found, and the exact tests run only for those admitted (for a few
+    /// components out of thousands, [`ClassKeys::component_crossings`] visits fewer).
+    ///
+    /// # Errors
+    /// As [`ClassKeys::edge_crossings`], for the admitted components.
+    pub fn edge_crossings_where(
+        &self,
+        a: &Point<D>,
+        b: &Point<D>,
+        keep: impl Fn(usize) -> bool,
+        out: &mut Vec<Crossing>,
+    ) -> Result<(), ChiError> {
+        self.crossings_filtered(a, b, keep, out)
+    }
+
+    /// The crossings of a → b with every component.
+    fn crossings_in(
+        &self,
+        a: &Point<D>,
+        b: &Point<D>,
+        out: &mut Vec<Crossing>,
+    ) -> Result<(), ChiError> {
+        self.crossings_filtered(a, b, |_| true, out)
+    }
+
+    /// The crossings of a → b with the components `keep` admits.
+    fn crossings_filtered(
+        &self,
+        a: &Point<D>,
+        b: &Point<D>,
+        keep: impl Fn(usize) -> bool,
+        out: &mut Vec<Crossing>,
+    ) -> Result<(), ChiError> {
         let (aa, bb) = (to_array(a), to_array(b));
         let t = self.touch;
         let qbox: Aabb<D> = (
@@ -398,22 +529,15 @@ impl<const D: usize> ClassKeys<D> {
         let mut err = None;
         let first = out.len();
         let visit = |i: usize| {
-            if err.is_some() {
+            if err.is_some() || !keep(self.cones[i].component) {
                 return;
             }
             match self.cone_crossing(&self.cones[i], a, b, &aa, &bb, &qbox) {
                 Ok(0) => {}
-                Ok(delta) => {
-                    let c = self.cones[i].component;
-                    if let Some(e) = out[first..].iter_mut().find(|e| e.component == c) {
-                        e.delta += delta;
-                    } else {
-                        out.push(Crossing {
-                            component: c,
-                            delta,
-                        });
-                    }
-                }
+                Ok(delta) => out.push(Crossing {
+                    component: self.cones[i].component,
+                    delta,
+                }),
                 Err(e) => err = Some(e),
             }
         };
@@ -425,16 +549,28 @@ impl<const D: usize> ClassKeys<D> {
             out.truncate(first);
             return Err(e);
         }
+        // Canonical order (the spatial index visits candidates in its own order), one entry
+        // per component (a component's cones each add theirs), no zeros: sorting first
+        // keeps this O(n log n) for an edge that crosses hundreds of components.
+        out[first..].sort_unstable_by_key(|c| c.component);
         let mut w = first;
         for r in first..out.len() {
-            if out[r].delta != 0 {
+            if w > first && out[w - 1].component == out[r].component {
+                out[w - 1].delta += out[r].delta;
+            } else {
                 out[w] = out[r];
                 w += 1;
             }
         }
         out.truncate(w);
-        // Canonical order (the spatial index visits candidates in its own order).
-        out[first..].sort_unstable_by_key(|c| c.component);
+        let mut keep = first;
+        for r in first..out.len() {
+            if out[r].delta != 0 {
+                out[keep] = out[r];
+                keep += 1;
+            }
+        }
+        out.truncate(keep);
         Ok(())
     }
 

@@ -226,6 +226,11 @@ pub fn run(opts: BenchOptions, mut progress: impl FnMut(&str)) -> Result<String,
     );
     let mut qs = spec.query.clone();
     qs.smooth = Some(true);
+    // The search alone again, with as many repetitions as the smoothed runs: the least of
+    // more runs is lower, and the difference is what smoothing adds.
+    let (k10, _) = best(opts.reps * 5, || {
+        planner.plan(&spec.start, &spec.goal, &spec.query)
+    })?;
     let (k10s, out10s) = best(opts.reps * 5, || planner.plan(&spec.start, &spec.goal, &qs))?;
     let lattice_total: f64 = out10.classes.iter().map(|c| c.cost).sum();
     let smooth_total: f64 = out10s.classes.iter().map(|c| c.cost).sum();

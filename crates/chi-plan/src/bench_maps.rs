@@ -120,7 +120,7 @@ fn row<const D: usize>(file: &Path, reps: usize) -> Result<String, InputError> {
         outs.push(last.ok_or_else(|| InputError::new("bench", "no repetition ran"))?);
     }
     let (one, ten) = (&outs[0].1, &outs[1].1);
-    let smooth_txt = smoothing(&text, p, warm[1], reps)?;
+    let smooth_txt = smoothing(&text, p, warm[1])?;
     let name = file
         .file_name()
         .map(|n| {
@@ -157,37 +157,39 @@ fn row<const D: usize>(file: &Path, reps: usize) -> Result<String, InputError> {
     ))
 }
 
-/// Smoothing the ten classes of problem `p` of the map scene `text`, warm, against the warm
-/// search time `search` (not timed where that search takes seconds; the text says so).
-fn smoothing(
-    text: &str,
-    p: &scenario::Problem,
-    search: f64,
-    reps: usize,
-) -> Result<String, InputError> {
+/// Smoothing the ten classes of problem `p` of the map scene `text`: the warm search with and
+/// without `query.smooth`, alternated, the least of [`SMOOTH_REPS`] each (one planner, so
+/// the heuristic is built once; not timed where the search takes seconds; the text says so).
+fn smoothing(text: &str, p: &scenario::Problem, search: f64) -> Result<String, InputError> {
     if search >= 2.0 {
         return Ok("smoothing not timed (the search alone takes seconds)".into());
     }
     let spec = scene::parse(text)?;
     let mut planner = AnyPlanner::new(&spec)?;
-    let q = QuerySpec {
+    let query = |smooth: bool| QuerySpec {
         k: Some(10),
-        smooth: Some(true),
+        smooth: Some(smooth),
         ..QuerySpec::default()
     };
-    planner.plan(&p.start, &p.goal, &q)?;
-    let mut best = f64::INFINITY;
-    for _ in 0..reps.max(1) {
-        let t = Instant::now();
-        planner.plan(&p.start, &p.goal, &q)?;
-        best = best.min(t.elapsed().as_secs_f64());
+    planner.plan(&p.start, &p.goal, &query(true))?;
+    let mut best = [f64::INFINITY; 2];
+    for _ in 0..SMOOTH_REPS {
+        for (i, smooth) in [false, true].into_iter().enumerate() {
+            let t = Instant::now();
+            planner.plan(&p.start, &p.goal, &query(smooth))?;
+            best[i] = best[i].min(t.elapsed().as_secs_f64());
+        }
     }
     Ok(format!(
-        "smoothed: +{:.2} ms = {:.0} % of the warm search",
-        (best - search) * 1e3,
-        100.0 * (best - search) / search
+        "smoothed: +{:.2} ms = {:.0} % of the warm search ({:.2} ms, least of {SMOOTH_REPS})",
+        (best[1] - best[0]) * 1e3,
+        100.0 * (best[1] - best[0]) / best[0],
+        best[0] * 1e3
     ))
 }
+
+/// Repetitions of the warm search with and without smoothing (each takes milliseconds).
+const SMOOTH_REPS: usize = 5;
 
 fn dims(d: &[usize]) -> String {
     d.iter()

@@ -2,6 +2,7 @@
 //! See `chi-plan --help`.
 
 use std::io::Read;
+use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -596,7 +597,8 @@ fn scenarios(
     };
     let differ = outcomes.iter().filter(|o| !o.matched()).count();
     if differ > 0 {
-        println!("{text}");
+        // A closed pipe loses only the report; the error below still says what differs.
+        let _ = writeln!(std::io::stdout().lock(), "{text}");
         return Err(InputError::new(
             "scenarios",
             format!(
@@ -618,10 +620,19 @@ pub fn main() -> ExitCode {
     }));
     match std::panic::catch_unwind(|| run(cli)) {
         Ok(Ok(text)) => {
-            if !text.is_empty() {
-                println!("{text}");
+            if text.is_empty() {
+                return ExitCode::SUCCESS;
             }
-            ExitCode::SUCCESS
+            let mut stdout = std::io::stdout().lock();
+            match writeln!(stdout, "{text}").and_then(|()| stdout.flush()) {
+                Ok(()) => ExitCode::SUCCESS,
+                // The reader stopped reading (`| head`): nothing more is wanted.
+                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("chi-plan: writing the output: {e}");
+                    ExitCode::FAILURE
+                }
+            }
         }
         Ok(Err(e)) => {
             eprintln!("chi-plan: {e}");

@@ -147,23 +147,35 @@ pub fn table(out: &PlanOut, sd: usize) -> String {
     s
 }
 
+/// The class column of the CSV: the key's entries separated by `;`, or, for keys of more
+/// than [`TABLE_FULL_KEYS`] components (a map's thousands of holes), every non-zero entry
+/// as `component:count`, separated by `;` (empty for the zero key) — each row repeats it,
+/// and a dense key of 16 000 entries made a 10-class CSV 176 MB.
+fn csv_key(c: &ClassOut) -> String {
+    if c.class.len() <= TABLE_FULL_KEYS {
+        return key(c, ";");
+    }
+    let nonzero: Vec<String> = c
+        .class
+        .iter()
+        .enumerate()
+        .filter(|&(_, &n)| n != 0)
+        .map(|(j, n)| format!("{j}:{n}"))
+        .collect();
+    nonzero.join(";")
+}
+
 /// CSV of the paths: `rank,cost,class,step,x,y[,z][,t]`, one row per path point; the class
-/// key's entries are separated by `;`.
+/// key's entries are separated by `;` (for more than [`TABLE_FULL_KEYS`] components, its
+/// non-zero entries as `component:count`).
 #[must_use]
 pub fn csv(out: &PlanOut, coords: &[&str]) -> String {
     let mut s = format!("rank,cost,class,step,{}\n", coords.join(","));
     for (i, c) in out.classes.iter().enumerate() {
+        let class = csv_key(c);
         for (j, p) in c.path.iter().enumerate() {
             let xs: Vec<String> = p.iter().map(ToString::to_string).collect();
-            let _ = writeln!(
-                s,
-                "{},{},{},{},{}",
-                i + 1,
-                c.cost,
-                key(c, ";"),
-                j,
-                xs.join(",")
-            );
+            let _ = writeln!(s, "{},{},{},{},{}", i + 1, c.cost, class, j, xs.join(","));
         }
     }
     s

@@ -7,6 +7,7 @@ use obstacles::space_time::TimeSpan;
 use obstacles::voxel::{Adjacency, VoxelGrid};
 use obstacles::voxel_map::VoxelMap;
 use obstacles::{Motion, ObstacleSet, Rotation, Shape, SkeletonError, Workspace};
+use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::InputError;
@@ -41,6 +42,9 @@ pub struct Planner<const D: usize> {
     dropped: Vec<crate::holes::DroppedOut>,
     /// The obstacles (smoothing tests its segments against them exactly).
     set: ObstacleSet,
+    /// Whether free lattice cells imply smoothing's exact obstacle test (found at the first
+    /// smoothing: a pass over the occupied voxels).
+    cells_suffice: std::sync::OnceLock<bool>,
 }
 
 /// The scene's map and whether its unknown cells are blocked.
@@ -807,11 +811,10 @@ impl<const D: usize> Planner<D> {
         let Some(lattice) = lattice else {
             unreachable!("the scope ends after the lattice job")
         };
-        let memo = EdgeKeys::new(lattice.edge_count());
         Ok(Self {
+            memo: EdgeKeys::new(lattice.edge_count()),
             lattice,
             keys,
-            memo,
             owners,
             singularities: sings,
             heuristic: None,
@@ -822,6 +825,7 @@ impl<const D: usize> Planner<D> {
             listed_obstacles: spec.obstacles.len(),
             dropped,
             set,
+            cells_suffice: std::sync::OnceLock::new(),
         })
     }
 
@@ -1139,31 +1143,39 @@ impl<const D: usize> Planner<D> {
     /// cost and rank kept, the classes re-sorted by the smoothed cost (ties in lattice
     /// order).
     fn smoothed(&self, classes: Vec<ClassOut>, rounds: usize) -> Vec<ClassOut> {
+        let time_weight = self.time.as_ref().map(|(_, w)| *w);
+        let cells_suffice = *self.cells_suffice.get_or_init(|| {
+            time_weight.is_none() && crate::smooth::cells_imply_exact(&self.lattice, &self.set)
+        });
         let smoother = crate::smooth::Smoother::new(
             &self.lattice,
             &self.keys,
             &self.set,
-            self.time.as_ref().map(|(_, w)| *w),
+            time_weight,
             rounds,
+            cells_suffice,
         );
+        let smooth_one = |rank: usize, c: ClassOut| -> ClassOut {
+            let pts: Vec<Point<D>> = c
+                .path
+                .iter()
+                .map(|p| Point::<D>::from_column_slice(p))
+                .collect();
+            let short = smoother.smooth(&pts);
+            ClassOut {
+                cost: smoother.cost(&short),
+                path: short.iter().map(|p| p.iter().copied().collect()).collect(),
+                lattice_cost: Some(c.cost),
+                lattice_rank: Some(rank),
+                ..c
+            }
+        };
+        // The paths are independent: one task each (rayon keeps the order).
         let mut out: Vec<ClassOut> = classes
-            .into_iter()
+            .into_par_iter()
+            .with_max_len(1)
             .enumerate()
-            .map(|(rank, c)| {
-                let pts: Vec<Point<D>> = c
-                    .path
-                    .iter()
-                    .map(|p| Point::<D>::from_column_slice(p))
-                    .collect();
-                let short = smoother.smooth(&pts);
-                ClassOut {
-                    cost: smoother.cost(&short),
-                    path: short.iter().map(|p| p.iter().copied().collect()).collect(),
-                    lattice_cost: Some(c.cost),
-                    lattice_rank: Some(rank),
-                    ..c
-                }
-            })
+            .map(|(rank, c)| smooth_one(rank, c))
             .collect();
         out.sort_by(|a, b| a.cost.total_cmp(&b.cost));
         out

@@ -37,6 +37,11 @@ use obstacles::ObstacleSet;
 /// paths by 0.1 % more and doubled the time).
 const SHORTCUT_PASSES: usize = 1;
 
+/// Up to this many components near a shortcut, its class is compared per component (each
+/// component's simplices against every move); beyond, per move (each move's candidate
+/// simplices, the exact tests for the near components only).
+const FEW_COMPONENTS: usize = 4;
+
 /// Sweeps of point moves per relaxation round.
 const SWEEPS: usize = 2;
 
@@ -51,9 +56,6 @@ const SPLIT_CELLS: f64 = 2.0;
 /// on both sides are then met.
 const ON_PLANE: f64 = 1e-9;
 
-/// A class delta: (component, count), ascending by component, no zeros.
-type Delta = Vec<(usize, i64)>;
-
 /// What a smoothed path is checked against: the lattice (its free cells and geometry), the
 /// class keys and the obstacles.
 pub(crate) struct Smoother<'a, const D: usize> {
@@ -67,17 +69,21 @@ pub(crate) struct Smoother<'a, const D: usize> {
     origin: Point<D>,
     h: Point<D>,
     cells: [usize; D],
+    /// Whether free cells already imply the exact obstacle test (see [`cells_imply_exact`]).
+    cells_suffice: bool,
 }
 
 impl<'a, const D: usize> Smoother<'a, D> {
     /// A smoother for paths on `lattice` with `keys` and the obstacles `set`; `time_weight`
-    /// for space-time lattices; `rounds` of relaxation after the shortcuts.
+    /// for space-time lattices; `rounds` of relaxation after the shortcuts; `cells_suffice`
+    /// when free cells imply the exact obstacle test ([`cells_imply_exact`], static only).
     pub(crate) fn new(
         lattice: &'a AnyLattice<D>,
         keys: &'a ClassKeys<D>,
         set: &'a ObstacleSet,
         time_weight: Option<f64>,
         rounds: usize,
+        cells_suffice: bool,
     ) -> Self {
         let (origin, h, cells) = lattice.geometry();
         Self {
@@ -89,6 +95,7 @@ impl<'a, const D: usize> Smoother<'a, D> {
             origin,
             h,
             cells,
+            cells_suffice: cells_suffice && time_weight.is_none(),
         }
     }
 
@@ -116,22 +123,68 @@ impl<'a, const D: usize> Smoother<'a, D> {
         path.windows(2).map(|w| self.move_cost(&w[0], &w[1])).sum()
     }
 
-    /// The class delta of the move a → b; `None` if it meets a singularity.
-    fn delta(&self, a: &Point<D>, b: &Point<D>) -> Option<Delta> {
-        let mut out: Vec<Crossing> = Vec::new();
-        self.keys.edge_crossings(a, b, &mut out).ok()?;
-        Some(canonical(
-            out.iter().map(|c| (c.component, i64::from(c.delta))),
-        ))
+    /// Whether the polylines `new` and `old`, with the same ends, are in one class: the
+    /// closed loop `new` − `old` crosses the spanning chain of every component a net zero
+    /// times (an exact integer comparison), and no move meets a singularity. Only the
+    /// components meeting the bounding box of both are visited: for the others the net
+    /// count is zero anyway (`ClassKeys::components_meeting` says why), and none of them
+    /// comes within the touch tolerance of a move.
+    fn same_class(&self, new: &[Point<D>], old: &[Point<D>]) -> bool {
+        let (mut lo, mut hi) = (new[0], new[0]);
+        for x in new.iter().chain(old) {
+            lo = lo.inf(x);
+            hi = hi.sup(x);
+        }
+        let mut near = Vec::new();
+        self.keys.components_meeting((&lo, &hi), &mut near);
+        if near.is_empty() {
+            return true;
+        }
+        if near.len() <= FEW_COMPONENTS {
+            // Each component's own simplices, for every move.
+            return near.into_iter().all(|c| {
+                let count = |path: &[Point<D>]| -> Option<i64> {
+                    path.windows(2).try_fold(0i64, |n, w| {
+                        Some(n + i64::from(self.keys.component_crossings(&w[0], &w[1], c).ok()?))
+                    })
+                };
+                matches!((count(new), count(old)), (Some(x), Some(y)) if x == y)
+            });
+        }
+        // Many: each move's candidates once, the exact tests for the near components only.
+        let keep = |c: usize| near.binary_search(&c).is_ok();
+        let mut buf: Vec<Crossing> = Vec::new();
+        let sum = |path: &[Point<D>], sign: i32, buf: &mut Vec<Crossing>| -> bool {
+            path.windows(2).all(|w| {
+                let from = buf.len();
+                let ok = self
+                    .keys
+                    .edge_crossings_where(&w[0], &w[1], keep, buf)
+                    .is_ok();
+                for c in &mut buf[from..] {
+                    c.delta *= sign;
+                }
+                ok
+            })
+        };
+        if !(sum(new, 1, &mut buf) && sum(old, -1, &mut buf)) {
+            return false;
+        }
+        buf.sort_unstable_by_key(|c| c.component);
+        buf.chunk_by(|x, y| x.component == y.component)
+            .all(|run| run.iter().map(|c| i64::from(c.delta)).sum::<i64>() == 0)
     }
 
-    /// The summed class delta of the moves of `path`; `None` if one meets a singularity.
-    fn path_delta(&self, path: &[Point<D>]) -> Option<Delta> {
-        let mut all = Vec::new();
-        for w in path.windows(2) {
-            all.extend(self.delta(&w[0], &w[1])?);
-        }
-        Some(canonical(all.into_iter()))
+    /// Whether every move of `path` can be given a class delta (none meets a singularity).
+    fn moves_ok(&self, path: &[Point<D>]) -> bool {
+        let mut near = Vec::new();
+        path.windows(2).all(|w| {
+            near.clear();
+            let (lo, hi) = (w[0].inf(&w[1]), w[0].sup(&w[1]));
+            self.keys.components_meeting((&lo, &hi), &mut near);
+            near.iter()
+                .all(|&c| self.keys.component_crossings(&w[0], &w[1], c).is_ok())
+        })
     }
 
     /// Whether the move a → b is allowed: its cells free, the exact obstacle test passed,
@@ -141,7 +194,8 @@ impl<'a, const D: usize> Smoother<'a, D> {
         let lift =
             |p: &Point<D>| -> [f64; 3] { std::array::from_fn(|k| if k < sd { p[k] } else { 0.0 }) };
         if self.time_weight.is_none() {
-            return self.cells_free(a, b, None) && !self.set.segment_blocked(lift(a), lift(b));
+            return self.cells_free(a, b, None)
+                && (self.cells_suffice || !self.set.segment_blocked(lift(a), lift(b)));
         }
         let (t0, t1) = (a[sd], b[sd]);
         (0..sd).all(|k| (b[k] - a[k]).abs() <= self.h[k] * (1.0 + 1e-9))
@@ -154,49 +208,78 @@ impl<'a, const D: usize> Smoother<'a, D> {
 
     /// Whether every cell whose closed box meets the spatial segment a → b is a free lattice
     /// cell (at time `t` in space-time). The segment is cut where it crosses grid planes:
-    /// inside each piece it lies in one cell, and at each cut in the cells around the cut.
+    /// inside each piece it lies in one cell, and at each cut in the cells around the cut
+    /// (its closed-box cells, which hold the pieces on both sides). The cuts are visited in
+    /// order by merging each axis's crossings (no allocation).
     fn cells_free(&self, a: &Point<D>, b: &Point<D>, t: Option<f64>) -> bool {
         let sd = self.sd();
-        let mut cuts = vec![0.0, 1.0];
+        // Per axis: the grid coordinates of the ends, the next plane crossed and its step.
+        let mut g0 = [0.0; D];
+        let mut g1 = [0.0; D];
+        let mut plane = [0.0; D];
+        let mut step = [0.0; D];
+        let mut next = [f64::INFINITY; D];
         for k in 0..sd {
-            let (g0, g1) = (
-                (a[k] - self.origin[k]) / self.h[k],
-                (b[k] - self.origin[k]) / self.h[k],
-            );
-            if (g1 - g0).abs() < ON_PLANE {
+            g0[k] = (a[k] - self.origin[k]) / self.h[k];
+            g1[k] = (b[k] - self.origin[k]) / self.h[k];
+            if (g1[k] - g0[k]).abs() < ON_PLANE {
                 continue;
             }
-            let (lo, hi) = (g0.min(g1), g0.max(g1));
-            let mut p = lo.floor() + 1.0;
-            while p < hi {
-                cuts.push((p - g0) / (g1 - g0));
-                p += 1.0;
+            // The planes strictly between the ends, from a's side.
+            (plane[k], step[k]) = if g1[k] > g0[k] {
+                (g0[k].floor() + 1.0, 1.0)
+            } else {
+                (g0[k].ceil() - 1.0, -1.0)
+            };
+            if (plane[k] - g0[k]) * step[k] > 0.0 && (g1[k] - plane[k]) * step[k] > 0.0 {
+                next[k] = (plane[k] - g0[k]) / (g1[k] - g0[k]);
             }
         }
-        cuts.sort_by(f64::total_cmp);
         let at = |s: f64| -> Point<D> { a + (b - a) * s };
-        cuts.iter().all(|&s| self.point_free(&at(s), true, t))
-            && cuts
-                .windows(2)
-                .filter(|w| w[1] - w[0] > 1e-12)
-                .all(|w| self.point_free(&at(0.5 * (w[0] + w[1])), false, t))
+        if !self.point_free(&at(0.0), t) {
+            return false;
+        }
+        loop {
+            let (k, s) = (0..sd)
+                .map(|k| (k, next[k]))
+                .min_by(|x, y| x.1.total_cmp(&y.1))
+                .filter(|&(_, s)| s < 1.0)
+                .unwrap_or((usize::MAX, 1.0));
+            // The piece from the last cut to this one lies in one cell, which is among the
+            // cells around either end: the closed tests at the cuts cover it.
+            if !self.point_free(&at(s), t) {
+                return false;
+            }
+            if k == usize::MAX {
+                return true;
+            }
+            plane[k] += step[k];
+            next[k] = if (g1[k] - plane[k]) * step[k] > 0.0 {
+                (plane[k] - g0[k]) / (g1[k] - g0[k])
+            } else {
+                f64::INFINITY
+            };
+        }
     }
 
-    /// Whether the cells holding `x` are free: the one cell of its open box, or (`closed`)
-    /// every cell whose closed box holds it (up to 2^D on a grid corner).
+    /// Whether every cell whose closed box holds `x` is free (up to 2^D on a grid corner;
+    /// within [`ON_PLANE`] of a grid plane counts as on it).
     #[expect(
         clippy::cast_possible_truncation,
         clippy::cast_sign_loss,
         reason = "cell indices, range-checked against the cell counts"
     )]
-    fn point_free(&self, x: &Point<D>, closed: bool, t: Option<f64>) -> bool {
+    fn point_free(&self, x: &Point<D>, t: Option<f64>) -> bool {
         let sd = self.sd();
-        // Per axis the one or two cell indices, as [low, high].
-        let mut choices = [[0usize; 2]; D];
-        for (k, c) in choices.iter_mut().enumerate().take(sd) {
+        // Per axis the lower cell index; `two` marks the axes where the point is on a grid
+        // plane (within ON_PLANE), whose cells on both sides hold it.
+        let mut idx = [0usize; D];
+        let mut two = 0u32;
+        for k in 0..sd {
             let g = (x[k] - self.origin[k]) / self.h[k];
             let r = g.round();
-            let (lo, hi) = if closed && (g - r).abs() <= ON_PLANE {
+            let (lo, hi) = if (g - r).abs() <= ON_PLANE {
+                two |= 1 << k;
                 (r - 1.0, r)
             } else {
                 (g.floor(), g.floor())
@@ -205,9 +288,8 @@ impl<'a, const D: usize> Smoother<'a, D> {
             if !(lo >= 0.0 && hi < self.cells[k] as f64) {
                 return false;
             }
-            *c = [lo as usize, hi as usize];
+            idx[k] = lo as usize;
         }
-        let mut idx = [0usize; D];
         if let Some(t) = t {
             let g = (t - self.origin[D - 1]) / self.h[D - 1];
             if !(g >= 0.0 && g < self.cells[D - 1] as f64) {
@@ -215,18 +297,24 @@ impl<'a, const D: usize> Smoother<'a, D> {
             }
             idx[D - 1] = g.floor() as usize;
         }
-        (0..1usize << sd).all(|bits| {
-            for (k, c) in choices.iter().enumerate().take(sd) {
-                idx[k] = c[(bits >> k) & 1];
+        // Every subset of the two-sided axes, stepped to their upper cell.
+        let mut sub = two;
+        loop {
+            let cell: [usize; D] = std::array::from_fn(|k| idx[k] + usize::from(sub >> k & 1 == 1));
+            if !self.lattice.cell_free(cell) {
+                return false;
             }
-            self.lattice.cell_free(idx)
-        })
+            if sub == 0 {
+                return true;
+            }
+            sub = (sub - 1) & two;
+        }
     }
 
     /// `path` shortened within its class (see the module docs). A path whose own moves
     /// cannot be given a delta is returned as it is.
     pub(crate) fn smooth(&self, path: &[Point<D>]) -> Vec<Point<D>> {
-        if path.len() < 3 || self.path_delta(path).is_none() {
+        if path.len() < 3 || !self.moves_ok(path) {
             return path.to_vec();
         }
         let mut p = path.to_vec();
@@ -269,55 +357,59 @@ impl<'a, const D: usize> Smoother<'a, D> {
             .collect()
     }
 
-    /// Whether the shortcut of path[i..=j] is allowed: free moves, the same class delta, no
-    /// longer.
-    fn shortcut_ok(&self, p: &[Point<D>], deltas: &[Delta], i: usize, j: usize) -> bool {
+    /// Whether the shortcut of path[i..=j] is allowed: no longer (against the prefix sums of
+    /// the move costs; near a tie the piece's own sum decides), free moves, the same class.
+    fn shortcut_ok(&self, p: &[Point<D>], pre: &Prefix, i: usize, j: usize) -> bool {
         let q = self.shortcut(p, i, j);
-        if self.cost(&q) > self.cost(&p[i..=j]) + 1e-12 {
+        let new_cost = self.cost(&q);
+        let old_cost = pre.cost[j] - pre.cost[i];
+        if new_cost > old_cost + 1e-9
+            || (new_cost > old_cost - 1e-9 && new_cost > self.cost(&p[i..=j]) + 1e-12)
+        {
             return false;
         }
-        if !q.windows(2).all(|w| self.move_free(&w[0], &w[1])) {
-            return false;
-        }
-        let old = canonical(deltas[i..j].iter().flatten().copied());
-        self.path_delta(&q).is_some_and(|d| d == old)
+        // The moves first: most shortcuts that fail meet a blocked cell. Then the class
+        // against the piece's straight runs (static scenes; in space-time every point has
+        // its time).
+        q.windows(2).all(|w| self.move_free(&w[0], &w[1]))
+            && if self.time_weight.is_none() {
+                self.same_class(&q, &pre.piece(p, i, j))
+            } else {
+                self.same_class(&q, &p[i..=j])
+            }
     }
 
-    /// One greedy pass: from each point, the farthest later point a shortcut reaches
-    /// (doubling the span while it succeeds, then bisecting).
+    /// One greedy pass: from each point, the farthest later point a shortcut reaches. The
+    /// search doubles the span while shortcuts succeed, then bisects; on a static lattice it
+    /// runs over the path's corners first, then over the points of the straight run after
+    /// the farthest corner reached.
     fn shortcuts(&self, p: &[Point<D>]) -> Vec<Point<D>> {
         let n = p.len();
         if n < 3 {
             return p.to_vec();
         }
-        let deltas: Vec<Delta> = p
-            .windows(2)
-            .map(|w| self.delta(&w[0], &w[1]).unwrap_or_default())
+        let pre = Prefix::new(self, p);
+        // Indices of the corners (and both ends), ascending.
+        let corners: Vec<usize> = (0..n)
+            .filter(|&m| m == 0 || m == n - 1 || pre.corner[m - 1] == m)
             .collect();
+        let ok = |i: usize, j: usize| self.shortcut_ok(p, &pre, i, j);
         let mut out = vec![p[0]];
         let mut i = 0;
         while i < n - 1 {
-            let mut good = i + 1;
-            let mut bad = n;
-            let mut span = 2;
-            while good < n - 1 {
-                let j = (i + span).min(n - 1);
-                if self.shortcut_ok(p, &deltas, i, j) {
-                    good = j;
-                    span *= 2;
-                } else {
-                    bad = j;
-                    break;
-                }
-            }
-            while bad - good > 1 {
-                let m = good + (bad - good) / 2;
-                if self.shortcut_ok(p, &deltas, i, m) {
-                    good = m;
-                } else {
-                    bad = m;
-                }
-            }
+            let good = if self.time_weight.is_none() {
+                // Candidates: the next point (a lattice move, kept as it is), then the
+                // corners after i.
+                let r = corners.partition_point(|&c| c <= i);
+                let cand = |t: usize| if t == 0 { i + 1 } else { corners[r + t - 1] };
+                let count = corners.len() - r + 1;
+                let (g, b) = farthest(0, count, |t| ok(i, cand(t)));
+                // Then the points between the farthest corner reached and the next.
+                let hi = if b < count { cand(b) } else { n };
+                farthest(cand(g), hi, |j| ok(i, j)).0
+            } else {
+                farthest(i + 1, n, |j| ok(i, j)).0
+            };
             if good == i + 1 {
                 out.push(p[good]);
             } else {
@@ -351,9 +443,6 @@ impl<'a, const D: usize> Smoother<'a, D> {
             for m in 1..p.len().saturating_sub(1) {
                 let (a, x, b) = (p[m - 1], p[m], p[m + 1]);
                 let before = self.move_cost(&a, &x) + self.move_cost(&x, &b);
-                let Some(old) = self.path_delta(&[a, x, b]) else {
-                    continue;
-                };
                 let mut target = (a + b) * 0.5;
                 if self.time_weight.is_some() {
                     target[D - 1] = x[D - 1];
@@ -365,7 +454,7 @@ impl<'a, const D: usize> Smoother<'a, D> {
                     }
                     if self.move_free(&a, &y)
                         && self.move_free(&y, &b)
-                        && self.path_delta(&[a, y, b]).is_some_and(|d| d == old)
+                        && self.same_class(&[a, y, b], &[a, x, b])
                     {
                         p[m] = y;
                         moved = true;
@@ -382,17 +471,104 @@ impl<'a, const D: usize> Smoother<'a, D> {
     }
 }
 
-/// Entries summed per component, zeros dropped, ascending by component.
-fn canonical(entries: impl Iterator<Item = (usize, i64)>) -> Delta {
-    let mut v: Vec<(usize, i64)> = entries.collect();
-    v.sort_unstable_by_key(|&(c, _)| c);
-    let mut out: Delta = Vec::with_capacity(v.len());
-    for (c, n) in v {
-        match out.last_mut() {
-            Some(last) if last.0 == c => last.1 += n,
-            _ => out.push((c, n)),
+/// The farthest k in [lo, hi) that `reach` accepts, `lo` taken as accepted, with the first
+/// refused one (or `hi`): doubling the step from `lo` while `reach` holds, then bisecting.
+/// Assumes that `reach` holds up to some k and fails after it (as a greedy search does).
+fn farthest(lo: usize, hi: usize, mut reach: impl FnMut(usize) -> bool) -> (usize, usize) {
+    let (mut good, mut bad) = (lo, hi);
+    let mut step = 1;
+    while good + 1 < hi {
+        let k = (lo + step).min(hi - 1);
+        if reach(k) {
+            good = k;
+            step *= 2;
+        } else {
+            bad = k;
+            break;
         }
     }
-    out.retain(|&(_, n)| n != 0);
-    out
+    while bad - good > 1 {
+        let m = good + (bad - good) / 2;
+        if reach(m) {
+            good = m;
+        } else {
+            bad = m;
+        }
+    }
+    (good, bad)
+}
+
+/// Whether, on a static lattice, "every cell whose closed box meets the segment is free"
+/// implies that the exact obstacle test passes: the robot is a point, every obstacle is an
+/// occupancy map whose voxels are the lattice's cells (the same origin and edge in every
+/// axis of the lattice), and each occupied voxel's cell is blocked. Then an occupied voxel's
+/// closed box that met the segment would be a blocked cell's box, which the cell test
+/// refuses, so the exact test is not run (on a map it is most of the smoothing's time).
+pub(crate) fn cells_imply_exact<const D: usize>(
+    lattice: &AnyLattice<D>,
+    set: &ObstacleSet,
+) -> bool {
+    let (origin, h, cells) = lattice.geometry();
+    if D > 3 || set.robot_radius() != 0.0 {
+        return false;
+    }
+    set.obstacles().iter().all(|o| {
+        let obstacles::Shape::Voxels(m) = o.shape() else {
+            return false;
+        };
+        let (mo, dims) = (m.origin(), m.dims());
+        #[expect(clippy::float_cmp, reason = "the same grid, bit for bit")]
+        let aligned = (0..D).all(|k| mo[k] == origin[k] && m.voxel_size() == h[k])
+            && (D..3).all(|k| dims[k] == 1);
+        aligned
+            && m.occupied().iter().all(|&i| {
+                let c = [
+                    i % dims[0],
+                    (i / dims[0]) % dims[1],
+                    i / (dims[0] * dims[1]),
+                ];
+                // A voxel beyond the lattice's box: the cell test refuses leaving the box.
+                (0..D).any(|k| c[k] >= cells[k])
+                    || !lattice.cell_free(std::array::from_fn(|k| c[k]))
+            })
+    })
+}
+
+/// A path's move costs, summed from its start, and where its straight runs end.
+struct Prefix {
+    /// cost[i]: the cost of the moves before point i.
+    cost: Vec<f64>,
+    /// corner[i]: the first point after i where the path turns (its move into and out of
+    /// it differ, bit for bit), or the last point. A piece of the path is the polyline
+    /// through its corners: a run of one repeated lattice move is one segment over the same
+    /// points, with the same cells and crossings, and fewer moves to count.
+    corner: Vec<usize>,
+}
+
+impl Prefix {
+    fn new<const D: usize>(sm: &Smoother<'_, D>, p: &[Point<D>]) -> Self {
+        let n = p.len();
+        let mut cost = vec![0.0; n];
+        for (m, w) in p.windows(2).enumerate() {
+            cost[m + 1] = cost[m] + sm.move_cost(&w[0], &w[1]);
+        }
+        let mut corner = vec![n - 1; n];
+        for m in (1..n.saturating_sub(1)).rev() {
+            let turns = (p[m] - p[m - 1]) != (p[m + 1] - p[m]);
+            corner[m - 1] = if turns { m } else { corner[m] };
+        }
+        Self { cost, corner }
+    }
+
+    /// The piece p[i..=j] as the polyline through its ends and the corners between.
+    fn piece<const D: usize>(&self, p: &[Point<D>], i: usize, j: usize) -> Vec<Point<D>> {
+        let mut out = vec![p[i]];
+        let mut m = self.corner[i];
+        while m < j {
+            out.push(p[m]);
+            m = self.corner[m];
+        }
+        out.push(p[j]);
+        out
+    }
 }

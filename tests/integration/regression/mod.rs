@@ -1,6 +1,7 @@
 //! Regression tests, one module per bug, each named by what it catches and opening with a
 //! comment on the bug (what the input was, what went wrong, what holds now).
 
+mod closed_stdout_and_long_csv_keys;
 mod discs_crossing_in_space_time;
 mod error_bars_near_the_singularity;
 mod extreme_aspect_workspace;
