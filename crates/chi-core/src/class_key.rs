@@ -466,7 +466,10 @@ impl<const D: usize> ClassKeys<D> {
     /// of [`ClassKeys::crossings`]), visiting that component's simplices only.
     ///
     /// # Errors
-    /// As [`ClassKeys::edge_crossings`]. Panics if `c` is not a component.
+    /// As [`ClassKeys::edge_crossings`].
+    ///
+    /// # Panics
+    /// If `c` is not a component (`c >= self.len()`).
     pub fn component_crossings(
         &self,
         a: &Point<D>,
