@@ -19,15 +19,7 @@ const GOAL: (usize, usize) = (250, 247);
 
 /// The map: a fixed pseudo-random 10 % of cells blocked (an LCG), start and goal free.
 fn blocked() -> Vec<bool> {
-    let mut x: u64 = 0x2026_1215;
-    let mut b: Vec<bool> = (0..W * H)
-        .map(|_| {
-            x = x
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            (x >> 33).is_multiple_of(10)
-        })
-        .collect();
+    let mut b = crate::common::random_blocked(W * H, 0x2026_1215, 10);
     for (cx, cy) in [START, GOAL] {
         b[cy * W + cx] = false;
     }

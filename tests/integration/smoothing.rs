@@ -304,15 +304,7 @@ fn check_map(
 fn smoothing_on_maps_keeps_every_class_and_misses_every_cell() {
     const N: usize = 96;
     const M: usize = 24;
-    let mut x: u64 = 0x5eed_2026;
-    let mut blocked: Vec<bool> = (0..N * N)
-        .map(|_| {
-            x = x
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            (x >> 33).is_multiple_of(10)
-        })
-        .collect();
+    let mut blocked = crate::common::random_blocked(N * N, 0x5eed_2026, 10);
     let (start, goal) = ((2, 3), (92, 90));
     for (cx, cy) in [start, goal] {
         blocked[cy * N + cx] = false;

@@ -417,7 +417,7 @@ impl<const D: usize> ClassKeys<D> {
         b: &Point<D>,
         out: &mut Vec<Crossing>,
     ) -> Result<(), ChiError> {
-        self.crossings_in(a, b, out)
+        self.crossings_filtered(a, b, |_| true, out)
     }
 
     /// Appends to `out` the components whose singularity's bounding box meets the box
@@ -505,16 +505,6 @@ impl<const D: usize> ClassKeys<D> {
         self.crossings_filtered(a, b, keep, out)
     }
 
-    /// The crossings of a → b with every component.
-    fn crossings_in(
-        &self,
-        a: &Point<D>,
-        b: &Point<D>,
-        out: &mut Vec<Crossing>,
-    ) -> Result<(), ChiError> {
-        self.crossings_filtered(a, b, |_| true, out)
-    }
-
     /// The crossings of a → b with the components `keep` admits.
     fn crossings_filtered(
         &self,
@@ -558,22 +548,18 @@ impl<const D: usize> ClassKeys<D> {
         out[first..].sort_unstable_by_key(|c| c.component);
         let mut w = first;
         for r in first..out.len() {
-            if w > first && out[w - 1].component == out[r].component {
-                out[w - 1].delta += out[r].delta;
-            } else {
-                out[w] = out[r];
+            let c = out[r];
+            if w > first && out[w - 1].component == c.component {
+                out[w - 1].delta += c.delta;
+                if out[w - 1].delta == 0 {
+                    w -= 1;
+                }
+            } else if c.delta != 0 {
+                out[w] = c;
                 w += 1;
             }
         }
         out.truncate(w);
-        let mut keep = first;
-        for r in first..out.len() {
-            if out[r].delta != 0 {
-                out[keep] = out[r];
-                keep += 1;
-            }
-        }
-        out.truncate(keep);
         Ok(())
     }
 

@@ -9,6 +9,9 @@ use chi_core::intersection::chi_intersection;
 use chi_core::prelude::*;
 use proptest::prelude::*;
 
+mod common;
+use common::int_points;
+
 /// The boundary of the cross-polytope conv{c ± r e_a : a ∈ axes} of R^D, an oriented
 /// (|axes| − 1)-sphere: one simplex per sign pattern, oriented by the product of the signs.
 fn cross_sphere<const D: usize>(axes: &[usize], c: Point<D>, r: f64) -> Vec<Simplex<D>> {
@@ -144,18 +147,6 @@ fn winding(pts: &[Point<2>], c: &Point<2>) -> f64 {
         sum += (a.x * b.y - a.y * b.x).atan2(a.dot(&b));
     }
     sum / std::f64::consts::TAU
-}
-
-fn int_points<const D: usize>(
-    lo: i32,
-    hi: i32,
-    n: std::ops::Range<usize>,
-) -> impl Strategy<Value = Vec<Point<D>>> {
-    prop::collection::vec(prop::collection::vec(lo..=hi, D), n).prop_map(|vs| {
-        vs.into_iter()
-            .map(|v| Point::<D>::from_iterator(v.into_iter().map(f64::from)))
-            .collect()
-    })
 }
 
 fn min_distance<const D: usize>(chain: &Chain<D>, s: &Singularity<D>) -> f64 {

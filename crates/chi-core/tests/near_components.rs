@@ -10,18 +10,8 @@
 use chi_core::prelude::*;
 use proptest::prelude::*;
 
-/// Integer points in [lo, hi]^D, `n` of them.
-fn int_points<const D: usize>(
-    lo: i32,
-    hi: i32,
-    n: std::ops::Range<usize>,
-) -> impl Strategy<Value = Vec<Point<D>>> {
-    prop::collection::vec(prop::collection::vec(lo..=hi, D), n).prop_map(|vs| {
-        vs.into_iter()
-            .map(|v| Point::<D>::from_iterator(v.into_iter().map(f64::from)))
-            .collect()
-    })
-}
+mod common;
+use common::int_points;
 
 /// Checks the three entry points on the closed polygon `ring` against `keys`' full
 /// crossings. `None` when an edge touches a singularity (the case is skipped).

@@ -95,7 +95,7 @@ impl<'a, const D: usize> Smoother<'a, D> {
             origin,
             h,
             cells,
-            cells_suffice: cells_suffice && time_weight.is_none(),
+            cells_suffice,
         }
     }
 

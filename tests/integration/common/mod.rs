@@ -99,3 +99,17 @@ pub fn paper_torus_grid(big_r: f64, r: f64, nt: usize, np: usize) -> Vec<Simplex
     }
     out
 }
+
+/// A pseudo-random occupancy mask of `cells` cells, about one in `one_in` blocked (an LCG
+/// from `seed`, the top bits of each state), row-major like a map file.
+pub fn random_blocked(cells: usize, seed: u64, one_in: u64) -> Vec<bool> {
+    let mut x = seed;
+    (0..cells)
+        .map(|_| {
+            x = x
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (x >> 33).is_multiple_of(one_in)
+        })
+        .collect()
+}
