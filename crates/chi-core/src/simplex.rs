@@ -129,7 +129,15 @@ impl<const D: usize> Simplex<D> {
         let edges: Vec<Point<D>> = (1..=k)
             .map(|i| self.vertices[i] - self.vertices[0])
             .collect();
-        let unit: Vec<Point<D>> = edges.iter().map(|e| e / e.norm()).collect();
+        // Scale by the largest coordinate before normalising: the norm of an edge as short as
+        // 1e-300 underflows to zero (its squares do), which made it look degenerate.
+        let unit: Vec<Point<D>> = edges
+            .iter()
+            .map(|e| {
+                let s = e / e.amax();
+                s / s.norm()
+            })
+            .collect();
         let gram = DMatrix::from_fn(k, k, |i, j| unit[i].dot(&unit[j]));
         let det = gram.determinant().max(0.0);
         det.sqrt()
@@ -180,4 +188,39 @@ pub fn det_columns<const D: usize>(cols: &[Point<D>]) -> f64 {
         }
     }
     det
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Regression: a path segment one time step of 1e-300 long (a fuzzed space-time scene) was
+    /// called degenerate: its squared length underflowed to zero in the flatness measure. Size
+    /// does not make a simplex flat; shape does.
+    #[test]
+    fn tiny_simplices_are_not_called_degenerate() {
+        for s in [1e-300, 1e-200, 1e-160, 1.0, 1e150, 1e300] {
+            let seg = Simplex::new(vec![
+                Point::<3>::new(4.0, 4.0, 0.0),
+                Point::<3>::new(4.0, 4.0, s),
+            ]);
+            assert!(seg.validate(0).is_ok(), "segment of length {s}");
+            let tri = Simplex::new(vec![
+                Point::<3>::zeros(),
+                Point::<3>::new(s, 0.0, 0.0),
+                Point::<3>::new(0.0, s, 0.0),
+            ]);
+            assert!(tri.validate(0).is_ok(), "right triangle of legs {s}");
+            // Flat at any size: the third vertex on the line through the first two.
+            let flat = Simplex::new(vec![
+                Point::<3>::zeros(),
+                Point::<3>::new(s, 0.0, 0.0),
+                Point::<3>::new(2.0 * s, 0.0, 0.0),
+            ]);
+            assert!(
+                matches!(flat.validate(0), Err(ChiError::DegenerateSimplex { .. })),
+                "collinear triangle of size {s}"
+            );
+        }
+    }
 }

@@ -533,8 +533,19 @@ fn motions(spec: &SceneSpec, sd: usize) -> Result<Vec<Motion>, InputError> {
 pub const MAX_LATTICE_BYTES: usize = 4 << 30;
 
 /// The shortest side of a lattice cell, after checking that no side is more than
-/// [`MAX_CELL_ASPECT`] times another.
-fn shortest_cell(spec: &SceneSpec, smin: &[f64; 3], smax: &[f64; 3]) -> Result<f64, InputError> {
+/// [`MAX_CELL_ASPECT`] times another, the time step `dt` of a space-time scene included.
+///
+/// Time is one more axis of the space-time cells, and χ's touch tolerance is a fraction of the
+/// singularities' extent over all axes alike. A fuzzed dt of 1e-300 (and 1e-10 with unit
+/// cells) put the swept skeletons' closing caps, a time step past the last lattice time,
+/// within that tolerance of lattice edges, which were then dropped (one class instead of two
+/// around a disc); a dt of 1e10 made the tolerance larger than a cell, and no path was left.
+fn shortest_cell(
+    spec: &SceneSpec,
+    smin: &[f64; 3],
+    smax: &[f64; 3],
+    dt: Option<f64>,
+) -> Result<f64, InputError> {
     let sd = spec.grid.cells.len();
     if (0..sd).any(|k| !(smax[k] - smin[k]).is_finite()) {
         return Err(InputError::new(
@@ -555,6 +566,18 @@ fn shortest_cell(spec: &SceneSpec, smin: &[f64; 3], smax: &[f64; 3]) -> Result<f
                 longest / h
             ),
         ));
+    }
+    if let Some(dt) = dt {
+        let ratio = (longest / dt).max(dt / h);
+        if ratio > MAX_CELL_ASPECT {
+            return Err(InputError::new(
+                "time.dt",
+                format!(
+                    "{dt:e} is {ratio:.1e} times {} than a cell (sides {h:e} to {longest:e}); space-time cells at most {MAX_CELL_ASPECT} times longer on one axis than another are supported: measure time in other units",
+                    if dt < longest { "shorter" } else { "longer" }
+                ),
+            ));
+        }
     }
     Ok(h)
 }
@@ -736,7 +759,7 @@ impl<const D: usize> Planner<D> {
             ));
         }
         let set = obstacle_set(spec)?;
-        let h = shortest_cell(spec, &smin, &smax)?;
+        let h = shortest_cell(spec, &smin, &smax, span.as_ref().map(|s| s.0.dt))?;
         let ws = Workspace {
             min: smin,
             max: smax,
