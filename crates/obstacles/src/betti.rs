@@ -26,6 +26,45 @@
 
 use crate::voxel::{Adjacency, EMPTY, N26, Padded, VoxelGrid};
 
+/// The padded grid a byte per voxel, in flat index order: these counts visit the whole box.
+struct Dense {
+    dims: [usize; 3],
+    cell: Vec<u8>,
+}
+
+impl Dense {
+    fn new(g: &VoxelGrid) -> Self {
+        let p = Padded::new(g);
+        Self {
+            dims: p.dims,
+            cell: p.to_dense(),
+        }
+    }
+
+    fn len(&self) -> usize {
+        self.cell.len()
+    }
+
+    fn get(&self, i: usize) -> u8 {
+        self.cell[i]
+    }
+
+    /// The neighbour of `i` at offset `o`, if inside the padded grid.
+    fn step(&self, i: usize, o: [i8; 3]) -> Option<usize> {
+        let (nx, ny) = (self.dims[0], self.dims[1]);
+        let c = [i % nx, (i / nx) % ny, i / (nx * ny)];
+        let mut n = [0usize; 3];
+        for k in 0..3 {
+            let v = c[k].checked_add_signed(isize::from(o[k]))?;
+            if v >= self.dims[k] {
+                return None;
+            }
+            n[k] = v;
+        }
+        Some((n[2] * ny + n[1]) * nx + n[0])
+    }
+}
+
 /// The number of independent holes the solid voxels of `g` make in the free space, in the
 /// topology `adjacency` names: the first Betti number of the solid voxels plus the outside
 /// in 3-D, the number of bounded solid components in 2-D. It equals the number of loops
@@ -43,7 +82,7 @@ use crate::voxel::{Adjacency, EMPTY, N26, Padded, VoxelGrid};
 /// ```
 #[must_use]
 pub fn hole_count(g: &VoxelGrid, adjacency: Adjacency) -> usize {
-    let p = Padded::new(g);
+    let p = Dense::new(g);
     let occupied = |c: u8| c != EMPTY;
     if g.is_planar() {
         // Every component touching the shell is one with it.
@@ -69,7 +108,7 @@ pub fn hole_count(g: &VoxelGrid, adjacency: Adjacency) -> usize {
 /// number of pieces.
 #[must_use]
 pub fn solid_components(g: &VoxelGrid, adjacency: Adjacency) -> (Vec<u32>, usize) {
-    let p = Padded::new(g);
+    let p = Dense::new(g);
     let (label, n) = components(&p, &adjacency_offsets(adjacency, g.is_planar()), |c| {
         c == crate::voxel::SOLID
     });
@@ -93,16 +132,12 @@ fn adjacency_offsets(adjacency: Adjacency, planar: bool) -> Vec<[i8; 3]> {
 
 /// Labels the components of the padded voxels whose code satisfies `member`, joined through
 /// `offsets`: a label per voxel (`u32::MAX` for non-members) and the number of components.
-pub(crate) fn components(
-    p: &Padded,
-    offsets: &[[i8; 3]],
-    member: impl Fn(u8) -> bool,
-) -> (Vec<u32>, usize) {
-    let mut label = vec![u32::MAX; p.cell.len()];
+fn components(p: &Dense, offsets: &[[i8; 3]], member: impl Fn(u8) -> bool) -> (Vec<u32>, usize) {
+    let mut label = vec![u32::MAX; p.len()];
     let mut n = 0u32;
     let mut stack = Vec::new();
-    for i in 0..p.cell.len() {
-        if label[i] != u32::MAX || !member(p.cell[i]) {
+    for i in 0..p.len() {
+        if label[i] != u32::MAX || !member(p.get(i)) {
             continue;
         }
         label[i] = n;
@@ -111,7 +146,7 @@ pub(crate) fn components(
             for &o in offsets {
                 if let Some(b) = p.step(a, o)
                     && label[b] == u32::MAX
-                    && member(p.cell[b])
+                    && member(p.get(b))
                 {
                     label[b] = n;
                     stack.push(b);
@@ -185,7 +220,7 @@ const WEIGHTS: [i64; 256] = {
 };
 
 /// χ of the union of the closed occupied voxel boxes of `p`.
-fn euler_closed(p: &Padded) -> i64 {
+fn euler_closed(p: &Dense) -> i64 {
     let [nx, ny, nz] = p.dims;
     let occupied = |x: usize, y: usize, z: usize| -> bool {
         // Voxel (x − 1, y − 1, z − 1) of the padded grid, empty beyond it.
@@ -195,7 +230,7 @@ fn euler_closed(p: &Padded) -> i64 {
             && x <= nx
             && y <= ny
             && z <= nz
-            && p.cell[((z - 1) * ny + (y - 1)) * nx + (x - 1)] != EMPTY
+            && p.get(((z - 1) * ny + (y - 1)) * nx + (x - 1)) != EMPTY
     };
     let mut eight_chi = 0i64;
     for z in 0..=nz {
@@ -216,9 +251,9 @@ fn euler_closed(p: &Padded) -> i64 {
 }
 
 /// χ of the cubical complex on the occupied voxel centres of `p` (face topology).
-fn euler_face(p: &Padded) -> i64 {
+fn euler_face(p: &Dense) -> i64 {
     let [nx, ny, nz] = p.dims;
-    let occ = |x: usize, y: usize, z: usize| p.cell[(z * ny + y) * nx + x] != EMPTY;
+    let occ = |x: usize, y: usize, z: usize| p.get((z * ny + y) * nx + x) != EMPTY;
     let mut chi = 0i64;
     for z in 0..nz {
         for y in 0..ny {

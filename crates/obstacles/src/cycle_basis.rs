@@ -20,7 +20,7 @@
 //! 26-adjacent centres lies in the two closed voxels. Through ∞ it leaves through a shell
 //! voxel, runs out to a sphere around the box, along it and back in through another.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 
 use crate::voxel::{Adjacency, EMPTY, N26, Padded, SHELL, SOLID, VoxelGrid};
 
@@ -69,40 +69,45 @@ fn xor(a: &[u32], b: &[u32]) -> Vec<u32> {
     out
 }
 
-fn adjacent(p: &Padded, a: usize, b: usize) -> bool {
-    let (ca, cb) = (p.coords(a), p.coords(b));
+fn adjacent(a: usize, b: usize) -> bool {
+    let (ca, cb) = (Padded::coords(a), Padded::coords(b));
     (0..3).all(|k| ca[k].abs_diff(cb[k]) <= 1)
 }
 
 /// The H₁ basis loops of the (thinned) solid voxels of `p` plus the outside.
 pub(crate) fn loops(g: &VoxelGrid, p: &Padded, adjacency: Adjacency) -> Vec<VoxelLoop> {
     // Vertices: ∞ and the solid voxels.
-    let solid: Vec<usize> = (0..p.cell.len()).filter(|&i| p.cell[i] == SOLID).collect();
+    let solid: Vec<usize> = p
+        .initial_solid()
+        .iter()
+        .copied()
+        .filter(|&i| p.get(i) == SOLID)
+        .collect();
     let vertex: HashMap<usize, u32> = solid
         .iter()
         .enumerate()
         .map(|(k, &i)| (i, u32::try_from(k + 1).expect("fewer than 2³² voxels")))
         .collect();
-    let vid = |i: usize| -> u32 { if p.cell[i] == SHELL { INF } else { vertex[&i] } };
+    let vid = |i: usize| -> u32 { if p.get(i) == SHELL { INF } else { vertex[&i] } };
     let neighbours = |i: usize| {
         N26.iter()
             .filter(move |&&o| adjacency.joins(o))
             .filter_map(move |&o| p.step(i, o))
-            .filter(|&j| p.cell[j] != EMPTY)
+            .filter(|&j| p.get(j) != EMPTY)
     };
     // Edges, keyed by their padded ends (solid first for solid–shell).
     let mut edges: Vec<Edge> = Vec::new();
-    let mut edge_id: HashMap<(usize, usize), u32> = HashMap::new();
+    let mut edge_id: HashMap<(usize, usize), u32> = HashMap::default();
     for &a in &solid {
         for b in neighbours(a) {
-            if p.cell[b] == SHELL || b > a {
+            if p.get(b) == SHELL || b > a {
                 edge_id.insert((a, b), u32::try_from(edges.len()).expect("small"));
                 edges.push(Edge { a, b });
             }
         }
     }
     let find_edge = |x: usize, y: usize| -> Option<u32> {
-        match (p.cell[x] == SHELL, p.cell[y] == SHELL) {
+        match (p.get(x) == SHELL, p.get(y) == SHELL) {
             (true, true) => None, // collapsed into ∞
             (false, true) => Some(edge_id[&(x, y)]),
             (true, false) => Some(edge_id[&(y, x)]),
@@ -166,18 +171,18 @@ pub(crate) fn loops(g: &VoxelGrid, p: &Padded, adjacency: Adjacency) -> Vec<Voxe
 /// their boundary edges' ends: triangles of pairwise 26-adjacent voxels, or squares of
 /// 2 × 2 blocks for the face topology.
 fn cells_2d(p: &Padded, a: usize, adjacency: Adjacency) -> Vec<Vec<(usize, usize)>> {
-    let first = |members: &[usize]| members.iter().all(|&m| p.cell[m] == SHELL || m >= a);
+    let first = |members: &[usize]| members.iter().all(|&m| p.get(m) == SHELL || m >= a);
     let mut out = Vec::new();
     match adjacency {
         Adjacency::Closed => {
             let nb: Vec<usize> = N26
                 .iter()
                 .filter_map(|&o| p.step(a, o))
-                .filter(|&j| p.cell[j] != EMPTY)
+                .filter(|&j| p.get(j) != EMPTY)
                 .collect();
             for (x, &b) in nb.iter().enumerate() {
                 for &c in &nb[x + 1..] {
-                    if first(&[b, c]) && adjacent(p, b, c) {
+                    if first(&[b, c]) && adjacent(b, c) {
                         out.push(vec![(a, b), (a, c), (b, c)]);
                     }
                 }
@@ -197,7 +202,7 @@ fn cells_2d(p: &Padded, a: usize, adjacency: Adjacency) -> Vec<Vec<(usize, usize
                     else {
                         continue;
                     };
-                    if [b, c, d].iter().all(|&m| p.cell[m] != EMPTY) && first(&[b, c, d]) {
+                    if [b, c, d].iter().all(|&m| p.get(m) != EMPTY) && first(&[b, c, d]) {
                         out.push(vec![(a, b), (a, c), (b, d), (c, d)]);
                     }
                 }
@@ -216,7 +221,7 @@ fn reduce_cells(
     adjacency: Adjacency,
     column: impl Fn(usize, usize) -> Option<u32>,
 ) -> HashMap<u32, Vec<u32>> {
-    let mut pivot: HashMap<u32, Vec<u32>> = HashMap::new();
+    let mut pivot: HashMap<u32, Vec<u32>> = HashMap::default();
     for &a in solid {
         for cell in cells_2d(p, a, adjacency) {
             let mut v: Vec<u32> = cell.iter().filter_map(|&(x, y)| column(x, y)).collect();
@@ -390,24 +395,28 @@ impl Sphere {
 
 /// The planar case: one point per 8-connected part of the solid voxels that does not meet
 /// the shell (each bounded part is a hole of the free space, by duality), at the centre of
-/// its first voxel; with that voxel's grid index.
-pub(crate) fn points_2d(g: &VoxelGrid, p: &Padded, adjacency: Adjacency) -> Vec<([f64; 3], usize)> {
-    let mut seen = vec![false; p.cell.len()];
+/// its first voxel; with that voxel's grid index. Marks the solid voxels of `p` as it goes.
+pub(crate) fn points_2d(
+    g: &VoxelGrid,
+    p: &mut Padded,
+    adjacency: Adjacency,
+) -> Vec<([f64; 3], usize)> {
     let mut out = Vec::new();
-    for i in 0..p.cell.len() {
-        if p.cell[i] != SOLID || seen[i] {
+    for k in 0..p.initial_solid().len() {
+        let i = p.initial_solid()[k];
+        if p.marked(i) {
             continue;
         }
-        seen[i] = true;
+        p.mark(i, true);
         let mut stack = vec![i];
         let mut bounded = true;
         while let Some(a) = stack.pop() {
             for o in N26.iter().filter(|o| o[2] == 0 && adjacency.joins(**o)) {
                 if let Some(b) = p.step(a, *o) {
-                    match p.cell[b] {
+                    match p.get(b) {
                         SHELL => bounded = false,
-                        SOLID if !seen[b] => {
-                            seen[b] = true;
+                        SOLID if !p.marked(b) => {
+                            p.mark(b, true);
                             stack.push(b);
                         }
                         _ => {}

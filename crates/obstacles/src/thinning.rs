@@ -150,48 +150,43 @@ pub fn is_simple_with(solid: u32, adjacency: Adjacency) -> bool {
 /// does anything beyond the padded grid, which only the shell borders).
 fn block(p: &Padded, i: usize) -> u32 {
     let mut m = 1u32 << CENTRE;
-    for o in N26 {
-        let solid = p.step(i, o).is_none_or(|j| p.cell[j] != EMPTY);
-        if solid {
-            m |= 1 << pos(o);
+    for (o, state) in N26.iter().zip(p.neighbourhood(i)) {
+        if state != EMPTY {
+            m |= 1 << pos(*o);
         }
     }
     m
 }
 
 /// Thins the solid (not shell) voxels of `p` in place: removes simple voxels until none is
-/// left. Returns how many were removed.
+/// left. Returns how many were removed. Only solid voxels are visited (a voxel's mark says
+/// it is queued), so the work follows the solid voxels, not the box.
 pub(crate) fn thin(p: &mut Padded, adjacency: Adjacency) -> usize {
-    let n = p.cell.len();
-    let mut queued = vec![false; n];
     let mut queue = std::collections::VecDeque::new();
     // Start from the border: solid voxels with an empty neighbour (a voxel with none is
     // never simple: removing it would open a cavity).
-    for (i, flag) in queued.iter_mut().enumerate() {
-        if p.cell[i] == SOLID {
-            let border = N26
-                .iter()
-                .any(|&o| p.step(i, o).is_some_and(|j| p.cell[j] == EMPTY));
-            if border {
-                *flag = true;
-                queue.push_back(i);
-            }
+    for k in 0..p.initial_solid().len() {
+        let i = p.initial_solid()[k];
+        let border = p.neighbourhood(i).contains(&EMPTY);
+        if border {
+            p.mark(i, true);
+            queue.push_back(i);
         }
     }
     let mut removed = 0;
     while let Some(i) = queue.pop_front() {
-        queued[i] = false;
-        if p.cell[i] != SOLID || !is_simple_with(block(p, i), adjacency) {
+        p.mark(i, false);
+        if p.get(i) != SOLID || !is_simple_with(block(p, i), adjacency) {
             continue;
         }
-        p.cell[i] = EMPTY;
+        p.set(i, EMPTY);
         removed += 1;
         for o in N26 {
             if let Some(j) = p.step(i, o)
-                && p.cell[j] == SOLID
-                && !queued[j]
+                && p.get(j) == SOLID
+                && !p.marked(j)
             {
-                queued[j] = true;
+                p.mark(j, true);
                 queue.push_back(j);
             }
         }

@@ -129,7 +129,7 @@ impl VoxelGrid {
     /// [`VoxelGrid::hole_points`] with parts joined as `adjacency` says (8 or 4 neighbours).
     #[must_use]
     pub fn hole_points_with(&self, adjacency: Adjacency) -> Vec<([f64; 3], usize)> {
-        crate::cycle_basis::points_2d(self, &Padded::new(self), adjacency)
+        crate::cycle_basis::points_2d(self, &mut Padded::new(self), adjacency)
     }
 }
 
@@ -181,19 +181,45 @@ pub(crate) const N26: [[i8; 3]; 26] = {
 /// A grid padded by one voxel on every side (in 2-D, in x and y only) with a solid shell
 /// standing for everything outside the grid's box: thinning never removes the shell, and the
 /// cycle basis collapses it to one point at infinity.
+///
+/// Stored sparsely, so that skeletonising a big map costs what its solid voxels and their
+/// neighbourhood cost, not its whole box: the padded box is cut into bricks of 8 × 8 × 8
+/// voxels (8 × 8 in 2-D), only bricks holding a solid voxel are allocated, and a brick
+/// directory (4 bytes per brick, a 128th of a byte per voxel) finds them. A voxel outside
+/// every allocated brick is empty; the shell is decided by position and never stored.
+/// Voxels are named by their padded coordinates packed into one number, x | y << 21 |
+/// z << 42: no division to recover them, and ids sort as the flat index (z · ny + y) · nx + x
+/// does, which fixes every order the skeletoniser depends on.
 #[derive(Debug, Clone)]
 pub(crate) struct Padded {
     /// Padded dimensions.
     pub dims: [usize; 3],
-    /// 0 empty, 1 solid, 2 shell.
-    pub cell: Vec<u8>,
     /// Whether z is padded (3-D).
     pub pad_z: bool,
+    /// Bricks per axis.
+    bricks: [usize; 3],
+    /// Per brick, 1 + its index in `cells`, or 0 if it holds no solid voxel.
+    directory: Vec<u32>,
+    /// The allocated bricks' voxels, `BRICK_VOXELS` (or a 2-D brick's 64) each: the state in
+    /// the low bits, [`MARK`] above.
+    cells: Vec<u8>,
+    /// Voxels per brick (512, or 64 in 2-D).
+    brick_len: usize,
+    /// The solid voxels at construction, in increasing index order.
+    solid: Vec<usize>,
 }
 
 pub(crate) const EMPTY: u8 = 0;
 pub(crate) const SOLID: u8 = 1;
 pub(crate) const SHELL: u8 = 2;
+/// A per-voxel flag for the passes over solid voxels (queued, seen); never set on the shell
+/// or on an unallocated voxel.
+const MARK: u8 = 0x80;
+/// log₂ of a brick's side.
+const BRICK_SHIFT: usize = 3;
+const BRICK_MASK: usize = (1 << BRICK_SHIFT) - 1;
+/// Bits per coordinate in a voxel id.
+const COORD_BITS: usize = 21;
 
 impl Padded {
     pub fn new(g: &VoxelGrid) -> Self {
@@ -203,24 +229,194 @@ impl Padded {
             g.dims[1] + 2,
             if pad_z { g.dims[2] + 2 } else { 1 },
         ];
-        let mut cell = vec![SHELL; dims[0] * dims[1] * dims[2]];
+        let bricks = [
+            dims[0].div_ceil(1 << BRICK_SHIFT),
+            dims[1].div_ceil(1 << BRICK_SHIFT),
+            if pad_z {
+                dims[2].div_ceil(1 << BRICK_SHIFT)
+            } else {
+                1
+            },
+        ];
+        let brick_len = if pad_z { 512 } else { 64 };
+        let mut p = Self {
+            dims,
+            pad_z,
+            bricks,
+            directory: vec![0; bricks[0] * bricks[1] * bricks[2]],
+            cells: Vec::new(),
+            brick_len,
+            solid: Vec::new(),
+        };
+        assert!(
+            dims.iter().all(|&d| d <= 1 << COORD_BITS),
+            "at most 2²¹ − 2 voxels per axis"
+        );
         let z0 = usize::from(pad_z);
-        for i in 0..g.len() {
-            let c = g.coords(i);
-            let p = (c[2] + z0) * dims[1] * dims[0] + (c[1] + 1) * dims[0] + c[0] + 1;
-            cell[p] = if g.solid[i] { SOLID } else { EMPTY };
+        let (nx, ny) = (g.dims[0], g.dims[1]);
+        // Row by row: a row's solid voxels are found without dividing every index.
+        for (r, row) in g.solid.chunks(nx).enumerate() {
+            let (y, z) = (r % ny, r / ny);
+            for (x, _) in row.iter().enumerate().filter(|(_, s)| **s) {
+                let i = Self::id([x + 1, y + 1, z + z0]);
+                p.set(i, SOLID);
+                p.solid.push(i);
+            }
         }
-        Self { dims, cell, pad_z }
+        p
     }
 
-    pub fn coords(&self, i: usize) -> [usize; 3] {
-        let (nx, ny) = (self.dims[0], self.dims[1]);
-        [i % nx, (i / nx) % ny, i / (nx * ny)]
+    /// The id of the voxel at padded coordinates `c`.
+    #[inline]
+    pub fn id(c: [usize; 3]) -> usize {
+        c[0] | c[1] << COORD_BITS | c[2] << (2 * COORD_BITS)
+    }
+
+    /// Every voxel's state in flat index order ((z · ny + y) · nx + x): a byte per voxel, for
+    /// the counts that visit the whole box ([`crate::betti`]).
+    pub fn to_dense(&self) -> Vec<u8> {
+        let [nx, ny, nz] = self.dims;
+        let mut out = Vec::with_capacity(self.len());
+        for z in 0..nz {
+            for y in 0..ny {
+                for x in 0..nx {
+                    out.push(self.get_at([x, y, z]));
+                }
+            }
+        }
+        out
+    }
+
+    /// Number of padded voxels.
+    pub fn len(&self) -> usize {
+        self.dims[0] * self.dims[1] * self.dims[2]
+    }
+
+    /// The solid voxels the grid had (before any thinning), in increasing index order.
+    pub fn initial_solid(&self) -> &[usize] {
+        &self.solid
+    }
+
+    /// The padded coordinates of voxel `i`.
+    #[inline]
+    pub fn coords(i: usize) -> [usize; 3] {
+        let m = (1 << COORD_BITS) - 1;
+        [i & m, (i >> COORD_BITS) & m, i >> (2 * COORD_BITS)]
+    }
+
+    fn on_shell(&self, c: [usize; 3]) -> bool {
+        c[0] == 0
+            || c[1] == 0
+            || c[0] + 1 == self.dims[0]
+            || c[1] + 1 == self.dims[1]
+            || (self.pad_z && (c[2] == 0 || c[2] + 1 == self.dims[2]))
+    }
+
+    /// The brick of coordinates `c` and the voxel's offset in it.
+    fn brick_of(&self, c: [usize; 3]) -> (usize, usize) {
+        let b = ((c[2] >> BRICK_SHIFT) * self.bricks[1] + (c[1] >> BRICK_SHIFT)) * self.bricks[0]
+            + (c[0] >> BRICK_SHIFT);
+        let zl = if self.pad_z { c[2] & BRICK_MASK } else { 0 };
+        let off =
+            (((zl << BRICK_SHIFT) | (c[1] & BRICK_MASK)) << BRICK_SHIFT) | (c[0] & BRICK_MASK);
+        (b, off)
+    }
+
+    /// The stored byte of an interior voxel, if its brick is allocated.
+    fn slot(&self, c: [usize; 3]) -> Option<usize> {
+        let (b, off) = self.brick_of(c);
+        match self.directory[b] {
+            0 => None,
+            k => Some((k as usize - 1) * self.brick_len + off),
+        }
+    }
+
+    /// The state of voxel `i`: [`EMPTY`], [`SOLID`] or [`SHELL`].
+    pub fn get(&self, i: usize) -> u8 {
+        self.get_at(Self::coords(i))
+    }
+
+    /// [`Padded::get`] by coordinates.
+    #[inline]
+    pub fn get_at(&self, c: [usize; 3]) -> u8 {
+        if self.on_shell(c) {
+            return SHELL;
+        }
+        self.slot(c).map_or(EMPTY, |k| self.cells[k] & !MARK)
+    }
+
+    /// The states of the 26 neighbours of interior voxel `i`, in [`N26`]'s order (a voxel
+    /// beyond the padded grid, which only the shell borders, reads as [`SHELL`]).
+    pub fn neighbourhood(&self, i: usize) -> [u8; 26] {
+        let c = Self::coords(i);
+        let mut out = [SHELL; 26];
+        for (o, slot) in N26.iter().zip(&mut out) {
+            let mut n = [0usize; 3];
+            let mut inside = true;
+            for k in 0..3 {
+                match c[k].checked_add_signed(isize::from(o[k])) {
+                    Some(v) if v < self.dims[k] => n[k] = v,
+                    _ => inside = false,
+                }
+            }
+            if inside {
+                *slot = self.get_at(n);
+            }
+        }
+        out
+    }
+
+    /// Sets an interior voxel's state (its mark is kept).
+    ///
+    /// # Panics
+    /// If `i` is on the shell.
+    pub fn set(&mut self, i: usize, state: u8) {
+        let c = Self::coords(i);
+        assert!(!self.on_shell(c), "the shell is fixed");
+        let k = match self.slot(c) {
+            Some(k) => k,
+            None if state == EMPTY => return,
+            None => {
+                let (b, off) = self.brick_of(c);
+                self.cells.resize(self.cells.len() + self.brick_len, EMPTY);
+                let id = self.cells.len() / self.brick_len;
+                self.directory[b] = u32::try_from(id).expect("fewer than 2³² bricks");
+                (id - 1) * self.brick_len + off
+            }
+        };
+        self.cells[k] = (self.cells[k] & MARK) | state;
+    }
+
+    /// Whether solid voxel `i` is marked.
+    pub fn marked(&self, i: usize) -> bool {
+        self.slot(Self::coords(i))
+            .is_some_and(|k| self.cells[k] & MARK != 0)
+    }
+
+    /// Marks or unmarks voxel `i`, which must be stored (solid now or before).
+    ///
+    /// # Panics
+    /// If `i` is in no allocated brick.
+    pub fn mark(&mut self, i: usize, on: bool) {
+        let k = self
+            .slot(Self::coords(i))
+            .expect("only stored voxels are marked");
+        if on {
+            self.cells[k] |= MARK;
+        } else {
+            self.cells[k] &= !MARK;
+        }
+    }
+
+    /// Bytes held (directory, bricks and the solid list).
+    #[cfg(test)]
+    pub fn bytes(&self) -> usize {
+        self.directory.len() * 4 + self.cells.len() + self.solid.len() * 8
     }
 
     /// The neighbour of `i` at offset `o`, if inside the padded grid.
     pub fn step(&self, i: usize, o: [i8; 3]) -> Option<usize> {
-        let c = self.coords(i);
+        let c = Self::coords(i);
         let mut n = [0usize; 3];
         for k in 0..3 {
             let v = c[k].checked_add_signed(isize::from(o[k]))?;
@@ -229,13 +425,13 @@ impl Padded {
             }
             n[k] = v;
         }
-        Some((n[2] * self.dims[1] + n[1]) * self.dims[0] + n[0])
+        Some(Self::id(n))
     }
 
     /// Coordinates of padded voxel `i` in the original grid's frame (the shell at -1 and
     /// `dims`), as the centre of that voxel.
     pub fn centre(&self, g: &VoxelGrid, i: usize) -> [f64; 3] {
-        let c = self.coords(i);
+        let c = Self::coords(i);
         let z0 = if self.pad_z { 1.0 } else { 0.0 };
         let shift = [1.0, 1.0, z0];
         std::array::from_fn(|k| g.min[k] + (c[k] as f64 - shift[k] + 0.5) * g.size[k])
@@ -243,7 +439,7 @@ impl Padded {
 
     /// The original grid index of an interior padded voxel.
     pub fn original(&self, g: &VoxelGrid, i: usize) -> usize {
-        let c = self.coords(i);
+        let c = Self::coords(i);
         let z0 = usize::from(self.pad_z);
         g.index([c[0] - 1, c[1] - 1, c[2] - z0])
     }
@@ -264,13 +460,48 @@ mod tests {
         let p = Padded::new(&g);
         assert_eq!(p.dims, [5, 6, 7]);
         // The padded voxel (1, 1, 1) is the original (0, 0, 0); (0, 0, 0) is shell outside.
-        let first = (6 + 1) * 5 + 1; // (z · ny + y) · nx + x at (1, 1, 1)
-        assert_eq!(p.cell[first], EMPTY);
+        let first = Padded::id([1, 1, 1]);
+        assert_eq!(p.get(first), EMPTY);
         assert_eq!(p.original(&g, first), 0);
         assert_eq!(p.centre(&g, first), g.centre([0, 0, 0]));
-        assert_eq!(p.cell[0], SHELL);
+        assert_eq!(p.get(0), SHELL);
         assert_eq!(p.centre(&g, 0), [0.75, 1.5, 2.0]);
+        assert_eq!(p.bytes(), 4 * p.directory.len(), "no solid voxel, no brick");
         assert_eq!(N26.len(), 26);
         assert!(N26.iter().all(|o| o.iter().any(|&x| x != 0)));
+    }
+
+    /// The skeletoniser's storage follows the solid voxels: on a 16.7 M-voxel box holding
+    /// three small rings it allocates a brick per ring (plus the 4-byte-per-brick directory),
+    /// not a byte per voxel, and still finds the three loops (one per ring, by duality).
+    #[test]
+    fn skeleton_storage_follows_the_solid_voxels() {
+        let dims = [512, 512, 64];
+        let centres = [
+            [20.0, 30.0, 10.0],
+            [400.0, 250.0, 40.0],
+            [250.0, 480.0, 55.0],
+        ];
+        let g = VoxelGrid::from_fn([0.0; 3], [1.0; 3], dims, |c| {
+            centres.iter().any(|m| {
+                let (x, y) = (c[0] - m[0], c[1] - m[1]);
+                let r = x.abs().max(y.abs());
+                (c[2] - m[2]).abs() < 0.6 && r < 2.5 && r > 1.0
+            })
+        });
+        assert_eq!(g.solid_count(), 3 * 24); // 4 × 4 squares less their 2 × 2 middles, 2 layers
+        let p = Padded::new(&g);
+        let dense = p.len();
+        assert!(
+            p.bytes() < dense / 100,
+            "{} bytes for {dense} voxels",
+            p.bytes()
+        );
+        assert!(
+            p.cells.len() <= 3 * 8 * 512,
+            "{} brick bytes",
+            p.cells.len()
+        );
+        assert_eq!(g.loops().len(), 3);
     }
 }
