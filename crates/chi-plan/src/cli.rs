@@ -530,7 +530,12 @@ fn run_planner<const D: usize>(
         planner.plan_with_progress(&spec.start, &spec.goal, &spec.query, &mut |st, found| {
             bar.search(st.expansions, found);
         })?;
-    Ok((out, planner.layers()))
+    let layers = planner.layers();
+    // The process ends once the answer is written: freeing the planner's many small
+    // allocations (a map's thousands of skeletons, cones and keys) took a tenth of a
+    // `plan --map` run on the 512² random map, so the operating system reclaims them instead.
+    std::mem::forget(planner);
+    Ok((out, layers))
 }
 
 /// `chi-plan chi`: χ of the input's chains as JSON.
