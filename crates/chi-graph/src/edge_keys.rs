@@ -32,9 +32,10 @@ const BLOCKED: u32 = 2;
 const FIRST: u32 = 3;
 
 /// The memo table: one `u32` per edge (unknown, zero, blocked, or an index into a pool of
-/// sparse deltas) — a flat array for graphs of up to [`DENSE_EDGES`] edges, else a hash table
-/// holding only the edges a search has touched (an implicit 62-million-cell lattice has
-/// 1.6 billion edge slots).
+/// sparse deltas) — a flat array for graphs of up to [`DENSE_EDGES`] edges; beyond, two bits
+/// an edge in pages allocated where a search has been (an implicit 62-million-cell lattice
+/// has 1.6 billion edge slots), and the pool index of the few edges that cross something in
+/// a hash table.
 #[derive(Debug, Clone, Default)]
 pub struct EdgeKeys {
     slot: Slots,
@@ -48,30 +49,84 @@ pub struct EdgeKeys {
 /// The most edges whose memo is a flat array (4 bytes an edge: 128 MiB).
 pub const DENSE_EDGES: usize = 1 << 25;
 
-/// Per-edge slots: a flat array (empty for large graphs), and a hash table for the edges
-/// beyond it.
+/// Edges per page of the paged memo (two bits each: a 1 KiB page).
+const PAGE_EDGES: usize = 4096;
+/// The 2-bit code of an edge whose slot is in `Slots::crossing`.
+const CROSSES: u64 = 3;
+
+/// Per-edge slots: a flat array (empty for large graphs); for large graphs, 2-bit codes
+/// (unknown, zero, blocked, crosses) in pages, and the slot of each crossing edge.
 #[derive(Debug, Clone, Default)]
 struct Slots {
     flat: Vec<u32>,
-    hashed: rustc_hash::FxHashMap<usize, u32>,
+    pages: Vec<Option<Box<[u64; PAGE_EDGES / 32]>>>,
+    crossing: rustc_hash::FxHashMap<usize, u32>,
 }
 
 impl Slots {
     #[inline]
     fn get(&self, e: usize) -> u32 {
-        match self.flat.get(e) {
-            Some(&s) => s,
-            None => self.hashed.get(&e).copied().unwrap_or(UNKNOWN),
+        if let Some(&s) = self.flat.get(e) {
+            return s;
+        }
+        let Some(Some(page)) = self.pages.get(e / PAGE_EDGES) else {
+            return self.crossing.get(&e).copied().unwrap_or(UNKNOWN);
+        };
+        let i = e % PAGE_EDGES;
+        match (page[i / 32] >> (2 * (i % 32))) & 3 {
+            CROSSES => self.crossing.get(&e).copied().unwrap_or(UNKNOWN),
+            #[expect(clippy::cast_possible_truncation, reason = "a 2-bit code")]
+            c => c as u32,
         }
     }
+
     #[inline]
     fn set(&mut self, e: usize, s: u32) {
-        match self.flat.get_mut(e) {
-            Some(slot) => *slot = s,
-            None => {
-                self.hashed.insert(e, s);
-            }
+        if let Some(slot) = self.flat.get_mut(e) {
+            *slot = s;
+            return;
         }
+        let Some(entry) = self.pages.get_mut(e / PAGE_EDGES) else {
+            // Beyond the edges the table was made for: kept all the same.
+            self.crossing.insert(e, s);
+            return;
+        };
+        let page = entry.get_or_insert_with(|| Box::new([0u64; PAGE_EDGES / 32]));
+        let code = if s >= FIRST {
+            self.crossing.insert(e, s);
+            CROSSES
+        } else {
+            u64::from(s)
+        };
+        let i = e % PAGE_EDGES;
+        let shift = 2 * (i % 32);
+        page[i / 32] = (page[i / 32] & !(3 << shift)) | (code << shift);
+    }
+
+    /// Number of edges whose slot is known.
+    fn known(&self) -> usize {
+        let paged: usize = self
+            .pages
+            .iter()
+            .flatten()
+            .flat_map(|p| p.iter())
+            // A 2-bit code is known when either of its bits is set.
+            .map(|w| ((w | (w >> 1)) & 0x5555_5555_5555_5555).count_ones() as usize)
+            .sum();
+        let beyond = if self.pages.is_empty() {
+            self.crossing.len()
+        } else {
+            0
+        };
+        self.flat.iter().filter(|&&s| s != UNKNOWN).count() + paged + beyond
+    }
+
+    /// Approximate bytes held.
+    fn bytes(&self) -> usize {
+        self.flat.len() * 4
+            + self.pages.len() * 8
+            + self.pages.iter().flatten().count() * (PAGE_EDGES / 4)
+            + self.crossing.capacity() * 17
     }
 }
 
@@ -86,7 +141,12 @@ impl EdgeKeys {
                 } else {
                     Vec::new()
                 },
-                hashed: rustc_hash::FxHashMap::default(),
+                pages: if edges <= DENSE_EDGES {
+                    Vec::new()
+                } else {
+                    vec![None; edges.div_ceil(PAGE_EDGES)]
+                },
+                crossing: rustc_hash::FxHashMap::default(),
             },
             pool: Vec::new(),
             pool_ids: std::collections::HashMap::new(),
@@ -103,14 +163,13 @@ impl EdgeKeys {
     /// Number of edges whose delta is known.
     #[must_use]
     pub fn known(&self) -> usize {
-        self.slot.flat.iter().filter(|&&s| s != UNKNOWN).count() + self.slot.hashed.len()
+        self.slot.known()
     }
 
     /// Approximate bytes held (the slots, and the pool of deltas).
     #[must_use]
     pub fn bytes(&self) -> usize {
-        let slots = self.slot.flat.len() * 4 + self.slot.hashed.capacity() * 17;
-        slots
+        self.slot.bytes()
             + self
                 .pool
                 .iter()
@@ -241,4 +300,61 @@ fn edge_delta<const D: usize, G: BaseGraph<D>>(
     let mut out = Vec::new();
     keys.edge_crossings(&g.position(u), &g.position(g.target(e)), &mut out)?;
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The paged memo of large graphs (two bits an edge, crossing edges' slots in a hash
+    /// table) returns what was stored, against a plain map: every code, pool slots far above
+    /// the 2-bit range, overwrites, untouched edges, edges beyond the table and page edges.
+    #[test]
+    fn paged_slots_return_what_was_stored() {
+        // A whole number of pages, so that the edges beyond the table are beyond every page.
+        let edges = 11 * PAGE_EDGES;
+        let mut slots = Slots {
+            flat: Vec::new(),
+            pages: vec![None; edges.div_ceil(PAGE_EDGES)],
+            crossing: rustc_hash::FxHashMap::default(),
+        };
+        let mut oracle = std::collections::HashMap::new();
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        for _ in 0..20_000 {
+            let r = next();
+            // Clustered in three pages, plus page edges and a few beyond the table.
+            let e = match r % 4 {
+                0 => (r >> 8) as usize % PAGE_EDGES + 3 * PAGE_EDGES,
+                1 => (r >> 8) as usize % 64 + 7 * PAGE_EDGES - 32,
+                2 => edges - 1 - (r >> 8) as usize % 40,
+                _ => edges + (r >> 8) as usize % 5,
+            };
+            let s = match (r >> 40) % 4 {
+                0 => ZERO,
+                1 => BLOCKED,
+                2 => FIRST,
+                _ => FIRST + u32::try_from((r >> 44) % 100_000).unwrap(),
+            };
+            slots.set(e, s);
+            oracle.insert(e, s);
+        }
+        for e in 0..edges + 5 {
+            assert_eq!(
+                slots.get(e),
+                oracle.get(&e).copied().unwrap_or(UNKNOWN),
+                "edge {e}"
+            );
+        }
+        // Only the touched pages are allocated (3; 6 and 7 either side of 7 · 4096; the
+        // last), and every stored edge of the table counts as known.
+        assert_eq!(slots.pages.iter().flatten().count(), 4);
+        let inside = oracle.keys().filter(|&&e| e < edges).count();
+        assert_eq!(slots.known(), inside);
+    }
 }

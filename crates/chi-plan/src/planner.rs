@@ -411,6 +411,9 @@ fn voxel_map(
             format!("give {sd} voxel counts"),
         ));
     }
+    // The map is a byte a voxel before anything is planned on it: refused, like a map file,
+    // before a voxel is allocated when that is more than can be afforded.
+    crate::map::check_size(dims).map_err(|e| InputError::new(format!("{path}.dims"), e))?;
     let mut d = [1usize; 3];
     d[..sd].copy_from_slice(dims);
     if sd == 2 {

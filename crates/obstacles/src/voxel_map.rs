@@ -1,8 +1,10 @@
 //! Occupancy maps (what OctoMap and costmaps hand over): a box of equal cubic voxels, some
 //! occupied. A point is inside iff it lies in an occupied voxel's closed box.
 
-/// Most voxels a map may have (one byte each, plus the list of occupied ones).
-pub const MAX_MAP_VOXELS: usize = 1 << 27;
+/// Most voxels a map may have (one byte each, plus the list of occupied ones): as many as a
+/// lattice may have cells (its vertex ids are 32-bit). What the caller can afford is for it
+/// to decide (chi-plan estimates a map's memory before reading it).
+pub const MAX_MAP_VOXELS: usize = u32::MAX as usize - 1;
 
 /// An occupancy map, validated on construction.
 #[derive(Debug, Clone, PartialEq)]
@@ -131,14 +133,20 @@ impl VoxelMap {
     ) -> Result<Self, VoxelMapError> {
         let mut m = Self::empty(origin, size, [1, 1, 1])?;
         let total = dims.iter().try_fold(1usize, |n, &d| n.checked_mul(d));
-        if total != Some(mask.len()) || mask.len() > MAX_MAP_VOXELS || mask.is_empty() {
+        if total != Some(mask.len()) || mask.is_empty() {
             return Err(VoxelMapError::Dims {
                 dims: dims.to_vec(),
                 why: format!(
                     "{} voxels, but the mask has {}",
-                    total.unwrap_or(0),
+                    total.map_or_else(|| "more than 2⁶⁴".into(), |t| t.to_string()),
                     mask.len()
                 ),
+            });
+        }
+        if mask.len() > MAX_MAP_VOXELS {
+            return Err(VoxelMapError::Dims {
+                dims: dims.to_vec(),
+                why: format!("more than the {MAX_MAP_VOXELS} voxels supported"),
             });
         }
         m.dims = dims;
