@@ -1120,7 +1120,7 @@ impl<const D: usize> Planner<D> {
         if cfg!(debug_assertions) || q.verify == Some(true) {
             self.verify(&classes)?;
         }
-        let (stop, reason) = describe_stop(st.stop, &query);
+        let (stop, reason) = describe_stop(st.stop, &query, classes.len());
         Ok(PlanOut {
             classes,
             stats: StatsOut {
@@ -1377,8 +1377,16 @@ fn potentials_of<const D: usize>(
 }
 
 /// The stop reason's name and a sentence for the output.
-fn describe_stop(stop: StopReason, query: &Query) -> (&'static str, String) {
+fn describe_stop(stop: StopReason, query: &Query, found: usize) -> (&'static str, String) {
+    let filtered = query.target.is_some()
+        || query.allowed.is_some()
+        || !query.forbidden.is_empty()
+        || query.max_abs_chi.is_some();
     match stop {
+        StopReason::Exhausted if found == 0 && !filtered => (
+            "exhausted",
+            "the goal cannot be reached from the start: every state reachable from the start was expanded without meeting it (they lie in separate parts of the free space)".to_string(),
+        ),
         StopReason::FoundK | StopReason::Running => (
             "found_k",
             "the requested number of classes was found".to_string(),

@@ -17,4 +17,5 @@ mod solid_angle_branch_next_to_a_face;
 mod spinning_long_capsule;
 mod thin_torus;
 mod time_step_out_of_proportion;
+mod unreachable_goal;
 mod verify_catches_wrong_keys;
