@@ -10,22 +10,26 @@ use chi_plan::scene;
 fn walled_goal(query: &str) -> (usize, String, String) {
     // A 10 × 10 map; the goal cell (8, 8) is boxed in by blocked cells (7..=9, 7..=9 less
     // itself), and a pillar in the middle makes a hole, so there would be classes to find.
-    let mut rows = vec![vec!['.'; 10]; 10];
-    for y in 7..10 {
-        for x in 7..10 {
-            if (x, y) != (8, 8) {
-                rows[y][x] = '@';
-            }
-        }
-    }
-    rows[4][4] = '@';
+    let blocked = |x: usize, y: usize| {
+        ((7..10).contains(&x) && (7..10).contains(&y) && (x, y) != (8, 8)) || (x, y) == (4, 4)
+    };
+    let rows: Vec<Vec<char>> = (0..10)
+        .map(|y| {
+            (0..10)
+                .map(|x| if blocked(x, y) { '@' } else { '.' })
+                .collect()
+        })
+        .collect();
     let dir = std::env::temp_dir().join(format!("chi_unreachable_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("walled.map");
     let body: Vec<String> = rows.iter().map(|r| r.iter().collect()).collect();
     std::fs::write(
         &file,
-        format!("type octile\nheight 10\nwidth 10\nmap\n{}\n", body.join("\n")),
+        format!(
+            "type octile\nheight 10\nwidth 10\nmap\n{}\n",
+            body.join("\n")
+        ),
     )
     .unwrap();
     let text = format!(
@@ -35,7 +39,11 @@ fn walled_goal(query: &str) -> (usize, String, String) {
     let spec = scene::parse(&text).unwrap();
     let mut p = Planner::<2>::new(&spec).unwrap();
     let out = p.plan(&spec.start, &spec.goal, &spec.query).unwrap();
-    (out.classes.len(), out.stats.stop.to_string(), out.stats.reason)
+    (
+        out.classes.len(),
+        out.stats.stop.to_string(),
+        out.stats.reason,
+    )
 }
 
 #[test]
