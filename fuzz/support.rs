@@ -1,4 +1,4 @@
-//! Input generators for the fuzz harnesses (`tests/fuzz_inputs.rs`,
+//! Input generators for the fuzz harnesses (`fuzz/tests/fuzz_inputs.rs`,
 //! `crates/chi-ffi/tests/fuzz_abi.rs`): corpus texts under mutation, and structured scenes and
 //! χ inputs built from numbers chosen to break things. Driven by proptest so that a failing
 //! input shrinks to a small one and is printed.
@@ -9,8 +9,9 @@
 //! `CHI_FUZZ_SLOW` seconds (20) fails its harness, and one running four times that ends the
 //! process.
 #![allow(
-    dead_code,
-    reason = "each harness uses a different subset of the generators"
+    clippy::must_use_candidate,
+    clippy::missing_panics_doc,
+    reason = "a test kit: the harnesses use every value, and a panic is how a harness fails"
 )]
 
 use proptest::prelude::*;

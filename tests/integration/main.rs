@@ -1,7 +1,7 @@
 //! The workspace's integration tests in one binary, one module per file: the planner's
 //! generic code is compiled and linked once instead of once per file (CI time). Run one
 //! file's tests with `cargo test --test integration <module>::`, e.g.
-//! `cargo test --test integration paper_d5::`. The fuzz harness (`tests/fuzz_inputs.rs`)
+//! `cargo test --test integration paper_d5::`. The fuzz harness (`fuzz/tests/fuzz_inputs.rs`)
 //! stays its own binary: CI runs it in release with its own case budget.
 
 mod adversarial;

@@ -1,4 +1,4 @@
-//! Fuzz harness for the C ABI (proptest-driven, bounded like `tests/fuzz_inputs.rs`): scene
+//! Fuzz harness for the C ABI (proptest-driven, bounded like `fuzz/tests/fuzz_inputs.rs`): scene
 //! texts under mutation and structured scenes go through `chi_planner_new_from_json`, then
 //! random queries (NaN points, k = 0, inconsistent key lengths, bad indices, small buffers)
 //! through `chi_plan`, the result accessors and `chi_planner_set_obstacle_pose`; random
@@ -11,8 +11,7 @@
     reason = "every call passes live handles, NULL, or arrays as long as their counts say"
 )]
 
-#[path = "../../../fuzz/support.rs"]
-mod support;
+use chi_fuzz as support;
 
 use std::ffi::{CStr, CString, c_char};
 use std::ptr;

@@ -1,4 +1,4 @@
-//! Regression (found by `tests/fuzz_inputs.rs`): a workspace far longer on one axis
+//! Regression (found by `fuzz/tests/fuzz_inputs.rs`): a workspace far longer on one axis
 //! than its smallest cell (z from −1e300 to 8, cells 1.3 wide in x) made the skeletoniser
 //! sample the boundary faces at the smallest cell size along every axis: ~1e300 samples, an
 //! allocation failure that aborted the process. Now boundary sampling is capped per axis

@@ -1,4 +1,4 @@
-//! Regression (found by `tests/fuzz_inputs.rs` through its slow-case watchdog): a
+//! Regression (found by `fuzz/tests/fuzz_inputs.rs` through its slow-case watchdog): a
 //! robot radius of 4294967295 in a flat workspace (10 × 10 × 0.5, cells 0.05 high) put all
 //! ~330 000 boundary samples inside the grown torus, and grouping them into contact patches
 //! compared every pair: 5·10¹⁰ distance tests, minutes before any answer. Patches are now

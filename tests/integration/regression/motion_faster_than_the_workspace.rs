@@ -1,4 +1,4 @@
-//! Regression (found by `tests/fuzz_inputs.rs` through its slow-case watchdog): a
+//! Regression (found by `fuzz/tests/fuzz_inputs.rs` through its slow-case watchdog): a
 //! torus rotating at 0.17 rad per time unit about an axis 10⁵ away moves ~17 000 per step
 //! in a 10-unit workspace. Its swept skeleton needed ~660 time samples of triangles some
 //! 300 long and 0.02 thin, and Φ at start and goal over them had not finished after two

@@ -1,4 +1,4 @@
-//! Regression (found by `tests/fuzz_inputs.rs`): a mutated scene whose key held a
+//! Regression (found by `fuzz/tests/fuzz_inputs.rs`): a mutated scene whose key held a
 //! newline (`"mi\n"` for `"min"`) gave a two-line error, since the JSON path quoted the key
 //! and only the message had its newlines replaced. Errors are one line, path included.
 

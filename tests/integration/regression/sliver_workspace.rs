@@ -1,4 +1,4 @@
-//! Regression (found by `tests/fuzz_inputs.rs`): a workspace 1e-9 thin in x and 10
+//! Regression (found by `fuzz/tests/fuzz_inputs.rs`): a workspace 1e-9 thin in x and 10
 //! wide in y and z, with ten cells per axis, had the skeletoniser sample the boundary faces at
 //! the thin axis's cell size: 4096² samples per face, minutes of work before an error about
 //! 60 284 contact patches. Cells that are far longer on one axis than on another are now

@@ -1,4 +1,4 @@
-//! Regression (found by `tests/fuzz_inputs.rs`): a torus with a 1e-12 tube made the
+//! Regression (found by `fuzz/tests/fuzz_inputs.rs`): a torus with a 1e-12 tube made the
 //! skeletoniser build a 5.8-million-segment polygon (its sagitta has to stay inside the tube),
 //! and planning did not finish in two minutes. Such a torus is now refused with a one-line
 //! error; a thin one within the limit still gets a polygon inside its tube.

@@ -1,4 +1,4 @@
-//! Regression (found by `tests/fuzz_inputs.rs`, a fresh seed on CI): a space-time scene with
+//! Regression (found by `fuzz/tests/fuzz_inputs.rs`, a fresh seed on CI): a space-time scene with
 //! `time.dt` 1e-300 failed `--verify` with "simplex 0 is degenerate": the flatness measure of
 //! a path segment one time step long squared its 1e-300 length to zero. That fixed, the same
 //! scene with a disc still gave wrong answers: with steps of 1e-10 (unit cells) the swept

@@ -12,8 +12,7 @@
 //! a hang or an abort (which no harness can catch) leaves its input in `target/fuzz-slow/`
 //! or in the file `CHI_FUZZ_LAST` names.
 
-#[path = "../fuzz/support.rs"]
-mod support;
+use chi_fuzz as support;
 
 use chi_core::prelude::*;
 use chi_plan::planner::{AnyPlanner, PlanOut};
