@@ -417,7 +417,7 @@ impl<const D: usize> ClassKeys<D> {
         b: &Point<D>,
         out: &mut Vec<Crossing>,
     ) -> Result<(), ChiError> {
-        self.crossings_filtered(a, b, |_| true, out)
+        self.edge_crossings_where(a, b, |_| true, out)
     }
 
     /// Appends to `out` the components whose singularity's bounding box meets the box
@@ -496,17 +496,6 @@ impl<const D: usize> ClassKeys<D> {
     /// # Errors
     /// As [`ClassKeys::edge_crossings`], for the admitted components.
     pub fn edge_crossings_where(
-        &self,
-        a: &Point<D>,
-        b: &Point<D>,
-        keep: impl Fn(usize) -> bool,
-        out: &mut Vec<Crossing>,
-    ) -> Result<(), ChiError> {
-        self.crossings_filtered(a, b, keep, out)
-    }
-
-    /// The crossings of a → b with the components `keep` admits.
-    fn crossings_filtered(
         &self,
         a: &Point<D>,
         b: &Point<D>,

@@ -53,14 +53,7 @@ impl Dense {
     fn step(&self, i: usize, o: [i8; 3]) -> Option<usize> {
         let (nx, ny) = (self.dims[0], self.dims[1]);
         let c = [i % nx, (i / nx) % ny, i / (nx * ny)];
-        let mut n = [0usize; 3];
-        for k in 0..3 {
-            let v = c[k].checked_add_signed(isize::from(o[k]))?;
-            if v >= self.dims[k] {
-                return None;
-            }
-            n[k] = v;
-        }
+        let n = crate::voxel::offset_within(c, o, self.dims)?;
         Some((n[2] * ny + n[1]) * nx + n[0])
     }
 }

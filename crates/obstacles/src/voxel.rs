@@ -178,6 +178,17 @@ pub(crate) const N26: [[i8; 3]; 26] = {
     out
 };
 
+/// Coordinates `c` moved by `o`, if they stay within a box of `dims`.
+pub(crate) fn offset_within(c: [usize; 3], o: [i8; 3], dims: [usize; 3]) -> Option<[usize; 3]> {
+    let mut n = [0usize; 3];
+    for k in 0..3 {
+        n[k] = c[k]
+            .checked_add_signed(isize::from(o[k]))
+            .filter(|&v| v < dims[k])?;
+    }
+    Some(n)
+}
+
 /// A grid padded by one voxel on every side (in 2-D, in x and y only) with a solid shell
 /// standing for everything outside the grid's box: thinning never removes the shell, and the
 /// cycle basis collapses it to one point at infinity.
@@ -351,15 +362,7 @@ impl Padded {
         let c = Self::coords(i);
         let mut out = [SHELL; 26];
         for (o, slot) in N26.iter().zip(&mut out) {
-            let mut n = [0usize; 3];
-            let mut inside = true;
-            for k in 0..3 {
-                match c[k].checked_add_signed(isize::from(o[k])) {
-                    Some(v) if v < self.dims[k] => n[k] = v,
-                    _ => inside = false,
-                }
-            }
-            if inside {
+            if let Some(n) = offset_within(c, *o, self.dims) {
                 *slot = self.get_at(n);
             }
         }
@@ -416,16 +419,7 @@ impl Padded {
 
     /// The neighbour of `i` at offset `o`, if inside the padded grid.
     pub fn step(&self, i: usize, o: [i8; 3]) -> Option<usize> {
-        let c = Self::coords(i);
-        let mut n = [0usize; 3];
-        for k in 0..3 {
-            let v = c[k].checked_add_signed(isize::from(o[k]))?;
-            if v >= self.dims[k] {
-                return None;
-            }
-            n[k] = v;
-        }
-        Some(Self::id(n))
+        offset_within(Self::coords(i), o, self.dims).map(Self::id)
     }
 
     /// Coordinates of padded voxel `i` in the original grid's frame (the shell at -1 and
