@@ -97,6 +97,16 @@ impl<const D: usize> Simplex<D> {
                     vertex: vi,
                 });
             }
+            // Squared lengths of such coordinates overflow, and χ with them (a fuzzed 1e300
+            // singularity gave NaN through the C ABI once flatness stopped refusing it).
+            if v.iter().any(|x| x.abs() > MAX_COORDINATE) {
+                return Err(ChiError::BadSimplex {
+                    simplex: index,
+                    reason: format!(
+                        "vertex {vi} has a coordinate beyond ±{MAX_COORDINATE:e}, where squared lengths overflow"
+                    ),
+                });
+            }
         }
         let k = self.dim();
         if k == 0 {
@@ -190,6 +200,10 @@ pub fn det_columns<const D: usize>(cols: &[Point<D>]) -> f64 {
     det
 }
 
+/// The largest coordinate magnitude a simplex may have: the squares of larger ones (and
+/// their products in determinants) overflow f64.
+pub const MAX_COORDINATE: f64 = 1e150;
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -199,7 +213,10 @@ mod tests {
     /// does not make a simplex flat; shape does.
     #[test]
     fn tiny_simplices_are_not_called_degenerate() {
-        for s in [1e-300, 1e-200, 1e-160, 1.0, 1e150, 1e300] {
+        // Beyond MAX_COORDINATE squares overflow: refused by name, not measured.
+        let huge = Simplex::new(vec![Point::<3>::zeros(), Point::<3>::new(1e300, 0.0, 0.0)]);
+        assert!(matches!(huge.validate(0), Err(ChiError::BadSimplex { .. })));
+        for s in [1e-300, 1e-200, 1e-160, 1.0, 1e100, 1e149] {
             let seg = Simplex::new(vec![
                 Point::<3>::new(4.0, 4.0, 0.0),
                 Point::<3>::new(4.0, 4.0, s),
