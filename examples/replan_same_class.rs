@@ -61,7 +61,7 @@ fn main() {
     assert_ne!(flipped.classes[0].class, kept.classes[0].class);
     assert!(kept.classes[0].cost > flipped.classes[0].cost);
     // Where each passes the pillar (x within its half-width), which side is it on?
-    let passes_below = |c: &chi_plan::planner::ClassOut| {
+    let passes_below = |c: &chi_plan::output::ClassOut| {
         c.path
             .iter()
             .filter(|p| (p[0] - 6.0).abs() < 1.0)

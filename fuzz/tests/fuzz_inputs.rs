@@ -15,7 +15,8 @@
 use chi_fuzz as support;
 
 use chi_core::prelude::*;
-use chi_plan::planner::{AnyPlanner, PlanOut};
+use chi_plan::output::PlanOut;
+use chi_plan::planner::AnyPlanner;
 use chi_plan::{InputError, chi_command, scene};
 use proptest::prelude::*;
 use serde_json::Value;

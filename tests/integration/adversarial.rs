@@ -5,7 +5,8 @@
 //! each scene through the CLI is in README.md. Debug builds check χ of every returned path
 //! against its class key (`--verify` in release), so every plan here is also verified.
 
-use chi_plan::planner::{AnyPlanner, PlanOut, Planner};
+use chi_plan::output::PlanOut;
+use chi_plan::planner::{AnyPlanner, Planner};
 use chi_plan::scene::{self, SceneSpec};
 
 fn load(name: &str) -> SceneSpec {

@@ -2,7 +2,8 @@
 //! a planner shares nothing mutable (its caches and buffers are its own; rayon's pool is
 //! shared and re-entrant).
 
-use chi_plan::planner::{AnyPlanner, PlanOut};
+use chi_plan::output::PlanOut;
+use chi_plan::planner::AnyPlanner;
 use chi_plan::scene;
 
 /// Scenes of every dimension: 2-D, 3-D, 2-D + time, with the torus moved per thread.

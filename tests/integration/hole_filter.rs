@@ -62,7 +62,7 @@ fn bounded_component_sizes() -> Vec<usize> {
     sizes
 }
 
-fn plan(skeleton: Option<serde_json::Value>) -> chi_plan::planner::PlanOut {
+fn plan(skeleton: Option<serde_json::Value>) -> chi_plan::output::PlanOut {
     let mut v = json!({"map": {"file": map()}, "start": [10.5, 20.5], "goal": [500.5, 480.5],
                        "query": {"k": 5}});
     if let Some(s) = skeleton {

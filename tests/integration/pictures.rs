@@ -26,13 +26,13 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 /// Plans `spec` (k as given) and draws it to `file`.
-fn draw(spec: &SceneSpec, file: &Path) -> (chi_plan::planner::PlanOut, Picture) {
+fn draw(spec: &SceneSpec, file: &Path) -> (chi_plan::output::PlanOut, Picture) {
     let (out, mut pictures) = draw_each(spec, &[file]);
     (out, pictures.remove(0))
 }
 
 /// Plans once and renders the result to every file (one planning for the SVG and the PNG).
-fn draw_each(spec: &SceneSpec, files: &[&Path]) -> (chi_plan::planner::PlanOut, Vec<Picture>) {
+fn draw_each(spec: &SceneSpec, files: &[&Path]) -> (chi_plan::output::PlanOut, Vec<Picture>) {
     let mut planner = AnyPlanner::new(spec).unwrap();
     let out = planner.plan(&spec.start, &spec.goal, &spec.query).unwrap();
     let layers = planner.layers();

@@ -3,7 +3,8 @@
 //! tangent), the winding angle of a path about each disc centre (summed here from the
 //! points), the distance of every segment from every disc, and the lattice's speed limit.
 
-use chi_plan::planner::{AnyPlanner, ClassOut, PlanOut};
+use chi_plan::output::{ClassOut, PlanOut};
+use chi_plan::planner::AnyPlanner;
 use chi_plan::scene;
 use proptest::prelude::*;
 

@@ -4,7 +4,8 @@
 
 use std::path::PathBuf;
 
-use chi_plan::planner::{AnyPlanner, ClassOut};
+use chi_plan::output::ClassOut;
+use chi_plan::planner::AnyPlanner;
 use chi_plan::scene::{self, SceneSpec, StateStorageSpec};
 
 fn root() -> PathBuf {

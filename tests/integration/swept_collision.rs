@@ -3,7 +3,8 @@
 //! refuses edges through a wall too thin to block any cell centre, and plans with the voxel
 //! skeleton joined by faces (every returned path is χ-verified in debug builds).
 
-use chi_plan::planner::{AnyPlanner, PlanOut};
+use chi_plan::output::PlanOut;
+use chi_plan::planner::AnyPlanner;
 use chi_plan::scene;
 use serde_json::{Value, json};
 

@@ -4,7 +4,8 @@
 //! components come from independent constructions; the blocked cells are the same, so the
 //! k cheapest classes must cost the same.
 
-use chi_plan::planner::{AnyPlanner, PlanOut};
+use chi_plan::output::PlanOut;
+use chi_plan::planner::AnyPlanner;
 use chi_plan::scene;
 use serde_json::{Value, json};
 

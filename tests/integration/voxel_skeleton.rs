@@ -3,7 +3,8 @@
 //! components, so the same partition of lattice paths into classes), and on unions only the
 //! voxel one handles (an arch of three boxes), `auto` plans while `primitive` refuses.
 
-use chi_plan::planner::{AnyPlanner, PlanOut};
+use chi_plan::output::PlanOut;
+use chi_plan::planner::AnyPlanner;
 use chi_plan::scene;
 use serde_json::{Value, json};
 

@@ -24,7 +24,8 @@ use std::ptr;
 
 use chi_core::prelude::*;
 use chi_plan::InputError;
-use chi_plan::planner::{AnyPlanner, PlanOut};
+use chi_plan::output::PlanOut;
+use chi_plan::planner::AnyPlanner;
 use chi_plan::scene::{QuerySpec, SceneSpec};
 
 /// Outcome of a call.

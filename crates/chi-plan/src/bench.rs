@@ -14,7 +14,8 @@ use chi_graph::prelude::*;
 use ordered_float::OrderedFloat;
 
 use crate::InputError;
-use crate::planner::{PlanOut, Planner};
+use crate::output::PlanOut;
+use crate::planner::Planner;
 use crate::scene::{self, SceneSpec};
 
 const LINKED_TORI: &str = include_str!("../../../examples/scenes/linked_tori.json");

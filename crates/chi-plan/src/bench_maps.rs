@@ -131,7 +131,7 @@ fn row<const D: usize>(file: &Path, reps: usize) -> Result<String, InputError> {
         .unwrap_or_default();
     let [_, occupied, _] = map.counts();
     let per_state =
-        |o: &crate::planner::PlanOut| o.stats.bytes as f64 / o.stats.states.max(1) as f64;
+        |o: &crate::output::PlanOut| o.stats.bytes as f64 / o.stats.states.max(1) as f64;
     Ok(format!(
         "| {name} ({} cells, {occupied} blocked, {} holes), line {} | {:.2} ms, cost {:.4} (published {}), {} expansions | {:.2} ms = {:.1} × A*, warm {:.2} ms; cost {:.4}, {} expansions, {:.1} MB, {:.0} B/state | {:.2} ms, warm {:.2} ms; 10th cost {:.4}, {} expansions, {:.1} MB, {:.0} B/state; {smooth_txt} |",
         dims(&map.dims),

@@ -10,7 +10,8 @@ use std::fmt::Write;
 
 use chi_core::prelude::*;
 
-use crate::planner::{ClassOut, PlanOut, Planner};
+use crate::output::{ClassOut, PlanOut};
+use crate::planner::Planner;
 use crate::{InputError, chi_command, map_command, output, progress, render, scene};
 use clap::{Parser, Subcommand, ValueEnum};
 

@@ -8,8 +8,8 @@ use obstacles::voxel::VoxelGrid;
 use serde::Serialize;
 
 use crate::InputError;
-use crate::planner::adjacency_of;
-use crate::scene::SceneSpec;
+use crate::build::adjacency_of;
+use crate::lower::Scene;
 
 /// A skeleton component that carries no class key: its obstacle, its hole's size (area in
 /// 2-D, volume in 3-D, of the blocked component it lies in, when measured) and why.
@@ -33,13 +33,13 @@ pub struct DroppedOut {
     reason = "the three parts the planner keeps, named at the call"
 )]
 pub(crate) fn holes_that_count<const D: usize>(
-    spec: &SceneSpec,
+    scene: &Scene,
     obstacles: usize,
     owners: Vec<usize>,
     sings: Vec<Singularity<D>>,
     voxels: Option<&VoxelGrid>,
 ) -> Result<(Vec<usize>, Vec<Singularity<D>>, Vec<DroppedOut>), InputError> {
-    let choice = &spec.skeleton;
+    let choice = &scene.skeleton;
     if let Some((i, o)) = choice
         .ignore
         .iter()
@@ -55,13 +55,13 @@ pub(crate) fn holes_that_count<const D: usize>(
         return Ok((owners, sings, Vec::new()));
     }
     let measured = if choice.min_size > 0.0 {
-        let Some(g) = voxels.filter(|_| spec.time.is_none()) else {
+        let Some(g) = voxels.filter(|_| scene.time.is_none()) else {
             return Err(InputError::new(
                 "skeleton.min_size",
                 "holes are measured in static scenes only",
             ));
         };
-        let (labels, n) = obstacles::betti::solid_components(g, adjacency_of(spec.collision));
+        let (labels, n) = obstacles::betti::solid_components(g, adjacency_of(scene.collision));
         let mut count = vec![0usize; n];
         for &l in labels.iter().filter(|&&l| l != u32::MAX) {
             count[l as usize] += 1;

@@ -24,11 +24,13 @@
 pub mod bench;
 #[cfg(feature = "cli")]
 pub mod bench_maps;
+mod build;
 pub mod chi_command;
 #[cfg(feature = "cli")]
 pub mod cli;
 pub mod holes;
 pub mod layers;
+pub mod lower;
 pub mod map;
 #[cfg(feature = "cli")]
 pub mod map_command;
@@ -41,6 +43,7 @@ pub mod render;
 pub mod scenario;
 pub mod scene;
 mod smooth;
+pub mod verify;
 
 use std::fmt;
 

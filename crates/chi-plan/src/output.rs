@@ -1,11 +1,123 @@
-//! Output formats of a plan besides its JSON: a summary table, CSV of the paths, and poses
+//! What a plan returns: [`PlanOut`] (its classes and statistics, the JSON output), the stop
+//! reason in words, and the formats besides JSON: a summary table, CSV of the paths, and poses
 //! with time stamps (the shape of a ROS `nav_msgs/Path`).
 
 use std::fmt::Write;
 
 use serde::Serialize;
 
-use crate::planner::{ClassOut, PlanOut};
+use chi_graph::prelude::{Query, StopReason};
+
+/// One returned class, as written to the output.
+#[derive(Debug, Clone, Serialize, serde::Deserialize, PartialEq)]
+pub struct ClassOut {
+    /// Path cost: the sum of its moves' lattice weights (the length of the smoothed path
+    /// when `query.smooth` is on).
+    pub cost: f64,
+    /// χ per component.
+    pub chi: Vec<f64>,
+    /// Integer class key.
+    pub class: Vec<i64>,
+    /// Cell centres from start to goal (the smoothed path's points when smoothed).
+    pub path: Vec<Vec<f64>>,
+    /// Smoothed classes only: the cost of the lattice path the search found.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lattice_cost: Option<f64>,
+    /// Smoothed classes only: the class's place (from 0) in the search's order, by lattice
+    /// cost; smoothed classes are sorted by their smoothed `cost`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lattice_rank: Option<usize>,
+}
+
+/// Search statistics, as written to the output.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct StatsOut {
+    /// Why the search stopped: `found_k`, `exhausted`, `max_cost`, `max_expansions`,
+    /// `memory_cap`, `time_limit`.
+    pub stop: &'static str,
+    /// The same in words.
+    pub reason: String,
+    /// States expanded.
+    pub expansions: usize,
+    /// States stored.
+    pub states: usize,
+    /// Approximate bytes held by the search and the returned paths (what `max_bytes` caps).
+    pub bytes: usize,
+    /// Distinct class keys seen.
+    pub keys: usize,
+    /// Edges skipped because they touch a singularity.
+    pub blocked_edges: usize,
+    /// Free cells (graph vertices) and edges of the lattice.
+    pub vertices: usize,
+    /// Edges of the lattice.
+    pub edges: usize,
+    /// The obstacle each χ component belongs to.
+    pub components: Vec<usize>,
+    /// Components left out of the keys by `skeleton.min_size` or `skeleton.ignore` (absent
+    /// when none were).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub dropped: Vec<crate::holes::DroppedOut>,
+}
+
+/// The output of `chi-plan plan`.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct PlanOut {
+    /// Classes in nondecreasing cost.
+    pub classes: Vec<ClassOut>,
+    /// Statistics.
+    pub stats: StatsOut,
+}
+
+/// The stop reason's name and a sentence for the output.
+pub(crate) fn describe_stop(
+    stop: StopReason,
+    query: &Query,
+    found: usize,
+) -> (&'static str, String) {
+    let filtered = query.target.is_some()
+        || query.allowed.is_some()
+        || !query.forbidden.is_empty()
+        || query.max_abs_chi.is_some();
+    match stop {
+        StopReason::Exhausted if found == 0 && !filtered => (
+            "exhausted",
+            "the goal cannot be reached from the start: every state reachable from the start was expanded without meeting it (they lie in separate parts of the free space)".to_string(),
+        ),
+        StopReason::FoundK | StopReason::Running => (
+            "found_k",
+            "the requested number of classes was found".to_string(),
+        ),
+        StopReason::Exhausted => (
+            "exhausted",
+            "no further classes exist that the filters admit (every reachable state was expanded, or same_class_as names a class the other filters refuse)".to_string(),
+        ),
+        StopReason::MaxCost => (
+            "max_cost",
+            format!("no further classes cost at most {}", query.max_cost),
+        ),
+        StopReason::MaxExpansions => (
+            "max_expansions",
+            format!(
+                "the expansion limit of {} was reached",
+                query.max_expansions
+            ),
+        ),
+        StopReason::MemoryCap => (
+            "memory_cap",
+            format!(
+                "the memory cap was reached (max_states {}, max_bytes {})",
+                query.max_states, query.max_bytes
+            ),
+        ),
+        StopReason::TimeLimit => (
+            "time_limit",
+            format!(
+                "the time limit of {} s was reached",
+                query.max_time.map_or(0.0, |t| t.as_secs_f64())
+            ),
+        ),
+    }
+}
 
 /// Spatial length of a path (time excluded when `time` is set).
 fn length(c: &ClassOut, sd: usize) -> f64 {

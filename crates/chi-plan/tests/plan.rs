@@ -107,7 +107,7 @@ fn a_pillar_gives_two_classes_on_opposite_sides() {
     assert_eq!(out.classes.len(), 2);
     assert_ne!(out.classes[0].class, out.classes[1].class);
     // One passes at y > 6 (above the pillar in the plan view), the other at y < 6.
-    let side = |c: &chi_plan::planner::ClassOut| {
+    let side = |c: &chi_plan::output::ClassOut| {
         c.path
             .iter()
             .map(|p| p[1] - 6.0)
@@ -213,7 +213,7 @@ fn repeated_queries_reuse_their_cache_and_agree() {
     let mut planner = Planner::<3>::new(&spec).unwrap();
     let first = planner.plan(&spec.start, &spec.goal, &spec.query).unwrap();
     let again = planner.plan(&spec.start, &spec.goal, &spec.query).unwrap();
-    let bits = |o: &chi_plan::planner::PlanOut| -> Vec<(u64, Vec<u64>, Vec<i64>)> {
+    let bits = |o: &chi_plan::output::PlanOut| -> Vec<(u64, Vec<u64>, Vec<i64>)> {
         o.classes
             .iter()
             .map(|c| {

@@ -6,8 +6,10 @@
 //! through that edge shifts by a winding) and a skeleton dropped from the keys (its
 //! component's keys all zero), on a plan of the shipped `discs_2d.json`.
 
-use chi_plan::planner::{ClassOut, Planner, verify_classes};
+use chi_plan::output::ClassOut;
+use chi_plan::planner::Planner;
 use chi_plan::scene;
+use chi_plan::verify::verify_classes;
 
 fn plan() -> (Planner<2>, Vec<ClassOut>) {
     let text = std::fs::read_to_string(concat!(

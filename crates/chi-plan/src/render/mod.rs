@@ -22,7 +22,8 @@ use plotters::prelude::*;
 
 use crate::InputError;
 use crate::layers::Layers;
-use crate::planner::{ClassOut, obstacle_set};
+use crate::lower::obstacle_set;
+use crate::output::ClassOut;
 use crate::scene::SceneSpec;
 
 mod raster;

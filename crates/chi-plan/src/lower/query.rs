@@ -1,0 +1,115 @@
+//! Lowering of query fields: a [`QuerySpec`] checked and turned into the search's [`Query`].
+
+use chi_graph::prelude::{Heuristic, Query, StateStorage};
+
+use crate::InputError;
+use crate::scene::QuerySpec;
+
+/// Class keys and |χ| bounds in a query must have one entry per χ component: a key of the
+/// wrong length would match nothing and silently return no classes.
+pub(crate) fn check_key_lengths(q: &Query, m: usize) -> Result<(), InputError> {
+    let wrong = |path: String, n: usize| {
+        InputError::new(
+            path,
+            format!(
+                "has {n} entries; the scene has {m} χ components (one per skeleton, see stats.components)"
+            ),
+        )
+    };
+    if let Some(t) = &q.target
+        && t.len() != m
+    {
+        return Err(wrong("query.target".into(), t.len()));
+    }
+    for (name, list) in [
+        ("forbidden", Some(&q.forbidden)),
+        ("allowed", q.allowed.as_ref()),
+    ] {
+        for (i, k) in list.into_iter().flatten().enumerate() {
+            if k.len() != m {
+                return Err(wrong(format!("query.{name}[{i}]"), k.len()));
+            }
+        }
+    }
+    if let Some(b) = &q.max_abs_chi
+        && b.len() != m
+    {
+        return Err(wrong("query.max_abs_chi".into(), b.len()));
+    }
+    Ok(())
+}
+
+/// The search query a scene's `query` block asks for, each field checked.
+///
+/// # Errors
+/// An [`InputError`] at the offending `query.` field.
+pub(crate) fn to_query(q: &QuerySpec) -> Result<Query, InputError> {
+    let mut out = Query::default();
+    if let Some(k) = q.k {
+        if k == 0 {
+            return Err(InputError::new("query.k", "must be at least 1"));
+        }
+        out.k = k;
+    }
+    if let Some(e) = q.epsilon {
+        if !(e.is_finite() && e >= 1.0) {
+            return Err(InputError::new("query.epsilon", "must be a number ≥ 1"));
+        }
+        out.epsilon = e;
+    }
+    if let Some(c) = q.max_cost {
+        if !(c.is_finite() && c > 0.0) {
+            return Err(InputError::new(
+                "query.max_cost",
+                format!("must be a positive number, not {c}"),
+            ));
+        }
+        out.max_cost = c;
+    }
+    if let Some(x) = q.max_expansions {
+        out.max_expansions = x;
+    }
+    if let Some(x) = q.max_states {
+        out.max_states = x;
+    }
+    if let Some(x) = q.max_bytes {
+        out.max_bytes = x;
+    }
+    if let Some(s) = q.state_storage {
+        out.storage = match s {
+            crate::scene::StateStorageSpec::Auto => StateStorage::Auto,
+            crate::scene::StateStorageSpec::Dense => StateStorage::Dense,
+            crate::scene::StateStorageSpec::Sparse => StateStorage::Sparse,
+        };
+    }
+    if let Some(t) = q.max_seconds {
+        if t.is_nan() || t < 0.0 {
+            return Err(InputError::new("query.max_seconds", "must be a number ≥ 0"));
+        }
+        // Beyond what a `Duration` holds (about 1.8e19 s) is no limit at all.
+        out.max_time = std::time::Duration::try_from_secs_f64(t).ok();
+    }
+    if let Some(h) = &q.heuristic {
+        out.heuristic = match h.as_str() {
+            "auto" => Heuristic::Auto,
+            "exact" => Heuristic::Exact,
+            "lazy" => Heuristic::Lazy,
+            "octile" => Heuristic::Octile,
+            "euclidean" => Heuristic::Euclidean,
+            "zero" => Heuristic::Zero,
+            other => {
+                return Err(InputError::new(
+                    "query.heuristic",
+                    format!(
+                        "unknown heuristic `{other}`, expected auto, exact, lazy, octile, euclidean or zero"
+                    ),
+                ));
+            }
+        };
+    }
+    out.target.clone_from(&q.target);
+    out.forbidden = q.forbidden.clone().unwrap_or_default();
+    out.allowed.clone_from(&q.allowed);
+    out.max_abs_chi.clone_from(&q.max_abs_chi);
+    Ok(out)
+}
