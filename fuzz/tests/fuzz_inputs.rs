@@ -16,7 +16,7 @@ use chi_fuzz as support;
 
 use chi_core::prelude::*;
 use chi_plan::output::PlanOut;
-use chi_plan::planner::AnyPlanner;
+use chi_plan::session::AnyPlanner;
 use chi_plan::{InputError, chi_command, scene};
 use proptest::prelude::*;
 use serde_json::Value;
@@ -84,7 +84,7 @@ fn run_scene(text: &[u8]) -> Result<(), TestCaseError> {
         // χ recomputed from a returned path disagrees with its key: a bug, never an answer.
         // (A path χ whose quadrature did not converge cannot confirm anything; that is
         // reported as an error too, and is not a wrong answer.)
-        Err(e) if e.path == "verify" && !e.message.contains("did not converge") => {
+        Err(e) if e.path == "verify" && e.kind != chi_plan::ErrorKind::NotConverged => {
             Err(TestCaseError::fail(format!("verify failed: {e}")))
         }
         Err(e) => one_line(&e),

@@ -6,8 +6,9 @@
 //! against its class key (`--verify` in release), so every plan here is also verified.
 
 use chi_plan::output::PlanOut;
-use chi_plan::planner::{AnyPlanner, Planner};
+use chi_plan::planner::Planner;
 use chi_plan::scene::{self, SceneSpec};
+use chi_plan::session::AnyPlanner;
 
 fn load(name: &str) -> SceneSpec {
     let path = format!(

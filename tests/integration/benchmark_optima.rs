@@ -5,9 +5,9 @@
 
 use std::path::{Path, PathBuf};
 
-use chi_plan::planner::AnyPlanner;
 use chi_plan::scenario::{self, Problem};
 use chi_plan::scene;
+use chi_plan::session::AnyPlanner;
 
 fn maps() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/maps")

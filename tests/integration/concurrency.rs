@@ -3,8 +3,8 @@
 //! shared and re-entrant).
 
 use chi_plan::output::PlanOut;
-use chi_plan::planner::AnyPlanner;
 use chi_plan::scene;
+use chi_plan::session::AnyPlanner;
 
 /// Scenes of every dimension: 2-D, 3-D, 2-D + time, with the torus moved per thread.
 fn scene_text(i: usize) -> String {

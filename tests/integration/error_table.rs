@@ -2,7 +2,7 @@
 //! row's message, and every message checked here appears in README.md. (The fixes are in the
 //! README; the inputs are here.)
 
-use chi_plan::planner::AnyPlanner;
+use chi_plan::session::AnyPlanner;
 use chi_plan::{chi_command, scene};
 use serde_json::{Value, json};
 

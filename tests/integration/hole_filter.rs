@@ -6,8 +6,8 @@
 
 use std::path::{Path, PathBuf};
 
-use chi_plan::planner::AnyPlanner;
 use chi_plan::scene;
+use chi_plan::session::AnyPlanner;
 use serde_json::json;
 
 fn map() -> PathBuf {

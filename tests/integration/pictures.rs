@@ -6,9 +6,9 @@
 
 use std::path::{Path, PathBuf};
 
-use chi_plan::planner::AnyPlanner;
 use chi_plan::render::{self, Picture};
 use chi_plan::scene::{self, SceneSpec};
+use chi_plan::session::AnyPlanner;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -35,11 +35,10 @@ fn draw(spec: &SceneSpec, file: &Path) -> (chi_plan::output::PlanOut, Picture) {
 fn draw_each(spec: &SceneSpec, files: &[&Path]) -> (chi_plan::output::PlanOut, Vec<Picture>) {
     let mut planner = AnyPlanner::new(spec).unwrap();
     let out = planner.plan(&spec.start, &spec.goal, &spec.query).unwrap();
-    let layers = planner.layers();
     let pictures = files
         .iter()
         .map(|file| {
-            let picture = render::render(spec, &layers, &out.classes, file).unwrap();
+            let picture = render::render(&planner, &out.classes, file).unwrap();
             assert!(
                 std::fs::metadata(file).unwrap().len() > 5_000,
                 "{}",
@@ -78,8 +77,7 @@ fn every_shipped_scene_renders() {
                 .unwrap_or_default();
             for ext in ["svg", "png"] {
                 let file = dir.join(format!("{name}.{ext}"));
-                render::render(&spec, &planner.layers(), &classes, &file)
-                    .unwrap_or_else(|e| panic!("{name}: {e}"));
+                render::render(&planner, &classes, &file).unwrap_or_else(|e| panic!("{name}: {e}"));
                 assert!(std::fs::metadata(&file).unwrap().len() > 1_000, "{name}");
                 if ext == "png" {
                     image::open(&file).unwrap_or_else(|e| panic!("{name}: {e}"));

@@ -4,8 +4,8 @@
 //! points), the distance of every segment from every disc, and the lattice's speed limit.
 
 use chi_plan::output::{ClassOut, PlanOut};
-use chi_plan::planner::AnyPlanner;
 use chi_plan::scene;
+use chi_plan::session::AnyPlanner;
 use proptest::prelude::*;
 
 fn plan(text: &str) -> PlanOut {

@@ -5,8 +5,8 @@
 use std::path::PathBuf;
 
 use chi_plan::output::ClassOut;
-use chi_plan::planner::AnyPlanner;
 use chi_plan::scene::{self, SceneSpec, StateStorageSpec};
+use chi_plan::session::AnyPlanner;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

@@ -4,8 +4,8 @@
 //! skeleton joined by faces (every returned path is χ-verified in debug builds).
 
 use chi_plan::output::PlanOut;
-use chi_plan::planner::AnyPlanner;
 use chi_plan::scene;
+use chi_plan::session::AnyPlanner;
 use serde_json::{Value, json};
 
 fn plan(v: &Value) -> PlanOut {

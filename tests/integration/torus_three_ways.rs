@@ -5,8 +5,8 @@
 //! k cheapest classes must cost the same.
 
 use chi_plan::output::PlanOut;
-use chi_plan::planner::AnyPlanner;
 use chi_plan::scene;
+use chi_plan::session::AnyPlanner;
 use serde_json::{Value, json};
 
 const C: [f64; 3] = [8.0, 8.0, 8.0];

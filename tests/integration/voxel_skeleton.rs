@@ -4,8 +4,8 @@
 //! voxel one handles (an arch of three boxes), `auto` plans while `primitive` refuses.
 
 use chi_plan::output::PlanOut;
-use chi_plan::planner::AnyPlanner;
 use chi_plan::scene;
+use chi_plan::session::AnyPlanner;
 use serde_json::{Value, json};
 
 fn plan(v: &Value) -> PlanOut {

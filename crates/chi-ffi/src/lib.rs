@@ -23,10 +23,11 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr;
 
 use chi_core::prelude::*;
+use chi_plan::ErrorKind;
 use chi_plan::InputError;
 use chi_plan::output::PlanOut;
-use chi_plan::planner::AnyPlanner;
 use chi_plan::scene::{QuerySpec, SceneSpec};
+use chi_plan::session::Session;
 
 /// Outcome of a call.
 #[repr(C)]
@@ -55,8 +56,7 @@ pub struct ChiError {
 
 /// A planner for one scene: lattice, skeletons and class keys built once, reused by queries.
 pub struct ChiPlanner {
-    spec: SceneSpec,
-    inner: AnyPlanner,
+    session: Session,
 }
 
 /// The classes one query returned.
@@ -66,7 +66,9 @@ pub struct ChiResult {
     dim: usize,
 }
 
-/// Query options for [`chi_plan()`]; start from [`chi_query_default`].
+/// Query options for [`chi_plan()`]; start from [`chi_query_default`]. A field left unset (0,
+/// INFINITY, false or NULL, as each says) keeps the scene's `query` value, else the default:
+/// the rule of the Python `query` overrides too.
 #[repr(C)]
 #[derive(Debug, Clone, Copy)]
 pub struct ChiQuery {
@@ -74,16 +76,18 @@ pub struct ChiQuery {
     pub k: usize,
     /// Weighted A* inflation (≥ 1; 1 = exact cost order).
     pub epsilon: f64,
-    /// Paths costing more are not explored (INFINITY: no limit).
+    /// Paths costing more are not explored (INFINITY: the scene's `query.max_cost`, else no
+    /// limit).
     pub max_cost: f64,
-    /// Expansion limit (0: the default, 10 000 000).
+    /// Expansion limit (0: the scene's `query.max_expansions`, else 10 000 000).
     pub max_expansions: usize,
-    /// Return only this class key (`target_len` entries, one per component), or NULL.
+    /// Return only this class key (`target_len` entries, one per component), or NULL (the
+    /// scene's `query.target`, else any).
     pub target: *const i64,
     /// Length of `target`.
     pub target_len: usize,
     /// Never return these class keys: `forbidden_count` keys of `key_len` entries each, or
-    /// NULL.
+    /// NULL (the scene's `query.forbidden`).
     pub forbidden: *const i64,
     /// Number of forbidden keys.
     pub forbidden_count: usize,
@@ -91,14 +95,15 @@ pub struct ChiQuery {
     pub key_len: usize,
     /// Only the class of this reference path (the path being followed: replanning that does
     /// not flip sides): `same_class_as_points` points of the planner's dimension (space-time
-    /// scenes include t), flat, or NULL.
+    /// scenes include t), flat, or NULL (the scene's `query.same_class_as`).
     pub same_class_as: *const f64,
     /// Number of points in `same_class_as`.
     pub same_class_as_points: usize,
-    /// Byte cap on the search (0: the default, 4 GiB). Hitting it returns the classes found
+    /// Byte cap on the search (0: the scene's `query.max_bytes`, else 4 GiB). Hitting it returns the classes found
     /// so far with stop reason `memory_cap`.
     pub max_bytes: usize,
-    /// Wall-clock limit on the search in seconds (INFINITY: none). Hitting it returns the
+    /// Wall-clock limit on the search in seconds (INFINITY: the scene's `query.max_seconds`,
+    /// else none). Hitting it returns the
     /// classes found so far with stop reason `time_limit`.
     pub max_seconds: f64,
     /// Shorten each path within its class (`query.smooth`; README "Smoothing"): the cost is
@@ -111,10 +116,10 @@ pub struct ChiQuery {
 }
 
 fn status_of(e: &InputError) -> ChiStatus {
-    if e.path == "index" || e.path == "capacity" {
-        ChiStatus::OutOfRange
-    } else {
-        ChiStatus::InvalidInput
+    match e.kind {
+        ErrorKind::OutOfRange => ChiStatus::OutOfRange,
+        ErrorKind::NotConverged => ChiStatus::NotConverged,
+        _ => ChiStatus::InvalidInput,
     }
 }
 
@@ -187,8 +192,8 @@ unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], Chi
 }
 
 fn build(spec: SceneSpec) -> Result<ChiPlanner, ChiError> {
-    let inner = AnyPlanner::new(&spec).map_err(|e| input(&e))?;
-    Ok(ChiPlanner { spec, inner })
+    let session = Session::new(spec).map_err(|e| input(&e))?;
+    Ok(ChiPlanner { session })
 }
 
 /// `count × per`, the length of an array given as a count of items of `per` elements; a
@@ -259,18 +264,9 @@ pub unsafe extern "C" fn chi_planner_set_obstacle_pose(
             let r = unsafe { std::slice::from_raw_parts(rotation, 3) };
             [r[0], r[1], r[2]]
         };
-        if index >= p.spec.obstacles.len() {
-            return Err(error(
-                ChiStatus::OutOfRange,
-                &format!("index: obstacle {index} of {}", p.spec.obstacles.len()),
-            ));
-        }
-        let moved = p
-            .spec
-            .with_obstacle_pose(index, t, r)
-            .map_err(|e| input(&e))?;
-        *p = build(moved)?;
-        Ok(())
+        p.session
+            .set_obstacle_pose(index, t, r)
+            .map_err(|e| input(&e))
     })
 }
 
@@ -317,7 +313,7 @@ pub extern "C" fn chi_query_default() -> ChiQuery {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn chi_planner_point_dim(planner: *const ChiPlanner) -> usize {
     // SAFETY: NULL or live.
-    unsafe { planner.as_ref() }.map_or(0, |p| p.spec.workspace.min.len())
+    unsafe { planner.as_ref() }.map_or(0, |p| p.session.point_dim())
 }
 
 /// Plans from `start` to `goal` (each [`chi_planner_point_dim`] doubles; in space-time scenes
@@ -345,7 +341,7 @@ pub unsafe extern "C" fn chi_plan(
         unsafe { *out = ptr::null_mut() };
         // SAFETY: NULL or live, one thread at a time.
         let p = unsafe { planner.as_mut() }.ok_or_else(|| null("planner"))?;
-        let sd = p.spec.workspace.min.len();
+        let sd = p.session.point_dim();
         if start.is_null() {
             return Err(null("start"));
         }
@@ -358,22 +354,21 @@ pub unsafe extern "C" fn chi_plan(
         let q = unsafe { q.as_ref() }
             .copied()
             .unwrap_or_else(|| chi_query_default());
-        let mut spec: QuerySpec = p.spec.query.clone();
-        spec.k = Some(q.k);
-        spec.epsilon = Some(q.epsilon);
-        spec.max_cost = q.max_cost.is_finite().then_some(q.max_cost);
-        spec.max_expansions = (q.max_expansions > 0).then_some(q.max_expansions);
-        spec.max_bytes = (q.max_bytes > 0).then_some(q.max_bytes);
-        spec.max_seconds = (q.max_seconds != f64::INFINITY).then_some(q.max_seconds);
-        if q.smooth {
-            spec.smooth = Some(true);
-        }
-        if q.smooth_rounds > 0 {
-            spec.smooth_rounds = Some(q.smooth_rounds);
-        }
+        // Every field the C query leaves unset (0, INFINITY, false, NULL) keeps the scene's.
+        let mut over = QuerySpec {
+            k: Some(q.k),
+            epsilon: Some(q.epsilon),
+            max_cost: q.max_cost.is_finite().then_some(q.max_cost),
+            max_expansions: (q.max_expansions > 0).then_some(q.max_expansions),
+            max_bytes: (q.max_bytes > 0).then_some(q.max_bytes),
+            max_seconds: (q.max_seconds != f64::INFINITY).then_some(q.max_seconds),
+            smooth: q.smooth.then_some(true),
+            smooth_rounds: (q.smooth_rounds > 0).then_some(q.smooth_rounds),
+            ..QuerySpec::default()
+        };
         // SAFETY: the query's arrays are as documented.
         let target = unsafe { slice(q.target, q.target_len, "query.target") }?;
-        spec.target = (!target.is_empty()).then(|| target.to_vec());
+        over.target = (!target.is_empty()).then(|| target.to_vec());
         if q.forbidden_count > 0 && q.key_len == 0 {
             return Err(error(
                 ChiStatus::InvalidInput,
@@ -389,9 +384,9 @@ pub unsafe extern "C" fn chi_plan(
             )
         }?;
         if !forbidden.is_empty() {
-            spec.forbidden = Some(forbidden.chunks(q.key_len).map(<[i64]>::to_vec).collect());
+            over.forbidden = Some(forbidden.chunks(q.key_len).map(<[i64]>::to_vec).collect());
         }
-        let dim = p.inner.dim();
+        let dim = p.session.dim();
         // SAFETY: same_class_as_points × dim doubles by contract.
         let reference = unsafe {
             slice(
@@ -401,12 +396,15 @@ pub unsafe extern "C" fn chi_plan(
             )
         }?;
         if !reference.is_empty() {
-            spec.same_class_as = Some(reference.chunks(dim).map(<[f64]>::to_vec).collect());
+            over.same_class_as = Some(reference.chunks(dim).map(<[f64]>::to_vec).collect());
         }
-        let result = p.inner.plan(s, g, &spec).map_err(|e| input(&e))?;
+        let result = p
+            .session
+            .plan(Some(s), Some(g), &over)
+            .map_err(|e| input(&e))?;
         let r = ChiResult {
             out: result,
-            components: p.inner.components(),
+            components: p.session.components(),
             dim,
         };
         // SAFETY: valid by contract.

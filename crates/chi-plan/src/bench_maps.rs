@@ -11,9 +11,9 @@ use chi_graph::prelude::*;
 use ordered_float::OrderedFloat;
 
 use crate::InputError;
-use crate::planner::AnyPlanner;
 use crate::scenario;
 use crate::scene::{self, QuerySpec};
+use crate::session::AnyPlanner;
 
 /// The maps measured, by scenario file under the maps folder.
 const SCENARIOS: &[&str] = &[

@@ -221,7 +221,8 @@ fn run_d<const D: usize>(input: &ChiInput, opts: &ChiOptions) -> Result<ChiOutpu
         let c = chain::<D>(e, &path)?;
         let row = chi(&c, &sings, opts).map_err(|err| InputError::new(&path, err))?;
         if let Some((j, x)) = row.iter().enumerate().find(|(_, x)| !x.converged) {
-            return Err(InputError::new(
+            return Err(InputError::of_kind(
+                crate::ErrorKind::NotConverged,
                 &path,
                 format!(
                     "χ against singularity {j} did not converge: a simplex integral ran out of its {} regions (the value {} ± {:.1e} is not to be trusted); raise --max-regions, loosen --tolerance, or keep the chain further from the singularity",

@@ -11,7 +11,7 @@ use std::fmt::Write;
 use chi_core::prelude::*;
 
 use crate::output::{ClassOut, PlanOut};
-use crate::planner::Planner;
+use crate::session::Session;
 use crate::{InputError, chi_command, map_command, output, progress, render, scene};
 use clap::{Parser, Subcommand, ValueEnum};
 
@@ -256,28 +256,6 @@ fn read_input(path: &PathBuf) -> Result<String, InputError> {
     std::fs::read_to_string(path).map_err(|e| InputError::new(path.display().to_string(), e))
 }
 
-/// The command line's query options over the scene's.
-fn override_query(
-    q: &mut scene::QuerySpec,
-    k: Option<usize>,
-    epsilon: Option<f64>,
-    verify: bool,
-    max_seconds: Option<f64>,
-) {
-    if k.is_some() {
-        q.k = k;
-    }
-    if epsilon.is_some() {
-        q.epsilon = epsilon;
-    }
-    if verify {
-        q.verify = Some(true);
-    }
-    if max_seconds.is_some() {
-        q.max_seconds = max_seconds;
-    }
-}
-
 fn run(cli: Cli) -> Result<String, InputError> {
     let quiet = cli.quiet;
     let Some(command) = cli.command else {
@@ -343,9 +321,9 @@ fn run(cli: Cli) -> Result<String, InputError> {
                 ));
             }
             // The picture shows the planner's skeletons and map: build it (no search).
-            let layers = crate::planner::AnyPlanner::new(&spec)?.layers();
+            let planner = crate::session::AnyPlanner::new(&spec)?;
             for file in svg.iter().chain(png.iter()) {
-                render::render(&spec, &layers, &saved.classes, file)?;
+                render::render(&planner, &saved.classes, file)?;
             }
             Ok(String::new())
         }
@@ -410,22 +388,30 @@ fn plan_command(args: PlanArgs, quiet: bool) -> Result<String, InputError> {
         }
         spec.skeleton.min_size = m;
     }
-    override_query(&mut spec.query, k, epsilon, verify, max_seconds);
-    if smooth {
-        spec.query.smooth = Some(true);
-    }
-    if smooth_rounds.is_some() {
-        spec.query.smooth_rounds = smooth_rounds;
-    }
+    // The command line's query options over the scene's.
+    let over = scene::QuerySpec {
+        k,
+        epsilon,
+        verify: verify.then_some(true),
+        max_seconds,
+        smooth: smooth.then_some(true),
+        smooth_rounds,
+        ..scene::QuerySpec::default()
+    };
     if !(speed.is_finite() && speed > 0.0) {
         return Err(InputError::new("--speed", "must be a positive number"));
     }
-    let (out, layers) = plan(&spec, quiet)?;
+    let (out, session) = plan(spec, &over, quiet)?;
     for file in svg.iter().chain(png.iter()) {
-        render::render(&spec, &layers, &out.classes, file)?;
+        render::render(session.planner(), &out.classes, file)?;
     }
     let format = if csv { Format::Csv } else { format };
-    format_plan(&spec, &out, format, pretty, &frame_id, speed)
+    let text = format_plan(session.spec(), &out, format, pretty, &frame_id, speed);
+    // The process ends once the answer is written: freeing the planner's many small
+    // allocations (a map's thousands of skeletons, cones and keys) took a tenth of a
+    // `plan --map` run on the 512² random map, so the operating system reclaims them instead.
+    std::mem::forget(session);
+    text
 }
 
 /// The part of a saved plan result that `render` reads.
@@ -440,11 +426,11 @@ const DEFAULT_SCENE: &str = include_str!("../../../examples/scenes/linked_tori.j
 /// The main job: plan the default scene, print the table, draw `out/linked_tori.{svg,png}`.
 fn default_job(quiet: bool) -> Result<String, InputError> {
     let spec = scene::parse(DEFAULT_SCENE)?;
-    let (out, layers) = plan(&spec, quiet)?;
+    let (out, session) = plan(spec, &scene::QuerySpec::default(), quiet)?;
     std::fs::create_dir_all("out").map_err(|e| InputError::new("out", e))?;
     let mut table = output::table(&out, 3);
     for file in ["out/linked_tori.svg", "out/linked_tori.png"] {
-        render::render(&spec, &layers, &out.classes, std::path::Path::new(file))?;
+        render::render(session.planner(), &out.classes, std::path::Path::new(file))?;
         let _ = writeln!(table, "wrote {file}");
     }
     Ok(table.trim_end().to_string())
@@ -500,43 +486,23 @@ mod erased {
     }
 }
 
-/// Builds the planner for the scene's dimension and plans, with a progress display; returns
-/// the plan and what a picture of it draws.
+/// Builds the planner for the scene and plans with its query overridden by `over`, with a
+/// progress display; returns the plan and the session (for pictures and output formats).
 fn plan(
-    spec: &scene::SceneSpec,
+    spec: scene::SceneSpec,
+    over: &scene::QuerySpec,
     quiet: bool,
-) -> Result<(PlanOut, crate::layers::Layers), InputError> {
+) -> Result<(PlanOut, Session), InputError> {
     let mut bar = progress::Progress::new(quiet);
-    let sd = spec.workspace.min.len();
-    let out = match sd + usize::from(spec.time.is_some()) {
-        2 => run_planner::<2>(spec, &mut bar),
-        3 => run_planner::<3>(spec, &mut bar),
-        4 if sd == 3 => run_planner::<4>(spec, &mut bar),
-        _ => Err(InputError::new(
-            "workspace.min",
-            format!("has {sd} coordinates; scenes are 2-D or 3-D"),
-        )),
-    };
-    bar.finish();
-    out
-}
-
-fn run_planner<const D: usize>(
-    spec: &scene::SceneSpec,
-    bar: &mut progress::Progress,
-) -> Result<(PlanOut, crate::layers::Layers), InputError> {
-    let mut planner = Planner::<D>::new_with_progress(spec, &mut |phase| bar.phase(phase))?;
-    bar.phase("search");
-    let out =
-        planner.plan_with_progress(&spec.start, &spec.goal, &spec.query, &mut |st, found| {
+    let out = Session::new_with_progress(spec, &mut |phase| bar.phase(phase)).and_then(|mut s| {
+        bar.phase("search");
+        let out = s.plan_with_progress(None, None, over, &mut |st, found| {
             bar.search(st.expansions, found);
         })?;
-    let layers = planner.layers();
-    // The process ends once the answer is written: freeing the planner's many small
-    // allocations (a map's thousands of skeletons, cones and keys) took a tenth of a
-    // `plan --map` run on the 512² random map, so the operating system reclaims them instead.
-    std::mem::forget(planner);
-    Ok((out, layers))
+        Ok((out, s))
+    });
+    bar.finish();
+    out
 }
 
 /// `chi-plan chi`: χ of the input's chains as JSON.

@@ -42,14 +42,31 @@ pub mod progress;
 pub mod render;
 pub mod scenario;
 pub mod scene;
+pub mod session;
 mod smooth;
 pub mod verify;
 
 use std::fmt;
 
+/// What kind of failure an [`InputError`] is, for callers that act on it (the C ABI maps
+/// each to a status); new kinds may be added.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum ErrorKind {
+    /// The input is malformed, inconsistent or names something impossible (most errors).
+    Invalid,
+    /// An index or a count is out of range (an obstacle the scene does not list).
+    OutOfRange,
+    /// A value was asked for whose integral did not converge: no value is given rather
+    /// than one with an error bar that does not hold.
+    NotConverged,
+}
+
 /// A failure with the place in the input it concerns, shown as one line: `path: message`.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct InputError {
+    /// What kind of failure.
+    pub kind: ErrorKind,
     /// Where in the input (a JSON path like `singularities[2].polyline`), or empty.
     pub path: String,
     /// What is wrong.
@@ -57,9 +74,20 @@ pub struct InputError {
 }
 
 impl InputError {
-    /// An error at `path`.
+    /// An [`ErrorKind::Invalid`] error at `path`.
     pub fn new(path: impl Into<String>, message: impl fmt::Display) -> Self {
+        Self::of_kind(ErrorKind::Invalid, path, message)
+    }
+
+    /// An [`ErrorKind::OutOfRange`] error at `path`.
+    pub fn out_of_range(path: impl Into<String>, message: impl fmt::Display) -> Self {
+        Self::of_kind(ErrorKind::OutOfRange, path, message)
+    }
+
+    /// An error of `kind` at `path`.
+    pub fn of_kind(kind: ErrorKind, path: impl Into<String>, message: impl fmt::Display) -> Self {
         Self {
+            kind,
             path: path.into(),
             message: message.to_string(),
         }

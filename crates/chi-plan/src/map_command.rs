@@ -7,8 +7,8 @@ use serde::Serialize;
 
 use crate::InputError;
 use crate::map::{self, OccupancyGrid};
-use crate::planner::AnyPlanner;
 use crate::scene::{self, SceneSpec};
+use crate::session::AnyPlanner;
 
 /// A point on the command line: `X,Y` or `X,Y,Z`.
 ///

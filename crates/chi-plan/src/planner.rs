@@ -231,7 +231,8 @@ impl<const D: usize> Planner<D> {
             (None, None) => unreachable!("the spawned job has finished when the scope ends"),
         };
         if let Some(j) = offset.iter().position(|x| x.is_nan()) {
-            return Err(InputError::new(
+            return Err(InputError::of_kind(
+                crate::ErrorKind::NotConverged,
                 "start",
                 format!(
                     "Φ of component {j} at the start or goal cell did not converge (the cell centre lies too close to the spanning chain of a skeleton): the class keys are exact, but χ cannot be reported; move the start or goal by a fraction of a cell"
@@ -554,83 +555,4 @@ fn potentials_of<const D: usize>(
         })
     };
     rayon::join(|| at(s), || at(g))
-}
-
-/// A planner of whichever dimension the scene asks for: 2-D, 3-D, 2-D + time or 3-D + time.
-/// For callers that do not know the dimension at compile time (the C and Python skins).
-pub enum AnyPlanner {
-    /// 2-D.
-    D2(Planner<2>),
-    /// 3-D, or 2-D + time.
-    D3(Planner<3>),
-    /// 3-D + time.
-    D4(Planner<4>),
-}
-
-impl AnyPlanner {
-    /// The planner for `spec`'s dimension.
-    ///
-    /// # Errors
-    /// An [`InputError`] naming the offending field.
-    pub fn new(spec: &SceneSpec) -> Result<Self, InputError> {
-        let sd = spec.workspace.min.len();
-        Ok(match sd + usize::from(spec.time.is_some()) {
-            2 => Self::D2(Planner::new(spec)?),
-            3 => Self::D3(Planner::new(spec)?),
-            4 if sd == 3 => Self::D4(Planner::new(spec)?),
-            _ => {
-                return Err(InputError::new(
-                    "workspace.min",
-                    format!("has {sd} coordinates; scenes are 2-D or 3-D"),
-                ));
-            }
-        })
-    }
-
-    /// As [`Planner::plan`].
-    ///
-    /// # Errors
-    /// As [`Planner::plan`].
-    pub fn plan(
-        &mut self,
-        start: &[f64],
-        goal: &[f64],
-        q: &QuerySpec,
-    ) -> Result<PlanOut, InputError> {
-        match self {
-            Self::D2(p) => p.plan(start, goal, q),
-            Self::D3(p) => p.plan(start, goal, q),
-            Self::D4(p) => p.plan(start, goal, q),
-        }
-    }
-
-    /// Coordinates of a lattice point (space, and time in space-time scenes).
-    #[must_use]
-    pub fn dim(&self) -> usize {
-        match self {
-            Self::D2(_) => 2,
-            Self::D3(_) => 3,
-            Self::D4(_) => 4,
-        }
-    }
-
-    /// As [`Planner::layers`].
-    #[must_use]
-    pub fn layers(&self) -> crate::layers::Layers {
-        match self {
-            Self::D2(p) => p.layers(),
-            Self::D3(p) => p.layers(),
-            Self::D4(p) => p.layers(),
-        }
-    }
-
-    /// Number of singularity components (entries of a class key).
-    #[must_use]
-    pub fn components(&self) -> usize {
-        match self {
-            Self::D2(p) => p.keys().len(),
-            Self::D3(p) => p.keys().len(),
-            Self::D4(p) => p.keys().len(),
-        }
-    }
 }

@@ -243,7 +243,7 @@ pub fn run(
     use crate::InputError;
     let problems = read(file).map_err(|e| InputError::new("scenarios", e))?;
     let take = opts.limit.unwrap_or(problems.len()).min(problems.len());
-    let mut planners: std::collections::HashMap<PathBuf, crate::planner::AnyPlanner> =
+    let mut planners: std::collections::HashMap<PathBuf, crate::session::AnyPlanner> =
         std::collections::HashMap::new();
     let mut out = Vec::with_capacity(take);
     let query = crate::scene::QuerySpec {
@@ -257,7 +257,7 @@ pub fn run(
             let text = serde_json::json!({"map": {"file": map}, "start": p.start, "goal": p.goal})
                 .to_string();
             let spec = crate::scene::parse(&text)?;
-            planners.insert(map.clone(), crate::planner::AnyPlanner::new(&spec)?);
+            planners.insert(map.clone(), crate::session::AnyPlanner::new(&spec)?);
         }
         let planner = planners
             .get_mut(&map)

@@ -54,7 +54,8 @@ pub fn verify_classes<const D: usize>(
                 .map_err(|e| InputError::new("verify", format!("class {i}: {e}")))?;
             for (j, (e, want)) in fresh.iter().zip(&c.chi).enumerate() {
                 if !e.converged {
-                    return Err(InputError::new(
+                    return Err(InputError::of_kind(
+                        crate::ErrorKind::NotConverged,
                         "verify",
                         format!(
                             "class {i}, component {j}: χ of its path did not converge (its quadrature ran out of regions), so it cannot confirm the key {:?}",

@@ -3,8 +3,8 @@
 //! build numpy arrays and keep this crate free of numpy bindings.
 
 use chi_plan::InputError;
-use chi_plan::planner::AnyPlanner;
-use chi_plan::scene::{QuerySpec, SceneSpec};
+use chi_plan::scene::QuerySpec;
+use chi_plan::session::Session;
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -23,8 +23,7 @@ fn err(e: &InputError) -> PyErr {
 /// A planner for one scene (JSON text), reused across queries.
 #[pyclass(name = "_Planner", module = "chi_plan._native")]
 struct Planner {
-    spec: SceneSpec,
-    inner: AnyPlanner,
+    session: Session,
 }
 
 #[pymethods]
@@ -37,8 +36,8 @@ impl Planner {
     fn new(py: Python<'_>, scene_json: &str, base: Option<&str>) -> PyResult<Self> {
         let spec = chi_plan::scene::parse_with_base(scene_json, base.map(std::path::Path::new))
             .map_err(|e| err(&e))?;
-        let inner = py.detach(|| AnyPlanner::new(&spec)).map_err(|e| err(&e))?;
-        Ok(Self { spec, inner })
+        let session = py.detach(|| Session::new(spec)).map_err(|e| err(&e))?;
+        Ok(Self { session })
     }
 
     /// A planner on an occupancy grid in memory: `codes` in flat order, x fastest (0 free,
@@ -65,8 +64,8 @@ impl Planner {
         };
         let spec =
             chi_plan::scene::parse_with_grid(scene_json, grid, unknown).map_err(|e| err(&e))?;
-        let inner = py.detach(|| AnyPlanner::new(&spec)).map_err(|e| err(&e))?;
-        Ok(Self { spec, inner })
+        let session = py.detach(|| Session::new(spec)).map_err(|e| err(&e))?;
+        Ok(Self { session })
     }
 
     /// Plans; `start`/`goal` default to the scene's; `query_json` overrides the scene's query
@@ -80,23 +79,18 @@ impl Planner {
         goal: Option<Vec<f64>>,
         query_json: Option<&str>,
     ) -> PyResult<String> {
-        let q = match query_json {
-            None => self.spec.query.clone(),
-            Some(text) => {
-                let over: QuerySpec = chi_plan::parse_json(text).map_err(|e| {
-                    err(&InputError::new(
-                        format!("query.{}", e.path).trim_end_matches('.'),
-                        e.message,
-                    ))
-                })?;
-                self.spec.query.overridden_by(over)
-            }
+        let over: QuerySpec = match query_json {
+            None => QuerySpec::default(),
+            Some(text) => chi_plan::parse_json(text).map_err(|e| {
+                err(&InputError::new(
+                    format!("query.{}", e.path).trim_end_matches('.'),
+                    e.message,
+                ))
+            })?,
         };
-        let start = start.unwrap_or_else(|| self.spec.start.clone());
-        let goal = goal.unwrap_or_else(|| self.spec.goal.clone());
-        let inner = &mut self.inner;
+        let session = &mut self.session;
         let out = py
-            .detach(move || inner.plan(&start, &goal, &q))
+            .detach(move || session.plan(start.as_deref(), goal.as_deref(), &over))
             .map_err(|e| err(&e))?;
         serde_json::to_string(&out).map_err(|e| err(&InputError::new("output", e)))
     }
@@ -112,31 +106,21 @@ impl Planner {
         translation: Vec<f64>,
         rotation: [f64; 3],
     ) -> PyResult<()> {
-        if index >= self.spec.obstacles.len() {
-            return Err(err(&InputError::new(
-                "index",
-                format!("obstacle {index} of {}", self.spec.obstacles.len()),
-            )));
-        }
-        let moved = self
-            .spec
-            .with_obstacle_pose(index, &translation, rotation)
-            .map_err(|e| err(&e))?;
-        self.inner = AnyPlanner::new(&moved).map_err(|e| err(&e))?;
-        self.spec = moved;
-        Ok(())
+        self.session
+            .set_obstacle_pose(index, &translation, rotation)
+            .map_err(|e| err(&e))
     }
 
     /// Coordinates of a path point (space, plus time in space-time scenes).
     #[getter]
     fn dim(&self) -> usize {
-        self.inner.dim()
+        self.session.dim()
     }
 
     /// Coordinates of a start or goal point (space only).
     #[getter]
     fn point_dim(&self) -> usize {
-        self.spec.workspace.min.len()
+        self.session.point_dim()
     }
 }
 

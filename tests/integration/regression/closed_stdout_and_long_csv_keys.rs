@@ -52,7 +52,7 @@ fn a_reader_closing_early_ends_the_command_quietly() {
 #[test]
 fn csv_keys_of_many_components_are_their_non_zero_entries() {
     let spec = chi_plan::scene::parse(&scene(20)).unwrap();
-    let mut planner = chi_plan::planner::AnyPlanner::new(&spec).unwrap();
+    let mut planner = chi_plan::session::AnyPlanner::new(&spec).unwrap();
     let out = planner.plan(&spec.start, &spec.goal, &spec.query).unwrap();
     assert!(out.classes[0].class.len() > 8);
     let csv = chi_plan::output::csv(&out, &["x", "y"]);

@@ -5,8 +5,8 @@
 //! grouped through a hash grid of the sampling step (each sample meets only its neighbours),
 //! and the scene gets its one-line answer at once.
 
-use chi_plan::planner::AnyPlanner;
 use chi_plan::scene;
+use chi_plan::session::AnyPlanner;
 
 fn flat_scene(robot_radius: f64, time: bool) -> scene::SceneSpec {
     let time_field = if time {

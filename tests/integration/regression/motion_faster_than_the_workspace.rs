@@ -5,8 +5,8 @@
 //! minutes. A lattice with this dt cannot resolve such a motion anyway (the obstacle jumps
 //! across the workspace between steps), so it is now refused by name, with the fix.
 
-use chi_plan::planner::AnyPlanner;
 use chi_plan::scene;
+use chi_plan::session::AnyPlanner;
 
 fn rotating_torus(axis_x: f64, dt: f64) -> scene::SceneSpec {
     scene::parse(&format!(

@@ -3,8 +3,8 @@
 //! expansions and 15 s on a 10 × 10 grid (found by the C ABI fuzz harness, whose case then
 //! took 25 s). Such a query now stops at once with no class and stop `exhausted`.
 
-use chi_plan::planner::AnyPlanner;
 use chi_plan::scene;
+use chi_plan::session::AnyPlanner;
 
 #[test]
 fn a_forbidden_reference_class_stops_at_once() {

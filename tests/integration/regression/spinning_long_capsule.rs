@@ -5,8 +5,8 @@
 //! the skeleton check could refuse the motion. Space-time scenes now refuse an obstacle any
 //! point of which moves further per step than the workspace diagonal before building.
 
-use chi_plan::planner::AnyPlanner;
 use chi_plan::scene;
+use chi_plan::session::AnyPlanner;
 
 const FOUND: &str = r#"{"collision":"swept","goal":[7.5,7.5],"grid":{"cells":[1,2],"connectivity":"axis"},"obstacles":[{"a":[-5.25,-6.25],"b":[2.25,4294967296],"motion":{"rotation":{"angular_velocity":4.25,"center":[5.25,11.75]},"velocity":[-5.75,1.5]},"radius":1.5,"type":"capsule"},{"a":[12.75,0.25],"b":[2.75,2.0],"radius":0.75,"type":"capsule"}],"query":{"epsilon":-0.75,"heuristic":"exact","k":12,"max_cost":9.25,"max_expansions":200000},"robot_radius":0.0,"start":[-4.0,13.25],"time":{"dt":1.5,"steps":7,"weight":1.0},"workspace":{"max":[8.0,8.0],"min":[0.0,0.0]}}"#;
 

@@ -21,10 +21,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::InputError;
-use crate::layers::Layers;
-use crate::lower::obstacle_set;
 use crate::output::ClassOut;
-use crate::scene::SceneSpec;
+use crate::session::AnyPlanner;
 
 mod raster;
 mod wire;
@@ -82,18 +80,12 @@ struct Scene {
 }
 
 impl Scene {
-    fn new(spec: &SceneSpec, layers: &Layers, classes: &[ClassOut]) -> Result<Self, InputError> {
-        let set = obstacle_set(spec)?;
-        let sd = spec.workspace.min.len();
+    fn new(planner: &AnyPlanner, classes: &[ClassOut]) -> Self {
+        let (scene, layers) = (planner.scene(), planner.layers());
+        let sd = scene.space_dim;
         let at =
             |v: &[f64]| -> [f64; 3] { std::array::from_fn(|k| v.get(k).copied().unwrap_or(0.0)) };
-        let ws = Workspace {
-            min: at(&spec.workspace.min),
-            max: at(&spec.workspace.max),
-        };
-        let time = spec
-            .time
-            .map(|t| (0.0, (t.steps.saturating_sub(1)) as f64 * t.dt));
+        let time = scene.time.map(|t| (t.span.first, t.span.last));
         let paths = classes
             .iter()
             .map(|c| {
@@ -119,6 +111,7 @@ impl Scene {
                 format!("#{}  cost {:.2}  class {key}", i + 1, c.cost)
             })
             .collect();
+        let set = scene.obstacles.clone();
         let wires = set
             .obstacles()
             .iter()
@@ -131,10 +124,10 @@ impl Scene {
                 }
             })
             .collect();
-        Ok(Self {
+        Self {
             sd,
             time,
-            ws,
+            ws: scene.workspace,
             set,
             wires,
             skeletons: layers
@@ -145,7 +138,7 @@ impl Scene {
             map: layers.map.clone(),
             paths,
             labels,
-        })
+        }
     }
 
     fn posed(&self, obstacle: usize, p: [f64; 3], t: f64) -> [f64; 3] {
@@ -717,20 +710,19 @@ pub struct Picture {
     pub top_view: Option<PixelMap>,
 }
 
-/// Renders the classes of a plan on its scene to `file`: SVG if it ends in `.svg`, PNG if
-/// `.png`. `layers` are the planner's ([`crate::planner::Planner::layers`]): its skeletons
-/// and map. The picture is drawn to a temporary file beside `file` and renamed over it only
-/// when complete.
+/// Renders the classes of a plan on the planner's scene to `file`: SVG if it ends in `.svg`,
+/// PNG if `.png`. What is drawn is the planner's: its obstacles, skeletons and map
+/// ([`AnyPlanner::layers`]). The picture is drawn to a temporary file beside `file` and
+/// renamed over it only when complete.
 ///
 /// # Errors
 /// An [`InputError`] for another extension, a scene that cannot be drawn, or a failed write.
 pub fn render(
-    spec: &SceneSpec,
-    layers: &Layers,
+    planner: &AnyPlanner,
     classes: &[ClassOut],
     file: &Path,
 ) -> Result<Picture, InputError> {
-    let scene = Scene::new(spec, layers, classes)?;
+    let scene = Scene::new(planner, classes);
     let size = if scene.time.is_some() {
         (1800, 1150)
     } else if scene.sd == 2 {
