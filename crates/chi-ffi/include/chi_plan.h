@@ -33,22 +33,26 @@ typedef struct chi_planner chi_planner;
 // The classes one query returned.
 typedef struct chi_result chi_result;
 
-// Query options for [`chi_plan()`]; start from [`chi_query_default`].
+// Query options for [`chi_plan()`]; start from [`chi_query_default`]. A field left unset (0,
+// INFINITY, false or NULL, as each says) keeps the scene's `query` value, else the default:
+// the rule of the Python `query` overrides too.
 typedef struct chi_query {
   // Number of classes (≥ 1).
   size_t k;
   // Weighted A* inflation (≥ 1; 1 = exact cost order).
   double epsilon;
-  // Paths costing more are not explored (INFINITY: no limit).
+  // Paths costing more are not explored (INFINITY: the scene's `query.max_cost`, else no
+  // limit).
   double max_cost;
-  // Expansion limit (0: the default, 10 000 000).
+  // Expansion limit (0: the scene's `query.max_expansions`, else 10 000 000).
   size_t max_expansions;
-  // Return only this class key (`target_len` entries, one per component), or NULL.
+  // Return only this class key (`target_len` entries, one per component), or NULL (the
+  // scene's `query.target`, else any).
   const int64_t *target;
   // Length of `target`.
   size_t target_len;
   // Never return these class keys: `forbidden_count` keys of `key_len` entries each, or
-  // NULL.
+  // NULL (the scene's `query.forbidden`).
   const int64_t *forbidden;
   // Number of forbidden keys.
   size_t forbidden_count;
@@ -56,14 +60,15 @@ typedef struct chi_query {
   size_t key_len;
   // Only the class of this reference path (the path being followed: replanning that does
   // not flip sides): `same_class_as_points` points of the planner's dimension (space-time
-  // scenes include t), flat, or NULL.
+  // scenes include t), flat, or NULL (the scene's `query.same_class_as`).
   const double *same_class_as;
   // Number of points in `same_class_as`.
   size_t same_class_as_points;
-  // Byte cap on the search (0: the default, 4 GiB). Hitting it returns the classes found
+  // Byte cap on the search (0: the scene's `query.max_bytes`, else 4 GiB). Hitting it returns the classes found
   // so far with stop reason `memory_cap`.
   size_t max_bytes;
-  // Wall-clock limit on the search in seconds (INFINITY: none). Hitting it returns the
+  // Wall-clock limit on the search in seconds (INFINITY: the scene's `query.max_seconds`,
+  // else none). Hitting it returns the
   // classes found so far with stop reason `time_limit`.
   double max_seconds;
   // Shorten each path within its class (`query.smooth`; README "Smoothing"): the cost is

@@ -397,3 +397,57 @@ fn smoothing_through_the_abi_shortens_within_the_class() {
     // SAFETY: p live, freed once.
     unsafe { chi_planner_free(p) };
 }
+
+/// Keys and costs of every class `chi_plan` returns for `scene` with the default C query.
+fn plan_default(scene: &str) -> Vec<(i64, f64)> {
+    let text = CString::new(scene).unwrap();
+    let mut err = ptr::null_mut();
+    let (start, goal) = ([1.0, 5.0], [9.0, 5.0]);
+    let mut rows = Vec::new();
+    unsafe {
+        let p = chi_planner_new_from_json(text.as_ptr(), &raw mut err);
+        assert!(!p.is_null(), "{}", message(err));
+        let q = chi_query_default();
+        let mut out = ptr::null_mut();
+        let s = chi_plan(
+            p,
+            start.as_ptr(),
+            goal.as_ptr(),
+            &raw const q,
+            &raw mut out,
+            &raw mut err,
+        );
+        assert_eq!(s, ChiStatus::Ok);
+        for i in 0..chi_result_count(out) {
+            let (mut key, mut cost) = ([0i64], 0.0);
+            chi_result_class_key(out, i, key.as_mut_ptr(), 1);
+            chi_result_cost(out, i, &raw mut cost);
+            rows.push((key[0], cost));
+        }
+        chi_result_free(out);
+        chi_planner_free(p);
+    }
+    rows
+}
+
+#[test]
+fn unset_query_fields_keep_the_scenes_query() {
+    // A NULL target in the C query used to clear the scene's query.target (and an INFINITY
+    // max_cost its query.max_cost), while a NULL forbidden kept the scene's: the C query now
+    // overrides only what it sets, as the Python overrides do.
+    let all = plan_default(SCENE);
+    assert!(all.len() >= 3, "{all:?}");
+    let with_query =
+        |query: &str| SCENE.replacen("\"start\"", &format!("\"query\": {query}, \"start\""), 1);
+    let (key, cost) = all[1];
+    let only = plan_default(&with_query(&format!("{{\"target\": [{key}]}}")));
+    assert_eq!(only.len(), 1, "{only:?}");
+    assert_eq!(only[0].0, key);
+    assert!((only[0].1 - cost).abs() < 1e-9);
+    let cheap = plan_default(&with_query(&format!(
+        "{{\"max_cost\": {}}}",
+        all[1].1 + 1e-6
+    )));
+    let within = all.iter().filter(|c| c.1 <= all[1].1 + 1e-6).count();
+    assert_eq!(cheap.len(), within, "{cheap:?}");
+}
