@@ -161,7 +161,7 @@ fn a_maze_where_classes_multiply_agrees_across_heuristics() {
     assert_eq!(exact.classes.len(), 200);
     ordered_and_distinct(&exact);
     let mut zero = spec.clone();
-    zero.query.heuristic = Some("zero".into());
+    zero.query.heuristic = Some(chi_plan::scene::HeuristicSpec::Zero);
     let zero = plan(&zero);
     assert_eq!(zero.classes.len(), 200);
     for (a, b) in exact.classes.iter().zip(&zero.classes) {

@@ -226,7 +226,7 @@ fn scene_cases() -> Vec<(String, &'static str)> {
         ),
         (
             edit(|v| v["query"]["heuristic"] = json!("manhattan")),
-            "unknown heuristic `manhattan`",
+            "unknown variant `manhattan`, expected one of `auto`, `exact`, `lazy`, `octile`, `euclidean`, `zero`",
         ),
         (
             edit(|v| v["query"]["max_seconds"] = json!(-1)),

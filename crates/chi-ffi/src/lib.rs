@@ -62,6 +62,8 @@ pub struct ChiPlanner {
 /// The classes one query returned.
 pub struct ChiResult {
     out: PlanOut,
+    /// `out.stats.stop` for C.
+    stop: CString,
     components: usize,
     dim: usize,
 }
@@ -403,6 +405,7 @@ pub unsafe extern "C" fn chi_plan(
             .plan(Some(s), Some(g), &over)
             .map_err(|e| input(&e))?;
         let r = ChiResult {
+            stop: CString::new(result.stats.stop).unwrap_or_default(),
             out: result,
             components: p.session.components(),
             dim,
@@ -453,14 +456,7 @@ pub unsafe extern "C" fn chi_result_stop_reason(r: *const ChiResult) -> *const c
     // SAFETY: NULL or live.
     match unsafe { r.as_ref() } {
         None => ptr::null(),
-        Some(r) => match r.out.stats.stop {
-            "found_k" => c"found_k".as_ptr(),
-            "exhausted" => c"exhausted".as_ptr(),
-            "max_cost" => c"max_cost".as_ptr(),
-            "max_expansions" => c"max_expansions".as_ptr(),
-            "time_limit" => c"time_limit".as_ptr(),
-            _ => c"memory_cap".as_ptr(),
-        },
+        Some(r) => r.stop.as_ptr(),
     }
 }
 

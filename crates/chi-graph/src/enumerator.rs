@@ -195,11 +195,9 @@ pub struct PathClass {
     pub vertices: Vec<usize>,
 }
 
-/// Why the enumeration ended (or has not yet).
+/// Why the enumeration ended ([`SearchStats::stop`] is `None` while it runs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum StopReason {
-    /// Still running.
-    Running,
     /// k classes were returned.
     FoundK,
     /// Every reachable state was expanded: no more classes exist (or the filters admit
@@ -214,6 +212,28 @@ pub enum StopReason {
     MemoryCap,
     /// The wall-clock limit was reached.
     TimeLimit,
+}
+
+impl StopReason {
+    /// The reason's name in output: `found_k`, `exhausted`, `max_cost`, `max_expansions`,
+    /// `memory_cap` or `time_limit`.
+    #[must_use]
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Self::FoundK => "found_k",
+            Self::Exhausted => "exhausted",
+            Self::MaxCost => "max_cost",
+            Self::MaxExpansions => "max_expansions",
+            Self::MemoryCap => "memory_cap",
+            Self::TimeLimit => "time_limit",
+        }
+    }
+}
+
+impl std::fmt::Display for StopReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
 }
 
 /// Search statistics.
@@ -233,8 +253,8 @@ pub struct SearchStats {
     pub blocked_edges: usize,
     /// Bytes held by states, state slots and the heap (approximately).
     pub bytes: usize,
-    /// Why it stopped.
-    pub stop: StopReason,
+    /// Why it stopped; `None` while it runs.
+    pub stop: Option<StopReason>,
 }
 
 /// Where the states' slots and costs live (see the `state_store` module).
@@ -501,7 +521,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                 returned: 0,
                 blocked_edges: 0,
                 bytes: 0,
-                stop: StopReason::Running,
+                stop: None,
             },
             target: query.target.clone(),
             forbidden: query.forbidden.iter().cloned().collect(),
@@ -605,7 +625,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         self.store = dense.map_or_else(|| Store::Sparse(SparseStates::default()), Store::Dense);
         self.state_limit = self.limit();
         if self.state_limit == 0 {
-            self.stats.stop = StopReason::MemoryCap;
+            self.stats.stop = Some(StopReason::MemoryCap);
             return;
         }
         let h = self.h.at(self.graph, start);
@@ -782,15 +802,15 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
 
     /// Expands states until the next admitted goal state; `None` when stopped.
     fn step(&mut self) -> Option<PathClass> {
-        if self.stats.stop != StopReason::Running {
+        if self.stats.stop.is_some() {
             return None;
         }
         self.seed();
-        if self.stats.stop != StopReason::Running {
+        if self.stats.stop.is_some() {
             return None;
         }
         if self.stats.returned >= self.query.k {
-            self.stats.stop = StopReason::FoundK;
+            self.stats.stop = Some(StopReason::FoundK);
             return None;
         }
         // A reference class the other filters refuse (forbidden, outside `allowed`, over
@@ -808,7 +828,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             None => false,
         };
         if refused {
-            self.stats.stop = StopReason::Exhausted;
+            self.stats.stop = Some(StopReason::Exhausted);
             return None;
         }
         while let Some(s) = self.heap.pop() {
@@ -821,7 +841,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             };
             debug_assert!(g != CLOSED, "the open list holds one entry per open state");
             if self.stats.expansions >= self.query.max_expansions {
-                self.stats.stop = StopReason::MaxExpansions;
+                self.stats.stop = Some(StopReason::MaxExpansions);
                 return None;
             }
             if self.stats.expansions.is_multiple_of(TIME_CHECK_EVERY)
@@ -829,7 +849,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                     .deadline
                     .is_some_and(|d| std::time::Instant::now() >= d)
             {
-                self.stats.stop = StopReason::TimeLimit;
+                self.stats.stop = Some(StopReason::TimeLimit);
                 return None;
             }
             match &mut self.store {
@@ -844,7 +864,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                 self.progress = Some(f);
             }
             if let Err(stop) = self.relax_all(s, v, key, g) {
-                self.stats.stop = stop;
+                self.stats.stop = Some(stop);
                 return None;
             }
             if v == self.goal {
@@ -859,7 +879,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                     self.stats.returned += 1;
                     if self.target.is_some() {
                         // The only admitted class has been found.
-                        self.stats.stop = StopReason::FoundK;
+                        self.stats.stop = Some(StopReason::FoundK);
                     }
                     return Some(PathClass {
                         cost: g,
@@ -870,11 +890,11 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                 }
             }
         }
-        self.stats.stop = if self.pruned_by_cost {
+        self.stats.stop = Some(if self.pruned_by_cost {
             StopReason::MaxCost
         } else {
             StopReason::Exhausted
-        };
+        });
         None
     }
 }

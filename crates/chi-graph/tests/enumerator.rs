@@ -89,7 +89,7 @@ fn first_classes_match_brute_force() {
                 ..Query::default()
             },
         );
-        assert_eq!(stats.stop, StopReason::MaxCost);
+        assert_eq!(stats.stop, Some(StopReason::MaxCost));
         assert_eq!(
             found.len(),
             expect.len(),
@@ -170,7 +170,7 @@ fn costs_nondecreasing_classes_distinct() {
         },
     );
     assert_eq!(found.len(), 25);
-    assert_eq!(stats.stop, StopReason::FoundK);
+    assert_eq!(stats.stop, Some(StopReason::FoundK));
     for w in found.windows(2) {
         assert!(w[0].cost <= w[1].cost + 1e-12);
     }
@@ -239,7 +239,7 @@ fn constraints_are_honoured() {
     assert_eq!(only.len(), 1);
     assert_eq!(only[0].class, t);
     assert!((only[0].cost - all[4].cost).abs() < 1e-12);
-    assert_eq!(stats.stop, StopReason::FoundK);
+    assert_eq!(stats.stop, Some(StopReason::FoundK));
     // Forbidden: the two cheapest never appear, the rest keep their order.
     let (rest, _) = enumerate(
         &lat,
@@ -317,7 +317,7 @@ fn limits_stop_the_search_with_a_reason() {
             ..Query::default()
         },
     );
-    assert_eq!(st.stop, StopReason::MaxExpansions);
+    assert_eq!(st.stop, Some(StopReason::MaxExpansions));
     assert_eq!(st.expansions, 500);
     let (_, st) = enumerate(
         &lat,
@@ -330,7 +330,7 @@ fn limits_stop_the_search_with_a_reason() {
             ..Query::default()
         },
     );
-    assert_eq!(st.stop, StopReason::MemoryCap);
+    assert_eq!(st.stop, Some(StopReason::MemoryCap));
     assert!(st.states <= 300);
     // A byte cap counts the per-key rows as well as the states: the search stops before the
     // total it reports exceeds the cap, keeping the classes already returned.
@@ -357,7 +357,7 @@ fn limits_stop_the_search_with_a_reason() {
             ..Query::default()
         },
     );
-    assert_eq!(st.stop, StopReason::MemoryCap);
+    assert_eq!(st.stop, Some(StopReason::MemoryCap));
     assert!(st.bytes <= cap, "{} > {cap}", st.bytes);
     assert!(some.len() < 40);
     // A byte cap too small for the start's row stops before the first expansion.
@@ -372,7 +372,7 @@ fn limits_stop_the_search_with_a_reason() {
         },
     );
     assert!(none.is_empty());
-    assert_eq!((st.stop, st.expansions), (StopReason::MemoryCap, 0));
+    assert_eq!((st.stop, st.expansions), (Some(StopReason::MemoryCap), 0));
     // A wall-clock limit that has already run out stops at the first look at the clock,
     // which comes before the first expansion.
     let (none, st) = enumerate(
@@ -386,7 +386,7 @@ fn limits_stop_the_search_with_a_reason() {
         },
     );
     assert!(none.is_empty());
-    assert_eq!((st.stop, st.expansions), (StopReason::TimeLimit, 0));
+    assert_eq!((st.stop, st.expansions), (Some(StopReason::TimeLimit), 0));
     // An enclosed goal: no path at all, a fast exhausted answer.
     let lat2 = Lattice::<2>::new(
         Point::<2>::zeros(),
@@ -407,6 +407,6 @@ fn limits_stop_the_search_with_a_reason() {
         &Query::default(),
     );
     assert!(none.is_empty());
-    assert_eq!(st.stop, StopReason::Exhausted);
+    assert_eq!(st.stop, Some(StopReason::Exhausted));
     assert_eq!(st.expansions, 0);
 }

@@ -70,53 +70,39 @@ pub struct PlanOut {
 
 /// The stop reason's name and a sentence for the output.
 pub(crate) fn describe_stop(
-    stop: StopReason,
+    stop: Option<StopReason>,
     query: &Query,
     found: usize,
 ) -> (&'static str, String) {
+    // The planner runs every search to its end; one still running has given what was asked.
+    let stop = stop.unwrap_or(StopReason::FoundK);
     let filtered = query.target.is_some()
         || query.allowed.is_some()
         || !query.forbidden.is_empty()
         || query.max_abs_chi.is_some();
-    match stop {
-        StopReason::Exhausted if found == 0 && !filtered => (
-            "exhausted",
-            "the goal cannot be reached from the start: every state reachable from the start was expanded without meeting it (they lie in separate parts of the free space)".to_string(),
+    let reason = match stop {
+        StopReason::Exhausted if found == 0 && !filtered => {
+            "the goal cannot be reached from the start: every state reachable from the start was expanded without meeting it (they lie in separate parts of the free space)".to_string()
+        }
+        StopReason::FoundK => "the requested number of classes was found".to_string(),
+        StopReason::Exhausted => {
+            "no further classes exist that the filters admit (every reachable state was expanded, or same_class_as names a class the other filters refuse)".to_string()
+        }
+        StopReason::MaxCost => format!("no further classes cost at most {}", query.max_cost),
+        StopReason::MaxExpansions => format!(
+            "the expansion limit of {} was reached",
+            query.max_expansions
         ),
-        StopReason::FoundK | StopReason::Running => (
-            "found_k",
-            "the requested number of classes was found".to_string(),
+        StopReason::MemoryCap => format!(
+            "the memory cap was reached (max_states {}, max_bytes {})",
+            query.max_states, query.max_bytes
         ),
-        StopReason::Exhausted => (
-            "exhausted",
-            "no further classes exist that the filters admit (every reachable state was expanded, or same_class_as names a class the other filters refuse)".to_string(),
+        StopReason::TimeLimit => format!(
+            "the time limit of {} s was reached",
+            query.max_time.map_or(0.0, |t| t.as_secs_f64())
         ),
-        StopReason::MaxCost => (
-            "max_cost",
-            format!("no further classes cost at most {}", query.max_cost),
-        ),
-        StopReason::MaxExpansions => (
-            "max_expansions",
-            format!(
-                "the expansion limit of {} was reached",
-                query.max_expansions
-            ),
-        ),
-        StopReason::MemoryCap => (
-            "memory_cap",
-            format!(
-                "the memory cap was reached (max_states {}, max_bytes {})",
-                query.max_states, query.max_bytes
-            ),
-        ),
-        StopReason::TimeLimit => (
-            "time_limit",
-            format!(
-                "the time limit of {} s was reached",
-                query.max_time.map_or(0.0, |t| t.as_secs_f64())
-            ),
-        ),
-    }
+    };
+    (stop.as_str(), reason)
 }
 
 /// Spatial length of a path (time excluded when `time` is set).

@@ -526,7 +526,7 @@ impl<const D: usize> Enumeration<'_, '_, D> {
         let mut st = it.stats();
         st.bytes += out_bytes;
         if over {
-            st.stop = StopReason::MemoryCap;
+            st.stop = Some(StopReason::MemoryCap);
         }
         Ok((found, st, it.into_buffers()))
     }

@@ -71,7 +71,7 @@ pub enum ObstacleSpec {
         half_extents: Vec<f64>,
         /// Rotation: an axis-angle vector in 3-D (radians), an angle about z in 2-D.
         #[serde(default)]
-        rotation: Option<serde_json::Value>,
+        rotation: Option<BoxRotation>,
         /// How it moves (space-time scenes).
         #[serde(default)]
         motion: Option<MotionSpec>,
@@ -164,8 +164,8 @@ pub struct QuerySpec {
     pub max_bytes: Option<usize>,
     /// Wall-clock limit on the search in seconds (default none).
     pub max_seconds: Option<f64>,
-    /// `exact` (default), `euclidean` or `zero`.
-    pub heuristic: Option<String>,
+    /// The A* heuristic (default `auto`).
+    pub heuristic: Option<HeuristicSpec>,
     /// Only this class key.
     pub target: Option<Vec<i64>>,
     /// Never these class keys.
@@ -192,6 +192,49 @@ pub struct QuerySpec {
     /// round splits long segments, moves points towards their neighbours' midpoints and
     /// shortcuts again — shorter paths in 3-D, at several times the shortcuts' cost).
     pub smooth_rounds: Option<usize>,
+}
+
+/// A box's rotation, radians: one angle about z (2-D scenes) or an axis-angle vector
+/// (3-D scenes).
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq)]
+#[serde(
+    untagged,
+    expecting = "a rotation: one angle about z in 2-D or an axis-angle vector [x, y, z] in 3-D (radians)"
+)]
+pub enum BoxRotation {
+    /// An angle about z.
+    Angle(f64),
+    /// An axis-angle vector: the axis scaled by the angle.
+    AxisAngle([f64; 3]),
+}
+
+impl BoxRotation {
+    /// The rotation as an axis-angle vector (an angle about z is (0, 0, angle)).
+    #[must_use]
+    pub fn scaled_axis(self) -> [f64; 3] {
+        match self {
+            Self::Angle(a) => [0.0, 0.0, a],
+            Self::AxisAngle(v) => v,
+        }
+    }
+}
+
+/// `query.heuristic`: see the README's query section for what `auto` picks.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum HeuristicSpec {
+    /// `exact` on small and space-time lattices, `lazy` on larger static ones, `octile` above.
+    Auto,
+    /// The exact cost-to-go from a backward search over the whole lattice.
+    Exact,
+    /// Exact values computed on demand by a backward search resumed as needed.
+    Lazy,
+    /// The distance on an empty lattice of the scene's moves.
+    Octile,
+    /// The straight-line distance.
+    Euclidean,
+    /// None (Dijkstra).
+    Zero,
 }
 
 /// `query.state_storage`.
@@ -658,28 +701,12 @@ impl SceneSpec {
                 ..
             } => {
                 moved(center);
-                let own = match r.as_ref() {
-                    None => nalgebra::Vector3::zeros(),
-                    Some(v) if sd == 2 => {
-                        nalgebra::Vector3::new(0.0, 0.0, v.as_f64().unwrap_or(0.0))
-                    }
-                    Some(v) => {
-                        let a: Vec<f64> = v
-                            .as_array()
-                            .map(|a| a.iter().filter_map(serde_json::Value::as_f64).collect())
-                            .unwrap_or_default();
-                        if a.len() == 3 {
-                            nalgebra::Vector3::new(a[0], a[1], a[2])
-                        } else {
-                            nalgebra::Vector3::zeros()
-                        }
-                    }
-                };
+                let own = nalgebra::Vector3::from(r.map_or([0.0; 3], BoxRotation::scaled_axis));
                 let composed = (q * nalgebra::UnitQuaternion::from_scaled_axis(own)).scaled_axis();
                 *r = Some(if sd == 2 {
-                    serde_json::json!(composed.z)
+                    BoxRotation::Angle(composed.z)
                 } else {
-                    serde_json::json!([composed.x, composed.y, composed.z])
+                    BoxRotation::AxisAngle([composed.x, composed.y, composed.z])
                 });
             }
             ObstacleSpec::Capsule { a, b, .. } => {

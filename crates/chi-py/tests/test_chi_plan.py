@@ -193,7 +193,7 @@ def test_every_query_option_reaches_the_planner():
     planner = chi_plan.Planner(scene)
     base = planner.plan(k=4)
     assert [c.cost for c in planner.plan(k=4, heuristic="zero")] == pytest.approx([c.cost for c in base], rel=1e-12)
-    with pytest.raises(chi_plan.ChiError, match="query.heuristic: unknown heuristic"):
+    with pytest.raises(chi_plan.ChiError, match="query.heuristic: unknown variant `manhattan`"):
         planner.plan(k=4, heuristic="manhattan")
     capped = planner.plan(k=4, max_states=50)
     assert capped.stats["stop"] == "memory_cap" and capped.stats["states"] <= 50

@@ -3,7 +3,7 @@
 use chi_graph::prelude::{Heuristic, Query, StateStorage};
 
 use crate::InputError;
-use crate::scene::QuerySpec;
+use crate::scene::{HeuristicSpec, QuerySpec};
 
 /// Class keys and |χ| bounds in a query must have one entry per χ component: a key of the
 /// wrong length would match nothing and silently return no classes.
@@ -89,22 +89,14 @@ pub(crate) fn to_query(q: &QuerySpec) -> Result<Query, InputError> {
         // Beyond what a `Duration` holds (about 1.8e19 s) is no limit at all.
         out.max_time = std::time::Duration::try_from_secs_f64(t).ok();
     }
-    if let Some(h) = &q.heuristic {
-        out.heuristic = match h.as_str() {
-            "auto" => Heuristic::Auto,
-            "exact" => Heuristic::Exact,
-            "lazy" => Heuristic::Lazy,
-            "octile" => Heuristic::Octile,
-            "euclidean" => Heuristic::Euclidean,
-            "zero" => Heuristic::Zero,
-            other => {
-                return Err(InputError::new(
-                    "query.heuristic",
-                    format!(
-                        "unknown heuristic `{other}`, expected auto, exact, lazy, octile, euclidean or zero"
-                    ),
-                ));
-            }
+    if let Some(h) = q.heuristic {
+        out.heuristic = match h {
+            HeuristicSpec::Auto => Heuristic::Auto,
+            HeuristicSpec::Exact => Heuristic::Exact,
+            HeuristicSpec::Lazy => Heuristic::Lazy,
+            HeuristicSpec::Octile => Heuristic::Octile,
+            HeuristicSpec::Euclidean => Heuristic::Euclidean,
+            HeuristicSpec::Zero => Heuristic::Zero,
         };
     }
     out.target.clone_from(&q.target);

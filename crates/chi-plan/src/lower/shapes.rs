@@ -5,7 +5,7 @@ use obstacles::{Motion, ObstacleSet, Rotation, Shape};
 
 use super::{positive, vec3};
 use crate::InputError;
-use crate::scene::{MotionSpec, ObstacleSpec, SceneSpec};
+use crate::scene::{BoxRotation, MotionSpec, ObstacleSpec, SceneSpec};
 
 fn motion(m: Option<&MotionSpec>, sd: usize, path: &str) -> Result<Motion, InputError> {
     let Some(m) = m else {
@@ -74,31 +74,18 @@ fn shape(o: &ObstacleSpec, sd: usize, path: &str) -> Result<Shape, InputError> {
             for (k, h) in he3.iter().enumerate().take(sd) {
                 positive(*h, &format!("{path}.half_extents[{k}]"))?;
             }
-            let rot = match rotation {
-                None => [0.0; 3],
-                Some(v) if sd == 2 => [
-                    0.0,
-                    0.0,
-                    v.as_f64().ok_or_else(|| {
-                        InputError::new(
-                            format!("{path}.rotation"),
-                            "in 2-D a rotation is one angle (radians)",
-                        )
-                    })?,
-                ],
-                Some(v) => {
-                    let a: Option<Vec<f64>> = v
-                        .as_array()
-                        .map(|a| a.iter().filter_map(serde_json::Value::as_f64).collect());
-                    match a {
-                        Some(a) if a.len() == 3 => [a[0], a[1], a[2]],
-                        _ => {
-                            return Err(InputError::new(
-                                format!("{path}.rotation"),
-                                "in 3-D a rotation is an axis-angle vector [x, y, z] (radians)",
-                            ));
-                        }
-                    }
+            let wrong = |what: &str| InputError::new(format!("{path}.rotation"), what);
+            let rot = match (rotation, sd) {
+                (None, _) => [0.0; 3],
+                (Some(BoxRotation::Angle(a)), 2) => [0.0, 0.0, *a],
+                (Some(BoxRotation::AxisAngle(_)), 2) => {
+                    return Err(wrong("in 2-D a rotation is one angle (radians)"));
+                }
+                (Some(BoxRotation::AxisAngle(v)), _) => *v,
+                (Some(BoxRotation::Angle(_)), _) => {
+                    return Err(wrong(
+                        "in 3-D a rotation is an axis-angle vector [x, y, z] (radians)",
+                    ));
                 }
             };
             Shape::Box {
