@@ -7,7 +7,7 @@
 use chi_plan::planner::Planner;
 use chi_plan::scene;
 use criterion::{Criterion, criterion_group, criterion_main};
-use obstacles::voxel::{Adjacency, VoxelGrid};
+use obstacles::skeleton::voxel::{Adjacency, VoxelGrid};
 use serde_json::json;
 use std::hint::black_box;
 

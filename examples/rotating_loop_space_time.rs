@@ -5,7 +5,7 @@
 
 use chi::prelude::*;
 use chi_graph::prelude::*;
-use obstacles::space_time::TimeSpan;
+use obstacles::skeleton::space_time::TimeSpan;
 use obstacles::{Motion, ObstacleSet, Rotation, Shape, Workspace};
 
 fn main() {

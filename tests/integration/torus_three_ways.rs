@@ -58,7 +58,7 @@ fn primitive_mesh_and_voxels_give_the_same_classes() {
                                             "major_radius": R, "minor_radius": RT}),
     ));
 
-    let (vertices, triangles) = obstacles::mesh::torus(C, R, RT, n, m);
+    let (vertices, triangles) = obstacles::shape::mesh::torus(C, R, RT, n, m);
     let mesh = plan(&scene_with(
         &json!({"type": "mesh", "vertices": vertices, "triangles": triangles}),
     ));

@@ -5,7 +5,7 @@
 
 use chi_core::prelude::{ClassKeys, KeyOptions, Point, Singularity};
 use chi_graph::prelude::*;
-use obstacles::voxel::{Adjacency, VoxelGrid};
+use obstacles::skeleton::voxel::{Adjacency, VoxelGrid};
 use obstacles::{ObstacleSet, Shape, SkeletonError};
 
 use crate::InputError;

@@ -4,7 +4,7 @@
 //! either side are one class.
 
 use chi_core::prelude::Singularity;
-use obstacles::voxel::VoxelGrid;
+use obstacles::skeleton::voxel::VoxelGrid;
 use serde::Serialize;
 
 use crate::InputError;
@@ -61,7 +61,8 @@ pub(crate) fn holes_that_count<const D: usize>(
                 "holes are measured in static scenes only",
             ));
         };
-        let (labels, n) = obstacles::betti::solid_components(g, adjacency_of(scene.collision));
+        let (labels, n) =
+            obstacles::skeleton::voxel::betti::solid_components(g, adjacency_of(scene.collision));
         let mut count = vec![0usize; n];
         for &l in labels.iter().filter(|&&l| l != u32::MAX) {
             count[l as usize] += 1;

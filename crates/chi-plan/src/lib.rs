@@ -1,11 +1,15 @@
 //! # chi-plan — the facade of chi
 //!
-//! Wires the crates together for a scene file: [`scene`] (the JSON format), [`planner`] (a
-//! scene → lattice, skeletons, class keys; repeated queries), [`render`] (pictures),
-//! [`output`] (table, CSV, stamped poses), [`chi_command`] (χ of given chains), [`map`]
-//! (map files), [`scenario`] (benchmark scenario files) and [`cli`] (the `chi-plan` command
-//! line, with [`progress`] and [`map_command`]). `cli`, `render`, `progress`, `map_command`
-//! and the benches need the default `cli` feature (plotters, indicatif, clap).
+//! Wires the crates together, low → high: [`scene`] (the JSON format, serde types) is
+//! lowered by [`lower`] (every check: a validated [`lower::Scene`]), built once into a
+//! lattice, skeletons and class keys, and planned on many times by [`planner`]; [`verify`]
+//! checks χ of returned paths afresh, [`output`] holds what a plan returns and its formats.
+//! [`session`] is the one facade the skins hold (the command line [`cli`], the C ABI, the
+//! Python module): a scene, its planner of whichever dimension, query overrides and obstacle
+//! moves. Besides: [`render`] (pictures of a planner's scene), [`chi_command`] (χ of given
+//! chains), [`map`] (map files), [`scenario`] (benchmark scenario files), [`progress`] and
+//! [`map_command`]. `cli`, `render`, `progress`, `map_command` and the benches need the
+//! default `cli` feature (plotters, indicatif, clap).
 //!
 //! ```
 //! use chi_plan::{planner::Planner, scene};

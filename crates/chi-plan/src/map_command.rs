@@ -100,14 +100,17 @@ fn component_sizes(grid: &OccupancyGrid) -> Vec<(usize, usize, usize)> {
     let sd = grid.dims.len();
     let mut dims = [1usize; 3];
     dims[..sd].copy_from_slice(&grid.dims);
-    let g = obstacles::voxel::VoxelGrid {
+    let g = obstacles::skeleton::voxel::VoxelGrid {
         min: [0.0; 3],
         size: [1.0; 3],
         dims,
         solid: grid.blocked(true),
         planar: sd == 2,
     };
-    let (labels, n) = obstacles::betti::solid_components(&g, obstacles::voxel::Adjacency::Closed);
+    let (labels, n) = obstacles::skeleton::voxel::betti::solid_components(
+        &g,
+        obstacles::skeleton::voxel::Adjacency::Closed,
+    );
     let mut count = vec![0usize; n];
     let mut border = vec![false; n];
     for (i, &l) in labels.iter().enumerate() {

@@ -7,7 +7,7 @@ use chi_core::prelude::*;
 use chi_graph::prelude::BaseGraph;
 use chi_plan::planner::Planner;
 use chi_plan::scene;
-use obstacles::space_time::{sample_times, sweep_loop};
+use obstacles::skeleton::space_time::{sample_times, sweep_loop};
 use obstacles::{Motion, ObstacleSet, Rotation, Shape, Workspace};
 
 fn load(path: &str) -> scene::SceneSpec {

@@ -13,7 +13,11 @@
 //! boxes and capsules directly, tubes as chains of capsules; the torus, which parry lacks, by
 //! its exact distance to the core circle. Two-dimensional scenes use the same shapes in the
 //! plane z = 0 (discs, rectangles, capsules).
-
+//!
+//! Laid out like parry's shape/query split: [`shape`] (shapes, meshes, occupancy maps, the
+//! obstacle set and its point predicate), [`query`] (segments, static and moving),
+//! [`skeleton`] ([`skeleton::primitive`], [`skeleton::voxel`] with thinning, cycle basis and
+//! Betti counts, [`skeleton::space_time`]), with [`motion`], [`workspace`] and [`geometry`].
 //!
 //! ```
 //! use obstacles::{ObstacleSet, Shape, Workspace};
@@ -29,18 +33,14 @@
 //! assert_eq!(sk[0].0, 0);
 //! ```
 
-pub mod betti;
-pub mod cycle_basis;
-pub mod mesh;
+pub mod geometry;
 pub mod motion;
+pub mod query;
 pub mod shape;
 pub mod skeleton;
-pub mod space_time;
-pub mod swept;
-pub mod thinning;
-pub mod voxel;
-pub mod voxel_map;
+pub mod workspace;
 
 pub use motion::{Motion, Rotation};
 pub use shape::{ConvexError, Obstacle, ObstacleSet, Shape};
-pub use skeleton::{Completeness, Incompleteness, SkeletonError, Workspace};
+pub use skeleton::{Completeness, Incompleteness, SkeletonError};
+pub use workspace::Workspace;

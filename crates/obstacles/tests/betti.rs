@@ -1,10 +1,10 @@
-//! The hole count by Euler characteristic ([`obstacles::betti::hole_count`]) against the
+//! The hole count by Euler characteristic ([`obstacles::skeleton::voxel::betti::hole_count`]) against the
 //! voxel skeletoniser's loops (thinning, then a GF(2) cycle basis): two independent ways to
 //! the first Betti number, on random voxel sets in both topologies, 3-D and 2-D, and on
 //! shapes whose count is known (a ring 1, a cage of 12 bars 5, a hollow ball 0).
 
-use obstacles::betti::hole_count;
-use obstacles::voxel::{Adjacency, VoxelGrid};
+use obstacles::skeleton::voxel::betti::hole_count;
+use obstacles::skeleton::voxel::{Adjacency, VoxelGrid};
 use proptest::prelude::*;
 
 fn grid(dims: [usize; 3], solid: Vec<bool>, planar: bool) -> VoxelGrid {

@@ -4,7 +4,7 @@
 //! (2³² − 2 cells), what a caller can afford is for it to decide, and a mask of the wrong
 //! length is still refused with both counts.
 
-use obstacles::voxel_map::VoxelMap;
+use obstacles::shape::occupancy::VoxelMap;
 
 #[test]
 fn a_map_beyond_two_to_the_27_voxels_is_read() {

@@ -4,7 +4,7 @@
 //! and whenever it blocks one, sampling must find a point within the radius plus half the
 //! sampling step (so it is exact, not merely conservative).
 
-use obstacles::voxel_map::VoxelMap;
+use obstacles::shape::occupancy::VoxelMap;
 use obstacles::{ObstacleSet, Shape};
 use proptest::prelude::*;
 
@@ -48,7 +48,7 @@ fn shape() -> impl Strategy<Value = Shape> {
         prop::collection::vec(point(), 4..12)
             .prop_filter_map("flat hull", |p| Shape::convex(p).ok()),
         (point(), 1.0..2.5_f64, 0.2..0.9_f64).prop_map(|(c, major, minor)| {
-            let (v, t) = obstacles::mesh::torus(c, major, minor, 24, 12);
+            let (v, t) = obstacles::shape::mesh::torus(c, major, minor, 24, 12);
             Shape::mesh(v, t).expect("a torus mesh is closed")
         }),
         (

@@ -10,7 +10,7 @@ mod shapes;
 use std::sync::Arc;
 
 use chi_graph::prelude::Connectivity;
-use obstacles::space_time::TimeSpan;
+use obstacles::skeleton::space_time::TimeSpan;
 use obstacles::{ObstacleSet, Workspace};
 
 pub(crate) use query::check_key_lengths;

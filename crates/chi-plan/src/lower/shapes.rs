@@ -1,6 +1,6 @@
 //! Lowering of obstacle fields: shapes, motions, occupancy maps and the map obstacle.
 
-use obstacles::voxel_map::VoxelMap;
+use obstacles::shape::occupancy::VoxelMap;
 use obstacles::{Motion, ObstacleSet, Rotation, Shape};
 
 use super::{positive, vec3};

@@ -1,6 +1,7 @@
 //! Wireframes of the scene's shapes: polylines on their surfaces, in the base pose.
 
 use obstacles::Shape;
+use obstacles::geometry::frame;
 
 fn circle(c: [f64; 3], u: [f64; 3], v: [f64; 3], r: f64, n: usize) -> Vec<[f64; 3]> {
     (0..=n)
@@ -12,29 +13,9 @@ fn circle(c: [f64; 3], u: [f64; 3], v: [f64; 3], r: f64, n: usize) -> Vec<[f64; 
         .collect()
 }
 
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
 fn unit(a: [f64; 3]) -> [f64; 3] {
     let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
     if n == 0.0 { a } else { a.map(|x| x / n) }
-}
-
-/// Two unit vectors orthogonal to `a` and to each other.
-fn frame(a: [f64; 3]) -> ([f64; 3], [f64; 3]) {
-    let a = unit(a);
-    let helper = if a[0].abs() < 0.9 {
-        [1.0, 0.0, 0.0]
-    } else {
-        [0.0, 1.0, 0.0]
-    };
-    let u = unit(cross(a, helper));
-    (u, cross(a, u))
 }
 
 /// A box's edges (a rectangle in 2-D).
@@ -165,7 +146,7 @@ pub(super) fn wireframe(shape: &Shape, sd: usize) -> Vec<Vec<[f64; 3]>> {
 }
 
 /// The boxes of a map's occupied voxels, up to a few thousand; beyond, the map's bounds.
-fn voxels_wire(m: &obstacles::voxel_map::VoxelMap, sd: usize) -> Vec<Vec<[f64; 3]>> {
+fn voxels_wire(m: &obstacles::shape::occupancy::VoxelMap, sd: usize) -> Vec<Vec<[f64; 3]>> {
     let (o, s, d) = (m.origin(), m.voxel_size(), m.dims());
     let voxel_box = |lo: [f64; 3], size: [f64; 3]| {
         let c: [f64; 3] = std::array::from_fn(|k| lo[k] + size[k] / 2.0);

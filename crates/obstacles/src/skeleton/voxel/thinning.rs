@@ -17,7 +17,7 @@
 //! it stops, no voxel is simple, because every removal re-queues its neighbours. The shell
 //! (the padded grid's outside layer) is never removed: solid touching the outside thins onto it.
 
-use crate::voxel::{Adjacency, EMPTY, N26, Padded, SOLID};
+use crate::skeleton::voxel::{Adjacency, EMPTY, N26, Padded, SOLID};
 
 /// Position of offset (dx, dy, dz) ∈ {-1, 0, 1}³ in a 3 × 3 × 3 block (the centre is 13).
 #[expect(clippy::cast_sign_loss, reason = "each term is 0, 1 or 2")]

@@ -1,12 +1,16 @@
-//! Obstacle shapes and the cell-centre collision predicate.
+//! Obstacle shapes ([`Shape`]: primitives, [`mesh`]es, [`occupancy`] maps), an obstacle ready
+//! for queries, the set of a scene's obstacles and its cell-centre collision predicate.
 
 use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::query::PointQuery;
 use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, TriMesh, TriMeshFlags};
 
-use crate::mesh::MeshError;
+pub mod mesh;
+pub mod occupancy;
+
 use crate::motion::Motion;
-use crate::voxel_map::VoxelMap;
+use mesh::MeshError;
+use occupancy::VoxelMap;
 
 /// One obstacle primitive, in world coordinates (3-D; 2-D scenes use z = 0).
 #[derive(Debug, Clone, PartialEq)]
@@ -86,12 +90,12 @@ pub enum ConvexError {
 }
 
 impl Shape {
-    /// A mesh obstacle, checked to be closed and outward-oriented ([`crate::mesh::check`]).
+    /// A mesh obstacle, checked to be closed and outward-oriented ([`crate::shape::mesh::check`]).
     ///
     /// # Errors
     /// The [`MeshError`] naming the first defect.
     pub fn mesh(vertices: Vec<[f64; 3]>, triangles: Vec<[u32; 3]>) -> Result<Shape, MeshError> {
-        crate::mesh::check(&vertices, &triangles)?;
+        crate::shape::mesh::check(&vertices, &triangles)?;
         Ok(Shape::Mesh {
             vertices,
             triangles,
@@ -237,7 +241,7 @@ fn bounds(shape: &Shape, parts: &[Part]) -> ([f64; 3], [f64; 3]) {
 
 /// The convex hull of `points` as a triangle mesh (for drawing), if it has volume.
 #[must_use]
-pub fn hull_mesh(points: &[[f64; 3]]) -> Option<crate::mesh::TriangleMesh> {
+pub fn hull_mesh(points: &[[f64; 3]]) -> Option<crate::shape::mesh::TriangleMesh> {
     let h = hull(points)?;
     let (v, t) = h.to_trimesh();
     Some((v.iter().map(|p| [p.x, p.y, p.z]).collect(), t))
@@ -252,9 +256,7 @@ fn hull(points: &[[f64; 3]]) -> Option<ConvexPolyhedron> {
     (vol > 0.0).then_some(h)
 }
 
-fn v(p: [f64; 3]) -> Vector {
-    Vector::new(p[0], p[1], p[2])
-}
+use crate::geometry::parry_vector as v;
 
 /// An obstacle ready for queries.
 #[derive(Debug, Clone)]

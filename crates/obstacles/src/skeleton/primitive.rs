@@ -1,5 +1,5 @@
-//! Skeletons: closed singularities inside the obstacles (or outside the workspace) that carry
-//! the holes the obstacles make in free space.
+//! Primitive skeletons: closed singularities inside the obstacles (or outside the workspace)
+//! that carry the holes the obstacles make in free space, shape by shape.
 //!
 //! * 3-D: a torus yields its core circle (a polygon fine enough to stay inside the tube); a
 //!   closed tube its polyline; a ball, box, capsule or open tube nothing — unless it touches
@@ -17,126 +17,9 @@
 
 use chi_core::prelude::{Point, Singularity};
 
+use super::{BoundaryCause, Completeness, Incompleteness, OverlapCause, SkeletonError};
 use crate::shape::{Obstacle, ObstacleSet, Shape};
-
-/// Why skeletons could not be built.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum SkeletonError {
-    /// Overlapping obstacles whose union may hold loops the primitives do not.
-    #[error(
-        "obstacles {a} and {b} overlap{why}; such unions need the voxel skeletoniser: use \"skeleton\": \"auto\" or \"voxel\", or separate them"
-    )]
-    Overlap {
-        /// One obstacle.
-        a: usize,
-        /// Another.
-        b: usize,
-        /// What makes the overlap unsafe.
-        why: String,
-    },
-    /// An obstacle touches the workspace boundary in a way that cannot be closed yet.
-    #[error(
-        "obstacle {obstacle} touches the workspace boundary in {patches} separate places{why}; this cannot be closed through the outside yet"
-    )]
-    Boundary {
-        /// The obstacle.
-        obstacle: usize,
-        /// Number of separate contact patches.
-        patches: usize,
-        /// Detail.
-        why: String,
-    },
-    /// A shape that has no skeleton in this dimension.
-    #[error("obstacle {obstacle}: {why}")]
-    Unsupported {
-        /// The obstacle.
-        obstacle: usize,
-        /// Detail.
-        why: String,
-    },
-    /// The primitive skeletons do not carry the holes of the blocked cells
-    /// ([`ObstacleSet::check_complete`]).
-    #[error("{0}; use \"skeleton\": \"auto\" or \"voxel\"")]
-    Incomplete(Incompleteness),
-    /// The skeleton failed chi-core's validation (a degenerate polyline, …).
-    #[error("obstacle {obstacle}: its skeleton is invalid: {why}")]
-    Invalid {
-        /// The obstacle.
-        obstacle: usize,
-        /// chi-core's message.
-        why: String,
-    },
-}
-
-/// The primitive skeletons miss holes the blocked cells have, or have loops the cells do
-/// not (see [`ObstacleSet::check_complete`]).
-#[derive(Debug, Clone, PartialEq)]
-pub enum Incompleteness {
-    /// One obstacle's own blocked cells disagree with its own skeleton.
-    Obstacle {
-        /// The obstacle.
-        obstacle: usize,
-        /// Holes its blocked cells make in the free space.
-        holes: usize,
-        /// Loops (2-D: points) of its primitive skeleton.
-        loops: usize,
-    },
-    /// Each obstacle agrees with its skeleton, but their blocked cells touch (each other or
-    /// the workspace boundary) and make another number of holes together.
-    Contact {
-        /// Obstacles whose blocked cells form one connected piece (empty if none is found).
-        obstacles: Vec<usize>,
-        /// Holes of all the blocked cells.
-        holes: usize,
-        /// Loops of all the primitive skeletons.
-        loops: usize,
-    },
-}
-
-impl std::fmt::Display for Incompleteness {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Self::Obstacle {
-                obstacle,
-                holes,
-                loops,
-            } => write!(
-                f,
-                "obstacle {obstacle}: its blocked cells make {holes} hole(s) in the free space but its primitive skeleton has {loops} (a tube closed on itself but not marked closed, a tube crossing itself, or an obstacle the cells do not resolve)"
-            ),
-            Self::Contact {
-                obstacles,
-                holes,
-                loops,
-            } => {
-                write!(
-                    f,
-                    "the blocked cells make {holes} hole(s) in the free space but the primitive skeletons have {loops}"
-                )?;
-                match obstacles.as_slice() {
-                    [] => Ok(()),
-                    list => write!(
-                        f,
-                        " (the cells of obstacles {} touch and form one piece)",
-                        list.iter()
-                            .map(ToString::to_string)
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ),
-                }
-            }
-        }
-    }
-}
-
-/// An axis-aligned workspace box.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Workspace {
-    /// Lower corner.
-    pub min: [f64; 3],
-    /// Upper corner.
-    pub max: [f64; 3],
-}
+use crate::workspace::Workspace;
 
 fn is_convex(s: &Shape) -> bool {
     matches!(
@@ -148,12 +31,7 @@ fn is_convex(s: &Shape) -> bool {
 /// Points sampling the tube around a torus' core circle, for distances to other shapes.
 fn core_circle(center: [f64; 3], axis: [f64; 3], major: f64, n: usize) -> Vec<[f64; 3]> {
     let a = Point::<3>::from(axis).normalize();
-    let helper = if a.x.abs() < 0.9 {
-        Point::<3>::x()
-    } else {
-        Point::<3>::y()
-    };
-    let u = a.cross(&helper).normalize();
+    let u = crate::geometry::perpendicular(&a);
     let w = a.cross(&u);
     (0..n)
         .map(|i| {
@@ -354,20 +232,16 @@ impl ObstacleSet {
             }
         }
         for &(a, b) in &pairs {
-            let why = if !is_convex(obs[a].shape()) || !is_convex(obs[b].shape()) {
-                " and one of them is not convex (a torus or tube)"
+            let cause = if !is_convex(obs[a].shape()) || !is_convex(obs[b].shape()) {
+                OverlapCause::NotConvex
             } else if degree[a] > 1 || degree[b] > 1 {
-                " and one of them overlaps a third obstacle (an arch, a ring of pieces)"
+                OverlapCause::ThirdObstacle
             } else if boundary_touching[a] || boundary_touching[b] {
-                " and they touch the workspace boundary (a loop through the outside)"
+                OverlapCause::Boundary
             } else {
                 continue;
             };
-            return Err(SkeletonError::Overlap {
-                a,
-                b,
-                why: why.into(),
-            });
+            return Err(SkeletonError::Overlap { a, b, cause });
         }
         Ok(())
     }
@@ -444,7 +318,7 @@ impl ObstacleSet {
                     return Err(SkeletonError::Boundary {
                         obstacle: i,
                         patches: patches[i].len(),
-                        why: " and has a hole of its own".into(),
+                        cause: Some(BoundaryCause::OwnHole),
                     });
                 }
                 let s = Singularity::closed_polyline(&pts).map_err(|e| SkeletonError::Invalid {
@@ -457,13 +331,14 @@ impl ObstacleSet {
             match patches[i].len() {
                 0 | 1 => {}
                 2 if is_convex(o.shape()) => {
-                    let s = close_through_outside(o, ws, &samples, &patches[i]).map_err(|why| {
-                        SkeletonError::Boundary {
-                            obstacle: i,
-                            patches: 2,
-                            why,
-                        }
-                    })?;
+                    let s =
+                        close_through_outside(o, ws, &samples, &patches[i]).map_err(|cause| {
+                            SkeletonError::Boundary {
+                                obstacle: i,
+                                patches: 2,
+                                cause: Some(cause),
+                            }
+                        })?;
                     let s =
                         Singularity::closed_polyline(&s).map_err(|e| SkeletonError::Invalid {
                             obstacle: i,
@@ -475,11 +350,7 @@ impl ObstacleSet {
                     return Err(SkeletonError::Boundary {
                         obstacle: i,
                         patches: k,
-                        why: if is_convex(o.shape()) {
-                            String::new()
-                        } else {
-                            " and is not convex".into()
-                        },
+                        cause: (!is_convex(o.shape())).then_some(BoundaryCause::NotConvex),
                     });
                 }
             }
@@ -521,7 +392,7 @@ impl ObstacleSet {
 impl ObstacleSet {
     /// The skeletons of a 3-D scene by the general skeletoniser: the solid voxels of `grid`
     /// (the blocked lattice cells) thinned to a cycle basis of the obstacles plus the
-    /// outside ([`crate::voxel::VoxelGrid::loops_with`]), in the topology `adjacency` names
+    /// outside ([`crate::skeleton::voxel::VoxelGrid::loops_with`]), in the topology `adjacency` names
     /// (closed voxels for cell-centre collision, face neighbours for swept). Any union of obstacles works; each loop
     /// is owned by the obstacle blocking its named voxel.
     ///
@@ -529,8 +400,8 @@ impl ObstacleSet {
     /// [`SkeletonError::Invalid`] if a loop fails chi-core's validation.
     pub fn skeletons_voxel_3d(
         &self,
-        grid: &crate::voxel::VoxelGrid,
-        adjacency: crate::voxel::Adjacency,
+        grid: &crate::skeleton::voxel::VoxelGrid,
+        adjacency: crate::skeleton::voxel::Adjacency,
     ) -> Result<Vec<(usize, Singularity<3>)>, SkeletonError> {
         grid.loops_with(adjacency)
             .into_iter()
@@ -551,14 +422,14 @@ impl ObstacleSet {
 
     /// The skeletons of a 2-D scene by the general skeletoniser: one point per connected
     /// part of the solid voxels of `grid` that does not touch its border
-    /// ([`crate::voxel::VoxelGrid::hole_points`]), owned by the obstacle blocking it.
+    /// ([`crate::skeleton::voxel::VoxelGrid::hole_points`]), owned by the obstacle blocking it.
     ///
     /// # Errors
     /// [`SkeletonError::Invalid`] if a point fails chi-core's validation.
     pub fn skeletons_voxel_2d(
         &self,
-        grid: &crate::voxel::VoxelGrid,
-        adjacency: crate::voxel::Adjacency,
+        grid: &crate::skeleton::voxel::VoxelGrid,
+        adjacency: crate::skeleton::voxel::Adjacency,
     ) -> Result<Vec<(usize, Singularity<2>)>, SkeletonError> {
         grid.hole_points_with(adjacency)
             .into_iter()
@@ -576,7 +447,7 @@ impl ObstacleSet {
 
     /// Checks that primitive skeletons owned by `owners` (one entry per loop or point, its
     /// obstacle) carry the holes of the blocked cells `grid` in the topology `adjacency`
-    /// ([`crate::betti::hole_count`]). The primitive rules see each obstacle alone; an open
+    /// ([`crate::skeleton::voxel::betti::hole_count`]). The primitive rules see each obstacle alone; an open
     /// tube whose ends meet, a tube crossing itself, an obstacle thinner than a cell, or
     /// obstacles whose cells touch can make the cells' topology another.
     ///
@@ -591,8 +462,8 @@ impl ObstacleSet {
     /// with its own skeleton, else the obstacles whose touching cells make the difference.
     pub fn check_complete(
         &self,
-        grid: &crate::voxel::VoxelGrid,
-        adjacency: crate::voxel::Adjacency,
+        grid: &crate::skeleton::voxel::VoxelGrid,
+        adjacency: crate::skeleton::voxel::Adjacency,
         owners: &[usize],
         rule: Completeness,
     ) -> Result<(), SkeletonError> {
@@ -615,14 +486,14 @@ impl ObstacleSet {
     /// (`None`: anywhere in the grid).
     pub(crate) fn check_complete_with(
         &self,
-        grid: &crate::voxel::VoxelGrid,
-        adjacency: crate::voxel::Adjacency,
+        grid: &crate::skeleton::voxel::VoxelGrid,
+        adjacency: crate::skeleton::voxel::Adjacency,
         owners: &[usize],
         rule: Completeness,
         blocks: impl Fn(usize, [f64; 3]) -> bool,
         bounds: impl Fn(usize) -> Option<([f64; 3], [f64; 3])>,
     ) -> Result<(), SkeletonError> {
-        let holes = crate::betti::hole_count(grid, adjacency);
+        let holes = crate::skeleton::voxel::betti::hole_count(grid, adjacency);
         let fits = |holes: usize, loops: usize| match rule {
             Completeness::Exact => holes == loops,
             Completeness::NoneMissing => holes <= loops,
@@ -634,7 +505,7 @@ impl ObstacleSet {
         for i in 0..self.obstacles().len() {
             let own = own_cells(grid, bounds(i), |c| blocks(i, c));
             let (h, l) = (
-                crate::betti::hole_count(&own, adjacency),
+                crate::skeleton::voxel::betti::hole_count(&own, adjacency),
                 owners.iter().filter(|&&w| w == i).count(),
             );
             if !fits(h, l) {
@@ -712,9 +583,9 @@ fn close_through_outside(
     ws: &Workspace,
     samples: &[([f64; 3], [f64; 3])],
     patches: &[Vec<usize>],
-) -> Result<Vec<Point<3>>, String> {
+) -> Result<Vec<Point<3>>, BoundaryCause> {
     // Per patch, the contact sample deepest inside the obstacle proper.
-    let pick = |patch: &[usize]| -> Result<(Point<3>, Point<3>), String> {
+    let pick = |patch: &[usize]| -> Result<(Point<3>, Point<3>), BoundaryCause> {
         let best = patch
             .iter()
             .copied()
@@ -727,7 +598,7 @@ fn close_through_outside(
                 let c = centroid(patch, samples);
                 (pa - c).norm().total_cmp(&(pb - c).norm())
             })
-            .ok_or_else(|| " (only the grown obstacle reaches it)".to_string())?;
+            .ok_or(BoundaryCause::GrownOnly)?;
         Ok((
             Point::<3>::from(samples[best].0),
             Point::<3>::from(samples[best].1),
@@ -763,12 +634,7 @@ pub(crate) fn outside_arc(
     let mut arc = Vec::new();
     let mut way = vec![ub];
     if ua.dot(&ub) < -0.99 {
-        let helper = if ua.x.abs() < 0.9 {
-            Point::<3>::x()
-        } else {
-            Point::<3>::y()
-        };
-        way.push(ua.cross(&helper).normalize());
+        way.push(crate::geometry::perpendicular(&ua));
     }
     way.push(ua);
     for w in way.windows(2) {
@@ -804,10 +670,10 @@ fn centroid(patch: &[usize], samples: &[([f64; 3], [f64; 3])]) -> Point<3> {
 /// the part of `grid` within `bounds` widened by a voxel on every side (so that the
 /// obstacle's cells touch that grid's outside only where they touch `grid`'s), or all of it.
 fn own_cells(
-    grid: &crate::voxel::VoxelGrid,
+    grid: &crate::skeleton::voxel::VoxelGrid,
     bounds: Option<([f64; 3], [f64; 3])>,
     blocks: impl Fn([f64; 3]) -> bool,
-) -> crate::voxel::VoxelGrid {
+) -> crate::skeleton::voxel::VoxelGrid {
     let (lo, hi): ([usize; 3], [usize; 3]) = match bounds {
         None => ([0; 3], grid.dims.map(|d| d - 1)),
         Some((blo, bhi)) => {
@@ -852,7 +718,7 @@ fn own_cells(
     }
     // The widened box reaches the grid's border only where the obstacle's box does: there
     // its outside is the grid's outside; elsewhere a layer of free voxels separates the two.
-    crate::voxel::VoxelGrid {
+    crate::skeleton::voxel::VoxelGrid {
         min,
         size: grid.size,
         dims,
@@ -861,25 +727,15 @@ fn own_cells(
     }
 }
 
-/// What [`ObstacleSet::check_complete`] asks of the primitive skeletons.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Completeness {
-    /// As many loops as the blocked cells have holes (cell-centre collision).
-    Exact,
-    /// At least as many loops as the blocked cells have holes, for every obstacle and for
-    /// all together (swept collision).
-    NoneMissing,
-}
-
 /// The obstacles blocking the first connected piece of `grid`'s solid voxels that more than
 /// one of the `n` obstacles blocks (empty if there is none).
 fn touching_piece(
-    grid: &crate::voxel::VoxelGrid,
-    adjacency: crate::voxel::Adjacency,
+    grid: &crate::skeleton::voxel::VoxelGrid,
+    adjacency: crate::skeleton::voxel::Adjacency,
     n: usize,
     blocks: &impl Fn(usize, [f64; 3]) -> bool,
 ) -> Vec<usize> {
-    let (label, pieces) = crate::betti::solid_components(grid, adjacency);
+    let (label, pieces) = crate::skeleton::voxel::betti::solid_components(grid, adjacency);
     let mut owners: Vec<Vec<usize>> = vec![Vec::new(); pieces];
     for (v, &l) in label.iter().enumerate() {
         let Some(piece) = owners.get_mut(l as usize) else {

@@ -1,10 +1,14 @@
 //! Voxel grids: a box of equal cells, each solid or empty — the planner's blocked lattice
-//! cells, or an occupancy map. The general skeletoniser ([`crate::thinning`],
-//! [`crate::cycle_basis`]) works on them.
+//! cells, or an occupancy map. The general skeletoniser ([`thinning`],
+//! [`cycle_basis`], with [`betti`] counts to check other skeletons) works on them.
 //!
 //! Topology is that of the union of the solid voxels as *closed* boxes, which in digital
 //! topology is 26-connectivity for the solid voxels and 6-connectivity for the empty ones
 //! (8 and 4 in 2-D). Two solid voxels whose boxes share a corner are joined.
+
+pub mod betti;
+pub mod cycle_basis;
+pub mod thinning;
 
 /// A voxel grid: `dims` cells of size `size` from `min`; flat index (iz·ny + iy)·nx + ix,
 /// x fastest. A planar (2-D) grid has `dims[2] == 1` and `planar` set; a 3-D grid may be one
@@ -91,8 +95,8 @@ impl VoxelGrid {
     }
 
     /// The skeleton loops of a 3-D grid: the solid voxels are thinned
-    /// ([`crate::thinning`]), then a basis of the first homology of the solid voxels plus the
-    /// outside of the box is traced ([`crate::cycle_basis`]). One loop per independent hole
+    /// ([`thinning`]), then a basis of the first homology of the solid voxels plus the
+    /// outside of the box is traced ([`cycle_basis`]). One loop per independent hole
     /// of the free space; each runs through solid voxels (vertices at their centres) or
     /// outside the box.
     ///
@@ -106,16 +110,16 @@ impl VoxelGrid {
     /// assert_eq!(g.loops().len(), 1);
     /// ```
     #[must_use]
-    pub fn loops(&self) -> Vec<crate::cycle_basis::VoxelLoop> {
+    pub fn loops(&self) -> Vec<cycle_basis::VoxelLoop> {
         self.loops_with(Adjacency::Closed)
     }
 
     /// [`VoxelGrid::loops`] for the topology `adjacency` names.
     #[must_use]
-    pub fn loops_with(&self, adjacency: Adjacency) -> Vec<crate::cycle_basis::VoxelLoop> {
+    pub fn loops_with(&self, adjacency: Adjacency) -> Vec<cycle_basis::VoxelLoop> {
         let mut p = Padded::new(self);
-        crate::thinning::thin(&mut p, adjacency);
-        crate::cycle_basis::loops(self, &p, adjacency)
+        thinning::thin(&mut p, adjacency);
+        cycle_basis::loops(self, &p, adjacency)
     }
 
     /// The holes of a planar grid: one point per 8-connected part of the solid voxels that
@@ -129,7 +133,7 @@ impl VoxelGrid {
     /// [`VoxelGrid::hole_points`] with parts joined as `adjacency` says (8 or 4 neighbours).
     #[must_use]
     pub fn hole_points_with(&self, adjacency: Adjacency) -> Vec<([f64; 3], usize)> {
-        crate::cycle_basis::points_2d(self, &mut Padded::new(self), adjacency)
+        cycle_basis::points_2d(self, &mut Padded::new(self), adjacency)
     }
 }
 
@@ -284,7 +288,7 @@ impl Padded {
     }
 
     /// Every voxel's state in flat index order ((z · ny + y) · nx + x): a byte per voxel, for
-    /// the counts that visit the whole box ([`crate::betti`]).
+    /// the counts that visit the whole box ([`betti`]).
     pub fn to_dense(&self) -> Vec<u8> {
         let [nx, ny, nz] = self.dims;
         let mut out = Vec::with_capacity(self.len());

@@ -4,7 +4,7 @@
 //! independent way to the same number (the tests compare the two).
 //!
 //! The space is Z = the solid voxels plus a shell standing for the outside of the box (as in
-//! [`crate::cycle_basis`]). Coning the shell to a point, as the skeletoniser does, leaves H₁
+//! [`crate::skeleton::voxel::cycle_basis`]). Coning the shell to a point, as the skeletoniser does, leaves H₁
 //! unchanged (the shell is a sphere: simply connected and connected), so
 //!
 //! b₁(Z) = b₀(Z) + b₂(Z) − χ(Z),
@@ -24,7 +24,7 @@
 //! In 2-D the holes are the bounded components of the solid cells (8- or 4-connected): each
 //! is a puncture of the free plane.
 
-use crate::voxel::{Adjacency, EMPTY, N26, Padded, VoxelGrid};
+use crate::skeleton::voxel::{Adjacency, EMPTY, N26, Padded, VoxelGrid};
 
 /// The padded grid a byte per voxel, in flat index order: these counts visit the whole box.
 struct Dense {
@@ -53,7 +53,7 @@ impl Dense {
     fn step(&self, i: usize, o: [i8; 3]) -> Option<usize> {
         let (nx, ny) = (self.dims[0], self.dims[1]);
         let c = [i % nx, (i / nx) % ny, i / (nx * ny)];
-        let n = crate::voxel::offset_within(c, o, self.dims)?;
+        let n = crate::skeleton::voxel::offset_within(c, o, self.dims)?;
         Some((n[2] * ny + n[1]) * nx + n[0])
     }
 }
@@ -103,7 +103,7 @@ pub fn hole_count(g: &VoxelGrid, adjacency: Adjacency) -> usize {
 pub fn solid_components(g: &VoxelGrid, adjacency: Adjacency) -> (Vec<u32>, usize) {
     let p = Dense::new(g);
     let (label, n) = components(&p, &adjacency_offsets(adjacency, g.is_planar()), |c| {
-        c == crate::voxel::SOLID
+        c == crate::skeleton::voxel::SOLID
     });
     let out = (0..g.len())
         .map(|i| {

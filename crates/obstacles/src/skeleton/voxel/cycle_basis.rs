@@ -22,7 +22,7 @@
 
 use rustc_hash::FxHashMap as HashMap;
 
-use crate::voxel::{Adjacency, EMPTY, N26, Padded, SHELL, SOLID, VoxelGrid};
+use crate::skeleton::voxel::{Adjacency, EMPTY, N26, Padded, SHELL, SOLID, VoxelGrid};
 
 /// One basis loop: closed polyline vertices (the last joins the first), and the grid index
 /// of a solid voxel on it (to name the obstacle it runs through).
@@ -381,7 +381,7 @@ impl Sphere {
     /// Points along the great-circle arc from `a` (excluded) to `b` (included).
     fn arc(&self, a: [f64; 3], b: [f64; 3]) -> Vec<[f64; 3]> {
         use chi_core::prelude::Point;
-        crate::skeleton::outside_arc(
+        crate::skeleton::primitive::outside_arc(
             Point::<3>::from(self.centre),
             self.radius,
             Point::<3>::from(a),

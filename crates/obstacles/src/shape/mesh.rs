@@ -5,6 +5,8 @@
 //! the triangles facing outward (counter-clockwise seen from outside, so the signed volume
 //! is positive). parry's pseudo-normal inside test relies on all of it.
 
+use crate::geometry::vec3;
+
 /// A triangle mesh: vertex positions and vertex indices per triangle.
 pub type TriangleMesh = (Vec<[f64; 3]>, Vec<[u32; 3]>);
 
@@ -101,14 +103,10 @@ pub fn check(vertices: &[[f64; 3]], triangles: &[[u32; 3]]) -> Result<(), MeshEr
                 count: vertices.len(),
             });
         }
-        let [a, b, c] = tri.map(|v| vertices[v as usize]);
-        let u: [f64; 3] = std::array::from_fn(|k| b[k] - a[k]);
-        let w: [f64; 3] = std::array::from_fn(|k| c[k] - a[k]);
-        let cross = cross(u, w);
-        let area2 = norm(cross);
-        let longest = norm(u)
-            .max(norm(w))
-            .max(norm(std::array::from_fn(|k| c[k] - b[k])));
+        let [a, b, c] = tri.map(|v| vec3(vertices[v as usize]));
+        let (u, w) = (b - a, c - a);
+        let area2 = u.cross(&w).norm();
+        let longest = u.norm().max(w.norm()).max((c - b).norm());
         if tri[0] == tri[1]
             || tri[1] == tri[2]
             || tri[0] == tri[2]
@@ -162,23 +160,11 @@ pub fn signed_volume(vertices: &[[f64; 3]], triangles: &[[u32; 3]]) -> f64 {
     triangles
         .iter()
         .map(|t| {
-            let [a, b, c] = t.map(|v| vertices[v as usize]);
-            let bc = cross(b, c);
+            let [a, b, c] = t.map(|v| vec3(vertices[v as usize]));
+            let bc = b.cross(&c);
             (0..3).map(|k| a[k] * bc[k]).sum::<f64>() / 6.0
         })
         .sum()
-}
-
-fn cross(u: [f64; 3], w: [f64; 3]) -> [f64; 3] {
-    [
-        u[1] * w[2] - u[2] * w[1],
-        u[2] * w[0] - u[0] * w[2],
-        u[0] * w[1] - u[1] * w[0],
-    ]
-}
-
-fn norm(v: [f64; 3]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
 /// A torus as a closed outward mesh: `n` segments around the axis (z, through `center`),

@@ -11,7 +11,7 @@
 //!   (conservative, never optimistic);
 //! * occupancy maps: the exact segment–box distance (a convex piecewise quadratic minimised
 //!   in closed form) for the occupied voxels in the segment's corridor
-//!   ([`crate::voxel_map::VoxelMap::segment_within`]).
+//!   ([`crate::shape::occupancy::VoxelMap::segment_within`]).
 //!
 //! An axis-aligned box around each obstacle (grown by the radius) skips far obstacles
 //! first.
@@ -33,9 +33,7 @@ use crate::motion::Motion;
 
 use crate::shape::{Obstacle, ObstacleSet, Shape};
 
-fn v(p: [f64; 3]) -> Vector {
-    Vector::new(p[0], p[1], p[2])
-}
+use crate::geometry::parry_vector as v;
 
 /// Most distance evaluations one certified bisection may spend. Passing a tube 1e-9 outside
 /// its reach at a quadratic closest point takes about 10⁵ (the pieces there must shrink to
@@ -152,10 +150,6 @@ fn near_somewhere(dist: impl Fn(f64) -> f64, lipschitz: f64, reach: f64) -> bool
     false
 }
 
-fn norm(v: [f64; 3]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
-}
-
 impl Obstacle {
     /// Whether the robot ball of radius `grow`, moving linearly from `a` at `t0` to `b` at
     /// `t1`, meets the obstacle moving by `motion` (see the module docs).
@@ -195,6 +189,7 @@ impl Obstacle {
                 let rel: [f64; 3] = std::array::from_fn(|k| {
                     (b[k] - a[k]) / dt.max(f64::MIN_POSITIVE) - motion.velocity[k]
                 });
+                let norm = |p: [f64; 3]| crate::geometry::vec3(p).norm();
                 let speed = norm(rel) + w * norm(y(0.0)).max(norm(y(1.0)));
                 let dist = |s: f64| self.distance(motion.invert(at(s), t0 + dt * s));
                 near_somewhere(dist, speed * dt, grow)

@@ -23,7 +23,8 @@ use chi_core::prelude::{ChiError, Point, Simplex, Singularity};
 
 use crate::motion::Motion;
 use crate::shape::{ObstacleSet, Shape};
-use crate::skeleton::{SkeletonError, Workspace};
+use crate::skeleton::SkeletonError;
+use crate::workspace::Workspace;
 
 /// The sample times for sweeping a skeleton over [t0, t1]: uniform, with the step from
 /// [`Motion::time_step`] (at most `max_step`), both ends included.
@@ -357,8 +358,8 @@ impl ObstacleSet {
     /// As [`ObstacleSet::check_complete`].
     pub fn check_complete_space_time_2d(
         &self,
-        grid: &crate::voxel::VoxelGrid,
-        adjacency: crate::voxel::Adjacency,
+        grid: &crate::skeleton::voxel::VoxelGrid,
+        adjacency: crate::skeleton::voxel::Adjacency,
         owners: &[usize],
         rule: crate::skeleton::Completeness,
     ) -> Result<(), SkeletonError> {
@@ -378,7 +379,7 @@ impl ObstacleSet {
     /// The skeletons of a 2-D + time scene by the voxel skeletoniser: `grid` is the (x, y, t)
     /// grid of the blocked lattice cells (as in
     /// [`ObstacleSet::check_complete_space_time_2d`]), and its loops
-    /// ([`crate::voxel::VoxelGrid::loops_with`], in the topology `adjacency` names) are closed curves of (x, y, t), each owned by the
+    /// ([`crate::skeleton::voxel::VoxelGrid::loops_with`], in the topology `adjacency` names) are closed curves of (x, y, t), each owned by the
     /// first obstacle blocking its named voxel then. For obstacles whose swept points miss
     /// holes, e.g. two discs whose cells touch as they pass each other.
     ///
@@ -386,8 +387,8 @@ impl ObstacleSet {
     /// [`SkeletonError::Invalid`] if a loop fails chi-core's validation.
     pub fn skeletons_voxel_space_time_2d(
         &self,
-        grid: &crate::voxel::VoxelGrid,
-        adjacency: crate::voxel::Adjacency,
+        grid: &crate::skeleton::voxel::VoxelGrid,
+        adjacency: crate::skeleton::voxel::Adjacency,
     ) -> Result<Vec<(usize, Singularity<3>)>, SkeletonError> {
         let grow = self.robot_radius();
         grid.loops_with(adjacency)
