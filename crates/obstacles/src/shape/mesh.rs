@@ -77,7 +77,7 @@ pub enum MeshError {
 /// Checks that `triangles` over `vertices` bound a solid (see the module docs).
 ///
 /// ```
-/// use obstacles::mesh::{check, MeshError};
+/// use obstacles::shape::mesh::{check, MeshError};
 /// let v = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
 /// let t = [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]];
 /// assert_eq!(check(&v, &t), Ok(()));

@@ -62,7 +62,7 @@ impl VoxelMap {
     /// (iz·ny + iy)·nx + ix, x fastest.
     ///
     /// ```
-    /// use obstacles::voxel_map::VoxelMap;
+    /// use obstacles::shape::occupancy::VoxelMap;
     /// let m = VoxelMap::new([0.0; 3], 0.5, [4, 4, 4], &[0, 21]).unwrap();
     /// assert!(m.contains([0.25, 0.25, 0.25], 0.0));
     /// assert!(m.contains([0.5, 0.5, 0.5], 0.0)); // closed boxes: the shared corner is in
@@ -395,7 +395,7 @@ impl VoxelMap {
     /// whatever the map's size.
     ///
     /// ```
-    /// use obstacles::voxel_map::VoxelMap;
+    /// use obstacles::shape::occupancy::VoxelMap;
     /// // One occupied voxel, the unit box [1, 2] × [1, 2] × [0, 1].
     /// let m = VoxelMap::new([0.0; 3], 1.0, [4, 4, 1], &[5]).unwrap();
     /// assert!(m.segment_within([0.5, 0.5, 0.5], [2.5, 2.5, 0.5], 0.0)); // through it

@@ -64,8 +64,8 @@ impl Dense {
 /// (points) [`VoxelGrid::loops_with`] ([`VoxelGrid::hole_points_with`]) returns.
 ///
 /// ```
-/// use obstacles::betti::hole_count;
-/// use obstacles::voxel::{Adjacency, VoxelGrid};
+/// use obstacles::skeleton::voxel::betti::hole_count;
+/// use obstacles::skeleton::voxel::{Adjacency, VoxelGrid};
 /// // A square ring of voxels in an 8³ grid: one hole.
 /// let g = VoxelGrid::from_fn([0.0; 3], [1.0; 3], [8, 8, 8], |c| {
 ///     let (x, y) = (c[0] - 4.0, c[1] - 4.0);

@@ -101,7 +101,7 @@ impl VoxelGrid {
     /// outside the box.
     ///
     /// ```
-    /// use obstacles::voxel::VoxelGrid;
+    /// use obstacles::skeleton::voxel::VoxelGrid;
     /// // A square ring of voxels in the middle of an 8³ grid: one hole.
     /// let g = VoxelGrid::from_fn([0.0; 3], [1.0; 3], [8, 8, 8], |c| {
     ///     let (x, y) = (c[0] - 4.0, c[1] - 4.0);
