@@ -1,4 +1,4 @@
-//! The planner: a scene lowered ([`crate::lower`]) and built ([`crate::build`]) once into a
+//! The planner: a scene lowered ([`crate::lower`]) and built (`build.rs`) once into a
 //! lattice, singularities and class keys, then queried many times (the edge crossing deltas,
 //! the heuristic table and Φ at queried cells are kept across queries).
 

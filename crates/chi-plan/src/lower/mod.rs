@@ -1,7 +1,7 @@
 //! Lowering: a parsed [`SceneSpec`] checked field by field and turned into a [`Scene`], the
 //! validated values the planner builds from (workspace box, lattice shape and storage, time
 //! span, obstacles, skeleton choice, map). Every check of a scene and its message lives
-//! here (obstacle fields in [`shapes`], query fields in [`query`]); nothing later reads the
+//! here (obstacle fields in `lower/shapes.rs`, query fields in `lower/query.rs`); nothing later reads the
 //! spec again.
 
 mod query;

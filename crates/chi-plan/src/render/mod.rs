@@ -8,8 +8,8 @@
 //!   path's position as a dot with its trail so far) and the x–t and y–t views, where classes
 //!   that pass an obstacle at different times separate.
 //!
-//! Axes are in world units. Obstacles are drawn from the scene as wireframes; the
-//! skeletons and the map are the planner's own ([`Layers`]): the singularities its keys
+//! Axes are in world units. Obstacles are drawn from the planner's lowered scene as wireframes; the
+//! skeletons and the map are the planner's own ([`crate::layers::Layers`]): the singularities its keys
 //! count, whichever skeletoniser made them, and the map it read as a raster (2-D: the
 //! occupancy image with unknown cells shaded; 3-D: the occupied voxels projected along each
 //! axis view, darker where more lie behind).
