@@ -7,7 +7,7 @@
 //!
 //! Moving obstacles ([`Motion`]: a rotation about a fixed axis, then a translation) are
 //! tested by mapping the query point back to the base pose ([`ObstacleSet::blocked_at`]);
-//! [`space_time`] sweeps their skeletons into closed singularities of space + time.
+//! [`skeleton::space_time`] sweeps their skeletons into closed singularities of space + time.
 //!
 //! Shapes are evaluated with parry (`parry3d-f64`, so collision and χ agree in f64): balls,
 //! boxes and capsules directly, tubes as chains of capsules; the torus, which parry lacks, by
