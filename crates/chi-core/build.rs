@@ -1,0 +1,3 @@
+//! Empty: chi-core's build-dependencies exist for feature unification only (see Cargo.toml).
+
+fn main() {}
