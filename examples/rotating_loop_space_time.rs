@@ -39,14 +39,13 @@ fn main() {
         .collect();
     let keys = ClassKeys::new(&swept, KeyOptions::default()).expect("keys");
     // Space-time lattice: the time axis has one cell per step, centred on the lattice times.
-    let lattice = Lattice::<4>::space_time(
+    let lattice = LatticeBuilder::new(
         Point::<4>::new(0.0, 0.0, 0.0, -0.5),
         Point::<4>::new(10.0, 10.0, 10.0, 19.5),
         [10, 10, 10, 20],
-        Connectivity::Full,
-        1.0,
-        |c| !set.blocked_at([c[0], c[1], c[2]], c[3]),
-    );
+    )
+    .space_time(1.0)
+    .build(|c| !set.blocked_at([c[0], c[1], c[2]], c[3]));
     let start = lattice
         .locate(&Point::<4>::new(0.5, 5.5, 5.5, 0.0))
         .unwrap();

@@ -214,7 +214,9 @@ enum chi_status chi_result_path_points(const struct chi_result *r,
 void chi_result_free(struct chi_result *r);
 
 // χ of polylines against closed polyline singularities in R^`dim` (dim = 2: singularities
-// are single points; 3 … 6: closed polylines, the last point joining the first).
+// are single points; 3 … 6: closed polylines, the last point joining the first), evaluated
+// as `chi-plan chi` evaluates the same input (its messages name `singularities[i]` and
+// `chains[j]`).
 //
 // `sing_points` holds all singularity points back to back (dim doubles each), `sing_counts`
 // the number of points of each of the `n_sing` singularities; likewise `chain_points` /

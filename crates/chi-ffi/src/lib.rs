@@ -630,7 +630,9 @@ pub unsafe extern "C" fn chi_result_free(r: *mut ChiResult) {
 }
 
 /// χ of polylines against closed polyline singularities in R^`dim` (dim = 2: singularities
-/// are single points; 3 … 6: closed polylines, the last point joining the first).
+/// are single points; 3 … 6: closed polylines, the last point joining the first), evaluated
+/// as `chi-plan chi` evaluates the same input (its messages name `singularities[i]` and
+/// `chains[j]`).
 ///
 /// `sing_points` holds all singularity points back to back (dim doubles each), `sing_counts`
 /// the number of points of each of the `n_sing` singularities; likewise `chain_points` /
@@ -670,67 +672,88 @@ pub unsafe extern "C" fn chi_chi(
         let sp = unsafe { slice(sing_points, ns, "sing_points") }?;
         // SAFETY: as documented.
         let cp = unsafe { slice(chain_points, nc, "chain_points") }?;
-        let values = match dim {
-            2 => chi_in::<2>(sp, sc, cp, cc),
-            3 => chi_in::<3>(sp, sc, cp, cc),
-            4 => chi_in::<4>(sp, sc, cp, cc),
-            5 => chi_in::<5>(sp, sc, cp, cc),
-            6 => chi_in::<6>(sp, sc, cp, cc),
-            _ => Err(error(ChiStatus::InvalidInput, "dim: must be 2 … 6")),
-        }?;
+        let values = chi_of_flat(dim, sp, sc, cp, cc)?;
         // SAFETY: out has n_chains × n_sing doubles by contract.
         unsafe { write(&values, out, elements(n_chains, n_sing, "out")?, "out") }
     })
 }
 
-fn chi_in<const D: usize>(
+/// [`chi_chi`]'s arrays as a `chi-plan chi` input, evaluated there (one dimension dispatch
+/// for the command line and the C ABI).
+fn chi_of_flat(
+    dim: usize,
     sp: &[f64],
     sc: &[usize],
     cp: &[f64],
     cc: &[usize],
 ) -> Result<Vec<f64>, ChiError> {
-    let points = |flat: &[f64]| -> Vec<Point<D>> {
-        flat.chunks(D).map(Point::<D>::from_column_slice).collect()
+    use chi_plan::chi_command::{ChainEntry, ChiInput, MAX_D, SingularityEntry};
+    if !(2..=MAX_D).contains(&dim) {
+        return Err(error(
+            ChiStatus::InvalidInput,
+            &format!("dim: must be 2 … {MAX_D}"),
+        ));
+    }
+    // Each item's points, from the flat array and the per-item counts.
+    let split = |flat: &[f64], counts: &[usize]| -> Vec<Vec<Vec<f64>>> {
+        let mut at = 0;
+        counts
+            .iter()
+            .map(|&n| {
+                let item = flat[at * dim..(at + n) * dim]
+                    .chunks(dim)
+                    .map(<[f64]>::to_vec)
+                    .collect();
+                at += n;
+                item
+            })
+            .collect()
     };
-    let mut sings = Vec::with_capacity(sc.len());
-    let mut at = 0;
-    for (i, &n) in sc.iter().enumerate() {
-        let pts = points(&sp[at * D..(at + n) * D]);
-        at += n;
-        let s = if D == 2 {
+    let singularities = split(sp, sc)
+        .into_iter()
+        .enumerate()
+        .map(|(i, pts)| {
+            let none = SingularityEntry {
+                polyline: None,
+                closed: None,
+                points: None,
+                sign: None,
+                simplices: None,
+            };
+            if dim > 2 {
+                return Ok(SingularityEntry {
+                    polyline: Some(pts),
+                    closed: Some(true),
+                    ..none
+                });
+            }
             if pts.len() != 1 {
                 return Err(error(
                     ChiStatus::InvalidInput,
-                    &format!("singularity {i}: in 2-D a singularity is one point"),
+                    &format!("singularities[{i}]: in 2-D a singularity is one point"),
                 ));
             }
-            Singularity::point(pts[0], 1.0)
-        } else {
-            Singularity::closed_polyline(&pts)
-        }
-        .map_err(|e| error(ChiStatus::InvalidInput, &format!("singularity {i}: {e}")))?;
-        sings.push(s);
-    }
-    let mut out = Vec::with_capacity(cc.len() * sc.len());
-    let mut at = 0;
-    for (i, &n) in cc.iter().enumerate() {
-        let pts = points(&cp[at * D..(at + n) * D]);
-        at += n;
-        let chain = Chain::polyline(&pts, false)
-            .map_err(|e| error(ChiStatus::InvalidInput, &format!("chain {i}: {e}")))?;
-        let x = chi(&chain, &sings, &ChiOptions::default())
-            .map_err(|e| error(ChiStatus::InvalidInput, &format!("chain {i}: {e}")))?;
-        if let Some(j) = x.iter().position(|e| !e.converged) {
-            return Err(error(
-                ChiStatus::NotConverged,
-                &format!(
-                    "chain {i}: χ against singularity {j} did not converge (the quadrature ran out of regions near the singularity): keep the chain further from it"
-                ),
-            ));
-        }
-        out.extend(x.iter().map(|e| e.value));
-    }
-    Ok(out)
+            Ok(SingularityEntry {
+                points: Some(pts),
+                ..none
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    let chains = split(cp, cc)
+        .into_iter()
+        .map(|pts| ChainEntry {
+            polyline: Some(pts),
+            closed: None,
+            simplices: None,
+        })
+        .collect();
+    let input_chi = ChiInput {
+        singularities,
+        chains,
+    };
+    let out =
+        chi_plan::chi_command::run(&input_chi, &ChiOptions::default()).map_err(|e| input(&e))?;
+    Ok(out.chi.concat())
 }
 
 /// The error's one-line message (owned by the error; "" for NULL).

@@ -308,7 +308,7 @@ fn chi_of_given_polylines() {
         )
     };
     assert_eq!(s, ChiStatus::InvalidInput);
-    assert!(message(err).starts_with("singularity 0"));
+    assert!(message(err).starts_with("singularities[0]"));
 }
 
 /// The shortest path around a disc of radius `r` centred at `c` from `a` to `b`, passing on

@@ -28,9 +28,10 @@ use chi_core::prelude::{ClassKeys, Point};
 
 use crate::edge_keys::{Delta, EdgeKeys};
 use crate::graph::BaseGraph;
-use crate::heuristic::{CostToGo, Heuristic};
+use crate::heuristic::CostToGo;
 use crate::key_space::KeySpace;
 use crate::open_list::OpenList;
+use crate::query::{Query, StateStorage};
 use crate::state_store::{
     CLOSED, DENSE_BUDGET, DenseRows, NONE, Probe, SparseStates, State, StateStore,
 };
@@ -90,83 +91,7 @@ pub fn reference_key<const D: usize>(
     Ok(key)
 }
 
-/// What to look for and when to stop.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Query {
-    /// Number of classes to return.
-    pub k: usize,
-    /// Heuristic inflation ε ≥ 1 (1 = exact order).
-    pub epsilon: f64,
-    /// Paths costing more than this are not explored.
-    pub max_cost: f64,
-    /// Stop after this many expansions.
-    pub max_expansions: usize,
-    /// Stop before storing more states than this (each state costs [`BYTES_PER_STATE`]
-    /// bytes plus its open-list entry).
-    pub max_states: usize,
-    /// Stop before the search holds more bytes than this: states, open-list entries and
-    /// the per-key rows together (the total [`SearchStats::bytes`] reports). Default 4 GiB.
-    pub max_bytes: usize,
-    /// Stop once this much wall-clock time has passed since the search started (its first
-    /// `next`; the clock is read every [`TIME_CHECK_EVERY`] expansions). Default: no limit.
-    pub max_time: Option<std::time::Duration>,
-    /// Which lower bound to use.
-    pub heuristic: Heuristic,
-    /// Return only this class.
-    pub target: Option<ClassKey>,
-    /// Return only classes in this set.
-    pub allowed: Option<Vec<ClassKey>>,
-    /// Never return these classes.
-    pub forbidden: Vec<ClassKey>,
-    /// Per component, the largest admitted |χ_i| of a returned path (e.g. 1.5: "never loop
-    /// around anything twice"). Applied to the real χ, which does not depend on the spanning
-    /// chains.
-    pub max_abs_chi: Option<Vec<f64>>,
-    /// Where the search keeps its states (default [`StateStorage::Auto`]). Results do not
-    /// depend on it; `tests/integration/state_storage.rs` checks that on every shipped scene.
-    pub storage: StateStorage,
-}
-
-/// Where a search keeps its states: dense rows (a slot and a cost per vertex, one row per
-/// class key: fastest while few keys exist) or a hash table keyed by (key, vertex) whose
-/// size follows the states created.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum StateStorage {
-    /// Dense rows while they fit [`DENSE_BUDGET`] (and a quarter of `max_bytes`), then the
-    /// table; the table from the start if the rows of 4 keys per singularity component (and
-    /// one) would not fit.
-    #[default]
-    Auto,
-    /// Dense rows while they fit a quarter of `max_bytes`, then the table.
-    Dense,
-    /// The table from the start.
-    Sparse,
-}
-
-impl Default for Query {
-    fn default() -> Self {
-        Self {
-            k: 10,
-            epsilon: 1.0,
-            max_cost: f64::INFINITY,
-            max_expansions: 10_000_000,
-            max_states: 20_000_000,
-            max_bytes: DEFAULT_MAX_BYTES,
-            max_time: None,
-            heuristic: Heuristic::Auto,
-            target: None,
-            allowed: None,
-            forbidden: Vec::new(),
-            max_abs_chi: None,
-            storage: StateStorage::Auto,
-        }
-    }
-}
-
-/// The default [`Query::max_bytes`]: 4 GiB.
-pub const DEFAULT_MAX_BYTES: usize = 4 << 30;
-
-/// Expansions between two looks at the clock when [`Query::max_time`] is set.
+/// Expansions between two looks at the clock when [`crate::query::Limits::max_time`] is set.
 pub const TIME_CHECK_EVERY: usize = 1 << 10;
 
 /// Bytes an open-list entry takes (priority and state id).
@@ -350,8 +275,8 @@ const ROWS_PER_COMPONENT: usize = 4;
 /// The dense rows may take at most this many bytes under `query`.
 fn dense_budget(query: &Query) -> usize {
     match query.storage {
-        StateStorage::Auto => DENSE_BUDGET.min(query.max_bytes / 4),
-        StateStorage::Dense => query.max_bytes / 4,
+        StateStorage::Auto => DENSE_BUDGET.min(query.limits.max_bytes / 4),
+        StateStorage::Dense => query.limits.max_bytes / 4,
         StateStorage::Sparse => 0,
     }
 }
@@ -359,8 +284,9 @@ fn dense_budget(query: &Query) -> usize {
 /// How many states fit beside `fixed` bytes (dense rows, keys) within the query's caps, each
 /// state costing `per_state` bytes besides its record and open-list entry.
 fn state_limit(fixed: usize, per_state: usize, query: &Query) -> usize {
-    let left = query.max_bytes.saturating_sub(fixed);
+    let left = query.limits.max_bytes.saturating_sub(fixed);
     query
+        .limits
         .max_states
         .min(left / (BYTES_PER_STATE + BYTES_PER_OPEN + per_state))
 }
@@ -523,9 +449,13 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                 bytes: 0,
                 stop: None,
             },
-            target: query.target.clone(),
-            forbidden: query.forbidden.iter().cloned().collect(),
-            allowed: query.allowed.as_ref().map(|a| a.iter().cloned().collect()),
+            target: query.filters.target.clone(),
+            forbidden: query.filters.forbidden.iter().cloned().collect(),
+            allowed: query
+                .filters
+                .allowed
+                .as_ref()
+                .map(|a| a.iter().cloned().collect()),
             pruned_by_cost: false,
             progress: None,
             state_limit: 0,
@@ -605,6 +535,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         // A limit past what the clock can represent is no limit (adding it would panic).
         self.deadline = self
             .query
+            .limits
             .max_time
             .and_then(|t| std::time::Instant::now().checked_add(t));
         // Dense rows while those of the keys expected fit the budget (one row, if the
@@ -629,7 +560,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             return;
         }
         let h = self.h.at(self.graph, start);
-        if h.is_finite() && h <= self.query.max_cost {
+        if h.is_finite() && h <= self.query.limits.max_cost {
             let s = self.new_state(start, 0, 0.0, NONE);
             self.push(s, 0.0, h);
         }
@@ -737,7 +668,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         if self.allowed.as_ref().is_some_and(|a| !a.contains(class)) {
             return false;
         }
-        if let Some(b) = &self.query.max_abs_chi
+        if let Some(b) = &self.query.filters.max_abs_chi
             && chi.iter().zip(b).any(|(x, lim)| x.abs() > *lim)
         {
             return false;
@@ -840,7 +771,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                 Store::Sparse(sp) => sp.costs[si],
             };
             debug_assert!(g != CLOSED, "the open list holds one entry per open state");
-            if self.stats.expansions >= self.query.max_expansions {
+            if self.stats.expansions >= self.query.limits.max_expansions {
                 self.stats.stop = Some(StopReason::MaxExpansions);
                 return None;
             }
@@ -955,7 +886,7 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
             (None, None) => graph.octile(w, goal),
         };
         let eps = query.epsilon;
-        let limit = query.max_cost.min(f64::MAX);
+        let limit = query.limits.max_cost.min(f64::MAX);
         let row = store.row(key);
         for (e, w, we) in graph.out_edges(v) {
             let ng = g + we;

@@ -21,8 +21,8 @@ use crate::lattice::{Connectivity, LocateError, neighbour_offsets};
 /// use chi_core::prelude::Point;
 /// // 3 × 3 cells, the middle one blocked: the corners' diagonals past it are cut.
 /// let free: Vec<bool> = (0..9).map(|c| c != 4).collect();
-/// let g = GridGraph::<2>::from_mask(Point::<2>::zeros(), Point::<2>::new(3.0, 3.0), [3, 3],
-///     Connectivity::Full, &free);
+/// let g = LatticeBuilder::new(Point::<2>::zeros(), Point::<2>::new(3.0, 3.0), [3, 3])
+///     .build_implicit(&free);
 /// let corner = g.locate(&Point::<2>::new(0.5, 0.5)).unwrap();
 /// let mut next: Vec<usize> = g.out_edges(corner).map(|(_, w, _)| w).collect();
 /// next.sort();
@@ -54,7 +54,7 @@ impl<const D: usize> GridGraph<D> {
     /// # Panics
     /// If `free.len()` is not the number of cells, or there are 2³² cells or more.
     #[must_use]
-    pub fn from_mask(
+    pub(crate) fn from_mask(
         min: Point<D>,
         max: Point<D>,
         cells: [usize; D],
@@ -313,7 +313,7 @@ impl<const D: usize> GridGraph<D> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lattice::Lattice;
+    use crate::lattice_builder::LatticeBuilder;
 
     /// The implicit lattice has exactly the CSR lattice's edges and weights (the CSR numbers
     /// free cells, this one all cells), on random masks in 2-D and 3-D, both connectivities.
@@ -331,8 +331,8 @@ mod tests {
             let total = 120;
             let mask: Vec<bool> = (0..total).map(|_| coin()).collect();
             let (lo, hi) = (Point::<3>::zeros(), Point::<3>::new(6.0, 5.0, 2.0));
-            let csr = Lattice::<3>::from_mask(lo, hi, cells, conn, &mask);
-            let grid = GridGraph::<3>::from_mask(lo, hi, cells, conn, &mask);
+            let shape = LatticeBuilder::new(lo, hi, cells).connectivity(conn);
+            let (csr, grid) = (shape.build_from_mask(&mask), shape.build_implicit(&mask));
             for v in 0..csr.vertex_count() {
                 let c = csr.cell(v);
                 let mut a: Vec<(usize, u64)> = csr
@@ -363,7 +363,7 @@ mod tests {
         let cells = [7, 6, 5];
         let free = vec![true; 210];
         let (lo, hi) = (Point::<3>::zeros(), Point::<3>::new(7.0, 6.0, 5.0));
-        let grid = GridGraph::<3>::from_mask(lo, hi, cells, Connectivity::Full, &free);
+        let grid = LatticeBuilder::new(lo, hi, cells).build_implicit(&free);
         let goal = grid.locate(&Point::<3>::new(1.5, 4.5, 2.5)).unwrap();
         let d = crate::heuristic::cost_to_go(&grid, goal);
         for (v, dv) in d.iter().enumerate() {

@@ -293,20 +293,20 @@ pub fn heuristic_table<const D: usize, G: BaseGraph<D>>(
 mod tests {
     use super::*;
     use crate::lattice::{Connectivity, Lattice};
+    use crate::lattice_builder::LatticeBuilder;
     use chi_core::prelude::Point;
 
     /// The heap-free sweep and Dijkstra agree bit for bit on a space-time lattice with
     /// blocked cells (2-D space + time, waits and diagonal moves), for every goal vertex.
     #[test]
     fn sweep_equals_dijkstra_on_a_space_time_lattice() {
-        let lat = Lattice::<3>::space_time(
+        let lat = LatticeBuilder::new(
             Point::<3>::zeros(),
             Point::<3>::new(6.0, 5.0, 7.0),
             [6, 5, 8],
-            Connectivity::Full,
-            0.7,
-            |p: &Point<3>| (p.x - 3.0).powi(2) + (p.y - 2.5 + 0.3 * p.z).powi(2) > 1.2,
-        );
+        )
+        .space_time(0.7)
+        .build(|p: &Point<3>| (p.x - 3.0).powi(2) + (p.y - 2.5 + 0.3 * p.z).powi(2) > 1.2);
         let n = lat.vertex_count();
         assert!((0..n).all(|u| lat.out_edges(u).all(|(_, v, _)| v > u)));
         let mut reached = 0;

@@ -10,6 +10,7 @@ use chi_core::prelude::Point;
 use rayon::prelude::*;
 
 use crate::graph::{BaseGraph, CsrGraph};
+use crate::lattice_builder::LatticeBuilder;
 
 /// Which neighbours a cell has.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -60,7 +61,10 @@ const NONE: u32 = u32::MAX;
 type EdgeRule<'a, const D: usize> = &'a (dyn Fn(&Point<D>, &Point<D>) -> bool + Sync);
 
 impl<const D: usize> Lattice<D> {
-    /// Builds the lattice; `free(centre)` decides each cell (evaluated in parallel).
+    /// Builds the lattice; `free(centre)` decides each cell (evaluated in parallel), edges by
+    /// the box rule. Shorthand for [`LatticeBuilder`]`::new(min, max, cells)` with
+    /// `connectivity`, then `build(free)`; the builder also makes space-time lattices,
+    /// lattices with an exact edge rule and implicit ones.
     ///
     /// # Panics
     /// If a cell count is zero or the lattice has 2³² cells or more.
@@ -71,129 +75,36 @@ impl<const D: usize> Lattice<D> {
         connectivity: Connectivity,
         free: impl Fn(&Point<D>) -> bool + Sync,
     ) -> Self {
-        let mask = free_mask(&min, &max, &cells, free);
-        Self::from_mask(min, max, cells, connectivity, &mask)
+        LatticeBuilder::new(min, max, cells)
+            .connectivity(connectivity)
+            .build(free)
     }
 
-    /// Builds the lattice from a free-cell mask in flat order (axis 0 fastest).
-    ///
-    /// # Panics
-    /// If `mask.len()` is not the number of cells.
-    #[must_use]
-    pub fn from_mask(
+    /// What every [`LatticeBuilder`] build comes to: spatial moves of `connectivity`, or
+    /// with `time_weight` the space-time moves, over the free cells of `mask`, edges by
+    /// the box rule or `edge_free`.
+    pub(crate) fn assemble(
         min: Point<D>,
         max: Point<D>,
         cells: [usize; D],
         connectivity: Connectivity,
+        time_weight: Option<f64>,
         mask: &[bool],
+        edge_free: Option<EdgeRule<'_, D>>,
     ) -> Self {
-        let offsets = neighbour_offsets::<D>(connectivity);
-        let mut lat = Self::build(min, max, cells, &offsets, &[1.0; D], mask);
-        lat.moves = Some(connectivity);
-        lat
-    }
-
-    /// Builds the lattice from a free-cell mask with an exact edge rule instead of the box
-    /// rule: an edge u → v between neighbours exists iff both cells are free and
-    /// `edge_free(centre u, centre v)` (evaluated in parallel; it should be symmetric). For
-    /// swept collision, where an edge may pass a blocked cell's corner if the robot clears
-    /// the obstacle.
-    ///
-    /// ```
-    /// use chi_graph::prelude::*;
-    /// use chi_core::prelude::Point;
-    /// // 2 × 2 cells, one blocked: the box rule drops the diagonal past it; an edge rule
-    /// // that admits everything keeps it.
-    /// let mask = [true, true, true, false];
-    /// let (lo, hi) = (Point::<2>::zeros(), Point::<2>::new(2.0, 2.0));
-    /// let boxed = Lattice::<2>::from_mask(lo, hi, [2, 2], Connectivity::Full, &mask);
-    /// let exact = Lattice::<2>::from_mask_with_edges(lo, hi, [2, 2], Connectivity::Full, &mask, |_, _| true);
-    /// assert_eq!((boxed.edge_count(), exact.edge_count()), (4, 6));
-    /// ```
-    ///
-    /// # Panics
-    /// If `mask.len()` is not the number of cells.
-    #[must_use]
-    pub fn from_mask_with_edges(
-        min: Point<D>,
-        max: Point<D>,
-        cells: [usize; D],
-        connectivity: Connectivity,
-        mask: &[bool],
-        edge_free: impl Fn(&Point<D>, &Point<D>) -> bool + Sync,
-    ) -> Self {
-        let offsets = neighbour_offsets::<D>(connectivity);
-        let mut lat =
-            Self::build_with(min, max, cells, &offsets, &[1.0; D], mask, Some(&edge_free));
-        lat.moves = Some(connectivity);
-        lat
-    }
-
-    /// A space-time lattice: axes 0 … D − 2 are space, axis D − 1 is time, with one cell per
-    /// time step (give `min`/`max` of the time axis as t₀ − dt/2 and t_last + dt/2, so the
-    /// cell centres are the lattice times). Every edge advances one time step, to the same
-    /// cell (wait) or to a spatial neighbour (`spatial`: `Full` or `Axis` in the D − 1 spatial
-    /// dimensions), and exists iff every cell of the space-time box it spans is free — the
-    /// spatial move box at both steps. Its weight is √(|Δx|² + (time_weight · dt)²).
-    /// `free(centre)` sees the centre's time as its last coordinate.
-    ///
-    /// ```
-    /// use chi_graph::prelude::*;
-    /// use chi_core::prelude::Point;
-    /// // 3 cells on [0, 3] over times 0, 1, 2, 3 (dt = 1).
-    /// let lat = Lattice::<2>::space_time(Point::<2>::new(0.0, -0.5), Point::<2>::new(3.0, 3.5),
-    ///     [3, 4], Connectivity::Full, 1.0, |_| true);
-    /// // Per step: the end cells wait or move inwards (2 edges), the middle one has 3.
-    /// assert_eq!(lat.edge_count(), 3 * (2 + 3 + 2));
-    /// // Time only goes forward: the last step has no edges.
-    /// let last = lat.locate(&Point::<2>::new(1.5, 3.0)).unwrap();
-    /// assert_eq!(lat.edges(last).len(), 0);
-    /// ```
-    ///
-    /// # Panics
-    /// As [`Lattice::new`].
-    pub fn space_time(
-        min: Point<D>,
-        max: Point<D>,
-        cells: [usize; D],
-        spatial: Connectivity,
-        time_weight: f64,
-        free: impl Fn(&Point<D>) -> bool + Sync,
-    ) -> Self {
-        let mask = free_mask(&min, &max, &cells, free);
-        let (offsets, metric) = space_time_moves::<D>(spatial, time_weight);
-        Self::build(min, max, cells, &offsets, &metric, &mask)
-    }
-
-    /// [`Lattice::space_time`] with an exact edge rule instead of the box rule: an edge
-    /// exists iff both cells are free and `edge_free(centre u, centre v)` (the centres carry
-    /// their times last). For swept collision against moving obstacles.
-    ///
-    /// # Panics
-    /// As [`Lattice::new`].
-    pub fn space_time_with_edges(
-        min: Point<D>,
-        max: Point<D>,
-        cells: [usize; D],
-        spatial: Connectivity,
-        time_weight: f64,
-        free: impl Fn(&Point<D>) -> bool + Sync,
-        edge_free: impl Fn(&Point<D>, &Point<D>) -> bool + Sync,
-    ) -> Self {
-        let mask = free_mask(&min, &max, &cells, free);
-        let (offsets, metric) = space_time_moves::<D>(spatial, time_weight);
-        Self::build_with(min, max, cells, &offsets, &metric, &mask, Some(&edge_free))
-    }
-
-    fn build(
-        min: Point<D>,
-        max: Point<D>,
-        cells: [usize; D],
-        offsets: &[[i64; D]],
-        metric: &[f64; D],
-        mask: &[bool],
-    ) -> Self {
-        Self::build_with(min, max, cells, offsets, metric, mask, None)
+        match time_weight {
+            None => {
+                let offsets = neighbour_offsets::<D>(connectivity);
+                let mut lat =
+                    Self::build_with(min, max, cells, &offsets, &[1.0; D], mask, edge_free);
+                lat.moves = Some(connectivity);
+                lat
+            }
+            Some(w) => {
+                let (offsets, metric) = space_time_moves::<D>(connectivity, w);
+                Self::build_with(min, max, cells, &offsets, &metric, mask, edge_free)
+            }
+        }
     }
 
     /// The box rule, or `edge_free` between free cells when given.
@@ -601,12 +512,16 @@ mod tests {
             let mask: Vec<bool> = (0..total).map(|_| coin()).collect();
             let (min, max) = (Point::<3>::zeros(), Point::<3>::new(5.0, 4.0, 6.0));
             let lat = match round % 3 {
-                0 => Lattice::from_mask(min, max, cells, Connectivity::Full, &mask),
-                1 => Lattice::from_mask(min, max, cells, Connectivity::Axis, &mask),
-                _ => Lattice::space_time(min, max, cells, Connectivity::Full, 1.0, |c| {
-                    let i: [usize; 3] = std::array::from_fn(|k| c[k].floor() as usize);
-                    mask[(i[2] * cells[1] + i[1]) * cells[0] + i[0]]
-                }),
+                0 => LatticeBuilder::new(min, max, cells).build_from_mask(&mask),
+                1 => LatticeBuilder::new(min, max, cells)
+                    .connectivity(Connectivity::Axis)
+                    .build_from_mask(&mask),
+                _ => LatticeBuilder::new(min, max, cells)
+                    .space_time(1.0)
+                    .build(|c| {
+                        let i: [usize; 3] = std::array::from_fn(|k| c[k].floor() as usize);
+                        mask[(i[2] * cells[1] + i[1]) * cells[0] + i[0]]
+                    }),
             };
             let idx = |c: usize| unflatten(c, &cells).map(|v| v as i64);
             let flat = |i: [i64; 3]| -> Option<usize> {

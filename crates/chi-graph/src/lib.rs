@@ -1,10 +1,17 @@
 //! # chi-graph — the χ-augmented graph and the k-cheapest-classes enumerator
 //!
+//! * [`augmented`]: the χ-augmented graph (base graph, class keys, edge memo) and the
+//!   search in pathfinding's style, [`k_classes`](augmented::k_classes) and
+//!   [`k_classes_collect`](augmented::k_classes_collect);
 //! * [`graph`]: the base-graph abstraction (dense vertex and edge indices, edge geometry)
 //!   and a CSR graph built from a successor closure;
-//! * [`lattice`]: the D-dimensional uniform lattice over free cells;
+//! * [`lattice`]: the D-dimensional uniform lattice over free cells, shaped and built by
+//!   [`lattice_builder`] (static or space-time, box rule or exact edge rule, CSR or
+//!   implicit);
 //! * [`edge_keys`]: memoised integer crossing deltas of edges (from chi-core);
 //! * [`heuristic`]: Euclidean and exact (backward Dijkstra) heuristics;
+//! * [`query`]: what a search looks for ([`query::ClassFilters`]) and when it stops
+//!   ([`query::Limits`]);
 //! * [`enumerator`]: weighted A* over (vertex, class key) states, yielding classes in cost
 //!   order with bounds on cost, expansions and memory.
 //!
@@ -27,6 +34,7 @@
 //! }
 //! ```
 
+pub mod augmented;
 pub mod edge_keys;
 pub mod enumerator;
 pub mod graph;
@@ -34,19 +42,24 @@ pub mod grid;
 pub mod heuristic;
 mod key_space;
 pub mod lattice;
+pub mod lattice_builder;
 mod open_list;
+pub mod query;
 mod state_store;
 pub use state_store::DENSE_BUDGET;
 
 /// The items most programs need.
 pub mod prelude {
+    pub use crate::augmented::{AugmentedGraph, k_classes, k_classes_collect};
     pub use crate::edge_keys::EdgeKeys;
     pub use crate::enumerator::{
-        ClassEnumerator, ClassKey, PathClass, Query, ReferenceError, SearchBuffers, SearchStats,
-        StateStorage, StopReason, reference_key,
+        ClassEnumerator, ClassKey, PathClass, ReferenceError, SearchBuffers, SearchStats,
+        StopReason, reference_key,
     };
     pub use crate::graph::{BaseGraph, CsrGraph};
     pub use crate::grid::{AnyLattice, GridGraph};
     pub use crate::heuristic::{CostToGo, Heuristic};
     pub use crate::lattice::{Connectivity, Lattice, LocateError, free_mask};
+    pub use crate::lattice_builder::LatticeBuilder;
+    pub use crate::query::{ClassFilters, Limits, Query, StateStorage};
 }

@@ -85,7 +85,10 @@ fn first_classes_match_brute_force() {
             g,
             &Query {
                 k: 100,
-                max_cost: bound,
+                limits: Limits {
+                    max_cost: bound,
+                    ..Limits::default()
+                },
                 ..Query::default()
             },
         );
@@ -193,8 +196,11 @@ fn weighted_astar_is_within_epsilon_of_each_class_optimum() {
             &Query {
                 k: 50,
                 epsilon: eps,
-                max_cost: 9.5,
                 heuristic: Heuristic::Euclidean,
+                limits: Limits {
+                    max_cost: 9.5,
+                    ..Limits::default()
+                },
                 ..Query::default()
             },
         );
@@ -211,6 +217,10 @@ fn weighted_astar_is_within_epsilon_of_each_class_optimum() {
 }
 
 #[test]
+#[expect(
+    clippy::too_many_lines,
+    reason = "one case per class filter, in sequence"
+)]
 fn constraints_are_honoured() {
     let (lat, keys, s, g) = scene(Connectivity::Full);
     let (all, _) = enumerate(
@@ -232,7 +242,10 @@ fn constraints_are_honoured() {
         g,
         &Query {
             k: 10,
-            target: Some(t.clone()),
+            filters: ClassFilters {
+                target: Some(t.clone()),
+                ..ClassFilters::default()
+            },
             ..Query::default()
         },
     );
@@ -248,7 +261,10 @@ fn constraints_are_honoured() {
         g,
         &Query {
             k: 4,
-            forbidden: vec![all[0].class.clone(), all[1].class.clone()],
+            filters: ClassFilters {
+                forbidden: vec![all[0].class.clone(), all[1].class.clone()],
+                ..ClassFilters::default()
+            },
             ..Query::default()
         },
     );
@@ -268,8 +284,14 @@ fn constraints_are_honoured() {
         g,
         &Query {
             k: 10,
-            allowed: Some(allowed.clone()),
-            max_cost: all[5].cost + 1.0,
+            limits: Limits {
+                max_cost: all[5].cost + 1.0,
+                ..Limits::default()
+            },
+            filters: ClassFilters {
+                allowed: Some(allowed.clone()),
+                ..ClassFilters::default()
+            },
             ..Query::default()
         },
     );
@@ -285,8 +307,14 @@ fn constraints_are_honoured() {
         g,
         &Query {
             k: 8,
-            max_abs_chi: Some(vec![1.0, 1.0]),
-            max_cost: 30.0,
+            limits: Limits {
+                max_cost: 30.0,
+                ..Limits::default()
+            },
+            filters: ClassFilters {
+                max_abs_chi: Some(vec![1.0, 1.0]),
+                ..ClassFilters::default()
+            },
             ..Query::default()
         },
     );
@@ -304,6 +332,7 @@ fn constraints_are_honoured() {
 }
 
 #[test]
+#[expect(clippy::too_many_lines, reason = "one case per limit, in sequence")]
 fn limits_stop_the_search_with_a_reason() {
     let (lat, keys, s, g) = scene(Connectivity::Full);
     let (_, st) = enumerate(
@@ -313,7 +342,10 @@ fn limits_stop_the_search_with_a_reason() {
         g,
         &Query {
             k: 1000,
-            max_expansions: 500,
+            limits: Limits {
+                max_expansions: 500,
+                ..Limits::default()
+            },
             ..Query::default()
         },
     );
@@ -326,7 +358,10 @@ fn limits_stop_the_search_with_a_reason() {
         g,
         &Query {
             k: 1000,
-            max_states: 300,
+            limits: Limits {
+                max_states: 300,
+                ..Limits::default()
+            },
             ..Query::default()
         },
     );
@@ -353,7 +388,10 @@ fn limits_stop_the_search_with_a_reason() {
         g,
         &Query {
             k: 40,
-            max_bytes: cap,
+            limits: Limits {
+                max_bytes: cap,
+                ..Limits::default()
+            },
             ..Query::default()
         },
     );
@@ -367,7 +405,10 @@ fn limits_stop_the_search_with_a_reason() {
         s,
         g,
         &Query {
-            max_bytes: 8,
+            limits: Limits {
+                max_bytes: 8,
+                ..Limits::default()
+            },
             ..Query::default()
         },
     );
@@ -381,7 +422,10 @@ fn limits_stop_the_search_with_a_reason() {
         s,
         g,
         &Query {
-            max_time: Some(std::time::Duration::ZERO),
+            limits: Limits {
+                max_time: Some(std::time::Duration::ZERO),
+                ..Limits::default()
+            },
             ..Query::default()
         },
     );

@@ -64,7 +64,7 @@ pub fn grid_of<const D: usize>(map: &crate::map::OccupancyGrid) -> GridGraph<D> 
     let min = Point::<D>::from_fn(|k, _| map.origin[k]);
     let max = Point::<D>::from_fn(|k, _| map.max()[k]);
     let free: Vec<bool> = map.blocked(true).into_iter().map(|b| !b).collect();
-    GridGraph::from_mask(min, max, cells, Connectivity::Full, &free)
+    LatticeBuilder::new(min, max, cells).build_implicit(&free)
 }
 
 /// One map's row: the longest problem of its scenario file, A* and the enumerator (k = 1 and

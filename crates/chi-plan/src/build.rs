@@ -118,7 +118,7 @@ fn lattice_box<const D: usize, const F: usize>(scene: &Scene) -> (Point<D>, Poin
 
 /// The lattice over the free cells (space-time: over free (cell, step) pairs).
 fn build_lattice<const D: usize>(scene: &Scene, static_free: Option<&[bool]>) -> AnyLattice<D> {
-    let (sd, set, conn) = (scene.space_dim, &scene.obstacles, scene.connectivity);
+    let (sd, set) = (scene.space_dim, &scene.obstacles);
     let (mut min, mut max, mut cells) = lattice_box::<D, 0>(scene);
     match scene.time {
         None => {
@@ -126,38 +126,37 @@ fn build_lattice<const D: usize>(scene: &Scene, static_free: Option<&[bool]>) ->
                 || free_mask(&min, &max, &cells, |c| !set.blocked(lift(c, sd))),
                 <[bool]>::to_vec,
             );
+            let shape = LatticeBuilder::new(min, max, cells).connectivity(scene.connectivity);
             match (scene.collision, scene.storage) {
                 (CollisionSpec::CellCentre, Storage::Implicit) => {
-                    AnyLattice::Implicit(GridGraph::from_mask(min, max, cells, conn, &free))
+                    AnyLattice::Implicit(shape.build_implicit(&free))
                 }
                 (CollisionSpec::CellCentre, Storage::Csr) => {
-                    AnyLattice::Csr(Lattice::from_mask(min, max, cells, conn, &free))
+                    AnyLattice::Csr(shape.build_from_mask(&free))
                 }
-                (CollisionSpec::Swept, _) => AnyLattice::Csr(Lattice::from_mask_with_edges(
-                    min,
-                    max,
-                    cells,
-                    conn,
-                    &free,
-                    |a, b| !set.segment_blocked(lift(a, sd), lift(b, sd)),
-                )),
+                (CollisionSpec::Swept, _) => {
+                    AnyLattice::Csr(shape.build_with_edges(&free, |a, b| {
+                        !set.segment_blocked(lift(a, sd), lift(b, sd))
+                    }))
+                }
             }
         }
         Some(t) => {
             // Time cells centred on the lattice times.
-            let (ts, weight) = (t.span, t.weight);
+            let ts = t.span;
             (min[sd], max[sd], cells[sd]) =
                 (ts.first - ts.dt / 2.0, ts.last + ts.dt / 2.0, t.steps);
-            let free = |c: &Point<D>| !set.blocked_at(lift(c, sd), c[sd]);
+            let shape = LatticeBuilder::new(min, max, cells)
+                .connectivity(scene.connectivity)
+                .space_time(t.weight);
+            let free = free_mask(&min, &max, &cells, |c: &Point<D>| {
+                !set.blocked_at(lift(c, sd), c[sd])
+            });
             AnyLattice::Csr(match scene.collision {
-                CollisionSpec::CellCentre => {
-                    Lattice::space_time(min, max, cells, conn, weight, free)
-                }
-                CollisionSpec::Swept => {
-                    Lattice::space_time_with_edges(min, max, cells, conn, weight, free, |a, b| {
-                        !set.segment_blocked_during((lift(a, sd), a[sd]), (lift(b, sd), b[sd]))
-                    })
-                }
+                CollisionSpec::CellCentre => shape.build_from_mask(&free),
+                CollisionSpec::Swept => shape.build_with_edges(&free, |a, b| {
+                    !set.segment_blocked_during((lift(a, sd), a[sd]), (lift(b, sd), b[sd]))
+                }),
             })
         }
     }

@@ -76,10 +76,7 @@ pub(crate) fn describe_stop(
 ) -> (&'static str, String) {
     // The planner runs every search to its end; one still running has given what was asked.
     let stop = stop.unwrap_or(StopReason::FoundK);
-    let filtered = query.target.is_some()
-        || query.allowed.is_some()
-        || !query.forbidden.is_empty()
-        || query.max_abs_chi.is_some();
+    let filtered = query.filters.is_active();
     let reason = match stop {
         StopReason::Exhausted if found == 0 && !filtered => {
             "the goal cannot be reached from the start: every state reachable from the start was expanded without meeting it (they lie in separate parts of the free space)".to_string()
@@ -88,18 +85,18 @@ pub(crate) fn describe_stop(
         StopReason::Exhausted => {
             "no further classes exist that the filters admit (every reachable state was expanded, or same_class_as names a class the other filters refuse)".to_string()
         }
-        StopReason::MaxCost => format!("no further classes cost at most {}", query.max_cost),
+        StopReason::MaxCost => format!("no further classes cost at most {}", query.limits.max_cost),
         StopReason::MaxExpansions => format!(
             "the expansion limit of {} was reached",
-            query.max_expansions
+            query.limits.max_expansions
         ),
         StopReason::MemoryCap => format!(
             "the memory cap was reached (max_states {}, max_bytes {})",
-            query.max_states, query.max_bytes
+            query.limits.max_states, query.limits.max_bytes
         ),
         StopReason::TimeLimit => format!(
             "the time limit of {} s was reached",
-            query.max_time.map_or(0.0, |t| t.as_secs_f64())
+            query.limits.max_time.map_or(0.0, |t| t.as_secs_f64())
         ),
     };
     (stop.as_str(), reason)

@@ -185,7 +185,7 @@ impl<const D: usize> Planner<D> {
         };
         let known = match known {
             Some(o) => Some(o),
-            None if query.max_abs_chi.is_some() => {
+            None if query.filters.max_abs_chi.is_some() => {
                 let (a, b) = self.potentials_at(s, g);
                 Some(a.iter().zip(&b).map(|(a, b)| b - a).collect())
             }
@@ -516,7 +516,7 @@ impl<const D: usize> Enumeration<'_, '_, D> {
         let mut over = false;
         while let Some(c) = it.next() {
             let more = c.vertices.len() * BYTES_PER_PATH_POINT;
-            if it.stats().bytes + out_bytes + more > query.max_bytes {
+            if it.stats().bytes + out_bytes + more > query.limits.max_bytes {
                 over = true;
                 break;
             }
@@ -533,7 +533,7 @@ impl<const D: usize> Enumeration<'_, '_, D> {
 }
 
 /// Bytes a returned path point takes in the output (its vertex id, its coordinates and the
-/// vector holding them), counted against [`Query::max_bytes`].
+/// vector holding them), counted against [`chi_graph::query::Limits::max_bytes`].
 pub const BYTES_PER_PATH_POINT: usize = 8 + 24 + 8 * 4;
 
 /// Φ per component at vertices s and g: cached values, or both evaluated in parallel.

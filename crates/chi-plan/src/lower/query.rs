@@ -16,14 +16,14 @@ pub(crate) fn check_key_lengths(q: &Query, m: usize) -> Result<(), InputError> {
             ),
         )
     };
-    if let Some(t) = &q.target
+    if let Some(t) = &q.filters.target
         && t.len() != m
     {
         return Err(wrong("query.target".into(), t.len()));
     }
     for (name, list) in [
-        ("forbidden", Some(&q.forbidden)),
-        ("allowed", q.allowed.as_ref()),
+        ("forbidden", Some(&q.filters.forbidden)),
+        ("allowed", q.filters.allowed.as_ref()),
     ] {
         for (i, k) in list.into_iter().flatten().enumerate() {
             if k.len() != m {
@@ -31,7 +31,7 @@ pub(crate) fn check_key_lengths(q: &Query, m: usize) -> Result<(), InputError> {
             }
         }
     }
-    if let Some(b) = &q.max_abs_chi
+    if let Some(b) = &q.filters.max_abs_chi
         && b.len() != m
     {
         return Err(wrong("query.max_abs_chi".into(), b.len()));
@@ -64,16 +64,16 @@ pub(crate) fn to_query(q: &QuerySpec) -> Result<Query, InputError> {
                 format!("must be a positive number, not {c}"),
             ));
         }
-        out.max_cost = c;
+        out.limits.max_cost = c;
     }
     if let Some(x) = q.max_expansions {
-        out.max_expansions = x;
+        out.limits.max_expansions = x;
     }
     if let Some(x) = q.max_states {
-        out.max_states = x;
+        out.limits.max_states = x;
     }
     if let Some(x) = q.max_bytes {
-        out.max_bytes = x;
+        out.limits.max_bytes = x;
     }
     if let Some(s) = q.state_storage {
         out.storage = match s {
@@ -87,7 +87,7 @@ pub(crate) fn to_query(q: &QuerySpec) -> Result<Query, InputError> {
             return Err(InputError::new("query.max_seconds", "must be a number ≥ 0"));
         }
         // Beyond what a `Duration` holds (about 1.8e19 s) is no limit at all.
-        out.max_time = std::time::Duration::try_from_secs_f64(t).ok();
+        out.limits.max_time = std::time::Duration::try_from_secs_f64(t).ok();
     }
     if let Some(h) = q.heuristic {
         out.heuristic = match h {
@@ -99,9 +99,9 @@ pub(crate) fn to_query(q: &QuerySpec) -> Result<Query, InputError> {
             HeuristicSpec::Zero => Heuristic::Zero,
         };
     }
-    out.target.clone_from(&q.target);
-    out.forbidden = q.forbidden.clone().unwrap_or_default();
-    out.allowed.clone_from(&q.allowed);
-    out.max_abs_chi.clone_from(&q.max_abs_chi);
+    out.filters.target.clone_from(&q.target);
+    out.filters.forbidden = q.forbidden.clone().unwrap_or_default();
+    out.filters.allowed.clone_from(&q.allowed);
+    out.filters.max_abs_chi.clone_from(&q.max_abs_chi);
     Ok(out)
 }
