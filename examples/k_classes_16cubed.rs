@@ -37,22 +37,21 @@ fn main() {
         .collect();
     let keys = ClassKeys::new(&skeletons, KeyOptions::default()).expect("keys");
     // The lattice over the free cells (cell-centre collision).
-    let lattice = Lattice::<3>::new(
+    let lattice = LatticeBuilder::new(
         Point::<3>::zeros(),
         Point::<3>::new(16.0, 16.0, 16.0),
         [16, 16, 16],
-        Connectivity::Full,
-        |c| !set.blocked([c.x, c.y, c.z]),
-    );
+    )
+    .build(|c| !set.blocked([c.x, c.y, c.z]));
     let start = lattice.locate(&Point::<3>::new(1.5, 1.5, 1.5)).unwrap();
     let goal = lattice.locate(&Point::<3>::new(14.5, 14.5, 14.5)).unwrap();
-    let mut memo = EdgeKeys::new(lattice.edge_count());
     let query = Query {
         k: 10,
         ..Query::default()
     };
-    let classes: Vec<PathClass> =
-        ClassEnumerator::new(&lattice, &keys, &mut memo, start, goal, &query).collect();
+    // The augmented graph: the lattice, the keys and the edges' crossing deltas.
+    let mut graph = AugmentedGraph::new(lattice, keys);
+    let classes: Vec<PathClass> = graph.classes(start, goal, &query).collect();
     println!("rank  cost      class     chi");
     for (i, c) in classes.iter().enumerate() {
         let class = format!("{:?}", c.class);
