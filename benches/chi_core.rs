@@ -8,9 +8,9 @@
 //! * exact χ of closed candidates: the paper's section 4.1 (D = 5, N = 3) three spheres
 //!   (528 triangles each) against the 1 920-triangle torus (target ≤ 1 s for the three).
 
+use chi_core::details::{segment_pair_3d, simplex_quadrature};
+use chi_core::prelude::QuadratureOptions;
 use chi_core::prelude::*;
-use chi_core::quadrature::QuadratureOptions;
-use chi_core::solid_angle::{segment_pair_3d, simplex_quadrature};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::f64::consts::TAU;
 use std::hint::black_box;
@@ -239,8 +239,8 @@ fn intersection(c: &mut Criterion) {
             let v: Vec<i64> = spheres
                 .iter()
                 .map(|s| {
-                    chi_core::intersection::chi_intersection(s, &torus, &ChiOptions::default())
-                        .unwrap()[0]
+                    chi_core::details::chi_intersection(s, &torus, &ChiOptions::default()).unwrap()
+                        [0]
                 })
                 .collect();
             assert!(v[0].abs() == 1 && v[1] == 0 && v[2] == 0, "{v:?}");

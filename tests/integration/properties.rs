@@ -2,10 +2,10 @@
 //! against quadrature, and integer keys against χ, on random inputs.
 
 use crate::common::{ring, xz_loop};
-use chi_core::distance::simplex_distance;
+use chi_core::details::simplex_distance;
+use chi_core::details::{segment_pair_3d, simplex_quadrature, triangle_3d};
+use chi_core::prelude::QuadratureOptions;
 use chi_core::prelude::*;
-use chi_core::quadrature::QuadratureOptions;
-use chi_core::solid_angle::{segment_pair_3d, simplex_quadrature, triangle_3d};
 use proptest::prelude::*;
 
 fn rings() -> Vec<Singularity<3>> {
@@ -74,7 +74,7 @@ proptest! {
         let mut lp = pts.clone();
         lp.push(pts[0]);
         let key = keys.path_key(&lp).unwrap();
-        let exact = chi_core::intersection::chi_intersection(
+        let exact = chi_core::details::chi_intersection(
             &Chain::polyline(&pts, true).unwrap(),
             &s,
             &ChiOptions::default(),

@@ -7,10 +7,10 @@
 //! `cargo test --release --test integration quadrature_calibration:: -- --nocapture` prints the README's
 //! figures (20 000 cases, under a second).
 
-use chi_core::distance::simplex_distance;
+use chi_core::details::simplex_distance;
+use chi_core::details::{simplex_quadrature, triangle_3d};
 use chi_core::prelude::Point;
-use chi_core::quadrature::QuadratureOptions;
-use chi_core::solid_angle::{simplex_quadrature, triangle_3d};
+use chi_core::prelude::QuadratureOptions;
 
 /// (cases, cases whose true error exceeded the estimate, the largest true error / estimate).
 fn calibrate(cases: usize, seed: u64) -> (usize, usize, f64) {

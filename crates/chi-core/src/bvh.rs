@@ -19,7 +19,7 @@ struct Node<const D: usize> {
 /// The hierarchy. Item indices are those of the boxes passed to [`Bvh::new`].
 ///
 /// ```
-/// use chi_core::bvh::Bvh;
+/// use chi_core::details::Bvh;
 /// let boxes = vec![([0.0, 0.0], [1.0, 1.0]), ([5.0, 5.0], [6.0, 6.0])];
 /// let bvh = Bvh::new(&boxes);
 /// let mut hits = vec![];

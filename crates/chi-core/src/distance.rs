@@ -105,7 +105,7 @@ pub fn segment_segment_distance<const D: usize>(
 }
 
 /// Distance between the simplices with vertex sets `a` and `b`: closed forms for points and
-/// segments, [`hull_distance`] of the Minkowski difference otherwise.
+/// segments, the distance of the Minkowski difference's hull to the origin otherwise.
 #[must_use]
 pub fn simplex_distance<const D: usize>(a: &[Point<D>], b: &[Point<D>]) -> f64 {
     match (a.len(), b.len()) {

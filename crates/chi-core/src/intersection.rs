@@ -400,7 +400,7 @@ fn check_touch<const D: usize>(
 ///
 /// ```
 /// use chi_core::prelude::*;
-/// use chi_core::intersection::chi_intersection;
+/// use chi_core::details::chi_intersection;
 /// // A square loop around the origin, twice: winding number 2 about a point singularity.
 /// let sq = [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)];
 /// let pts: Vec<Point<2>> = sq.iter().chain(&sq).map(|&(x, y)| Point::<2>::new(x, y)).collect();

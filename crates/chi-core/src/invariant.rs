@@ -26,7 +26,7 @@ use crate::solid_angle::{
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Method {
     /// A closed chain (a cycle, N ≥ 2): the exact intersection number
-    /// ([`crate::intersection`]). Otherwise the closed forms in D = 2 and D = 3, and the
+    /// ([`crate::details::chi_intersection`]). Otherwise the closed forms in D = 2 and D = 3, and the
     /// quadrature in higher D.
     #[default]
     Auto,

@@ -5,11 +5,13 @@
 //! over a chain to χ_S; over a closed chain χ is an integer, the intersection number of S with
 //! any N-chain the candidate bounds (Gauss linking number, winding number, Gauss's law).
 //!
-//! * [`invariant`]: χ of chains, by exact closed forms (D = 2, D = 3) or the paper's general
-//!   quadrature (any D, N), with error estimates;
-//! * [`class_key`]: integer class keys for paths — exact signed crossing counts with a
-//!   spanning chain of each component, plus the potential that turns them into χ;
-//! * [`predicates`]: the exact orientation tests behind the keys.
+//! Two doors, as parry has `query` and `query::details`: [`prelude`] holds what programs use
+//! — singularities, chains, [`chi`] (exact closed forms in D = 2 and 3, exact
+//! intersection numbers for closed chains, the paper's quadrature with error estimates
+//! otherwise) and [`ClassKeys`] (integer class keys for paths: exact
+//! signed crossings with a spanning chain of each component, plus the potential that turns
+//! them into χ); [`details`] the specific evaluators underneath, for tests, benches and
+//! oracles. The modules themselves are private.
 //!
 //! ```
 //! use chi_core::prelude::*;
@@ -27,19 +29,19 @@
 //! assert!((chi[0].value.abs() - 1.0).abs() < 1e-9);
 //! ```
 
-pub mod bvh;
-pub mod chain;
-pub mod class_key;
-pub mod distance;
-pub mod error;
-pub mod intersection;
-pub mod invariant;
-pub mod predicates;
-pub mod product;
-pub mod quadrature;
-pub mod simplex;
-pub mod singularity;
-pub mod solid_angle;
+mod bvh;
+mod chain;
+mod class_key;
+mod distance;
+mod error;
+mod intersection;
+mod invariant;
+mod predicates;
+mod product;
+mod quadrature;
+mod simplex;
+mod singularity;
+mod solid_angle;
 
 /// The items most programs need.
 pub mod prelude {
@@ -47,9 +49,27 @@ pub mod prelude {
     pub use crate::class_key::{ClassKeys, Crossing, KeyOptions};
     pub use crate::error::ChiError;
     pub use crate::invariant::{ChiOptions, Evaluation, Method, chi, chi_component, evaluation};
-    pub use crate::quadrature::Estimate;
+    pub use crate::quadrature::{Estimate, QuadratureOptions};
     pub use crate::simplex::{Point, Simplex};
     pub use crate::singularity::Singularity;
 }
 
 pub use prelude::*;
+
+/// The specific evaluators under [`chi`] and the keys, each with its own
+/// contract: the closed forms and the simplex quadrature of solid angles, the exact
+/// intersection number of a closed chain, distances between simplices, exact orientation
+/// predicates and the BVH over simplices.
+pub mod details {
+    pub use crate::bvh::{Aabb, Bvh};
+    pub use crate::distance::simplex_distance;
+    pub use crate::intersection::chi_intersection;
+    pub use crate::predicates::det_sign;
+    pub use crate::product::{Staircase, staircase};
+    pub use crate::quadrature::{MAX_DIM, integrate_simplex};
+    pub use crate::simplex::MAX_COORDINATE;
+    pub use crate::solid_angle::{
+        CLOSED_FORM_ULPS, closed_form_error, segment_pair_3d, simplex_quadrature, sphere_area,
+        triangle_3d,
+    };
+}

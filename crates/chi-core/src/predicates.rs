@@ -105,7 +105,7 @@ fn exact_det(a: &[f64], n: usize) -> (BigInt, i64) {
 /// f64 numbers (n ≤ 8).
 ///
 /// ```
-/// use chi_core::predicates::det_sign;
+/// use chi_core::details::det_sign;
 /// assert_eq!(det_sign(&[1.0, 2.0, 3.0, 4.0], 2), -1);
 /// // fl(0.2) = 2·fl(0.1) and fl(0.6) = 2·fl(0.3) exactly, so this is exactly singular.
 /// assert_eq!(det_sign(&[0.1, 0.3, 0.2, 0.6], 2), 0);

@@ -21,7 +21,7 @@ pub struct Staircase {
 ///
 /// ```
 /// // A square (segment × segment) splits into two triangles of opposite shuffle sign.
-/// let t = chi_core::product::staircase(1, 1);
+/// let t = chi_core::details::staircase(1, 1);
 /// assert_eq!(t.len(), 2);
 /// assert_eq!(t.iter().map(|s| i32::from(s.sign)).sum::<i32>(), 0);
 /// ```

@@ -329,7 +329,8 @@ fn bisect(vertices: &[Vec<f64>]) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
 /// If m exceeds [`MAX_DIM`] (the rule tables stop there; D ≤ 8 for the solid angles).
 ///
 /// ```
-/// use chi_core::quadrature::{integrate_simplex, QuadratureOptions};
+/// use chi_core::details::integrate_simplex;
+/// use chi_core::prelude::QuadratureOptions;
 /// // ∫ over the unit triangle of x·y = 1/24.
 /// let tri = vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![0.0, 1.0]];
 /// let r = integrate_simplex(&tri, &QuadratureOptions::default(), |p| p[0] * p[1]);

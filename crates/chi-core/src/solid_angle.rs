@@ -12,7 +12,7 @@ use crate::simplex::Point;
 /// The area A_{D−1} = D π^{D/2} / Γ(D/2 + 1) of the unit (D − 1)-sphere in R^D.
 ///
 /// ```
-/// assert!((chi_core::solid_angle::sphere_area(3) - 4.0 * std::f64::consts::PI).abs() < 1e-15);
+/// assert!((chi_core::details::sphere_area(3) - 4.0 * std::f64::consts::PI).abs() < 1e-15);
 /// ```
 #[must_use]
 pub fn sphere_area(d: usize) -> f64 {
@@ -186,7 +186,7 @@ const GL10: [(f64, f64); 5] = [
 
 /// The signed solid angle of the simplex `w` (D vertices) seen from the origin, by the
 /// paper's method: first level analytic, the remaining D − 2 levels by adaptive
-/// Gauss–Legendre (see [`crate::quadrature`]). Works for every D ≥ 2 (D = 2 needs no
+/// Gauss–Legendre (see [`crate::details::integrate_simplex`]). Works for every D ≥ 2 (D = 2 needs no
 /// quadrature at all). Returns the value and an error estimate.
 ///
 /// A simplex whose hyperplane passes exactly through the origin has solid angle 0 (the

@@ -5,7 +5,7 @@
 //! angles), and degenerate positions (vertices exactly on the cone, edges through its faces'
 //! boundaries) that must give the same integers as generic ones.
 
-use chi_core::intersection::chi_intersection;
+use chi_core::details::chi_intersection;
 use chi_core::prelude::*;
 use proptest::prelude::*;
 
@@ -156,7 +156,7 @@ fn min_distance<const D: usize>(chain: &Chain<D>, s: &Singularity<D>) -> f64 {
         .flat_map(|t| {
             s.simplices()
                 .iter()
-                .map(move |u| chi_core::distance::simplex_distance(t.vertices(), u.vertices()))
+                .map(move |u| chi_core::details::simplex_distance(t.vertices(), u.vertices()))
         })
         .fold(f64::INFINITY, f64::min)
 }

@@ -20,7 +20,7 @@ use crate::InputError;
 
 /// Largest ambient dimension the command (and the C ABI's `chi_chi`) accepts: chi-core's
 /// quadrature tables stop there.
-pub const MAX_D: usize = chi_core::quadrature::MAX_DIM;
+pub const MAX_D: usize = chi_core::details::MAX_DIM;
 
 // `run` has one arm per dimension up to MAX_D.
 const _: () = assert!(MAX_D == 6, "give `run` an arm for each D up to MAX_D");
