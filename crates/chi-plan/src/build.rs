@@ -5,8 +5,9 @@
 
 use chi_core::prelude::{ClassKeys, KeyOptions, Point, Singularity};
 use chi_graph::prelude::*;
+use obstacles::skeleton::method::{BlockedCells, Method, Request, Skeletons};
 use obstacles::skeleton::voxel::{Adjacency, VoxelGrid};
-use obstacles::{ObstacleSet, Shape, SkeletonError};
+use obstacles::{ObstacleSet, Shape};
 
 use crate::InputError;
 use crate::holes::DroppedOut;
@@ -212,88 +213,68 @@ fn voxel_grid<const D: usize>(scene: &Scene) -> VoxelGrid {
     }
 }
 
-/// The skeletons of a scene, with their owners: static ones from `voxels` (its blocked
-/// cells) by [`static_skeletons`], space-time ones swept.
+/// The skeletons of a scene with their owners, by the scene's method (see
+/// [`ObstacleSet::skeletons`](obstacles::ObstacleSet::skeletons)): static ones checked
+/// against `voxels` (its blocked cells), 2-D + time ones against its blocked (x, y, t) cells,
+/// 3-D + time ones swept.
 fn skeletons_of<const D: usize>(
     scene: &Scene,
     voxels: Option<&VoxelGrid>,
 ) -> Result<(Vec<usize>, Vec<Singularity<D>>), InputError> {
-    let err = |e| InputError::new("obstacles", e);
-    let (set, ws, h) = (&scene.obstacles, &scene.workspace, scene.shortest_cell);
-    match (scene.space_dim, scene.time, voxels) {
-        (_, None, Some(g)) => static_skeletons::<D>(scene, g),
+    let (set, workspace, step) = (&scene.obstacles, &scene.workspace, scene.shortest_cell);
+    let method = match scene.skeleton.method {
+        SkeletonSpec::Auto => Method::Auto,
+        SkeletonSpec::Primitive => Method::Primitive,
+        SkeletonSpec::Voxel => Method::Voxel,
+    };
+    let cells = |grid| BlockedCells {
+        grid,
+        adjacency: adjacency_of(scene.collision),
+        completeness: completeness_of(scene.collision),
+    };
+    let space_time_cells;
+    let request = match (scene.space_dim, &scene.time, voxels) {
+        (_, None, Some(g)) => Request::Static {
+            workspace,
+            step,
+            cells: cells(g),
+        },
         (2, Some(t), _) => {
             // The blocked (x, y, t) cells: the swept points must carry their holes, or the
             // voxel skeletoniser thins them instead.
-            let (ts, steps) = (&t.span, t.steps);
-            let cells = &scene.cells;
-            let g = VoxelGrid::from_fn(
+            let (ts, n) = (&t.span, &scene.cells);
+            let ws = workspace;
+            space_time_cells = VoxelGrid::from_fn(
                 [ws.min[0], ws.min[1], ts.first - ts.dt / 2.0],
                 [
-                    (ws.max[0] - ws.min[0]) / cells[0] as f64,
-                    (ws.max[1] - ws.min[1]) / cells[1] as f64,
+                    (ws.max[0] - ws.min[0]) / n[0] as f64,
+                    (ws.max[1] - ws.min[1]) / n[1] as f64,
                     ts.dt,
                 ],
-                [cells[0], cells[1], steps],
+                [n[0], n[1], t.steps],
                 |c| set.blocked_at([c[0], c[1], 0.0], c[2]),
             );
-            let adjacency = adjacency_of(scene.collision);
-            let sk = pick(
-                scene.skeleton.method,
-                false,
-                || set.skeletons_space_time_2d(ws, h, ts),
-                || set.skeletons_voxel_space_time_2d(&g, adjacency),
-                |owners| {
-                    set.check_complete_space_time_2d(
-                        &g,
-                        adjacency,
-                        owners,
-                        completeness_of(scene.collision),
-                    )
-                },
-            );
-            reembed_all::<3, D>(sk.map_err(err)?)
+            Request::SpaceTime2d {
+                workspace,
+                step,
+                span: ts,
+                cells: cells(&space_time_cells),
+            }
         }
-        (_, Some(t), _) => {
-            reembed_all::<4, D>(set.skeletons_space_time_3d(ws, h, &t.span).map_err(err)?)
-        }
+        (_, Some(t), _) => Request::SpaceTime3d {
+            workspace,
+            step,
+            span: &t.span,
+        },
         (_, None, None) => unreachable!("a static scene has its blocked cells"),
-    }
-}
-
-/// The skeletons of a static scene by the method asked for: `auto` takes the primitive ones
-/// unless a shape has none or overlaps and boundary contacts need the voxel skeletoniser.
-fn static_skeletons<const D: usize>(
-    scene: &Scene,
-    g: &VoxelGrid,
-) -> Result<(Vec<usize>, Vec<Singularity<D>>), InputError> {
-    let err = |e| InputError::new("obstacles", e);
-    let (set, ws, h) = (&scene.obstacles, &scene.workspace, scene.shortest_cell);
-    let method = scene.skeleton.method;
-    let adjacency = adjacency_of(scene.collision);
-    let general = set.obstacles().iter().any(|o| !o.shape().is_primitive());
-    // Primitive skeletons are kept only if they carry exactly the blocked cells' holes.
-    let complete = |owners: &[usize]| {
-        set.check_complete(g, adjacency, owners, completeness_of(scene.collision))
     };
-    if g.is_planar() {
-        let sk = pick(
-            method,
-            general,
-            || set.skeletons_2d(ws, h),
-            || set.skeletons_voxel_2d(g, adjacency),
-            complete,
-        );
-        reembed_all::<2, D>(sk.map_err(err)?)
-    } else {
-        let sk = pick(
-            method,
-            general,
-            || set.skeletons_3d(ws, h),
-            || set.skeletons_voxel_3d(g, adjacency),
-            complete,
-        );
-        reembed_all::<3, D>(sk.map_err(err)?)
+    match set
+        .skeletons(method, request)
+        .map_err(|e| InputError::new("obstacles", e))?
+    {
+        Skeletons::D2(sk) => reembed_all::<2, D>(sk),
+        Skeletons::D3(sk) => reembed_all::<3, D>(sk),
+        Skeletons::D4(sk) => reembed_all::<4, D>(sk),
     }
 }
 
@@ -314,34 +295,6 @@ fn completeness_of(collision: CollisionSpec) -> obstacles::skeleton::Completenes
     match collision {
         CollisionSpec::CellCentre => obstacles::skeleton::Completeness::Exact,
         CollisionSpec::Swept => obstacles::skeleton::Completeness::NoneMissing,
-    }
-}
-
-/// Runs the skeletoniser `method` names. `auto` takes the primitive skeletons when every
-/// shape has one and `complete` accepts them (the blocked cells have as many holes as they
-/// have loops), and the voxel ones otherwise (also on the errors only the latter avoid);
-/// `primitive` reports what `complete` finds as an error.
-fn pick<T>(
-    method: SkeletonSpec,
-    general: bool,
-    primitive: impl FnOnce() -> Result<Vec<(usize, T)>, SkeletonError>,
-    voxel: impl FnOnce() -> Result<Vec<(usize, T)>, SkeletonError>,
-    complete: impl FnOnce(&[usize]) -> Result<(), SkeletonError>,
-) -> Result<Vec<(usize, T)>, SkeletonError> {
-    let owners = |sk: &[(usize, T)]| sk.iter().map(|(i, _)| *i).collect::<Vec<_>>();
-    match method {
-        SkeletonSpec::Voxel => voxel(),
-        SkeletonSpec::Primitive => {
-            let sk = primitive()?;
-            complete(&owners(&sk))?;
-            Ok(sk)
-        }
-        SkeletonSpec::Auto if general => voxel(),
-        SkeletonSpec::Auto => match primitive() {
-            Err(SkeletonError::Overlap { .. } | SkeletonError::Boundary { .. }) => voxel(),
-            Ok(sk) if complete(&owners(&sk)).is_err() => voxel(),
-            other => other,
-        },
     }
 }
 

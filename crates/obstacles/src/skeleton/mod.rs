@@ -2,9 +2,11 @@
 //! three ways — [`primitive`] (per-shape cores: a torus's circle, a closed tube's axis,
 //! pillars closed through the outside), [`voxel`] (any union of obstacles, from its blocked
 //! cells: thinning and a cycle basis, with Betti counts to check the others) and
-//! [`space_time`] (skeletons swept along their obstacle's motion). This module holds what
-//! they share: their errors and the completeness rule.
+//! [`space_time`] (skeletons swept along their obstacle's motion), chosen by [`method`]
+//! ([`crate::ObstacleSet::skeletons`], the one entry point). This module holds what they
+//! share: their errors and the completeness rule.
 
+pub mod method;
 pub mod primitive;
 pub mod space_time;
 pub mod voxel;
@@ -57,6 +59,11 @@ pub enum SkeletonError {
         /// chi-core's message.
         why: String,
     },
+    /// Voxel skeletons were asked of a 3-D + time scene, which only sweeps primitives.
+    #[error(
+        "\"voxel\" skeletons are for static and 2-D + time scenes; 3-D + time scenes sweep the primitive skeletons"
+    )]
+    VoxelInSpaceTime3d,
 }
 
 /// The primitive skeletons miss holes the blocked cells have, or have loops the cells do
