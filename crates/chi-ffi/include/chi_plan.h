@@ -139,6 +139,48 @@ enum chi_status chi_plan(struct chi_planner *planner,
                          struct chi_result **out,
                          struct chi_error **err);
 
+// The error's one-line message (owned by the error; "" for NULL).
+//
+// # Safety
+// `e` NULL or live; the string lives as long as `e`.
+const char *chi_error_message(const struct chi_error *e);
+
+// The error's status (`CHI_STATUS_NULL_POINTER` for NULL).
+//
+// # Safety
+// `e` NULL or live.
+enum chi_status chi_error_status(const struct chi_error *e);
+
+// Frees an error (NULL is ignored).
+//
+// # Safety
+// `e` NULL or from this library, not used afterwards.
+void chi_error_free(struct chi_error *e);
+
+// χ of polylines against closed polyline singularities in R^`dim` (dim = 2: singularities
+// are single points; 3 … 6: closed polylines, the last point joining the first), evaluated
+// as `chi-plan chi` evaluates the same input (its messages name `singularities[i]` and
+// `chains[j]`).
+//
+// `sing_points` holds all singularity points back to back (dim doubles each), `sing_counts`
+// the number of points of each of the `n_sing` singularities; likewise `chain_points` /
+// `chain_counts` / `n_chains` for the (open) polylines. `out` receives n_chains × n_sing
+// values, row-major (one row per chain). A polyline that ends at its first point is a cycle
+// and gets its exact intersection number (an integer); otherwise the closed forms are used in
+// D = 2 and 3, and the quadrature with the default tolerance above.
+//
+// # Safety
+// Every pointer NULL or pointing to as many elements as the counts say; `err` NULL or valid.
+enum chi_status chi_chi(size_t dim,
+                        const double *sing_points,
+                        const size_t *sing_counts,
+                        size_t n_sing,
+                        const double *chain_points,
+                        const size_t *chain_counts,
+                        size_t n_chains,
+                        double *out,
+                        struct chi_error **err);
+
 // Number of classes in a result (0 for NULL).
 //
 // # Safety
@@ -210,50 +252,8 @@ enum chi_status chi_result_path_points(const struct chi_result *r,
 // Frees a result (NULL is ignored).
 //
 // # Safety
-// `r` NULL or from [`chi_plan()`], not used afterwards.
+// `r` NULL or from [`chi_plan()`](crate::chi_plan), not used afterwards.
 void chi_result_free(struct chi_result *r);
-
-// χ of polylines against closed polyline singularities in R^`dim` (dim = 2: singularities
-// are single points; 3 … 6: closed polylines, the last point joining the first), evaluated
-// as `chi-plan chi` evaluates the same input (its messages name `singularities[i]` and
-// `chains[j]`).
-//
-// `sing_points` holds all singularity points back to back (dim doubles each), `sing_counts`
-// the number of points of each of the `n_sing` singularities; likewise `chain_points` /
-// `chain_counts` / `n_chains` for the (open) polylines. `out` receives n_chains × n_sing
-// values, row-major (one row per chain). A polyline that ends at its first point is a cycle
-// and gets its exact intersection number (an integer); otherwise the closed forms are used in
-// D = 2 and 3, and the quadrature with the default tolerance above.
-//
-// # Safety
-// Every pointer NULL or pointing to as many elements as the counts say; `err` NULL or valid.
-enum chi_status chi_chi(size_t dim,
-                        const double *sing_points,
-                        const size_t *sing_counts,
-                        size_t n_sing,
-                        const double *chain_points,
-                        const size_t *chain_counts,
-                        size_t n_chains,
-                        double *out,
-                        struct chi_error **err);
-
-// The error's one-line message (owned by the error; "" for NULL).
-//
-// # Safety
-// `e` NULL or live; the string lives as long as `e`.
-const char *chi_error_message(const struct chi_error *e);
-
-// The error's status (`CHI_STATUS_NULL_POINTER` for NULL).
-//
-// # Safety
-// `e` NULL or live.
-enum chi_status chi_error_status(const struct chi_error *e);
-
-// Frees an error (NULL is ignored).
-//
-// # Safety
-// `e` NULL or from this library, not used afterwards.
-void chi_error_free(struct chi_error *e);
 
 #ifdef __cplusplus
 }  // extern "C"

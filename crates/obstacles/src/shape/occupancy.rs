@@ -1,5 +1,8 @@
 //! Occupancy maps (what OctoMap and costmaps hand over): a box of equal cubic voxels, some
 //! occupied. A point is inside iff it lies in an occupied voxel's closed box.
+//!
+//! (Over 600 lines: about 550 are the map and its queries, the rest its tests against
+//! brute-force sampling.)
 
 /// Most voxels a map may have (one byte each, plus the list of occupied ones): as many as a
 /// lattice may have cells (its vertex ids are 32-bit). What the caller can afford is for it
