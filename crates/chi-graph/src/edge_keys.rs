@@ -2,12 +2,10 @@
 //! edge, from chi-core's exact crossing counts.
 //!
 //! Deltas are computed lazily, on first use, and kept: a search touches a fraction of the
-//! edges (9,276 expansions read 43 k of the 16³ linked-tori scene's 86,256 edges for k = 10),
-//! so an eager table spends much of its time on edges no search reads. Measured in one run
-//! of `cargo bench` (2 cores): the first query takes 7.34 ms against 1.29 ms warm (the
-//! difference is the lazy memo plus the exact heuristic's Dijkstra, 1.4 ms), and filling the
-//! whole table in parallel takes 4.06 ms — about the same, so lazy stays the default. The
-//! reverse edge gets the negated delta at the same time. [`EdgeKeys::precompute`] fills the
+//! edges, so an eager table spends much of its time on edges no search reads, and filling it
+//! in parallel costs about what the lazy first query does (the README's performance section
+//! has the figures), so lazy stays the default. The reverse edge gets the negated delta at
+//! the same time. [`EdgeKeys::precompute`] fills the
 //! table in parallel (rayon) for callers that want no first-query cost.
 
 use chi_core::prelude::{ChiError, ClassKeys, Crossing};

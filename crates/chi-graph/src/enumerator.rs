@@ -465,8 +465,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
 
     /// Hands over the storage of an earlier enumeration ([`ClassEnumerator::into_buffers`]):
     /// repeated queries then reuse its allocations instead of faulting in fresh pages and
-    /// regrowing rows (on the 16³ k = 10 query, best of 8 alternating runs of 300 queries:
-    /// 2.74 → 2.44 ms). Call before the first [`Iterator::next`]; later it only drops
+    /// regrowing rows. Call before the first [`Iterator::next`]; later it only drops
     /// `buffers`.
     #[must_use]
     pub fn with_buffers(mut self, buffers: SearchBuffers) -> Self {

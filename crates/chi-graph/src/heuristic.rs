@@ -36,8 +36,8 @@ pub const AUTO_EXACT_VERTICES: usize = 1 << 22;
 
 /// Up to this many vertices (64 Ki) a whole exact table costs a few milliseconds once and
 /// is then the fastest to read: planners that choose between the table and [`LazyExact`]
-/// (chi-plan's `auto`) take the table here, the lazy search above. On the 16³ scene the
-/// lazy search's lock and closed-bit test cost k = 10 warm 1.64 ms against the table's 1.4.
+/// (chi-plan's `auto`) take the table here, the lazy search above: on small lattices the
+/// lazy search's lock and closed-bit test per read cost more than the table saves.
 pub const AUTO_TABLE_VERTICES: usize = 1 << 16;
 
 impl Heuristic {

@@ -49,8 +49,7 @@ type HeuristicFor = (usize, Heuristic, Option<usize>);
 /// [`chi_graph::heuristic::AUTO_TABLE_VERTICES`] vertices and on space-time lattices (one
 /// backward sweep), the lazy exact search on larger static lattices of up to
 /// [`chi_graph::heuristic::AUTO_EXACT_VERTICES`] (exact values for the part of the lattice
-/// the search looks at: a 1.45 M-cell Warframe map's k = 1 fell from 0.58 s, nearly all of it
-/// a backward Dijkstra over every cell, to 23 ms), octile above.
+/// the search looks at, instead of a backward Dijkstra over every cell), octile above.
 fn resolve_heuristic(kind: Heuristic, space_time: bool, vertices: usize) -> Heuristic {
     use chi_graph::heuristic::{AUTO_EXACT_VERTICES, AUTO_TABLE_VERTICES};
     match kind {

@@ -238,9 +238,8 @@ pub const MAX_LATTICE_CELLS: usize = u32::MAX as usize - 1;
 /// A static cell-centre lattice whose edges in arrays (CSR) would take more than this is
 /// built implicitly instead (a bit per cell, successors on the fly): 32 MiB, about 40³ with
 /// 26 neighbours or 450² with 8. Measured end to end (scene to 10 classes), the implicit
-/// lattice is already the faster above that: 64³ linked tori 0.45 s and 91 MB against
-/// 0.81 s and 249 MB in arrays; the 512² rooms map 0.06 s and 42 MB against 0.23 s and
-/// 348 MB (most of the arrays' time is building them).
+/// lattice is already the faster and the smaller above that (most of the arrays' time is
+/// building them).
 pub const CSR_LIMIT_BYTES: usize = 32 << 20;
 
 /// How a scene's lattice is stored.
