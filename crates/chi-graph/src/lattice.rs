@@ -58,7 +58,7 @@ pub struct Lattice<const D: usize> {
 const NONE: u32 = u32::MAX;
 
 /// An exact edge rule: whether the edge between two cell centres is free.
-type EdgeRule<'a, const D: usize> = &'a (dyn Fn(&Point<D>, &Point<D>) -> bool + Sync);
+pub(crate) type EdgeRule<'a, const D: usize> = &'a (dyn Fn(&Point<D>, &Point<D>) -> bool + Sync);
 
 impl<const D: usize> Lattice<D> {
     /// Builds the lattice; `free(centre)` decides each cell (evaluated in parallel), edges by

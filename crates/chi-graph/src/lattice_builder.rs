@@ -5,7 +5,7 @@
 use chi_core::prelude::Point;
 
 use crate::grid::GridGraph;
-use crate::lattice::{Connectivity, Lattice, free_mask};
+use crate::lattice::{Connectivity, EdgeRule, Lattice, free_mask};
 
 /// A lattice to be built: the box `[min, max]` split into `cells`, with its moves.
 ///
@@ -105,15 +105,7 @@ impl<const D: usize> LatticeBuilder<D> {
     /// If `mask.len()` is not the number of cells.
     #[must_use]
     pub fn build_from_mask(&self, mask: &[bool]) -> Lattice<D> {
-        Lattice::assemble(
-            self.min,
-            self.max,
-            self.cells,
-            self.connectivity,
-            self.time_weight,
-            mask,
-            None,
-        )
+        self.assemble(mask, None)
     }
 
     /// The lattice over a free-cell mask with an exact edge rule instead of the box rule: a
@@ -130,6 +122,11 @@ impl<const D: usize> LatticeBuilder<D> {
         mask: &[bool],
         edge_free: impl Fn(&Point<D>, &Point<D>) -> bool + Sync,
     ) -> Lattice<D> {
+        self.assemble(mask, Some(&edge_free))
+    }
+
+    /// The CSR lattice of this shape over `mask`, by the box rule or `edge_free`.
+    fn assemble(&self, mask: &[bool], edge_free: Option<EdgeRule<'_, D>>) -> Lattice<D> {
         Lattice::assemble(
             self.min,
             self.max,
@@ -137,7 +134,7 @@ impl<const D: usize> LatticeBuilder<D> {
             self.connectivity,
             self.time_weight,
             mask,
-            Some(&edge_free),
+            edge_free,
         )
     }
 
