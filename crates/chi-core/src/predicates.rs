@@ -320,7 +320,7 @@ pub(crate) fn perturbed_sign(m: &mut [f64], n: usize, row: usize) -> i8 {
 
 /// Sign of the determinant of the homogeneous point rows `m` ((D + 1) × (D + 1), row-major,
 /// n = D + 1, the last column the weights) under Simulation of Simplicity: point `ids[r]`'s
-/// coordinate k moves by ε^(2^(ids[r]·D + k)) for an infinitesimal ε > 0 (weights stay). The
+/// coordinate k moves by ε^(2^(ids\[r\]·D + k)) for an infinitesimal ε > 0 (weights stay). The
 /// perturbed determinant is Σ_S Π ε · det(m with row r replaced by e_k for (r, k) ∈ S) over
 /// sets S of distinct rows and columns; its sign is that of the first non-zero coefficient in
 /// increasing order of the exponent, which is binary counting over the positions sorted by

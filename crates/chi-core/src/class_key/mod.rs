@@ -20,16 +20,19 @@
 //! simplex over it; the rule is a function of the point alone, so counts stay additive along
 //! paths. Edges are also tested against S with a distance tolerance, like [`crate::invariant`].
 
+mod cone;
+mod ray_index;
+
 use rayon::prelude::*;
 
 use crate::bvh::{Aabb, Bvh};
-use crate::distance::simplex_distance;
 use crate::error::ChiError;
-use crate::predicates::{Hyperplane, det_sign, perturbed_sign};
 use crate::quadrature::{Estimate, QuadratureOptions};
 use crate::simplex::{Point, bounding_box};
 use crate::singularity::Singularity;
 use crate::solid_angle::{simplex_solid_angle, sphere_area};
+use cone::{ConeSimplex, build_cone, cone_box, on_plane_limit, to_array};
+use ray_index::RayIndex;
 
 /// A non-zero signed crossing count of one edge with one component's spanning chain.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -75,78 +78,6 @@ impl Default for KeyOptions {
     }
 }
 
-#[derive(Debug, Clone)]
-struct ConeSimplex<const D: usize> {
-    component: usize,
-    singularity_simplex: usize,
-    weight: i32,
-    /// Homogeneous rows, apex first: D × (D + 1).
-    rows: Vec<f64>,
-    plane: Hyperplane<D>,
-    /// For each i < D the coefficients K_jk of g_i = det[A, B, T without row i] as a linear
-    /// form in the Plücker coordinates L_jk of the line a b (j < k ≤ D), exact and rounded.
-    pluecker: Vec<f64>,
-    sigma: Vec<Point<D>>,
-    sigma_box: Aabb<D>,
-}
-
-/// Number of Plücker coordinates of a line in homogeneous R^{D+1}: C(D + 1, 2).
-const fn pair_count(d: usize) -> usize {
-    (d + 1) * d / 2
-}
-
-/// The Plücker coordinates L_jk = A_j B_k − A_k B_j (A = (a, 1), B = (b, 1)), j < k ≤ D,
-/// and for each the magnitude |A_j B_k| + |A_k B_j| for error bounds.
-fn line_coordinates<const D: usize>(a: &[f64; D], b: &[f64; D], l: &mut [f64], mag: &mut [f64]) {
-    let h = |x: &[f64; D], j: usize| if j == D { 1.0 } else { x[j] };
-    let mut idx = 0;
-    for j in 0..=D {
-        for k in (j + 1)..=D {
-            let (x, y) = (h(a, j) * h(b, k), h(a, k) * h(b, j));
-            l[idx] = x - y;
-            mag[idx] = x.abs() + y.abs();
-            idx += 1;
-        }
-    }
-}
-
-/// K_jk = (−1)^{j+k+1} det(rows without columns j, k), from the generalised Laplace expansion
-/// of det[A, B, rows] along its first two rows.
-///
-/// Each comes with a bound on its absolute error (floating-point minors, [`det_with_error`]):
-/// the returned vector holds the values, then the bounds.
-///
-/// [`det_with_error`]: crate::predicates::det_with_error
-fn pluecker_coefficients<const D: usize>(rows: &[f64]) -> Vec<f64> {
-    let n = D + 1;
-    let r = rows.len() / n; // D − 1 rows
-    let mut out = Vec::with_capacity(2 * pair_count(D));
-    let mut errs = Vec::with_capacity(pair_count(D));
-    let mut minor = vec![0.0; r * r];
-    for j in 0..n {
-        for k in (j + 1)..n {
-            for row in 0..r {
-                let mut c = 0;
-                for col in 0..n {
-                    if col != j && col != k {
-                        minor[row * r + c] = rows[row * n + col];
-                        c += 1;
-                    }
-                }
-            }
-            let (v, e) = if r == 0 {
-                (1.0, 0.0)
-            } else {
-                crate::predicates::det_with_error(&minor, r)
-            };
-            out.push(if (j + k) % 2 == 0 { -v } else { v });
-            errs.push(e);
-        }
-    }
-    out.extend(errs);
-    out
-}
-
 /// The spanning chains of a set of (D − 2)-dimensional singularity components, ready to count
 /// crossings of path edges and to evaluate χ of paths.
 ///
@@ -184,85 +115,6 @@ pub struct ClassKeys<const D: usize> {
     component_bvh: Bvh<D>,
     /// Component c's cone simplices are `cones[first_cone[c]..first_cone[c + 1]]`.
     first_cone: Vec<usize>,
-}
-
-/// Parallel rays in D = 2, indexed by p·n for their common normal n.
-#[derive(Debug, Clone)]
-struct RayIndex {
-    normal: [f64; 2],
-    /// (p·n, cone index), ascending.
-    sorted: Vec<(f64, usize)>,
-    /// The largest |p·n|, for the filter's rounding margin.
-    reach: f64,
-}
-
-impl RayIndex {
-    /// The index of `cones` if they are rays (D = 2) along one direction.
-    fn of<const D: usize>(cones: &[ConeSimplex<D>]) -> Option<Self> {
-        if D != 2 || cones.is_empty() {
-            return None;
-        }
-        // Row 0 of a ray is its direction (homogeneous weight 0), row 1 its point.
-        // Compared bit for bit: one direction means the very same numbers.
-        let dir = |c: &ConeSimplex<D>| {
-            [
-                c.rows[0].to_bits(),
-                c.rows[1].to_bits(),
-                c.rows[2].to_bits(),
-            ]
-        };
-        let d0 = dir(&cones[0]);
-        if d0[2] != 0.0f64.to_bits() || cones.iter().any(|c| c.rows.len() != 6 || dir(c) != d0) {
-            return None;
-        }
-        let d0 = [cones[0].rows[0], cones[0].rows[1]];
-        let normal = [-d0[1], d0[0]];
-        let mut sorted: Vec<(f64, usize)> = cones
-            .iter()
-            .enumerate()
-            .map(|(i, c)| (c.rows[3] * normal[0] + c.rows[4] * normal[1], i))
-            .collect();
-        sorted.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        let reach = sorted.iter().map(|r| r.0.abs()).fold(0.0, f64::max);
-        Some(Self {
-            normal,
-            sorted,
-            reach,
-        })
-    }
-
-    /// Calls `f` with every ray whose offset is within the segment a b's range of offsets,
-    /// widened by `margin` and by the rounding of the offsets (a conservative filter: the
-    /// exact predicates decide).
-    fn query(&self, a: &[f64], b: &[f64], margin: f64, mut f: impl FnMut(usize)) {
-        let (sa, sb) = (
-            a[0] * self.normal[0] + a[1] * self.normal[1],
-            b[0] * self.normal[0] + b[1] * self.normal[1],
-        );
-        let round = 16.0 * f64::EPSILON * (sa.abs().max(sb.abs()) + self.reach + 1.0);
-        let (lo, hi) = (sa.min(sb) - margin - round, sa.max(sb) + margin + round);
-        let start = self.sorted.partition_point(|r| r.0 < lo);
-        for &(s, i) in &self.sorted[start..] {
-            if s > hi {
-                break;
-            }
-            f(i);
-        }
-    }
-}
-
-/// A fixed generic direction: irrational-looking, no zero coordinate, unit length.
-fn generic_direction<const D: usize>(attempt: usize) -> Point<D> {
-    let seeds = [0.577, 0.313, 0.727, 0.683, 0.367, 0.449, 0.311, 0.241];
-    let v = Point::<D>::from_fn(|k, _| {
-        let s = seeds[(k + attempt) % seeds.len()];
-        (s * (k as f64 + 1.0) * (attempt as f64 * 0.731 + 1.0)).sin() + 0.1 * (k as f64 + 1.0)
-    });
-    v / v.norm()
-}
-
-fn to_array<const D: usize>(p: &Point<D>) -> [f64; D] {
-    std::array::from_fn(|k| p[k])
 }
 
 impl<const D: usize> ClassKeys<D> {
@@ -485,7 +337,7 @@ impl<const D: usize> ClassKeys<D> {
         self.cones[self.first_cone[c]..self.first_cone[c + 1]]
             .iter()
             .try_fold(0i32, |n, cone| {
-                Ok(n + self.cone_crossing(cone, a, b, &aa, &bb, &qbox)?)
+                Ok(n + cone.crossing(a, b, &aa, &bb, &qbox, self.touch)?)
             })
     }
 
@@ -514,7 +366,7 @@ impl<const D: usize> ClassKeys<D> {
             if err.is_some() || !keep(self.cones[i].component) {
                 return;
             }
-            match self.cone_crossing(&self.cones[i], a, b, &aa, &bb, &qbox) {
+            match self.cones[i].crossing(a, b, &aa, &bb, &qbox, self.touch) {
                 Ok(0) => {}
                 Ok(delta) => out.push(Crossing {
                     component: self.cones[i].component,
@@ -645,109 +497,6 @@ impl<const D: usize> ClassKeys<D> {
             })
             .collect())
     }
-
-    fn cone_crossing(
-        &self,
-        c: &ConeSimplex<D>,
-        a: &Point<D>,
-        b: &Point<D>,
-        aa: &[f64; D],
-        bb: &[f64; D],
-        qbox: &Aabb<D>,
-    ) -> Result<i32, ChiError> {
-        // Distance to S itself when the edge comes near σ.
-        if (0..D).all(|k| c.sigma_box.0[k] <= qbox.1[k] && qbox.0[k] <= c.sigma_box.1[k]) {
-            let d = simplex_distance(&[*a, *b], &c.sigma);
-            if d <= self.touch {
-                return Err(ChiError::TouchesSingularity {
-                    chain_simplex: 0,
-                    component: c.component,
-                    singularity_simplex: c.singularity_simplex,
-                    distance: d,
-                    tolerance: self.touch,
-                });
-            }
-        }
-        let side = |x: &[f64; D]| match c.plane.side_perturbed(x, 0) {
-            0 => 1,
-            s => s,
-        };
-        let sa = side(aa);
-        if sa == side(bb) {
-            return Ok(0);
-        }
-        // Does the line a b pass through the interior of the cone simplex? (−1)^i g_i are the
-        // barycentric signs of the crossing point, g_i = det[A, B, T without row i]; each is
-        // first evaluated as Σ L_jk K_jk with a proven error bound, exactly only if needed.
-        let n = D + 1;
-        let pc = pair_count(D);
-        let mut l = [0.0f64; 36];
-        let mut lmag = [0.0f64; 36];
-        line_coordinates(aa, bb, &mut l[..pc], &mut lmag[..pc]);
-        let mut signs = 0i8;
-        let mut zero = false;
-        for i in 0..D {
-            let k = &c.pluecker[2 * i * pc..(2 * i + 1) * pc];
-            let ke = &c.pluecker[(2 * i + 1) * pc..(2 * i + 2) * pc];
-            let (mut g, mut mag, mut coef) = (0.0, 0.0, 0.0);
-            for t in 0..pc {
-                g += l[t] * k[t];
-                mag += lmag[t] * k[t].abs();
-                coef += lmag[t] * ke[t];
-            }
-            // Rounding of the form, plus the coefficients' own errors times |L| ≤ lmag (1 + 2u),
-            // with a margin for the rounding of that accumulation.
-            let u = f64::EPSILON * 0.5;
-            let bound = (2 * pc + 10) as f64 * u * mag + coef * (1.0 + 4.0 * (pc + 2) as f64 * u);
-            let mut g = if g.abs() > bound && mag.is_finite() && mag > 1e-290 {
-                if g > 0.0 { 1 } else { -1 }
-            } else {
-                let mut storage = [0.0f64; 81];
-                let m = &mut storage[..n * n];
-                m[..D].copy_from_slice(aa);
-                m[D] = 1.0;
-                m[n..n + D].copy_from_slice(bb);
-                m[n + D] = 1.0;
-                let mut r = 2;
-                for t in 0..D {
-                    if t != i {
-                        m[r * n..(r + 1) * n].copy_from_slice(&c.rows[t * n..(t + 1) * n]);
-                        r += 1;
-                    }
-                }
-                let mut e = det_sign(m, n);
-                if e == 0 && i != 0 {
-                    // The apex sits at row 2 whenever it is present.
-                    e = perturbed_sign(m, n, 2);
-                }
-                e
-            };
-            if g == 0 {
-                zero = true;
-                continue;
-            }
-            if i % 2 == 1 {
-                g = -g;
-            }
-            if signs == 0 {
-                signs = g;
-            } else if signs != g {
-                return Ok(0);
-            }
-        }
-        if zero {
-            // The crossing point lies on the boundary of the cone simplex away from the
-            // (perturbed) apex: on S itself.
-            return Err(ChiError::TouchesSingularity {
-                chain_simplex: 0,
-                component: c.component,
-                singularity_simplex: c.singularity_simplex,
-                distance: 0.0,
-                tolerance: self.touch,
-            });
-        }
-        Ok(i32::from(sa) * c.weight)
-    }
 }
 
 fn rename_edge(e: ChiError, edge: usize) -> ChiError {
@@ -766,203 +515,5 @@ fn rename_edge(e: ChiError, edge: usize) -> ChiError {
             tolerance,
         },
         other => other,
-    }
-}
-
-/// Φ contribution (in units of the whole sphere) of a cone simplex whose hyperplane holds x:
-/// ±½ when x lies inside the simplex (the side given by the perturbation), 0 outside.
-fn on_plane_limit<const D: usize>(c: &ConeSimplex<D>, x: &Point<D>) -> f64 {
-    // Barycentric coordinates of x in the simplex, in floating point (a rare, reporting-only
-    // path: the integer key never depends on it).
-    let finite: Vec<(Point<D>, bool)> = (0..D)
-        .map(|r| {
-            let row = &c.rows[r * (D + 1)..(r + 1) * (D + 1)];
-            (Point::<D>::from_fn(|k, _| row[k]), row[D] != 0.0)
-        })
-        .collect();
-    let base = finite
-        .iter()
-        .find(|(_, f)| *f)
-        .map_or_else(Point::<D>::zeros, |(p, _)| *p);
-    let cols: Vec<Point<D>> = finite
-        .iter()
-        .filter(|(p, f)| !*f || *p != base)
-        .map(|(p, f)| if *f { p - base } else { *p })
-        .collect();
-    let m = nalgebra::DMatrix::from_fn(D, cols.len(), |i, j| cols[j][i]);
-    let rhs = nalgebra::DVector::from_fn(D, |i, _| x[i] - base[i]);
-    let Ok(sol) = m.clone().svd(true, true).solve(&rhs, 1e-14) else {
-        return 0.0;
-    };
-    let finite_sum: f64 = finite
-        .iter()
-        .filter(|(p, f)| *f && *p != base)
-        .zip(sol.iter())
-        .map(|(_, v)| *v)
-        .sum();
-    let inside = sol.iter().all(|v| *v > 0.0) && finite_sum < 1.0;
-    if !inside {
-        return 0.0;
-    }
-    let s = c.plane.side_perturbed(&to_array(x), 0);
-    0.5 * f64::from(if s == 0 { 1 } else { s })
-}
-
-fn cone_box<const D: usize>(c: &ConeSimplex<D>) -> Aabb<D> {
-    let mut lo = [f64::INFINITY; D];
-    let mut hi = [f64::NEG_INFINITY; D];
-    for r in 0..D {
-        let row = &c.rows[r * (D + 1)..(r + 1) * (D + 1)];
-        for k in 0..D {
-            if row[D] == 0.0 {
-                // A direction: the box extends to infinity where it points.
-                if row[k] > 0.0 {
-                    hi[k] = f64::INFINITY;
-                } else if row[k] < 0.0 {
-                    lo[k] = f64::NEG_INFINITY;
-                }
-            } else {
-                lo[k] = lo[k].min(row[k]);
-                hi[k] = hi[k].max(row[k]);
-            }
-        }
-    }
-    (lo, hi)
-}
-
-/// The cone (or D = 2 ray) over one component, with a non-degenerate apex.
-fn build_cone<const D: usize>(
-    ci: usize,
-    s: &Singularity<D>,
-    given: Option<Point<D>>,
-) -> Result<(Point<D>, Vec<ConeSimplex<D>>), ChiError> {
-    let verts: Vec<Point<D>> = s.vertices().copied().collect();
-    let (lo, hi) = bounding_box(&verts);
-    let diam = (hi - lo).norm().max(f64::MIN_POSITIVE);
-    let centroid = verts.iter().fold(Point::<D>::zeros(), |acc, v| acc + v) / verts.len() as f64;
-    let attempts = if given.is_some() { 1 } else { 16 };
-    for attempt in 0..attempts {
-        let dir = generic_direction::<D>(attempt);
-        let (apex, apex_row): (Point<D>, Vec<f64>) = if let Some(g) = given {
-            let w = if D == 2 { 0.0 } else { 1.0 };
-            (g, g.iter().copied().chain(std::iter::once(w)).collect())
-        } else if D == 2 {
-            (
-                dir,
-                dir.iter().copied().chain(std::iter::once(0.0)).collect(),
-            )
-        } else {
-            let o = centroid + dir * (diam * 1e-3 * (attempt as f64 + 1.0));
-            (o, o.iter().copied().chain(std::iter::once(1.0)).collect())
-        };
-        let mut out = Vec::with_capacity(s.simplices().len());
-        let mut ok = true;
-        for (si, sigma) in s.simplices().iter().enumerate() {
-            let mut rows: Vec<Vec<f64>> = vec![apex_row.clone()];
-            rows.extend(
-                sigma
-                    .vertices()
-                    .iter()
-                    .map(|v| v.iter().copied().chain(std::iter::once(1.0)).collect()),
-            );
-            let plane = Hyperplane::<D>::new(&rows);
-            if plane.is_degenerate() {
-                ok = false;
-                break;
-            }
-            let (slo, shi) = bounding_box(sigma.vertices());
-            let flat: Vec<f64> = rows.iter().flatten().copied().collect();
-            let n = D + 1;
-            let mut pluecker = Vec::with_capacity(2 * D * pair_count(D));
-            for i in 0..D {
-                let others: Vec<f64> = (0..D)
-                    .filter(|t| *t != i)
-                    .flat_map(|t| flat[t * n..(t + 1) * n].iter().copied())
-                    .collect();
-                pluecker.extend(pluecker_coefficients::<D>(&others));
-            }
-            out.push(ConeSimplex {
-                pluecker,
-                component: ci,
-                singularity_simplex: si,
-                weight: if s.sign() < 0.0 { -1 } else { 1 },
-                rows: rows.into_iter().flatten().collect(),
-                plane,
-                sigma: sigma.vertices().to_vec(),
-                sigma_box: (to_array(&slo), to_array(&shi)),
-            });
-        }
-        if ok {
-            return Ok((apex, out));
-        }
-    }
-    Err(ChiError::Unsupported(if given.is_some() {
-        format!("the given apex spans a degenerate cone simplex over singularity {ci}")
-    } else {
-        format!("could not place a non-degenerate cone apex for singularity {ci}")
-    }))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The Plücker form Σ L_jk K_jk is the Laplace expansion of det[A, B, R]: compare it with
-    /// the exact determinant on a spread of lines and rows (D = 3 and 4).
-    #[test]
-    fn pluecker_form_equals_the_determinant() {
-        fn check<const D: usize>(seed: u64) {
-            let mut x = seed;
-            let mut next = || {
-                x ^= x << 13;
-                x ^= x >> 7;
-                x ^= x << 17;
-                (x % 20_000) as f64 / 1000.0 - 10.0
-            };
-            for _ in 0..200 {
-                let a: [f64; D] = std::array::from_fn(|_| next());
-                let b: [f64; D] = std::array::from_fn(|_| next());
-                let rows: Vec<f64> = (0..D - 1)
-                    .flat_map(|_| {
-                        (0..D)
-                            .map(|_| next())
-                            .chain(std::iter::once(1.0))
-                            .collect::<Vec<_>>()
-                    })
-                    .collect();
-                let k = pluecker_coefficients::<D>(&rows);
-                let pc = pair_count(D);
-                let (mut l, mut m) = (vec![0.0; pc], vec![0.0; pc]);
-                line_coordinates(&a, &b, &mut l, &mut m);
-                let g: f64 = l.iter().zip(&k).map(|(x, y)| x * y).sum();
-                // The error bound the crossing test relies on.
-                let u = f64::EPSILON * 0.5;
-                let mag: f64 = m.iter().zip(&k).map(|(x, y)| x * y.abs()).sum();
-                let coef: f64 = m.iter().zip(&k[pc..]).map(|(x, e)| x * e).sum();
-                let bound =
-                    (2 * pc + 10) as f64 * u * mag + coef * (1.0 + 4.0 * (pc + 2) as f64 * u);
-                let n = D + 1;
-                let mut full: Vec<f64> = a
-                    .iter()
-                    .copied()
-                    .chain([1.0])
-                    .chain(b.iter().copied())
-                    .chain([1.0])
-                    .collect();
-                full.extend_from_slice(&rows);
-                let exact = crate::predicates::exact_det_f64(&full, n);
-                assert!(
-                    (g - exact).abs() <= 1e-9 * exact.abs().max(1.0),
-                    "{g} vs {exact}"
-                );
-                // exact is itself rounded (2u relative).
-                assert!(
-                    (g - exact).abs() <= bound + 2.0 * u * exact.abs(),
-                    "|{g} − {exact}| > bound {bound}"
-                );
-            }
-        }
-        check::<3>(0x9e37_79b9_7f4a_7c15);
-        check::<4>(0x2545_f491_4f6c_dd1d);
     }
 }

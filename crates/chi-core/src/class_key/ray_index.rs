@@ -1,0 +1,69 @@
+//! Parallel rays (the D = 2 spanning chains) indexed by their offset along the common
+//! normal, so the few an edge can cross are found by binary search.
+
+use super::cone::ConeSimplex;
+
+/// Parallel rays in D = 2, indexed by p·n for their common normal n.
+#[derive(Debug, Clone)]
+pub(super) struct RayIndex {
+    normal: [f64; 2],
+    /// (p·n, cone index), ascending.
+    sorted: Vec<(f64, usize)>,
+    /// The largest |p·n|, for the filter's rounding margin.
+    reach: f64,
+}
+
+impl RayIndex {
+    /// The index of `cones` if they are rays (D = 2) along one direction.
+    pub(super) fn of<const D: usize>(cones: &[ConeSimplex<D>]) -> Option<Self> {
+        if D != 2 || cones.is_empty() {
+            return None;
+        }
+        // Row 0 of a ray is its direction (homogeneous weight 0), row 1 its point.
+        // Compared bit for bit: one direction means the very same numbers.
+        let dir = |c: &ConeSimplex<D>| {
+            [
+                c.rows[0].to_bits(),
+                c.rows[1].to_bits(),
+                c.rows[2].to_bits(),
+            ]
+        };
+        let d0 = dir(&cones[0]);
+        if d0[2] != 0.0f64.to_bits() || cones.iter().any(|c| c.rows.len() != 6 || dir(c) != d0) {
+            return None;
+        }
+        let d0 = [cones[0].rows[0], cones[0].rows[1]];
+        let normal = [-d0[1], d0[0]];
+        let mut sorted: Vec<(f64, usize)> = cones
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (c.rows[3] * normal[0] + c.rows[4] * normal[1], i))
+            .collect();
+        sorted.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let reach = sorted.iter().map(|r| r.0.abs()).fold(0.0, f64::max);
+        Some(Self {
+            normal,
+            sorted,
+            reach,
+        })
+    }
+
+    /// Calls `f` with every ray whose offset is within the segment a b's range of offsets,
+    /// widened by `margin` and by the rounding of the offsets (a conservative filter: the
+    /// exact predicates decide).
+    pub(super) fn query(&self, a: &[f64], b: &[f64], margin: f64, mut f: impl FnMut(usize)) {
+        let (sa, sb) = (
+            a[0] * self.normal[0] + a[1] * self.normal[1],
+            b[0] * self.normal[0] + b[1] * self.normal[1],
+        );
+        let round = 16.0 * f64::EPSILON * (sa.abs().max(sb.abs()) + self.reach + 1.0);
+        let (lo, hi) = (sa.min(sb) - margin - round, sa.max(sb) + margin + round);
+        let start = self.sorted.partition_point(|r| r.0 < lo);
+        for &(s, i) in &self.sorted[start..] {
+            if s > hi {
+                break;
+            }
+            f(i);
+        }
+    }
+}
