@@ -1,0 +1,578 @@
+//! The k-cheapest-classes enumerator: A* over the χ-augmented graph.
+//!
+//! States are (vertex, class key), the key being the vector of integer crossing counts of the
+//! path so far (chi-core's [`ClassKeys`]); edges and weights are the base graph's. The goal is
+//! tested when a state is *expanded*, not generated, so with ε = 1 and a consistent heuristic
+//! each goal state (goal, c) is expanded at the least cost of class c, and goal states come out
+//! in nondecreasing cost: the k cheapest classes, in order. Goal states are expanded further,
+//! since the cheapest path of another class may pass through the goal.
+//!
+//! Weighted A* (f = g + ε h, ε ≥ 1, no re-expansion): every expanded state's g is at most ε
+//! times its optimum (Likhachev et al.), so every returned cost is ≤ ε × the optimum of its
+//! class; the order is then only approximately by cost.
+//!
+//! The augmented graph is infinite (a path can wind around a loop any number of times), so the
+//! search is always bounded: by k, a cost limit, an expansion limit and a cap on stored states.
+//!
+//! Storage (the private `state_store` module): class keys are interned to small ids, stored sparsely
+//! (their non-zero entries); states live in dense rows per key while keys × vertices stays
+//! small, and in a hash table keyed by (key, vertex) once it would not — memory then grows
+//! with the states created, whatever the number of components or vertices. A closed state's
+//! cost reads −∞, so the common relaxation (a neighbour already closed or as cheap) is one
+//! read. An edge that crosses a spanning chain (rare) maps (key, delta) to the next key
+//! through a memoised transition.
+
+mod outcome;
+mod relax;
+
+use std::collections::HashSet;
+
+use chi_core::prelude::{ClassKeys, Point};
+
+use crate::edge_keys::EdgeKeys;
+use crate::graph::BaseGraph;
+use crate::heuristic::CostToGo;
+use crate::key_space::KeySpace;
+use crate::open_list::OpenList;
+use crate::query::{Query, StateStorage};
+use crate::state_store::{CLOSED, DenseRows, NONE, Probe, SparseStates, State, StateStore};
+pub use outcome::{ClassKey, PathClass, ReferenceError, SearchStats, StopReason, reference_key};
+use relax::{
+    BYTES_PER_OPEN, ROWS_PER_COMPONENT, Relax, Relaxation, SPARSE_STATE_BOUND, Store, dense_budget,
+    priority, state_limit,
+};
+
+/// Expansions between two looks at the clock when [`crate::query::Limits::max_time`] is set.
+pub const TIME_CHECK_EVERY: usize = 1 << 10;
+
+/// Bytes one stored state takes (parent, vertex, key, and its position in the open list).
+/// Where it is recorded adds more: in dense rows a cost and a slot per vertex per key seen,
+/// in the sparse table a cost and a hash slot per state; [`SearchStats::bytes`] counts both.
+pub const BYTES_PER_STATE: usize = std::mem::size_of::<State>() + std::mem::size_of::<u32>();
+
+/// The streaming enumerator: an iterator of [`PathClass`] in nondecreasing cost (ε = 1).
+///
+/// ```
+/// use chi_core::prelude::*;
+/// use chi_graph::prelude::*;
+/// // A 7 × 7 grid around a blocked centre cell holding a point singularity.
+/// let lat = Lattice::<2>::new(Point::<2>::zeros(), Point::<2>::new(7.0, 7.0), [7, 7], Connectivity::Full,
+///     |c| (c - Point::<2>::new(3.5, 3.5)).norm() > 0.6);
+/// let keys = ClassKeys::new(&[Singularity::point(Point::<2>::new(3.5, 3.5), 1.0).unwrap()], KeyOptions::default()).unwrap();
+/// let (s, g) = (lat.locate(&Point::<2>::new(0.5, 3.5)).unwrap(), lat.locate(&Point::<2>::new(6.5, 3.5)).unwrap());
+/// let mut memo = EdgeKeys::new(lat.edge_count());
+/// let classes: Vec<PathClass> = ClassEnumerator::new(&lat, &keys, &mut memo, s, g, &Query { k: 3, ..Query::default() }).collect();
+/// assert_eq!(classes.len(), 3);
+/// assert!(classes[0].cost <= classes[1].cost && classes[1].cost <= classes[2].cost);
+/// // The two cheapest pass on opposite sides: their keys differ by one winding.
+/// assert_eq!((classes[0].class[0] - classes[1].class[0]).abs(), 1);
+/// ```
+pub struct ClassEnumerator<'a, const D: usize, G: BaseGraph<D>> {
+    graph: &'a G,
+    keys: &'a ClassKeys<D>,
+    memo: &'a mut EdgeKeys,
+    query: Query,
+    goal: usize,
+    h: CostToGo,
+    start_vertex: usize,
+    /// Φ(goal) − Φ(start) per component: computed when the first class is reported, unless
+    /// given ([`ClassEnumerator::with_chi_offset`]).
+    chi_offset: Option<Vec<f64>>,
+    space: KeySpace,
+    /// Whether the start state is in the open list yet: it is put there on the first step,
+    /// so that recycled buffers can be handed over first.
+    seeded: bool,
+    /// Per (key, vertex): the state id and its best g so far (∞ if no state, [`CLOSED`] once
+    /// expanded).
+    store: Store,
+    states: Vec<State>,
+    /// The open states by f (to 2⁻³² relative), then larger g, one entry each (an
+    /// improvement moves its entry up).
+    heap: OpenList,
+    stats: SearchStats,
+    target: Option<ClassKey>,
+    forbidden: HashSet<ClassKey>,
+    allowed: Option<HashSet<ClassKey>>,
+    pruned_by_cost: bool,
+    progress: Option<ProgressFn<'a>>,
+    /// States that may be stored before a cap is hit: `max_states`, lowered so that states,
+    /// open-list entries and rows stay within `max_bytes` (recomputed when rows grow).
+    state_limit: usize,
+    /// When `max_time` runs out (set on the first step).
+    deadline: Option<std::time::Instant>,
+}
+
+/// The storage of one enumeration (state table, per-key rows, open list), kept between
+/// queries so that the next one reuses its allocations: see
+/// [`ClassEnumerator::with_buffers`]. Holds the capacity of the largest search so far.
+#[derive(Debug, Default)]
+pub struct SearchBuffers {
+    rows: DenseRows,
+    states: Vec<State>,
+    heap: OpenList,
+}
+
+impl SearchBuffers {
+    /// Bytes of capacity held.
+    #[must_use]
+    pub fn capacity_bytes(&self) -> usize {
+        self.rows.slots.capacity() * 4
+            + self.rows.costs.capacity() * 8
+            + self.states.capacity() * std::mem::size_of::<State>()
+            + self.heap.capacity_bytes()
+    }
+}
+
+/// A progress callback.
+type ProgressFn<'a> = Box<dyn FnMut(&SearchStats) + 'a>;
+
+/// Expansions between two progress reports.
+pub const PROGRESS_EVERY: usize = 1 << 16;
+
+impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
+    /// Starts an enumeration from `start` to `goal`. `memo` holds edge deltas across queries
+    /// on the same graph and singularities.
+    pub fn new(
+        graph: &'a G,
+        keys: &'a ClassKeys<D>,
+        memo: &'a mut EdgeKeys,
+        start: usize,
+        goal: usize,
+        query: &Query,
+    ) -> Self {
+        let h = CostToGo::for_query(graph, start, goal, query.heuristic);
+        Self::with_heuristic(graph, keys, memo, start, goal, query, h)
+    }
+
+    /// Like [`ClassEnumerator::new`] with the heuristic given: h(v) must be a consistent
+    /// lower bound on the cost from v to `goal` (e.g. [`CostToGo::new`] for this goal, kept
+    /// across queries).
+    ///
+    /// # Panics
+    /// If `h` is a table without one entry per vertex.
+    pub fn with_heuristic(
+        graph: &'a G,
+        keys: &'a ClassKeys<D>,
+        memo: &'a mut EdgeKeys,
+        start: usize,
+        goal: usize,
+        query: &Query,
+        h: CostToGo,
+    ) -> Self {
+        if let CostToGo::Table(t) = &h {
+            assert_eq!(
+                t.len(),
+                graph.vertex_count(),
+                "one heuristic value per vertex"
+            );
+        }
+        Self {
+            graph,
+            keys,
+            memo,
+            query: query.clone(),
+            goal,
+            h,
+            start_vertex: start,
+            chi_offset: None,
+            space: KeySpace::new(),
+            seeded: false,
+            store: Store::default(),
+            states: Vec::new(),
+            heap: OpenList::default(),
+            stats: SearchStats {
+                expansions: 0,
+                states: 0,
+                keys: 0,
+                goal_states: 0,
+                returned: 0,
+                blocked_edges: 0,
+                bytes: 0,
+                stop: None,
+            },
+            target: query.filters.target.clone(),
+            forbidden: query.filters.forbidden.iter().cloned().collect(),
+            allowed: query
+                .filters
+                .allowed
+                .as_ref()
+                .map(|a| a.iter().cloned().collect()),
+            pruned_by_cost: false,
+            progress: None,
+            state_limit: 0,
+            deadline: None,
+        }
+    }
+
+    /// Hands over the storage of an earlier enumeration ([`ClassEnumerator::into_buffers`]):
+    /// repeated queries then reuse its allocations instead of faulting in fresh pages and
+    /// regrowing rows. Call before the first [`Iterator::next`]; later it only drops
+    /// `buffers`.
+    #[must_use]
+    pub fn with_buffers(mut self, buffers: SearchBuffers) -> Self {
+        if !self.seeded {
+            let SearchBuffers {
+                mut rows,
+                mut states,
+                mut heap,
+            } = buffers;
+            rows.slots.clear();
+            rows.costs.clear();
+            states.clear();
+            heap.clear();
+            self.store = Store::Dense(rows);
+            (self.states, self.heap) = (states, heap);
+        }
+        self
+    }
+
+    /// Gives Φ(goal) − Φ(start) per component (the real part of every returned χ beyond its
+    /// integer key), e.g. from a cache: the enumerator then evaluates no potentials, which in
+    /// D ≥ 4 cost quadratures.
+    ///
+    /// # Panics
+    /// If `offset` does not have one entry per singularity component.
+    #[must_use]
+    pub fn with_chi_offset(mut self, offset: Vec<f64>) -> Self {
+        assert_eq!(offset.len(), self.keys.len(), "one offset per component");
+        self.chi_offset = Some(offset);
+        self
+    }
+
+    /// Φ(goal) − Φ(start), computed on first use.
+    fn chi_offset(&mut self) -> &[f64] {
+        let (graph, keys, s, g) = (self.graph, self.keys, self.start_vertex, self.goal);
+        self.chi_offset.get_or_insert_with(|| {
+            let (ps, pg) = (
+                keys.potential(&graph.position(s)),
+                keys.potential(&graph.position(g)),
+            );
+            ps.iter().zip(&pg).map(|(a, b)| b.value - a.value).collect()
+        })
+    }
+
+    /// Ends the enumeration and returns its storage for the next one
+    /// ([`ClassEnumerator::with_buffers`]).
+    #[must_use]
+    pub fn into_buffers(self) -> SearchBuffers {
+        SearchBuffers {
+            rows: match self.store {
+                Store::Dense(rows) => rows,
+                Store::Sparse(_) => DenseRows::default(),
+            },
+            states: self.states,
+            heap: self.heap,
+        }
+    }
+
+    /// Puts the start state in the open list (once).
+    fn seed(&mut self) {
+        if self.seeded {
+            return;
+        }
+        self.seeded = true;
+        let start = self.start_vertex;
+        // A limit past what the clock can represent is no limit (adding it would panic).
+        self.deadline = self
+            .query
+            .limits
+            .max_time
+            .and_then(|t| std::time::Instant::now().checked_add(t));
+        // Dense rows while those of the keys expected fit the budget (one row, if the
+        // storage is forced dense); the sparse table from the start otherwise.
+        let nv = self.graph.vertex_count();
+        let budget = dense_budget(&self.query);
+        let expected = match self.query.storage {
+            StateStorage::Auto => self.keys.len().saturating_mul(ROWS_PER_COMPONENT) + 1,
+            StateStorage::Dense | StateStorage::Sparse => 1,
+        };
+        let dense = match std::mem::take(&mut self.store) {
+            Store::Dense(mut rows) => {
+                rows.nv = nv;
+                (rows.fits(expected, budget) && rows.grow(1, budget)).then_some(rows)
+            }
+            Store::Sparse(_) => None,
+        };
+        self.store = dense.map_or_else(|| Store::Sparse(SparseStates::default()), Store::Dense);
+        self.state_limit = self.limit();
+        if self.state_limit == 0 {
+            self.stats.stop = Some(StopReason::MemoryCap);
+            return;
+        }
+        let h = self.h.at(self.graph, start);
+        if h.is_finite() && h <= self.query.limits.max_cost {
+            let s = self.new_state(start, 0, 0.0, NONE);
+            self.push(s, 0.0, h);
+        }
+    }
+
+    /// Restricts the enumeration to the class of `path` (points from near the start to near
+    /// the goal, e.g. the rest of the path a robot is following): replanning that keeps the
+    /// side the robot was on.
+    ///
+    /// The reference need not begin or end at a vertex: a robot's path starts at its pose.
+    /// Its class is that of the closed-up path *start vertex → `path` → goal vertex*, the
+    /// two joins being straight segments from the start vertex's position to `path[0]` and
+    /// from the last point to the goal vertex's position. (Without the joins, a reference
+    /// starting beside the start cell's centre could have a key that no lattice path from
+    /// that centre has, one crossing of a spanning chain apart.)
+    ///
+    /// # Errors
+    /// [`ReferenceError`]: an empty reference, or a join or the reference itself meeting a
+    /// singularity (χ is undefined there, so no class can be named).
+    pub fn same_class_as(mut self, path: &[Point<D>]) -> Result<Self, ReferenceError> {
+        self.target = Some(reference_key(
+            self.keys,
+            &self.graph.position(self.start_vertex),
+            path,
+            &self.graph.position(self.goal),
+        )?);
+        Ok(self)
+    }
+
+    /// Calls `f` with the statistics every [`PROGRESS_EVERY`] expansions (for a progress
+    /// display on long searches).
+    #[must_use]
+    pub fn on_progress(mut self, f: impl FnMut(&SearchStats) + 'a) -> Self {
+        self.progress = Some(Box::new(f));
+        self
+    }
+
+    /// The statistics so far.
+    #[must_use]
+    pub fn stats(&self) -> SearchStats {
+        let mut s = self.stats;
+        s.states = self.states.len();
+        s.keys = self.space.len();
+        s.blocked_edges = self.memo.blocked_edges();
+        s.bytes = self.states.len() * BYTES_PER_STATE
+            + self.store.bytes()
+            + self.space.bytes()
+            + self.heap.len() * BYTES_PER_OPEN;
+        s
+    }
+
+    /// Whether the states live in the sparse table (rather than dense rows per key).
+    #[must_use]
+    pub fn is_sparse(&self) -> bool {
+        matches!(self.store, Store::Sparse(_))
+    }
+
+    /// The state limit for the store in use (see `state_limit`).
+    fn limit(&self) -> usize {
+        let fixed = self.space.bytes();
+        match &self.store {
+            Store::Dense(rows) => state_limit(fixed + rows.bytes(), 0, &self.query),
+            Store::Sparse(_) => state_limit(fixed, SPARSE_STATE_BOUND, &self.query),
+        }
+    }
+
+    /// Moves the states from the dense rows to the sparse table (once the rows outgrow their
+    /// budget).
+    fn go_sparse(&mut self) {
+        if let Store::Dense(rows) = &self.store {
+            let sparse = SparseStates::from_dense(rows, &self.states);
+            self.store = Store::Sparse(sparse);
+        }
+        self.state_limit = self.limit();
+    }
+
+    fn new_state(&mut self, v: usize, key: u32, g: f64, parent: u32) -> u32 {
+        let id = u32::try_from(self.states.len()).unwrap_or(NONE);
+        self.states.push(State {
+            parent,
+            vertex: u32::try_from(v).unwrap_or(NONE),
+            key,
+        });
+        match &mut self.store {
+            Store::Dense(rows) => rows.insert(key, v, id, g, &self.states),
+            Store::Sparse(sp) => sp.insert(key, v, id, g, &self.states),
+        }
+        id
+    }
+
+    #[inline]
+    fn push(&mut self, s: u32, g: f64, h: f64) {
+        let f = g + self.query.epsilon * h;
+        debug_assert!(f >= 0.0, "priorities need f ≥ 0");
+        self.heap.push_or_decrease(priority(f, g), s);
+    }
+
+    fn admitted(&self, class: &ClassKey, chi: &[f64]) -> bool {
+        if self.target.as_ref().is_some_and(|t| t != class) {
+            return false;
+        }
+        if self.forbidden.contains(class) {
+            return false;
+        }
+        if self.allowed.as_ref().is_some_and(|a| !a.contains(class)) {
+            return false;
+        }
+        if let Some(b) = &self.query.filters.max_abs_chi
+            && chi.iter().zip(b).any(|(x, lim)| x.abs() > *lim)
+        {
+            return false;
+        }
+        true
+    }
+
+    fn path(&self, mut s: u32) -> Vec<usize> {
+        let mut out = Vec::new();
+        while s != NONE {
+            let st = &self.states[s as usize];
+            out.push(st.vertex as usize);
+            s = st.parent;
+        }
+        out.reverse();
+        out
+    }
+
+    /// Relaxes every edge out of state `s` = (v, key) at cost g, in the store in use. When
+    /// dense rows would outgrow their budget the states move to the sparse table and the
+    /// relaxation runs again (the edges already relaxed find nothing to improve).
+    fn relax_all(&mut self, s: u32, v: usize, key: u32, g: f64) -> Result<(), StopReason> {
+        loop {
+            // The fields borrowed apart, so that the loop keeps them in registers.
+            let Self {
+                graph,
+                keys,
+                memo,
+                query,
+                h,
+                space,
+                store,
+                states,
+                heap,
+                pruned_by_cost,
+                state_limit,
+                ..
+            } = self;
+            let search = Relaxation {
+                graph: *graph,
+                keys,
+                memo,
+                query,
+                h,
+                space,
+                states,
+                heap,
+                pruned_by_cost,
+                state_limit,
+            };
+            let r = match store {
+                Store::Dense(rows) => search.relax(rows, s, v, key, g),
+                Store::Sparse(sp) => search.relax(sp, s, v, key, g),
+            };
+            match r {
+                Err(Relax::RowsFull) => self.go_sparse(),
+                Err(Relax::Stop(stop)) => return Err(stop),
+                Ok(()) => return Ok(()),
+            }
+        }
+    }
+
+    /// Expands states until the next admitted goal state; `None` when stopped.
+    fn step(&mut self) -> Option<PathClass> {
+        if self.stats.stop.is_some() {
+            return None;
+        }
+        self.seed();
+        if self.stats.stop.is_some() {
+            return None;
+        }
+        if self.stats.returned >= self.query.k {
+            self.stats.stop = Some(StopReason::FoundK);
+            return None;
+        }
+        // A reference class the other filters refuse (forbidden, outside `allowed`, over
+        // max_abs_chi) admits nothing: say so now rather than search every class up to the
+        // expansion limit (a fuzz case spent 10 M expansions, 15 s, on a 10 × 10 grid).
+        let refused = match self.target.clone() {
+            Some(t) => {
+                let chi: Vec<f64> = t
+                    .iter()
+                    .zip(self.chi_offset())
+                    .map(|(k, o)| *k as f64 + o)
+                    .collect();
+                !self.admitted(&t, &chi)
+            }
+            None => false,
+        };
+        if refused {
+            self.stats.stop = Some(StopReason::Exhausted);
+            return None;
+        }
+        while let Some(s) = self.heap.pop() {
+            let si = s as usize;
+            let st = self.states[si];
+            let (v, key) = (st.vertex as usize, st.key);
+            let g = match &self.store {
+                Store::Dense(rows) => rows.probe(key, v, &self.states).cost(),
+                Store::Sparse(sp) => sp.costs[si],
+            };
+            debug_assert!(g != CLOSED, "the open list holds one entry per open state");
+            if self.stats.expansions >= self.query.limits.max_expansions {
+                self.stats.stop = Some(StopReason::MaxExpansions);
+                return None;
+            }
+            if self.stats.expansions.is_multiple_of(TIME_CHECK_EVERY)
+                && self
+                    .deadline
+                    .is_some_and(|d| std::time::Instant::now() >= d)
+            {
+                self.stats.stop = Some(StopReason::TimeLimit);
+                return None;
+            }
+            match &mut self.store {
+                Store::Dense(rows) => rows.improve(key, v, s, CLOSED),
+                Store::Sparse(sp) => sp.close(s),
+            }
+            self.stats.expansions += 1;
+            if self.stats.expansions.is_multiple_of(PROGRESS_EVERY)
+                && let Some(mut f) = self.progress.take()
+            {
+                f(&self.stats());
+                self.progress = Some(f);
+            }
+            if let Err(stop) = self.relax_all(s, v, key, g) {
+                self.stats.stop = Some(stop);
+                return None;
+            }
+            if v == self.goal {
+                self.stats.goal_states += 1;
+                let class: ClassKey = self.space.dense(key, self.keys.len());
+                let chi: Vec<f64> = class
+                    .iter()
+                    .zip(self.chi_offset())
+                    .map(|(k, o)| *k as f64 + o)
+                    .collect();
+                if self.admitted(&class, &chi) {
+                    self.stats.returned += 1;
+                    if self.target.is_some() {
+                        // The only admitted class has been found.
+                        self.stats.stop = Some(StopReason::FoundK);
+                    }
+                    return Some(PathClass {
+                        cost: g,
+                        chi,
+                        class,
+                        vertices: self.path(s),
+                    });
+                }
+            }
+        }
+        self.stats.stop = Some(if self.pruned_by_cost {
+            StopReason::MaxCost
+        } else {
+            StopReason::Exhausted
+        });
+        None
+    }
+}
+
+impl<const D: usize, G: BaseGraph<D>> Iterator for ClassEnumerator<'_, D, G> {
+    type Item = PathClass;
+    fn next(&mut self) -> Option<PathClass> {
+        self.step()
+    }
+}

@@ -1,0 +1,279 @@
+//! The hot loop of the search, relaxing the edges out of one state, and the state store it
+//! writes to (dense rows or the sparse table) with the caps on it.
+
+use chi_core::prelude::ClassKeys;
+
+use super::{BYTES_PER_STATE, StopReason};
+use crate::edge_keys::{Delta, EdgeKeys};
+use crate::graph::BaseGraph;
+use crate::heuristic::CostToGo;
+use crate::key_space::KeySpace;
+use crate::open_list::OpenList;
+use crate::query::{Query, StateStorage};
+use crate::state_store::{DENSE_BUDGET, DenseRows, NONE, Probe, SparseStates, State, StateStore};
+
+/// Bytes an open-list entry takes (priority and state id).
+pub(super) const BYTES_PER_OPEN: usize = 12;
+
+/// An upper bound on the bytes of a state in the sparse table beyond [`BYTES_PER_STATE`]
+/// and its open-list entry: its cost (8) and its index slot (5 bytes) at the lowest load the
+/// table reaches (just after doubling: 7/16), for the state cap.
+pub(super) const SPARSE_STATE_BOUND: usize = 8 + 12;
+
+/// Where the states' slots and costs live (see the `state_store` module).
+#[derive(Debug)]
+pub(super) enum Store {
+    Dense(DenseRows),
+    Sparse(SparseStates),
+}
+
+impl Default for Store {
+    fn default() -> Self {
+        Self::Dense(DenseRows::default())
+    }
+}
+
+impl Store {
+    pub(super) fn bytes(&self) -> usize {
+        match self {
+            Self::Dense(d) => d.bytes(),
+            Self::Sparse(s) => s.bytes(),
+        }
+    }
+}
+
+/// Why a relaxation stopped early.
+pub(super) enum Relax {
+    /// The dense rows cannot take another key: move to the sparse table and relax again.
+    RowsFull,
+    /// A cap was reached.
+    Stop(StopReason),
+}
+
+/// A [`StateStore`] that may need room for each new key.
+pub(super) trait StoreRows: StateStore {
+    /// Whether key id `key` has room.
+    fn has_key(&self, key: u32) -> bool;
+    /// Makes room for `keys` keys within `query`'s budget for rows; false if they do not fit.
+    fn add_key(&mut self, keys: usize, query: &Query) -> bool;
+    /// Bytes held besides the per-state ones.
+    fn fixed_bytes(&self) -> usize;
+    /// Bytes per state besides its record and open-list entry (for the state cap).
+    fn per_state(&self) -> usize;
+}
+
+impl StoreRows for DenseRows {
+    #[inline]
+    fn has_key(&self, key: u32) -> bool {
+        self.has_row(key)
+    }
+    fn add_key(&mut self, keys: usize, query: &Query) -> bool {
+        self.grow(keys, dense_budget(query))
+    }
+    fn fixed_bytes(&self) -> usize {
+        self.bytes()
+    }
+    fn per_state(&self) -> usize {
+        0
+    }
+}
+
+impl StoreRows for SparseStates {
+    #[inline]
+    fn has_key(&self, _key: u32) -> bool {
+        true
+    }
+    fn add_key(&mut self, _keys: usize, _query: &Query) -> bool {
+        true
+    }
+    fn fixed_bytes(&self) -> usize {
+        0
+    }
+    fn per_state(&self) -> usize {
+        SPARSE_STATE_BOUND
+    }
+}
+
+/// The state limit once `store` holds room for every key of `space`.
+fn state_limit_for<S: StoreRows>(store: &S, space: &KeySpace, query: &Query) -> usize {
+    state_limit(
+        store.fixed_bytes() + space.bytes(),
+        store.per_state(),
+        query,
+    )
+}
+
+/// Under [`StateStorage::Auto`] the search starts with dense rows only if the rows of
+/// `ROWS_PER_COMPONENT` · components + 1 keys fit the rows' budget: the keys a search meets
+/// grow with the components its paths wind around (12 keys for the two linked tori, 78 for
+/// a city map's 18 holes, 1 092 for a random map's 16 541), and rows that will not all fit
+/// would be faulted in only to be moved to the sparse table.
+pub(super) const ROWS_PER_COMPONENT: usize = 4;
+
+/// The dense rows may take at most this many bytes under `query`.
+pub(super) fn dense_budget(query: &Query) -> usize {
+    match query.storage {
+        StateStorage::Auto => DENSE_BUDGET.min(query.limits.max_bytes / 4),
+        StateStorage::Dense => query.limits.max_bytes / 4,
+        StateStorage::Sparse => 0,
+    }
+}
+
+/// How many states fit beside `fixed` bytes (dense rows, keys) within the query's caps, each
+/// state costing `per_state` bytes besides its record and open-list entry.
+pub(super) fn state_limit(fixed: usize, per_state: usize, query: &Query) -> usize {
+    let left = query.limits.max_bytes.saturating_sub(fixed);
+    query
+        .limits
+        .max_states
+        .min(left / (BYTES_PER_STATE + BYTES_PER_OPEN + per_state))
+}
+
+/// Mantissa bits of f that [`priority`] gives to the tie-break: f is ordered to a relative
+/// 2⁻³² (2.3e-10), and within that by larger g.
+const TIE_BITS: u32 = 20;
+
+/// A state's priority in the open list: f's IEEE bits (which order like the values for f ≥ 0:
+/// g ≥ 0, h ≥ 0, ε ≥ 1) with the last [`TIE_BITS`] mantissa bits replaced by the top bits of
+/// g's complement, so that the heap compares plain integers and, among states whose f agree
+/// to 2⁻³² relative, expands the deepest first. With an exact heuristic every state on an
+/// optimal path has the same f up to rounding, and a grid has vastly many optimal paths
+/// through different classes (a 512² map with 16 000 one-cell holes): breaking those ties
+/// towards depth walks one of them to the goal instead of widening over all of them.
+#[inline]
+pub(super) fn priority(f: f64, g: f64) -> u64 {
+    let mask = (1u64 << TIE_BITS) - 1;
+    let deeper = (u64::MAX - g.to_bits()) >> (64 - TIE_BITS);
+    (f.to_bits() & !mask) | deeper
+}
+
+/// The enumerator's fields a relaxation uses, borrowed apart from its state store.
+pub(super) struct Relaxation<'r, 'a, const D: usize, G: BaseGraph<D>> {
+    pub(super) graph: &'a G,
+    pub(super) keys: &'r ClassKeys<D>,
+    pub(super) memo: &'r mut EdgeKeys,
+    pub(super) query: &'r Query,
+    pub(super) h: &'r CostToGo,
+    pub(super) space: &'r mut KeySpace,
+    pub(super) states: &'r mut Vec<State>,
+    pub(super) heap: &'r mut OpenList,
+    pub(super) pruned_by_cost: &'r mut bool,
+    pub(super) state_limit: &'r mut usize,
+}
+
+impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
+    /// Relaxes the edges out of state `s` = (v, key) at cost g in `store`: the hot loop.
+    #[inline]
+    pub(super) fn relax<S: StoreRows>(
+        self,
+        store: &mut S,
+        s: u32,
+        v: usize,
+        key: u32,
+        g: f64,
+    ) -> Result<(), Relax> {
+        let Self {
+            graph,
+            keys,
+            memo,
+            query,
+            h,
+            space,
+            states,
+            heap,
+            pruned_by_cost,
+            state_limit,
+        } = self;
+        let graph: &G = graph;
+        let query: &Query = query;
+        // The table as a plain slice, so that the loop keeps it in registers.
+        let (table, goal): (Option<&[f64]>, usize) = match h {
+            CostToGo::Table(t) => (Some(&t[..]), 0),
+            CostToGo::Octile { goal } => (None, *goal),
+            CostToGo::Lazy(_) => (None, 0),
+        };
+        // The lazy heuristic is locked once per expansion, not per edge.
+        let mut lazy = match h {
+            CostToGo::Lazy(l) => Some(crate::heuristic::lock(l)),
+            _ => None,
+        };
+        let mut h_at = |w: usize| match (table, lazy.as_mut()) {
+            (Some(t), _) => t[w],
+            (None, Some(l)) => l.at(graph, w),
+            (None, None) => graph.octile(w, goal),
+        };
+        let eps = query.epsilon;
+        let limit = query.limits.max_cost.min(f64::MAX);
+        let row = store.row(key);
+        for (e, w, we) in graph.out_edges(v) {
+            let ng = g + we;
+            // The common case first: a zero-delta edge to a neighbour already closed or as
+            // cheap costs two loads. The cost limit and h come after, since no push follows
+            // such an edge either way.
+            let (nkey, nrow) = if memo.is_zero(e) {
+                (key, row)
+            } else {
+                // Before the delta, which may have to be computed: skip edges that cannot
+                // help (over the limit, or the goal unreachable from w).
+                let hw = h_at(w);
+                if ng + hw > limit {
+                    *pruned_by_cost |= hw.is_finite();
+                    continue;
+                }
+                match memo.get(graph, keys, v, e) {
+                    Delta::Zero => (key, row),
+                    Delta::Blocked => continue,
+                    Delta::Crossings(c, slot) => {
+                        let nkey = space.next(key, slot, c);
+                        if !store.has_key(nkey) {
+                            // A new key: its row, if it fits.
+                            if !store.add_key(space.len(), query) {
+                                return Err(Relax::RowsFull);
+                            }
+                            *state_limit = state_limit_for(store, space, query);
+                            if states.len() > *state_limit {
+                                return Err(Relax::Stop(StopReason::MemoryCap));
+                            }
+                        }
+                        (nkey, store.row(nkey))
+                    }
+                }
+            };
+            let at = store.probe_row(nrow, w, states);
+            if ng >= at.cost() {
+                continue; // closed (−∞) or already as cheap
+            }
+            let hw = h_at(w);
+            // Over the cost limit, or the goal is unreachable from w (h = ∞ > `limit` even
+            // without a cost limit).
+            if ng + hw > limit {
+                *pruned_by_cost |= hw.is_finite();
+                continue;
+            }
+            let slot = store.slot(at);
+            let t = if slot == NONE {
+                if states.len() >= *state_limit {
+                    return Err(Relax::Stop(StopReason::MemoryCap));
+                }
+                let t = u32::try_from(states.len()).unwrap_or(NONE);
+                #[expect(
+                    clippy::cast_possible_truncation,
+                    reason = "vertex ids are below u32::MAX by construction"
+                )]
+                states.push(State {
+                    parent: s,
+                    vertex: w as u32,
+                    key: nkey,
+                });
+                store.insert_at(at, nkey, w, t, ng, states);
+                t
+            } else {
+                states[slot as usize].parent = s;
+                store.improve_at(at, slot, ng);
+                slot
+            };
+            heap.push_or_decrease(priority(ng + eps * hw, ng), t);
+        }
+        Ok(())
+    }
+}
