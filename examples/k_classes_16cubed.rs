@@ -29,12 +29,12 @@ fn main() {
         max: [16.0; 3],
     };
     // Skeletons (the tori's core circles) → class keys (spanning cones, exact crossings).
-    let skeletons: Vec<Singularity<3>> = set
-        .skeletons_3d(&ws, 1.0)
-        .expect("skeletons")
-        .into_iter()
-        .map(|(_, s)| s)
-        .collect();
+    let skeletons: Vec<Singularity<3>> =
+        obstacles::skeleton::primitive::skeletons_3d(&set, &ws, 1.0)
+            .expect("skeletons")
+            .into_iter()
+            .map(|(_, s)| s)
+            .collect();
     let keys = ClassKeys::new(&skeletons, KeyOptions::default()).expect("keys");
     // The lattice over the free cells (cell-centre collision).
     let lattice = LatticeBuilder::new(

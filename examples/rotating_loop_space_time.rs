@@ -31,12 +31,12 @@ fn main() {
         last: 19.0,
         dt: 1.0,
     };
-    let swept: Vec<Singularity<4>> = set
-        .skeletons_space_time_3d(&ws, 1.0, &span)
-        .expect("swept skeletons")
-        .into_iter()
-        .map(|(_, s)| s)
-        .collect();
+    let swept: Vec<Singularity<4>> =
+        obstacles::skeleton::space_time::skeletons_3d(&set, &ws, 1.0, &span)
+            .expect("swept skeletons")
+            .into_iter()
+            .map(|(_, s)| s)
+            .collect();
     let keys = ClassKeys::new(&swept, KeyOptions::default()).expect("keys");
     // Space-time lattice: the time axis has one cell per step, centred on the lattice times.
     let lattice = LatticeBuilder::new(

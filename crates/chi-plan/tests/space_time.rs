@@ -117,9 +117,9 @@ fn sampling_step_changes_no_lattice_edge_crossing() {
         min: [0.0; 3],
         max: [10.0; 3],
     };
-    let base = ObstacleSet::new(vec![torus], 0.0)
-        .skeletons_3d(&ws, 1.0)
-        .unwrap();
+    let base =
+        obstacles::skeleton::primitive::skeletons_3d(&ObstacleSet::new(vec![torus], 0.0), &ws, 1.0)
+            .unwrap();
     let pts: Vec<[f64; 3]> = base[0]
         .1
         .simplices()

@@ -2,8 +2,8 @@
 //!
 //! Turns obstacle shapes into what the planner needs: a cell-centre collision predicate
 //! ([`ObstacleSet::blocked`]: a point is blocked iff it lies inside an obstacle grown by the
-//! robot radius) and closed chi-core singularities ([`ObstacleSet::skeletons_3d`], [`ObstacleSet::skeletons_2d`]: curves inside
-//! the obstacles, or outside the workspace, carrying each hole the obstacles make).
+//! robot radius) and closed chi-core singularities ([`ObstacleSet::skeletons`]: curves inside the obstacles, or
+//! outside the workspace, carrying each hole the obstacles make).
 //!
 //! Moving obstacles ([`Motion`]: a rotation about a fixed axis, then a translation) are
 //! tested by mapping the query point back to the base pose ([`ObstacleSet::blocked_at`]);
@@ -14,8 +14,9 @@
 //! its exact distance to the core circle. Two-dimensional scenes use the same shapes in the
 //! plane z = 0 (discs, rectangles, capsules).
 //!
-//! Laid out like parry's shape/query split: [`shape`] (shapes, meshes, occupancy maps, the
-//! obstacle set and its point predicate), [`query`] (segments, static and moving),
+//! Laid out like parry's shape/query split: [`set`] (the obstacle set: every question asked
+//! of a scene's obstacles, in one impl), [`shape`] (shapes, meshes, occupancy maps),
+//! [`query`] (segments, static and moving),
 //! [`skeleton`] ([`skeleton::primitive`], [`skeleton::voxel`] with thinning, cycle basis and
 //! Betti counts, [`skeleton::space_time`]), with [`motion`], [`workspace`] and [`geometry`].
 //!
@@ -28,7 +29,7 @@
 //! assert!(set.blocked([8.0, 5.0, 5.0]) && !set.blocked([5.0, 5.0, 5.0]));
 //! let ws = Workspace { min: [0.0; 3], max: [10.0; 3] };
 //! // One hole (the torus's core loop); the ball has none.
-//! let sk = set.skeletons_3d(&ws, 1.0).unwrap();
+//! let sk = obstacles::skeleton::primitive::skeletons_3d(&set, &ws, 1.0).unwrap();
 //! assert_eq!(sk.len(), 1);
 //! assert_eq!(sk[0].0, 0);
 //! ```
@@ -36,11 +37,13 @@
 pub mod geometry;
 pub mod motion;
 pub mod query;
+pub mod set;
 pub mod shape;
 pub mod skeleton;
 pub mod workspace;
 
 pub use motion::{Motion, Rotation};
-pub use shape::{ConvexError, Obstacle, ObstacleSet, Shape};
+pub use set::ObstacleSet;
+pub use shape::{ConvexError, Obstacle, Shape};
 pub use skeleton::{Completeness, Incompleteness, SkeletonError};
 pub use workspace::Workspace;

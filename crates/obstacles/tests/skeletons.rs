@@ -2,6 +2,7 @@
 //! and the number of loops is the first Betti number of the obstacle's complement.
 
 use chi_core::prelude::Point;
+use obstacles::skeleton::primitive::skeletons_3d;
 use obstacles::{ObstacleSet, Shape, SkeletonError, Workspace};
 
 const WS: Workspace = Workspace {
@@ -111,7 +112,7 @@ fn betti_numbers_of_primitives() {
     ];
     for (shape, betti) in cases {
         let set = ObstacleSet::new(vec![shape.clone()], 0.0);
-        let skel = set.skeletons_3d(&WS, 1.0).unwrap();
+        let skel = skeletons_3d(&set, &WS, 1.0).unwrap();
         assert_eq!(skel.len(), betti, "{shape:?}");
         check_inside(&set, &skel);
     }
@@ -130,12 +131,10 @@ fn overlaps_that_may_make_loops_are_errors() {
         b([11.0, 8.0, 3.0], [0.5, 0.5, 3.0]),
         b([8.0, 8.0, 6.5], [3.5, 0.5, 0.5]),
     ];
-    let e = ObstacleSet::new(arch, 0.0)
-        .skeletons_3d(&WS, 1.0)
-        .unwrap_err();
+    let e = skeletons_3d(&ObstacleSet::new(arch, 0.0), &WS, 1.0).unwrap_err();
     assert!(matches!(e, SkeletonError::Overlap { .. }), "{e}");
     // A ball through the torus' tube.
-    let e = ObstacleSet::new(
+    let through = ObstacleSet::new(
         vec![
             torus(),
             Shape::Ball {
@@ -144,9 +143,8 @@ fn overlaps_that_may_make_loops_are_errors() {
             },
         ],
         0.0,
-    )
-    .skeletons_3d(&WS, 1.0)
-    .unwrap_err();
+    );
+    let e = skeletons_3d(&through, &WS, 1.0).unwrap_err();
     assert!(
         matches!(e, SkeletonError::Overlap { a: 0, b: 1, .. }),
         "{e}"
@@ -165,7 +163,7 @@ fn overlaps_that_may_make_loops_are_errors() {
         ],
         0.0,
     );
-    assert_eq!(ok.skeletons_3d(&WS, 1.0).unwrap().len(), 0);
+    assert_eq!(skeletons_3d(&ok, &WS, 1.0).unwrap().len(), 0);
     // Separate balls that overlap once grown by the robot radius count as overlapping.
     let grown = ObstacleSet::new(
         vec![
@@ -177,22 +175,19 @@ fn overlaps_that_may_make_loops_are_errors() {
         ],
         0.8,
     );
-    assert!(
-        ObstacleSet::new(
-            vec![
-                torus(),
-                Shape::Ball {
-                    center: [11.6, 8.0, 10.9],
-                    radius: 1.0
-                }
-            ],
-            0.0
-        )
-        .skeletons_3d(&WS, 1.0)
-        .is_ok()
+    let apart = ObstacleSet::new(
+        vec![
+            torus(),
+            Shape::Ball {
+                center: [11.6, 8.0, 10.9],
+                radius: 1.0,
+            },
+        ],
+        0.0,
     );
+    assert!(skeletons_3d(&apart, &WS, 1.0).is_ok());
     assert!(matches!(
-        grown.skeletons_3d(&WS, 1.0),
+        skeletons_3d(&grown, &WS, 1.0),
         Err(SkeletonError::Overlap { .. })
     ));
 }

@@ -42,7 +42,7 @@ fn a_thin_torus_within_the_limit_keeps_its_skeleton_inside_the_tube() {
         min: [0.0; 3],
         max: [8.0; 3],
     };
-    let sk = set.skeletons_3d(&ws, 1.0).unwrap();
+    let sk = obstacles::skeleton::primitive::skeletons_3d(&set, &ws, 1.0).unwrap();
     assert_eq!(sk.len(), 1);
     // Every point of every skeleton segment lies within the tube: its distance from the core
     // circle (radius 3.5 about z through (4, 4, 4)) is below the minor radius. A chord's

@@ -16,7 +16,7 @@
 //! An axis-aligned box around each obstacle (grown by the radius) skips far obstacles
 //! first.
 //!
-//! Moving obstacles ([`ObstacleSet::segment_blocked_during`]: the robot moves linearly from
+//! Moving obstacles ([`crate::ObstacleSet::segment_blocked_during`]: the robot moves linearly from
 //! a at t₀ to b at t₁ while each obstacle moves rigidly): a translating obstacle is the
 //! static test in its base pose (the robot's relative path is still a segment); a turning
 //! one takes parry's nonlinear time of impact
@@ -31,7 +31,7 @@ use parry3d_f64::shape::{Ball, Segment};
 
 use crate::motion::Motion;
 
-use crate::shape::{Obstacle, ObstacleSet, Shape};
+use crate::shape::{Obstacle, Shape};
 
 use crate::geometry::parry_vector as v;
 
@@ -95,30 +95,6 @@ impl Obstacle {
                 })
             }
         }
-    }
-}
-
-impl ObstacleSet {
-    /// Swept semantics for an edge: whether the robot ball moved from `a` to `b` meets any
-    /// obstacle (see the module docs). `a` and `b` should be free.
-    ///
-    /// ```
-    /// use obstacles::{ObstacleSet, Shape};
-    /// let set = ObstacleSet::new(vec![Shape::Ball { center: [0.0, 0.0, 0.0], radius: 1.0 }], 0.25);
-    /// assert!(set.segment_blocked([-2.0, 1.2, 0.0], [2.0, 1.2, 0.0])); // 1.2 < 1.25
-    /// assert!(!set.segment_blocked([-2.0, 1.3, 0.0], [2.0, 1.3, 0.0]));
-    /// ```
-    #[must_use]
-    pub fn segment_blocked(&self, a: [f64; 3], b: [f64; 3]) -> bool {
-        let r = self.robot_radius();
-        let lo: [f64; 3] = std::array::from_fn(|k| a[k].min(b[k]));
-        let hi: [f64; 3] = std::array::from_fn(|k| a[k].max(b[k]));
-        self.candidates(lo, hi).into_iter().any(|i| {
-            let o = &self.obstacles()[i];
-            let (olo, ohi) = o.bounds();
-            let near = (0..3).all(|k| lo[k] <= ohi[k] + r && hi[k] >= olo[k] - r);
-            near && o.segment_within(a, b, r)
-        })
     }
 }
 
@@ -224,19 +200,5 @@ impl Obstacle {
                 })
             }
         }
-    }
-}
-
-impl ObstacleSet {
-    /// Swept semantics for a space-time edge: whether the robot ball moving linearly from
-    /// `a` at `t0` to `b` at `t1` meets any obstacle moving by its motion (see the module
-    /// docs). The ends should be free.
-    #[must_use]
-    pub fn segment_blocked_during(&self, a: ([f64; 3], f64), b: ([f64; 3], f64)) -> bool {
-        let r = self.robot_radius();
-        self.obstacles()
-            .iter()
-            .enumerate()
-            .any(|(i, o)| o.moving_segment_within(self.motion(i), a, b, r))
     }
 }

@@ -4,9 +4,9 @@
 
 use chi_core::prelude::Singularity;
 
-use super::voxel::{Adjacency, VoxelGrid};
-use super::{Completeness, SkeletonError};
-use crate::shape::ObstacleSet;
+use super::voxel::{self, Adjacency, VoxelGrid};
+use super::{Completeness, SkeletonError, complete, primitive, space_time};
+use crate::set::ObstacleSet;
 use crate::skeleton::space_time::TimeSpan;
 use crate::workspace::Workspace;
 
@@ -82,79 +82,76 @@ pub enum Skeletons {
     D4(Vec<(usize, Singularity<4>)>),
 }
 
-impl ObstacleSet {
-    /// The skeletons `request` asks for, by `method`.
-    ///
-    /// # Errors
-    /// What the skeletoniser used reports ([`SkeletonError`]); [`Method::Voxel`] for a
-    /// 3-D + time request, which only sweeps primitives.
-    pub fn skeletons(
-        &self,
-        method: Method,
-        request: Request<'_>,
-    ) -> Result<Skeletons, SkeletonError> {
-        match request {
-            Request::Static {
-                workspace,
-                step,
-                cells,
-            } => {
-                let general = self.obstacles().iter().any(|o| !o.shape().is_primitive());
-                // Primitive skeletons are kept only if they carry exactly the cells' holes.
-                let complete = |owners: &[usize]| {
-                    self.check_complete(cells.grid, cells.adjacency, owners, cells.completeness)
-                };
-                if cells.grid.is_planar() {
-                    pick(
-                        method,
-                        general,
-                        || self.skeletons_2d(workspace, step),
-                        || self.skeletons_voxel_2d(cells.grid, cells.adjacency),
-                        complete,
-                    )
-                    .map(Skeletons::D2)
-                } else {
-                    pick(
-                        method,
-                        general,
-                        || self.skeletons_3d(workspace, step),
-                        || self.skeletons_voxel_3d(cells.grid, cells.adjacency),
-                        complete,
-                    )
-                    .map(Skeletons::D3)
-                }
+/// The skeletons `request` asks for, by `method`.
+///
+/// # Errors
+/// What the skeletoniser used reports ([`SkeletonError`]); [`Method::Voxel`] for a
+/// 3-D + time request, which only sweeps primitives.
+pub(crate) fn skeletons(
+    set: &ObstacleSet,
+    method: Method,
+    request: Request<'_>,
+) -> Result<Skeletons, SkeletonError> {
+    match request {
+        Request::Static {
+            workspace,
+            step,
+            cells,
+        } => {
+            let general = set.obstacles().iter().any(|o| !o.shape().is_primitive());
+            // Primitive skeletons are kept only if they carry exactly the cells' holes.
+            let complete = |owners: &[usize]| {
+                complete::check(set, cells.grid, cells.adjacency, owners, cells.completeness)
+            };
+            if cells.grid.is_planar() {
+                pick(
+                    method,
+                    general,
+                    || primitive::skeletons_2d(set, workspace, step),
+                    || voxel::skeletons_2d(set, cells.grid, cells.adjacency),
+                    complete,
+                )
+                .map(Skeletons::D2)
+            } else {
+                pick(
+                    method,
+                    general,
+                    || primitive::skeletons_3d(set, workspace, step),
+                    || voxel::skeletons_3d(set, cells.grid, cells.adjacency),
+                    complete,
+                )
+                .map(Skeletons::D3)
             }
-            Request::SpaceTime2d {
-                workspace,
-                step,
-                span,
-                cells,
-            } => pick(
-                method,
-                false,
-                || self.skeletons_space_time_2d(workspace, step, span),
-                || self.skeletons_voxel_space_time_2d(cells.grid, cells.adjacency),
-                |owners| {
-                    self.check_complete_space_time_2d(
-                        cells.grid,
-                        cells.adjacency,
-                        owners,
-                        cells.completeness,
-                    )
-                },
-            )
-            .map(Skeletons::D3),
-            Request::SpaceTime3d { .. } if method == Method::Voxel => {
-                Err(SkeletonError::VoxelInSpaceTime3d)
-            }
-            Request::SpaceTime3d {
-                workspace,
-                step,
-                span,
-            } => self
-                .skeletons_space_time_3d(workspace, step, span)
-                .map(Skeletons::D4),
         }
+        Request::SpaceTime2d {
+            workspace,
+            step,
+            span,
+            cells,
+        } => pick(
+            method,
+            false,
+            || space_time::skeletons_2d(set, workspace, step, span),
+            || space_time::voxel_skeletons_2d(set, cells.grid, cells.adjacency),
+            |owners| {
+                complete::check_space_time_2d(
+                    set,
+                    cells.grid,
+                    cells.adjacency,
+                    owners,
+                    cells.completeness,
+                )
+            },
+        )
+        .map(Skeletons::D3),
+        Request::SpaceTime3d { .. } if method == Method::Voxel => {
+            Err(SkeletonError::VoxelInSpaceTime3d)
+        }
+        Request::SpaceTime3d {
+            workspace,
+            step,
+            span,
+        } => space_time::skeletons_3d(set, workspace, step, span).map(Skeletons::D4),
     }
 }
 

@@ -3,9 +3,11 @@
 //! pillars closed through the outside), [`voxel`] (any union of obstacles, from its blocked
 //! cells: thinning and a cycle basis, with Betti counts to check the others) and
 //! [`space_time`] (skeletons swept along their obstacle's motion), chosen by [`method`]
-//! ([`crate::ObstacleSet::skeletons`], the one entry point). This module holds what they
+//! ([`crate::ObstacleSet::skeletons`], the one entry point), with [`complete`] checking
+//! primitive skeletons against the blocked cells' Betti counts. This module holds what they
 //! share: their errors and the completeness rule.
 
+pub mod complete;
 pub mod method;
 pub mod primitive;
 pub mod space_time;
@@ -48,7 +50,7 @@ pub enum SkeletonError {
         why: String,
     },
     /// The primitive skeletons do not carry the holes of the blocked cells
-    /// ([`crate::ObstacleSet::check_complete`]).
+    /// ([`complete::check`]).
     #[error("{0}; use \"skeleton\": \"auto\" or \"voxel\"")]
     Incomplete(Incompleteness),
     /// The skeleton failed chi-core's validation (a degenerate polyline, …).
@@ -67,7 +69,7 @@ pub enum SkeletonError {
 }
 
 /// The primitive skeletons miss holes the blocked cells have, or have loops the cells do
-/// not (see [`crate::ObstacleSet::check_complete`]).
+/// not (see [`complete::check`]).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Incompleteness {
     /// One obstacle's own blocked cells disagree with its own skeleton.
@@ -172,7 +174,7 @@ impl std::fmt::Display for BoundaryCause {
     }
 }
 
-/// What [`crate::ObstacleSet::check_complete`] asks of the primitive skeletons.
+/// What [`complete::check`] asks of the primitive skeletons.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Completeness {
     /// As many loops as the blocked cells have holes (cell-centre collision).

@@ -17,8 +17,9 @@
 
 use chi_core::prelude::{Point, Singularity};
 
-use super::{BoundaryCause, Completeness, Incompleteness, OverlapCause, SkeletonError};
-use crate::shape::{Obstacle, ObstacleSet, Shape};
+use super::{BoundaryCause, OverlapCause, SkeletonError};
+use crate::set::ObstacleSet;
+use crate::shape::{Obstacle, Shape};
 use crate::workspace::Workspace;
 
 fn is_convex(s: &Shape) -> bool {
@@ -212,367 +213,228 @@ fn contact_patches(
     patches
 }
 
-impl ObstacleSet {
-    /// Checks overlaps: see the module docs for what is accepted.
-    ///
-    /// # Errors
-    /// [`SkeletonError::Overlap`] naming a pair.
-    pub fn check_overlaps(&self, boundary_touching: &[bool]) -> Result<(), SkeletonError> {
-        let obs = self.obstacles();
-        let n = obs.len();
-        let mut degree = vec![0usize; n];
-        let mut pairs = Vec::new();
-        for i in 0..n {
-            for j in (i + 1)..n {
-                if obstacle_distance(&obs[i], &obs[j]) <= 2.0 * self.robot_radius() {
-                    degree[i] += 1;
-                    degree[j] += 1;
-                    pairs.push((i, j));
-                }
+/// Checks overlaps: see the module docs for what is accepted.
+///
+/// # Errors
+/// [`SkeletonError::Overlap`] naming a pair.
+pub(crate) fn check_overlaps(
+    set: &ObstacleSet,
+    boundary_touching: &[bool],
+) -> Result<(), SkeletonError> {
+    let obs = set.obstacles();
+    let n = obs.len();
+    let mut degree = vec![0usize; n];
+    let mut pairs = Vec::new();
+    for i in 0..n {
+        for j in (i + 1)..n {
+            if obstacle_distance(&obs[i], &obs[j]) <= 2.0 * set.robot_radius() {
+                degree[i] += 1;
+                degree[j] += 1;
+                pairs.push((i, j));
             }
         }
-        for &(a, b) in &pairs {
-            let cause = if !is_convex(obs[a].shape()) || !is_convex(obs[b].shape()) {
-                OverlapCause::NotConvex
-            } else if degree[a] > 1 || degree[b] > 1 {
-                OverlapCause::ThirdObstacle
-            } else if boundary_touching[a] || boundary_touching[b] {
-                OverlapCause::Boundary
-            } else {
-                continue;
-            };
-            return Err(SkeletonError::Overlap { a, b, cause });
-        }
-        Ok(())
     }
+    for &(a, b) in &pairs {
+        let cause = if !is_convex(obs[a].shape()) || !is_convex(obs[b].shape()) {
+            OverlapCause::NotConvex
+        } else if degree[a] > 1 || degree[b] > 1 {
+            OverlapCause::ThirdObstacle
+        } else if boundary_touching[a] || boundary_touching[b] {
+            OverlapCause::Boundary
+        } else {
+            continue;
+        };
+        return Err(SkeletonError::Overlap { a, b, cause });
+    }
+    Ok(())
+}
 
-    /// The skeletons of a 3-D scene: (obstacle index, closed singularity) pairs.
-    ///
-    /// `step` is the boundary sampling resolution for contact patches (the lattice's cell
-    /// size is a good choice: a contact smaller than a cell blocks no cell anyway).
-    ///
-    /// # Errors
-    /// [`SkeletonError`] as the module docs describe.
-    pub fn skeletons_3d(
-        &self,
-        ws: &Workspace,
-        step: f64,
-    ) -> Result<Vec<(usize, Singularity<3>)>, SkeletonError> {
-        self.check_primitive()?;
-        let samples = boundary_samples(ws, step / 2.0);
-        let grow = self.robot_radius();
-        let patches: Vec<Vec<Vec<usize>>> = self
-            .obstacles()
-            .iter()
-            .map(|o| contact_patches(o, &samples, step / 2.0, grow))
-            .collect();
-        let touching: Vec<bool> = patches.iter().map(|p| !p.is_empty()).collect();
-        self.check_overlaps(&touching)?;
-        let mut out = Vec::new();
-        for (i, o) in self.obstacles().iter().enumerate() {
-            let pts: Vec<Point<3>> = match o.shape() {
-                Shape::Torus {
-                    center,
-                    axis,
-                    major,
-                    minor,
-                } => {
-                    if minor >= major {
-                        return Err(SkeletonError::Unsupported {
-                            obstacle: i,
-                            why: "a torus needs minor_radius < major_radius".into(),
-                        });
-                    }
-                    // Chord sagitta R (1 − cos(π/n)) ≤ minor/2 keeps the polygon in the tube.
-                    #[expect(
-                        clippy::cast_possible_truncation,
-                        clippy::cast_sign_loss,
-                        reason = "positive and small"
-                    )]
-                    let n = ((std::f64::consts::PI / (1.0 - minor / (2.0 * major)).acos()).ceil()
-                        as usize)
-                        .max(16);
-                    if n > MAX_LOOP_SEGMENTS {
-                        return Err(SkeletonError::Unsupported {
-                            obstacle: i,
-                            why: format!(
-                                "a torus this thin (minor/major = {:.1e}) needs more than {MAX_LOOP_SEGMENTS} skeleton segments to stay inside its tube; thicken it",
-                                minor / major
-                            ),
-                        });
-                    }
-                    core_circle(*center, *axis, *major, n)
-                        .into_iter()
-                        .map(Point::<3>::from)
-                        .collect()
-                }
-                Shape::Tube {
-                    points,
-                    closed: true,
-                    ..
-                } => points.iter().map(|p| Point::<3>::from(*p)).collect(),
-                _ => Vec::new(),
-            };
-            if !pts.is_empty() {
-                if touching[i] {
-                    return Err(SkeletonError::Boundary {
+/// The skeletons of a 3-D scene: (obstacle index, closed singularity) pairs.
+///
+/// `step` is the boundary sampling resolution for contact patches (the lattice's cell
+/// size is a good choice: a contact smaller than a cell blocks no cell anyway).
+///
+/// # Errors
+/// [`SkeletonError`] as the module docs describe.
+pub fn skeletons_3d(
+    set: &ObstacleSet,
+    ws: &Workspace,
+    step: f64,
+) -> Result<Vec<(usize, Singularity<3>)>, SkeletonError> {
+    check_primitive(set)?;
+    let samples = boundary_samples(ws, step / 2.0);
+    let grow = set.robot_radius();
+    let patches: Vec<Vec<Vec<usize>>> = set
+        .obstacles()
+        .iter()
+        .map(|o| contact_patches(o, &samples, step / 2.0, grow))
+        .collect();
+    let touching: Vec<bool> = patches.iter().map(|p| !p.is_empty()).collect();
+    check_overlaps(set, &touching)?;
+    let mut out = Vec::new();
+    for (i, o) in set.obstacles().iter().enumerate() {
+        let pts: Vec<Point<3>> = match o.shape() {
+            Shape::Torus {
+                center,
+                axis,
+                major,
+                minor,
+            } => {
+                if minor >= major {
+                    return Err(SkeletonError::Unsupported {
                         obstacle: i,
-                        patches: patches[i].len(),
-                        cause: Some(BoundaryCause::OwnHole),
+                        why: "a torus needs minor_radius < major_radius".into(),
                     });
                 }
-                let s = Singularity::closed_polyline(&pts).map_err(|e| SkeletonError::Invalid {
+                // Chord sagitta R (1 − cos(π/n)) ≤ minor/2 keeps the polygon in the tube.
+                #[expect(
+                    clippy::cast_possible_truncation,
+                    clippy::cast_sign_loss,
+                    reason = "positive and small"
+                )]
+                let n = ((std::f64::consts::PI / (1.0 - minor / (2.0 * major)).acos()).ceil()
+                    as usize)
+                    .max(16);
+                if n > MAX_LOOP_SEGMENTS {
+                    return Err(SkeletonError::Unsupported {
+                        obstacle: i,
+                        why: format!(
+                            "a torus this thin (minor/major = {:.1e}) needs more than {MAX_LOOP_SEGMENTS} skeleton segments to stay inside its tube; thicken it",
+                            minor / major
+                        ),
+                    });
+                }
+                core_circle(*center, *axis, *major, n)
+                    .into_iter()
+                    .map(Point::<3>::from)
+                    .collect()
+            }
+            Shape::Tube {
+                points,
+                closed: true,
+                ..
+            } => points.iter().map(|p| Point::<3>::from(*p)).collect(),
+            _ => Vec::new(),
+        };
+        if !pts.is_empty() {
+            if touching[i] {
+                return Err(SkeletonError::Boundary {
+                    obstacle: i,
+                    patches: patches[i].len(),
+                    cause: Some(BoundaryCause::OwnHole),
+                });
+            }
+            let s = Singularity::closed_polyline(&pts).map_err(|e| SkeletonError::Invalid {
+                obstacle: i,
+                why: e.to_string(),
+            })?;
+            out.push((i, s));
+            continue;
+        }
+        match patches[i].len() {
+            0 | 1 => {}
+            2 if is_convex(o.shape()) => {
+                let s = close_through_outside(o, ws, &samples, &patches[i]).map_err(|cause| {
+                    SkeletonError::Boundary {
+                        obstacle: i,
+                        patches: 2,
+                        cause: Some(cause),
+                    }
+                })?;
+                let s = Singularity::closed_polyline(&s).map_err(|e| SkeletonError::Invalid {
                     obstacle: i,
                     why: e.to_string(),
                 })?;
                 out.push((i, s));
-                continue;
             }
-            match patches[i].len() {
-                0 | 1 => {}
-                2 if is_convex(o.shape()) => {
-                    let s =
-                        close_through_outside(o, ws, &samples, &patches[i]).map_err(|cause| {
-                            SkeletonError::Boundary {
-                                obstacle: i,
-                                patches: 2,
-                                cause: Some(cause),
-                            }
-                        })?;
-                    let s =
-                        Singularity::closed_polyline(&s).map_err(|e| SkeletonError::Invalid {
-                            obstacle: i,
-                            why: e.to_string(),
-                        })?;
-                    out.push((i, s));
-                }
-                k => {
-                    return Err(SkeletonError::Boundary {
-                        obstacle: i,
-                        patches: k,
-                        cause: (!is_convex(o.shape())).then_some(BoundaryCause::NotConvex),
-                    });
-                }
-            }
-        }
-        Ok(out)
-    }
-
-    /// The skeletons of a 2-D scene: one signed point per obstacle that does not touch the
-    /// workspace boundary, at its centre. An obstacle touching the boundary is joined to the
-    /// outside: no path can wind around it, so it carries no hole (`step` is the boundary
-    /// sampling resolution, as in [`ObstacleSet::skeletons_3d`]).
-    ///
-    /// # Errors
-    /// [`SkeletonError::Unsupported`] for tori and tubes.
-    pub fn skeletons_2d(
-        &self,
-        ws: &Workspace,
-        step: f64,
-    ) -> Result<Vec<(usize, Singularity<2>)>, SkeletonError> {
-        let mut out = Vec::new();
-        let touching = self.touching_2d(ws, step);
-        for (i, &touches) in touching.iter().enumerate() {
-            let c = self.centre_2d(i)?;
-            if touches {
-                continue;
-            }
-            let s = Singularity::point(Point::<2>::new(c[0], c[1]), 1.0).map_err(|e| {
-                SkeletonError::Invalid {
+            k => {
+                return Err(SkeletonError::Boundary {
                     obstacle: i,
-                    why: e.to_string(),
-                }
-            })?;
-            out.push((i, s));
+                    patches: k,
+                    cause: (!is_convex(o.shape())).then_some(BoundaryCause::NotConvex),
+                });
+            }
         }
-        Ok(out)
+    }
+    Ok(out)
+}
+
+/// The skeletons of a 2-D scene: one signed point per obstacle that does not touch the
+/// workspace boundary, at its centre. An obstacle touching the boundary is joined to the
+/// outside: no path can wind around it, so it carries no hole (`step` is the boundary
+/// sampling resolution, as in [`skeletons_3d`]).
+///
+/// # Errors
+/// [`SkeletonError::Unsupported`] for tori and tubes.
+pub fn skeletons_2d(
+    set: &ObstacleSet,
+    ws: &Workspace,
+    step: f64,
+) -> Result<Vec<(usize, Singularity<2>)>, SkeletonError> {
+    let mut out = Vec::new();
+    let touching = touching_2d(set, ws, step);
+    for (i, &touches) in touching.iter().enumerate() {
+        let c = centre_2d(set, i)?;
+        if touches {
+            continue;
+        }
+        let s = Singularity::point(Point::<2>::new(c[0], c[1]), 1.0).map_err(|e| {
+            SkeletonError::Invalid {
+                obstacle: i,
+                why: e.to_string(),
+            }
+        })?;
+        out.push((i, s));
+    }
+    Ok(out)
+}
+
+/// Refuses shapes that have no primitive skeleton (meshes, convex hulls, voxel maps).
+fn check_primitive(set: &ObstacleSet) -> Result<(), SkeletonError> {
+    match set.obstacles().iter().position(|o| !o.shape().is_primitive()) {
+        Some(i) => Err(SkeletonError::Unsupported {
+            obstacle: i,
+            why: "meshes, convex hulls and voxel maps have no primitive skeleton: use \"skeleton\": \"auto\" or \"voxel\" (static scenes only)".into(),
+        }),
+        None => Ok(()),
     }
 }
 
-impl ObstacleSet {
-    /// The skeletons of a 3-D scene by the general skeletoniser: the solid voxels of `grid`
-    /// (the blocked lattice cells) thinned to a cycle basis of the obstacles plus the
-    /// outside ([`crate::skeleton::voxel::VoxelGrid::loops_with`]), in the topology `adjacency` names
-    /// (closed voxels for cell-centre collision, face neighbours for swept). Any union of obstacles works; each loop
-    /// is owned by the obstacle blocking its named voxel.
-    ///
-    /// # Errors
-    /// [`SkeletonError::Invalid`] if a loop fails chi-core's validation.
-    pub fn skeletons_voxel_3d(
-        &self,
-        grid: &crate::skeleton::voxel::VoxelGrid,
-        adjacency: crate::skeleton::voxel::Adjacency,
-    ) -> Result<Vec<(usize, Singularity<3>)>, SkeletonError> {
-        grid.loops_with(adjacency)
-            .into_iter()
-            .map(|l| {
-                let owner = self
-                    .blocking(grid.centre(grid.coords(l.voxel)))
-                    .unwrap_or(0);
-                let pts: Vec<Point<3>> = l.points.iter().map(|&p| Point::<3>::from(p)).collect();
-                Singularity::closed_polyline(&pts)
-                    .map(|s| (owner, s))
-                    .map_err(|e| SkeletonError::Invalid {
-                        obstacle: owner,
-                        why: e.to_string(),
-                    })
-            })
-            .collect()
-    }
-
-    /// The skeletons of a 2-D scene by the general skeletoniser: one point per connected
-    /// part of the solid voxels of `grid` that does not touch its border
-    /// ([`crate::skeleton::voxel::VoxelGrid::hole_points`]), owned by the obstacle blocking it.
-    ///
-    /// # Errors
-    /// [`SkeletonError::Invalid`] if a point fails chi-core's validation.
-    pub fn skeletons_voxel_2d(
-        &self,
-        grid: &crate::skeleton::voxel::VoxelGrid,
-        adjacency: crate::skeleton::voxel::Adjacency,
-    ) -> Result<Vec<(usize, Singularity<2>)>, SkeletonError> {
-        grid.hole_points_with(adjacency)
-            .into_iter()
-            .map(|(c, _)| {
-                let owner = self.blocking(c).unwrap_or(0);
-                Singularity::point(Point::<2>::new(c[0], c[1]), 1.0)
-                    .map(|s| (owner, s))
-                    .map_err(|e| SkeletonError::Invalid {
-                        obstacle: owner,
-                        why: e.to_string(),
-                    })
-            })
-            .collect()
-    }
-
-    /// Checks that primitive skeletons owned by `owners` (one entry per loop or point, its
-    /// obstacle) carry the holes of the blocked cells `grid` in the topology `adjacency`
-    /// ([`crate::skeleton::voxel::betti::hole_count`]). The primitive rules see each obstacle alone; an open
-    /// tube whose ends meet, a tube crossing itself, an obstacle thinner than a cell, or
-    /// obstacles whose cells touch can make the cells' topology another.
-    ///
-    /// `rule` says what must hold: [`Completeness::Exact`] (cell-centre collision, where the
-    /// lattice sees exactly the blocked cells) asks for as many holes as loops;
-    /// [`Completeness::NoneMissing`] (swept collision, where edges also avoid obstacles that
-    /// block no cell centre, such as a wall thinner than a cell) asks only that no obstacle,
-    /// and no set of them, has more holes in its cells than loops.
-    ///
-    /// # Errors
-    /// [`SkeletonError::Incomplete`], naming the first obstacle whose own cells disagree
-    /// with its own skeleton, else the obstacles whose touching cells make the difference.
-    pub fn check_complete(
-        &self,
-        grid: &crate::skeleton::voxel::VoxelGrid,
-        adjacency: crate::skeleton::voxel::Adjacency,
-        owners: &[usize],
-        rule: Completeness,
-    ) -> Result<(), SkeletonError> {
-        let grow = self.robot_radius();
-        self.check_complete_with(
-            grid,
-            adjacency,
-            owners,
-            rule,
-            |i, c| self.obstacles()[i].contains(c, grow),
-            |i| {
-                let (lo, hi) = self.obstacles()[i].bounds();
-                Some((lo.map(|x| x - grow), hi.map(|x| x + grow)))
-            },
-        )
-    }
-
-    /// [`ObstacleSet::check_complete`] with `blocks(i, centre)` saying whether obstacle i
-    /// blocks the voxel at `centre`, and `bounds(i)` a box holding every voxel it blocks
-    /// (`None`: anywhere in the grid).
-    pub(crate) fn check_complete_with(
-        &self,
-        grid: &crate::skeleton::voxel::VoxelGrid,
-        adjacency: crate::skeleton::voxel::Adjacency,
-        owners: &[usize],
-        rule: Completeness,
-        blocks: impl Fn(usize, [f64; 3]) -> bool,
-        bounds: impl Fn(usize) -> Option<([f64; 3], [f64; 3])>,
-    ) -> Result<(), SkeletonError> {
-        let holes = crate::skeleton::voxel::betti::hole_count(grid, adjacency);
-        let fits = |holes: usize, loops: usize| match rule {
-            Completeness::Exact => holes == loops,
-            Completeness::NoneMissing => holes <= loops,
-        };
-        let all_fit = fits(holes, owners.len());
-        if all_fit && rule == Completeness::Exact {
-            return Ok(());
+/// A 2-D obstacle's representative point: its centre (a capsule's midpoint).
+pub(crate) fn centre_2d(set: &ObstacleSet, i: usize) -> Result<[f64; 3], SkeletonError> {
+    check_primitive(set)?;
+    match set.obstacles()[i].shape() {
+        Shape::Ball { center, .. } | Shape::Box { center, .. } => Ok(*center),
+        Shape::Capsule { a, b, .. } => {
+            Ok([f64::midpoint(a[0], b[0]), f64::midpoint(a[1], b[1]), 0.0])
         }
-        for i in 0..self.obstacles().len() {
-            let own = own_cells(grid, bounds(i), |c| blocks(i, c));
-            let (h, l) = (
-                crate::skeleton::voxel::betti::hole_count(&own, adjacency),
-                owners.iter().filter(|&&w| w == i).count(),
-            );
-            if !fits(h, l) {
-                return Err(SkeletonError::Incomplete(Incompleteness::Obstacle {
-                    obstacle: i,
-                    holes: h,
-                    loops: l,
-                }));
+        _ => Err(SkeletonError::Unsupported {
+            obstacle: i,
+            why: "2-D scenes take balls, boxes and capsules".into(),
+        }),
+    }
+}
+
+/// Per obstacle, whether it (grown by the robot radius) touches the boundary of the 2-D
+/// workspace rectangle, sampled every `step / 2` (at most [`MAX_SAMPLES_PER_AXIS`] per side).
+pub(crate) fn touching_2d(set: &ObstacleSet, ws: &Workspace, step: f64) -> Vec<bool> {
+    let mut samples = Vec::new();
+    for axis in 0..2 {
+        let u = 1 - axis;
+        let n = intervals(ws.max[u] - ws.min[u], step / 2.0);
+        for value in [ws.min[axis], ws.max[axis]] {
+            for i in 0..=n {
+                let mut p = [0.0; 3];
+                p[axis] = value;
+                p[u] = ws.min[u] + (ws.max[u] - ws.min[u]) * i as f64 / n as f64;
+                samples.push(p);
             }
         }
-        if all_fit {
-            return Ok(());
-        }
-        Err(SkeletonError::Incomplete(Incompleteness::Contact {
-            obstacles: touching_piece(grid, adjacency, self.obstacles().len(), &blocks),
-            holes,
-            loops: owners.len(),
-        }))
     }
-
-    /// Refuses shapes that have no primitive skeleton (meshes, convex hulls, voxel maps).
-    fn check_primitive(&self) -> Result<(), SkeletonError> {
-        match self.obstacles().iter().position(|o| !o.shape().is_primitive()) {
-            Some(i) => Err(SkeletonError::Unsupported {
-                obstacle: i,
-                why: "meshes, convex hulls and voxel maps have no primitive skeleton: use \"skeleton\": \"auto\" or \"voxel\" (static scenes only)".into(),
-            }),
-            None => Ok(()),
-        }
-    }
-
-    /// A 2-D obstacle's representative point: its centre (a capsule's midpoint).
-    pub(crate) fn centre_2d(&self, i: usize) -> Result<[f64; 3], SkeletonError> {
-        self.check_primitive()?;
-        match self.obstacles()[i].shape() {
-            Shape::Ball { center, .. } | Shape::Box { center, .. } => Ok(*center),
-            Shape::Capsule { a, b, .. } => {
-                Ok([f64::midpoint(a[0], b[0]), f64::midpoint(a[1], b[1]), 0.0])
-            }
-            _ => Err(SkeletonError::Unsupported {
-                obstacle: i,
-                why: "2-D scenes take balls, boxes and capsules".into(),
-            }),
-        }
-    }
-
-    /// Per obstacle, whether it (grown by the robot radius) touches the boundary of the 2-D
-    /// workspace rectangle, sampled every `step / 2` (at most [`MAX_SAMPLES_PER_AXIS`] per side).
-    pub(crate) fn touching_2d(&self, ws: &Workspace, step: f64) -> Vec<bool> {
-        let mut samples = Vec::new();
-        for axis in 0..2 {
-            let u = 1 - axis;
-            let n = intervals(ws.max[u] - ws.min[u], step / 2.0);
-            for value in [ws.min[axis], ws.max[axis]] {
-                for i in 0..=n {
-                    let mut p = [0.0; 3];
-                    p[axis] = value;
-                    p[u] = ws.min[u] + (ws.max[u] - ws.min[u]) * i as f64 / n as f64;
-                    samples.push(p);
-                }
-            }
-        }
-        self.obstacles()
-            .iter()
-            .map(|o| samples.iter().any(|&p| o.contains(p, self.robot_radius())))
-            .collect()
-    }
+    set.obstacles()
+        .iter()
+        .map(|o| samples.iter().any(|&p| o.contains(p, set.robot_radius())))
+        .collect()
 }
 
 /// The loop through a convex obstacle touching the boundary in two patches: the chord between
@@ -664,96 +526,4 @@ fn centroid(patch: &[usize], samples: &[([f64; 3], [f64; 3])]) -> Point<3> {
         c += Point::<3>::from(samples[i].0);
     }
     c / patch.len() as f64
-}
-
-/// The solid voxels of `grid` that `blocks` says one obstacle blocks, as a grid of their own:
-/// the part of `grid` within `bounds` widened by a voxel on every side (so that the
-/// obstacle's cells touch that grid's outside only where they touch `grid`'s), or all of it.
-fn own_cells(
-    grid: &crate::skeleton::voxel::VoxelGrid,
-    bounds: Option<([f64; 3], [f64; 3])>,
-    blocks: impl Fn([f64; 3]) -> bool,
-) -> crate::skeleton::voxel::VoxelGrid {
-    let (lo, hi): ([usize; 3], [usize; 3]) = match bounds {
-        None => ([0; 3], grid.dims.map(|d| d - 1)),
-        Some((blo, bhi)) => {
-            let index = |x: f64, k: usize| {
-                let i = ((x - grid.min[k]) / grid.size[k]).floor();
-                #[expect(
-                    clippy::cast_possible_truncation,
-                    clippy::cast_sign_loss,
-                    reason = "clamped to the grid's index range"
-                )]
-                let i = i.clamp(0.0, (grid.dims[k] - 1) as f64) as usize;
-                i
-            };
-            let lo = std::array::from_fn(|k| {
-                if grid.size[k] > 0.0 && blo[k].is_finite() {
-                    index(blo[k], k).saturating_sub(1)
-                } else {
-                    0
-                }
-            });
-            let hi = std::array::from_fn(|k| {
-                if grid.size[k] > 0.0 && bhi[k].is_finite() {
-                    (index(bhi[k], k) + 1).min(grid.dims[k] - 1)
-                } else {
-                    grid.dims[k] - 1
-                }
-            });
-            (lo, hi)
-        }
-    };
-    let dims: [usize; 3] = std::array::from_fn(|k| hi[k] - lo[k] + 1);
-    let min = std::array::from_fn(|k| grid.min[k] + lo[k] as f64 * grid.size[k]);
-    let mut solid = vec![false; dims[0] * dims[1] * dims[2]];
-    for z in 0..dims[2] {
-        for y in 0..dims[1] {
-            for x in 0..dims[0] {
-                let c = [x + lo[0], y + lo[1], z + lo[2]];
-                let v = grid.index(c);
-                solid[(z * dims[1] + y) * dims[0] + x] = grid.solid[v] && blocks(grid.centre(c));
-            }
-        }
-    }
-    // The widened box reaches the grid's border only where the obstacle's box does: there
-    // its outside is the grid's outside; elsewhere a layer of free voxels separates the two.
-    crate::skeleton::voxel::VoxelGrid {
-        min,
-        size: grid.size,
-        dims,
-        solid,
-        planar: grid.planar,
-    }
-}
-
-/// The obstacles blocking the first connected piece of `grid`'s solid voxels that more than
-/// one of the `n` obstacles blocks (empty if there is none).
-fn touching_piece(
-    grid: &crate::skeleton::voxel::VoxelGrid,
-    adjacency: crate::skeleton::voxel::Adjacency,
-    n: usize,
-    blocks: &impl Fn(usize, [f64; 3]) -> bool,
-) -> Vec<usize> {
-    let (label, pieces) = crate::skeleton::voxel::betti::solid_components(grid, adjacency);
-    let mut owners: Vec<Vec<usize>> = vec![Vec::new(); pieces];
-    for (v, &l) in label.iter().enumerate() {
-        let Some(piece) = owners.get_mut(l as usize) else {
-            continue;
-        };
-        let c = grid.centre(grid.coords(v));
-        for i in (0..n).filter(|&i| blocks(i, c)) {
-            if !piece.contains(&i) {
-                piece.push(i);
-            }
-        }
-    }
-    owners
-        .into_iter()
-        .find(|o| o.len() > 1)
-        .map(|mut o| {
-            o.sort_unstable();
-            o
-        })
-        .unwrap_or_default()
 }

@@ -22,8 +22,10 @@
 use chi_core::prelude::{ChiError, Point, Simplex, Singularity};
 
 use crate::motion::Motion;
-use crate::shape::{ObstacleSet, Shape};
+use crate::set::ObstacleSet;
+use crate::shape::Shape;
 use crate::skeleton::SkeletonError;
+use crate::skeleton::primitive;
 use crate::workspace::Workspace;
 
 /// The sample times for sweeping a skeleton over [t0, t1]: uniform, with the step from
@@ -251,200 +253,160 @@ fn depth(shape: &Shape) -> f64 {
     }
 }
 
-impl ObstacleSet {
-    /// Refuses any moving obstacle some point of which (a corner of its box, which bounds
-    /// the distance from the rotation axis) moves further per time step `dt` than the
-    /// workspace's diagonal. Space-time scenes check this before anything is built.
-    ///
-    /// # Errors
-    /// [`SkeletonError::Unsupported`] naming the obstacle and the fix.
-    pub fn check_speeds(&self, ws: &Workspace, dt: f64) -> Result<(), SkeletonError> {
-        for (i, o) in self.obstacles().iter().enumerate() {
-            let (lo, hi) = o.bounds();
-            let corners: Vec<[f64; 3]> = (0..8)
-                .map(|c| std::array::from_fn(|k| if c >> k & 1 == 0 { lo[k] } else { hi[k] }))
-                .collect();
-            check_speed(i, self.motion(i), &corners, ws, dt)?;
-        }
-        Ok(())
+/// Refuses any moving obstacle some point of which (a corner of its box, which bounds
+/// the distance from the rotation axis) moves further per time step `dt` than the
+/// workspace's diagonal. Space-time scenes check this before anything is built.
+///
+/// # Errors
+/// [`SkeletonError::Unsupported`] naming the obstacle and the fix.
+pub(crate) fn check_speeds(
+    set: &ObstacleSet,
+    ws: &Workspace,
+    dt: f64,
+) -> Result<(), SkeletonError> {
+    for (i, o) in set.obstacles().iter().enumerate() {
+        let (lo, hi) = o.bounds();
+        let corners: Vec<[f64; 3]> = (0..8)
+            .map(|c| std::array::from_fn(|k| if c >> k & 1 == 0 { lo[k] } else { hi[k] }))
+            .collect();
+        check_speed(i, set.motion(i), &corners, ws, dt)?;
     }
+    Ok(())
+}
 
-    /// The set with every obstacle in its pose at time t.
-    #[must_use]
-    pub fn at_time(&self, t: f64) -> ObstacleSet {
-        ObstacleSet::new(
-            self.obstacles()
+/// The skeletons of a 3-D + time scene: each 3-D skeleton loop swept along its obstacle's
+/// motion over `span` and capped (see the module docs), in (x, y, z, t).
+///
+/// The skeleton rules of [`primitive::skeletons_3d`] are checked at every lattice time
+/// (overlaps and boundary contacts change as obstacles move). The sampling tolerance is a
+/// quarter of the skeleton's depth inside its obstacle (a torus: minor/4).
+///
+/// # Errors
+/// As [`primitive::skeletons_3d`] at any lattice time; [`SkeletonError::Unsupported`]
+/// for a moving obstacle that touches the workspace boundary.
+pub fn skeletons_3d(
+    set: &ObstacleSet,
+    ws: &Workspace,
+    step: f64,
+    span: &TimeSpan,
+) -> Result<Vec<(usize, Singularity<4>)>, SkeletonError> {
+    for t in span.times() {
+        for (i, _) in primitive::skeletons_3d(&set.at_time(t), ws, step)? {
+            let moving = !set.motion(i).is_static();
+            let own_loop = matches!(
+                set.obstacles()[i].shape(),
+                Shape::Torus { .. } | Shape::Tube { closed: true, .. }
+            );
+            if moving && !own_loop {
+                return Err(SkeletonError::Unsupported {
+                    obstacle: i,
+                    why: "a moving obstacle touching the workspace boundary is not supported"
+                        .into(),
+                });
+            }
+        }
+    }
+    // The shapes are given in their pose at t = 0, the base pose of every motion.
+    let base = primitive::skeletons_3d(set, ws, step)?;
+    let (t0, t1) = span.swept();
+    base.into_iter()
+        .map(|(i, s)| {
+            let m = set.motion(i);
+            let pts: Vec<[f64; 3]> = s
+                .simplices()
                 .iter()
-                .enumerate()
-                .map(|(i, o)| o.shape().moved(self.motion(i), t))
-                .collect(),
-            self.robot_radius(),
-        )
-    }
+                .map(|e| {
+                    let v = e.vertices()[0];
+                    [v[0], v[1], v[2]]
+                })
+                .collect();
+            let reach = m
+                .rotation
+                .map_or(0.0, |r| pts.iter().map(|&p| r.reach(p)).fold(0.0, f64::max));
+            let edge = s
+                .simplices()
+                .iter()
+                .map(Simplex::radius)
+                .fold(0.0, f64::max)
+                * 2.0;
+            check_speed(i, m, &pts, ws, span.dt)?;
+            let tol = depth(set.obstacles()[i].shape()) / 4.0;
+            let times = sample_times(m, reach, edge, tol, t0, t1, f64::INFINITY);
+            check_sweep(i, pts.len(), times.len())?;
+            sweep_loop(&pts, m, &times, span.dt)
+                .map(|s| (i, s))
+                .map_err(invalid(i))
+        })
+        .collect()
+}
 
-    /// The skeletons of a 3-D + time scene: each 3-D skeleton loop swept along its obstacle's
-    /// motion over `span` and capped (see the module docs), in (x, y, z, t).
-    ///
-    /// The skeleton rules of [`ObstacleSet::skeletons_3d`] are checked at every lattice time
-    /// (overlaps and boundary contacts change as obstacles move). The sampling tolerance is a
-    /// quarter of the skeleton's depth inside its obstacle (a torus: minor/4).
-    ///
-    /// # Errors
-    /// As [`ObstacleSet::skeletons_3d`] at any lattice time; [`SkeletonError::Unsupported`]
-    /// for a moving obstacle that touches the workspace boundary.
-    pub fn skeletons_space_time_3d(
-        &self,
-        ws: &Workspace,
-        step: f64,
-        span: &TimeSpan,
-    ) -> Result<Vec<(usize, Singularity<4>)>, SkeletonError> {
-        for t in span.times() {
-            for (i, _) in self.at_time(t).skeletons_3d(ws, step)? {
-                let moving = !self.motion(i).is_static();
-                let own_loop = matches!(
-                    self.obstacles()[i].shape(),
-                    Shape::Torus { .. } | Shape::Tube { closed: true, .. }
-                );
-                if moving && !own_loop {
-                    return Err(SkeletonError::Unsupported {
-                        obstacle: i,
-                        why: "a moving obstacle touching the workspace boundary is not supported"
-                            .into(),
-                    });
-                }
-            }
+/// The skeletons of a 2-D + time scene by the voxel skeletoniser: `grid` is the (x, y, t)
+/// grid of the blocked lattice cells (as in
+/// [`crate::skeleton::complete::check_space_time_2d`]), and its loops
+/// ([`crate::skeleton::voxel::VoxelGrid::loops_with`], in the topology `adjacency` names) are closed curves of (x, y, t), each owned by the
+/// first obstacle blocking its named voxel then. For obstacles whose swept points miss
+/// holes, e.g. two discs whose cells touch as they pass each other.
+///
+/// # Errors
+/// [`SkeletonError::Invalid`] if a loop fails chi-core's validation.
+pub fn voxel_skeletons_2d(
+    set: &ObstacleSet,
+    grid: &crate::skeleton::voxel::VoxelGrid,
+    adjacency: crate::skeleton::voxel::Adjacency,
+) -> Result<Vec<(usize, Singularity<3>)>, SkeletonError> {
+    let grow = set.robot_radius();
+    grid.loops_with(adjacency)
+        .into_iter()
+        .map(|l| {
+            let c = grid.centre(grid.coords(l.voxel));
+            let owner = (0..set.obstacles().len())
+                .find(|&i| {
+                    set.obstacles()[i].contains(set.motion(i).invert([c[0], c[1], 0.0], c[2]), grow)
+                })
+                .unwrap_or(0);
+            let pts: Vec<Point<3>> = l.points.iter().map(|&p| Point::<3>::from(p)).collect();
+            Singularity::closed_polyline(&pts)
+                .map(|s| (owner, s))
+                .map_err(invalid(owner))
+        })
+        .collect()
+}
+
+/// The skeletons of a 2-D + time scene: each obstacle's representative point swept along
+/// its motion over `span` and closed outside the workspace, in (x, y, t). A static
+/// obstacle touching the workspace boundary carries none (as in
+/// [`primitive::skeletons_2d`]); a moving one always does.
+///
+/// # Errors
+/// [`SkeletonError::Unsupported`] for tori and tubes.
+pub fn skeletons_2d(
+    set: &ObstacleSet,
+    ws: &Workspace,
+    step: f64,
+    span: &TimeSpan,
+) -> Result<Vec<(usize, Singularity<3>)>, SkeletonError> {
+    let touching = primitive::touching_2d(set, ws, step);
+    let (t0, t1) = span.swept();
+    let outside = [
+        ws.max[0] + (ws.max[0] - ws.min[0]),
+        f64::midpoint(ws.min[1], ws.max[1]),
+    ];
+    let mut out = Vec::new();
+    for (i, &touches) in touching.iter().enumerate() {
+        let c = primitive::centre_2d(set, i)?;
+        let m = set.motion(i);
+        if m.is_static() && touches {
+            continue;
         }
-        // The shapes are given in their pose at t = 0, the base pose of every motion.
-        let base = self.skeletons_3d(ws, step)?;
-        let (t0, t1) = span.swept();
-        base.into_iter()
-            .map(|(i, s)| {
-                let m = self.motion(i);
-                let pts: Vec<[f64; 3]> = s
-                    .simplices()
-                    .iter()
-                    .map(|e| {
-                        let v = e.vertices()[0];
-                        [v[0], v[1], v[2]]
-                    })
-                    .collect();
-                let reach = m
-                    .rotation
-                    .map_or(0.0, |r| pts.iter().map(|&p| r.reach(p)).fold(0.0, f64::max));
-                let edge = s
-                    .simplices()
-                    .iter()
-                    .map(Simplex::radius)
-                    .fold(0.0, f64::max)
-                    * 2.0;
-                check_speed(i, m, &pts, ws, span.dt)?;
-                let tol = depth(self.obstacles()[i].shape()) / 4.0;
-                let times = sample_times(m, reach, edge, tol, t0, t1, f64::INFINITY);
-                check_sweep(i, pts.len(), times.len())?;
-                sweep_loop(&pts, m, &times, span.dt)
-                    .map(|s| (i, s))
-                    .map_err(invalid(i))
-            })
-            .collect()
+        check_speed(i, m, &[c], ws, span.dt)?;
+        let reach = m.rotation.map_or(0.0, |r| r.reach(c));
+        let tol = depth(set.obstacles()[i].shape()) / 4.0;
+        let times = sample_times(m, reach, 0.0, tol, t0, t1, f64::INFINITY);
+        check_sweep(i, 1, times.len())?;
+        let s = sweep_point([c[0], c[1]], m, &times, outside, span.dt).map_err(invalid(i))?;
+        out.push((i, s));
     }
-
-    /// Checks that swept skeletons owned by `owners` carry exactly the holes of the cells the
-    /// obstacles block in space-time: `grid` is the (x, y, t) grid of a 2-D + time lattice
-    /// (its last axis time, a voxel per lattice time), its outside standing for the rest of
-    /// space and time, as the sweeps close there ([`ObstacleSet::check_complete`] in
-    /// space-time).
-    ///
-    /// # Errors
-    /// As [`ObstacleSet::check_complete`].
-    pub fn check_complete_space_time_2d(
-        &self,
-        grid: &crate::skeleton::voxel::VoxelGrid,
-        adjacency: crate::skeleton::voxel::Adjacency,
-        owners: &[usize],
-        rule: crate::skeleton::Completeness,
-    ) -> Result<(), SkeletonError> {
-        let grow = self.robot_radius();
-        self.check_complete_with(
-            grid,
-            adjacency,
-            owners,
-            rule,
-            |i, c| {
-                self.obstacles()[i].contains(self.motion(i).invert([c[0], c[1], 0.0], c[2]), grow)
-            },
-            |_| None,
-        )
-    }
-
-    /// The skeletons of a 2-D + time scene by the voxel skeletoniser: `grid` is the (x, y, t)
-    /// grid of the blocked lattice cells (as in
-    /// [`ObstacleSet::check_complete_space_time_2d`]), and its loops
-    /// ([`crate::skeleton::voxel::VoxelGrid::loops_with`], in the topology `adjacency` names) are closed curves of (x, y, t), each owned by the
-    /// first obstacle blocking its named voxel then. For obstacles whose swept points miss
-    /// holes, e.g. two discs whose cells touch as they pass each other.
-    ///
-    /// # Errors
-    /// [`SkeletonError::Invalid`] if a loop fails chi-core's validation.
-    pub fn skeletons_voxel_space_time_2d(
-        &self,
-        grid: &crate::skeleton::voxel::VoxelGrid,
-        adjacency: crate::skeleton::voxel::Adjacency,
-    ) -> Result<Vec<(usize, Singularity<3>)>, SkeletonError> {
-        let grow = self.robot_radius();
-        grid.loops_with(adjacency)
-            .into_iter()
-            .map(|l| {
-                let c = grid.centre(grid.coords(l.voxel));
-                let owner = (0..self.obstacles().len())
-                    .find(|&i| {
-                        self.obstacles()[i]
-                            .contains(self.motion(i).invert([c[0], c[1], 0.0], c[2]), grow)
-                    })
-                    .unwrap_or(0);
-                let pts: Vec<Point<3>> = l.points.iter().map(|&p| Point::<3>::from(p)).collect();
-                Singularity::closed_polyline(&pts)
-                    .map(|s| (owner, s))
-                    .map_err(invalid(owner))
-            })
-            .collect()
-    }
-
-    /// The skeletons of a 2-D + time scene: each obstacle's representative point swept along
-    /// its motion over `span` and closed outside the workspace, in (x, y, t). A static
-    /// obstacle touching the workspace boundary carries none (as in
-    /// [`ObstacleSet::skeletons_2d`]); a moving one always does.
-    ///
-    /// # Errors
-    /// [`SkeletonError::Unsupported`] for tori and tubes.
-    pub fn skeletons_space_time_2d(
-        &self,
-        ws: &Workspace,
-        step: f64,
-        span: &TimeSpan,
-    ) -> Result<Vec<(usize, Singularity<3>)>, SkeletonError> {
-        let touching = self.touching_2d(ws, step);
-        let (t0, t1) = span.swept();
-        let outside = [
-            ws.max[0] + (ws.max[0] - ws.min[0]),
-            f64::midpoint(ws.min[1], ws.max[1]),
-        ];
-        let mut out = Vec::new();
-        for (i, &touches) in touching.iter().enumerate() {
-            let c = self.centre_2d(i)?;
-            let m = self.motion(i);
-            if m.is_static() && touches {
-                continue;
-            }
-            check_speed(i, m, &[c], ws, span.dt)?;
-            let reach = m.rotation.map_or(0.0, |r| r.reach(c));
-            let tol = depth(self.obstacles()[i].shape()) / 4.0;
-            let times = sample_times(m, reach, 0.0, tol, t0, t1, f64::INFINITY);
-            check_sweep(i, 1, times.len())?;
-            let s = sweep_point([c[0], c[1]], m, &times, outside, span.dt).map_err(invalid(i))?;
-            out.push((i, s));
-        }
-        Ok(out)
-    }
+    Ok(out)
 }
 
 #[cfg(test)]

@@ -10,6 +10,11 @@ pub mod betti;
 pub mod cycle_basis;
 pub mod thinning;
 
+use chi_core::prelude::{Point, Singularity};
+
+use crate::set::ObstacleSet;
+use crate::skeleton::SkeletonError;
+
 /// A voxel grid: `dims` cells of size `size` from `min`; flat index (iz·ny + iy)·nx + ix,
 /// x fastest. A planar (2-D) grid has `dims[2] == 1` and `planar` set; a 3-D grid may be one
 /// layer thick too.
@@ -441,6 +446,59 @@ impl Padded {
         let z0 = usize::from(self.pad_z);
         g.index([c[0] - 1, c[1] - 1, c[2] - z0])
     }
+}
+
+/// The skeletons of a 3-D scene by the general skeletoniser: the solid voxels of `grid`
+/// (the blocked lattice cells) thinned to a cycle basis of the obstacles plus the
+/// outside ([`VoxelGrid::loops_with`]), in the topology `adjacency` names
+/// (closed voxels for cell-centre collision, face neighbours for swept). Any union of obstacles works; each loop
+/// is owned by the obstacle blocking its named voxel.
+///
+/// # Errors
+/// [`SkeletonError::Invalid`] if a loop fails chi-core's validation.
+pub fn skeletons_3d(
+    set: &ObstacleSet,
+    grid: &VoxelGrid,
+    adjacency: Adjacency,
+) -> Result<Vec<(usize, Singularity<3>)>, SkeletonError> {
+    grid.loops_with(adjacency)
+        .into_iter()
+        .map(|l| {
+            let owner = set.blocking(grid.centre(grid.coords(l.voxel))).unwrap_or(0);
+            let pts: Vec<Point<3>> = l.points.iter().map(|&p| Point::<3>::from(p)).collect();
+            Singularity::closed_polyline(&pts)
+                .map(|s| (owner, s))
+                .map_err(|e| SkeletonError::Invalid {
+                    obstacle: owner,
+                    why: e.to_string(),
+                })
+        })
+        .collect()
+}
+
+/// The skeletons of a 2-D scene by the general skeletoniser: one point per connected
+/// part of the solid voxels of `grid` that does not touch its border
+/// ([`VoxelGrid::hole_points`]), owned by the obstacle blocking it.
+///
+/// # Errors
+/// [`SkeletonError::Invalid`] if a point fails chi-core's validation.
+pub fn skeletons_2d(
+    set: &ObstacleSet,
+    grid: &VoxelGrid,
+    adjacency: Adjacency,
+) -> Result<Vec<(usize, Singularity<2>)>, SkeletonError> {
+    grid.hole_points_with(adjacency)
+        .into_iter()
+        .map(|(c, _)| {
+            let owner = set.blocking(c).unwrap_or(0);
+            Singularity::point(Point::<2>::new(c[0], c[1]), 1.0)
+                .map(|s| (owner, s))
+                .map_err(|e| SkeletonError::Invalid {
+                    obstacle: owner,
+                    why: e.to_string(),
+                })
+        })
+        .collect()
 }
 
 #[cfg(test)]
