@@ -123,7 +123,13 @@ fn scene_files_under_mutation() {
     support::run_harness(
         "scene_files_under_mutation",
         support::mutated(scene_corpus().len()),
-        |(i, edits)| run_scene(&support::mutate(&scene_corpus()[i], &edits)),
+        |(i, edits)| {
+            run_scene(&support::mutate(
+                &scene_corpus()[i],
+                &edits,
+                support::scene_words(),
+            ))
+        },
     );
 }
 
@@ -139,7 +145,13 @@ fn chi_inputs_under_mutation() {
     support::run_harness(
         "chi_inputs_under_mutation",
         support::mutated(chi_corpus().len()),
-        |(i, edits)| run_chi(&support::mutate(&chi_corpus()[i], &edits)),
+        |(i, edits)| {
+            run_chi(&support::mutate(
+                &chi_corpus()[i],
+                &edits,
+                support::chi_words(),
+            ))
+        },
     );
 }
 
@@ -200,12 +212,57 @@ fn nasty() -> impl Strategy<Value = f64> {
     ]
 }
 
-fn scene_corpus() -> &'static [String] {
-    static C: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
-    C.get_or_init(|| support::corpus(&["fuzz/corpus/scene", "examples/scenes"]))
-}
+use support::{chi_corpus, scene_corpus};
 
-fn chi_corpus() -> &'static [String] {
-    static C: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
-    C.get_or_init(|| support::corpus(&["fuzz/corpus/chi", "examples/chi"]))
+/// The derived words of both formats name what their documentation (README, "Scene
+/// format" and `chi-plan chi`) lists: every obstacle type, collision rule, skeletoniser,
+/// connectivity and heuristic, and the χ input's singularity and chain forms. The hand list
+/// this replaced had drifted (no `mesh`, `convex`, `voxels` or `swept`).
+#[test]
+fn the_mutation_words_cover_both_formats() {
+    let scene = support::scene_words();
+    for w in [
+        "ball",
+        "box",
+        "capsule",
+        "torus",
+        "tube",
+        "mesh",
+        "convex",
+        "voxels",
+        "map",
+        "cell-centre",
+        "swept",
+        "auto",
+        "primitive",
+        "voxel",
+        "full",
+        "axis",
+        "octile",
+        "exact",
+        "workspace",
+        "grid",
+        "obstacles",
+        "query",
+        "time",
+        "motion",
+        "robot_radius",
+    ] {
+        assert!(
+            scene.iter().any(|s| s == w),
+            "scene words lack {w:?}: {scene:?}"
+        );
+    }
+    let chi = support::chi_words();
+    for w in [
+        "singularities",
+        "chains",
+        "polyline",
+        "closed",
+        "simplices",
+        "points",
+        "sign",
+    ] {
+        assert!(chi.iter().any(|s| s == w), "chi words lack {w:?}: {chi:?}");
+    }
 }

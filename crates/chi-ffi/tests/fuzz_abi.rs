@@ -222,7 +222,11 @@ fn read_all(r: *mut ChiResult, cap: usize) -> Result<(), TestCaseError> {
 fn scenes_and_queries_through_the_c_abi() {
     let strategy = (
         prop_oneof![
-            support::mutated(corpus().len()).prop_map(|(i, e)| support::mutate(&corpus()[i], &e)),
+            support::mutated(corpus().len()).prop_map(|(i, e)| support::mutate(
+                &corpus()[i],
+                &e,
+                support::scene_words()
+            )),
             support::scene().prop_map(|s| s.to_string().into_bytes()),
         ],
         query(),
@@ -318,6 +322,5 @@ fn null_pointers_everywhere() {
 }
 
 fn corpus() -> &'static [String] {
-    static C: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
-    C.get_or_init(|| support::corpus(&["fuzz/corpus/scene", "examples/scenes"]))
+    support::scene_corpus()
 }

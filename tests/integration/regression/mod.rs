@@ -1,5 +1,7 @@
 //! Regression tests, one module per bug, each named by what it catches and opening with a
-//! comment on the bug (what the input was, what went wrong, what holds now).
+//! comment on the bug (what the input was, what went wrong, what holds now). The one
+//! exception is the C ABI's (`crates/chi-ffi/tests/regression_wrapping_lengths.rs`): calling
+//! the ABI takes `unsafe`, which this crate forbids.
 
 mod closed_stdout_and_long_csv_keys;
 mod discs_crossing_in_space_time;
@@ -7,6 +9,7 @@ mod error_bars_near_the_singularity;
 mod extreme_aspect_workspace;
 mod huge_robot_radius;
 mod huge_time_limit;
+mod map_beyond_two_to_the_27_voxels;
 mod motion_faster_than_the_workspace;
 mod newline_in_field_name;
 mod primitive_skeleton_missing_a_hole;
