@@ -1,5 +1,5 @@
 //! The seed corpora (scene files and χ inputs, from `fuzz/corpus/` and `examples/`) and
-//! the words of their formats, derived from chi-plan's parsers ([`crate::vocabulary`]).
+//! the words of their formats, derived from chi-plan's parsers ([`vocabulary`](fn@crate::vocabulary)).
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;

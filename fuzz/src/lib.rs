@@ -1,6 +1,6 @@
 //! chi's fuzz kit (not published): input generators for the fuzz harnesses
 //! (`fuzz/tests/fuzz_inputs.rs`, `crates/chi-ffi/tests/fuzz_abi.rs`) — corpus texts under
-//! [`mutation`] with words from the format's own [`vocabulary`], and [`structured`] scenes and
+//! [`mutation`] with words from the format's own [`vocabulary`](mod@vocabulary), and [`structured`] scenes and
 //! χ inputs built from numbers chosen to break things — and the [`budget`] they run under.
 //! Driven by proptest so that a failing input shrinks to a small one and is printed.
 //!

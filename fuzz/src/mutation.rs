@@ -51,7 +51,7 @@ pub enum Edit {
     /// Insert a byte at `at`.
     Insert(usize, u8),
     /// Replace the `n`-th string token by word `k` (mod count) of the format's
-    /// [`crate::vocabulary`].
+    /// [`vocabulary`](fn@crate::vocabulary).
     Word(usize, usize),
     /// Cut the text at `at`.
     Truncate(usize),

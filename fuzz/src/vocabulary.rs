@@ -43,7 +43,7 @@ pub fn vocabulary(texts: &[String], error_of: impl Fn(&str) -> Option<String>) -
                     for f in expected.iter().filter(|f| !fields.contains_key(*f)) {
                         learn(&with(&root, &pointer, |o| o[f.as_str()] = json!(PROBE)));
                         learn(&with(&root, &pointer, |o| {
-                            o[f.as_str()] = json!({PROBE: 0})
+                            o[f.as_str()] = json!({PROBE: 0});
                         }));
                     }
                 }

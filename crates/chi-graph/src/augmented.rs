@@ -156,4 +156,56 @@ mod tests {
             }
         }
     }
+
+    #[test]
+    fn any_lattice_as_one_graph_finds_what_each_storage_finds() {
+        // AnyLattice's BaseGraph impl dispatches every call on the storage; a dispatch that
+        // mixed up vertex numbering (CSR numbers free cells, the implicit grid all cells)
+        // or edge ids would change the classes or their costs.
+        let hole = Point::<2>::new(5.5, 4.5);
+        let free = |c: &Point<2>| (c - hole).norm() > 1.2;
+        let builder = crate::lattice_builder::LatticeBuilder::new(
+            Point::<2>::zeros(),
+            Point::<2>::new(11.0, 9.0),
+            [11, 9],
+        );
+        let csr = builder.build(free);
+        let mask: Vec<bool> = (0..11 * 9)
+            .map(|i| {
+                free(&Point::<2>::new(
+                    f64::from(i % 11) + 0.5,
+                    f64::from(i / 11) + 0.5,
+                ))
+            })
+            .collect();
+        let implicit = builder.build_implicit(&mask);
+        let keys = ClassKeys::new(
+            &[Singularity::point(hole, 1.0).unwrap()],
+            KeyOptions::default(),
+        )
+        .unwrap();
+        let q = Query {
+            k: 5,
+            ..Query::default()
+        };
+        let (a, b) = (Point::<2>::new(0.5, 4.5), Point::<2>::new(10.5, 4.5));
+        let run = |g: &crate::grid::AnyLattice<2>| {
+            let (s, t) = (g.locate(&a).unwrap(), g.locate(&b).unwrap());
+            k_classes_collect(g, &keys, s, t, &q).0
+        };
+        let direct = {
+            let (s, t) = (csr.locate(&a).unwrap(), csr.locate(&b).unwrap());
+            k_classes_collect(&csr, &keys, s, t, &q).0
+        };
+        let through_csr = run(&crate::grid::AnyLattice::Csr(csr.clone()));
+        let through_implicit = run(&crate::grid::AnyLattice::Implicit(implicit));
+        assert_eq!(direct.len(), 5);
+        for other in [&through_csr, &through_implicit] {
+            assert_eq!(other.len(), direct.len());
+            for (x, y) in direct.iter().zip(other.iter()) {
+                assert_eq!(x.class, y.class);
+                assert!((x.cost - y.cost).abs() < 1e-12, "{} vs {}", x.cost, y.cost);
+            }
+        }
+    }
 }

@@ -468,3 +468,77 @@ impl<const D: usize> AnyLattice<D> {
         }
     }
 }
+
+/// Either storage as one graph, each call dispatched on the storage. A search over it pays
+/// a branch per call; the planner matches on the storage once and searches the lattice
+/// inside instead.
+impl<const D: usize> BaseGraph<D> for AnyLattice<D> {
+    fn vertex_count(&self) -> usize {
+        AnyLattice::vertex_count(self)
+    }
+    fn edge_count(&self) -> usize {
+        AnyLattice::edge_count(self)
+    }
+    fn position(&self, v: usize) -> Point<D> {
+        AnyLattice::position(self, v)
+    }
+    fn edges(&self, v: usize) -> std::ops::Range<usize> {
+        match self {
+            AnyLattice::Csr(l) => l.edges(v),
+            AnyLattice::Implicit(g) => g.edges(v),
+        }
+    }
+    fn target(&self, e: usize) -> usize {
+        match self {
+            AnyLattice::Csr(l) => l.target(e),
+            AnyLattice::Implicit(g) => g.target(e),
+        }
+    }
+    fn weight(&self, e: usize) -> f64 {
+        match self {
+            AnyLattice::Csr(l) => l.weight(e),
+            AnyLattice::Implicit(g) => g.weight(e),
+        }
+    }
+    fn out_edges(&self, v: usize) -> impl Iterator<Item = (usize, usize, f64)> + '_ {
+        match self {
+            AnyLattice::Csr(l) => Either::Left(l.out_edges(v)),
+            AnyLattice::Implicit(g) => Either::Right(g.out_edges(v)),
+        }
+    }
+    fn reverse(&self, e: usize) -> Option<usize> {
+        match self {
+            AnyLattice::Csr(l) => l.reverse(e),
+            AnyLattice::Implicit(g) => g.reverse(e),
+        }
+    }
+    fn for_each_predecessor(&self, v: usize, f: &mut dyn FnMut(usize, f64)) {
+        match self {
+            AnyLattice::Csr(l) => l.for_each_predecessor(v, f),
+            AnyLattice::Implicit(g) => g.for_each_predecessor(v, f),
+        }
+    }
+    fn octile(&self, u: usize, v: usize) -> f64 {
+        match self {
+            AnyLattice::Csr(l) => l.octile(u, v),
+            AnyLattice::Implicit(g) => g.octile(u, v),
+        }
+    }
+}
+
+/// One of two iterators of the same items.
+enum Either<A, B> {
+    Left(A),
+    Right(B),
+}
+
+impl<T, A: Iterator<Item = T>, B: Iterator<Item = T>> Iterator for Either<A, B> {
+    type Item = T;
+    #[inline]
+    fn next(&mut self) -> Option<T> {
+        match self {
+            Either::Left(a) => a.next(),
+            Either::Right(b) => b.next(),
+        }
+    }
+}

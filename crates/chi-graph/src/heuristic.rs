@@ -3,6 +3,7 @@
 
 use crate::graph::BaseGraph;
 use crate::open_list::OpenList;
+use crate::reversed::{Reversed, Successors};
 
 /// Which lower bound on the cost to the goal the search uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -179,7 +180,7 @@ impl LazyExact {
             let d = self.dist[u];
             let (dist, closed, open, start) =
                 (&mut self.dist, &self.closed, &mut self.open, self.start);
-            graph.for_each_predecessor(u, &mut |p, w| {
+            Reversed(graph).for_each_successor(u, &mut |p, w| {
                 let nd = d + w;
                 if nd < dist[p] && closed[p / 64] >> (p % 64) & 1 == 0 {
                     dist[p] = nd;
@@ -218,7 +219,7 @@ pub fn cost_to_go<const D: usize, G: BaseGraph<D>>(g: &G, goal: usize) -> Vec<f6
     if (0..n).all(|u| g.out_edges(u).all(|(_, v, _)| v > u)) {
         sweep(g, goal)
     } else {
-        dijkstra(g, goal)
+        dijkstra(&Reversed(g), goal)
     }
 }
 
@@ -240,21 +241,22 @@ fn sweep<const D: usize, G: BaseGraph<D>>(g: &G, goal: usize) -> Vec<f64> {
     dist
 }
 
-/// Cost to go by Dijkstra on the reversed edges, over the enumerator's 4-ary open list with
-/// decrease-key (distances ≥ 0 order like their IEEE bits).
-fn dijkstra<const D: usize, G: BaseGraph<D>>(g: &G, goal: usize) -> Vec<f64> {
+/// The least cost from `source` to every vertex of `g` (∞ where unreachable) by Dijkstra,
+/// over the enumerator's 4-ary open list with decrease-key (distances ≥ 0 order like their
+/// IEEE bits). Over a [`Reversed`] graph: the cost from every vertex to `source`.
+fn dijkstra(g: &impl Successors, source: usize) -> Vec<f64> {
     let mut dist = vec![f64::INFINITY; g.vertex_count()];
-    dist[goal] = 0.0;
+    dist[source] = 0.0;
     let mut open = OpenList::default();
     #[expect(
         clippy::cast_possible_truncation,
         reason = "vertex ids are below u32::MAX (the graph stores them as u32)"
     )]
-    open.push_or_decrease(0.0f64.to_bits(), goal as u32);
+    open.push_or_decrease(0.0f64.to_bits(), source as u32);
     while let Some(v) = open.pop() {
         let v = v as usize;
         let d = dist[v];
-        g.for_each_predecessor(v, &mut |u, w| {
+        g.for_each_successor(v, &mut |u, w| {
             let nd = d + w;
             if nd < dist[u] {
                 dist[u] = nd;
@@ -311,7 +313,7 @@ mod tests {
         assert!((0..n).all(|u| lat.out_edges(u).all(|(_, v, _)| v > u)));
         let mut reached = 0;
         for goal in (0..n).step_by(7) {
-            let (a, b) = (sweep(&lat, goal), dijkstra(&lat, goal));
+            let (a, b) = (sweep(&lat, goal), dijkstra(&Reversed(&lat), goal));
             assert_eq!(
                 a.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
                 b.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),

@@ -9,7 +9,8 @@
 //!   [`lattice_builder`] (static or space-time, box rule or exact edge rule, CSR or
 //!   implicit);
 //! * [`edge_keys`]: memoised integer crossing deltas of edges (from chi-core);
-//! * [`heuristic`]: Euclidean and exact (backward Dijkstra) heuristics;
+//! * [`heuristic`]: Euclidean, octile and exact heuristics (the exact one a Dijkstra over
+//!   the [`reversed`] graph);
 //! * [`query`]: what a search looks for ([`query::ClassFilters`]) and when it stops
 //!   ([`query::Limits`]);
 //! * [`enumerator`]: weighted A* over (vertex, class key) states, yielding classes in cost
@@ -45,6 +46,7 @@ pub mod lattice;
 pub mod lattice_builder;
 mod open_list;
 pub mod query;
+pub mod reversed;
 mod state_store;
 pub use state_store::DENSE_BUDGET;
 
@@ -62,4 +64,5 @@ pub mod prelude {
     pub use crate::lattice::{Connectivity, Lattice, LocateError, free_mask};
     pub use crate::lattice_builder::LatticeBuilder;
     pub use crate::query::{ClassFilters, Limits, Query, StateStorage};
+    pub use crate::reversed::{Reversed, Successors};
 }

@@ -16,9 +16,9 @@ use crate::verify::verify_classes;
 pub struct Planner<const D: usize> {
     /// The scene it was built from, checked.
     scene: Scene,
-    lattice: AnyLattice<D>,
-    keys: ClassKeys<D>,
-    memo: EdgeKeys,
+    /// The lattice augmented with the class keys and the memo of its edges' crossing
+    /// deltas (kept across queries).
+    graph: AugmentedGraph<D, AnyLattice<D>>,
     /// The obstacle each singularity component came from.
     owners: Vec<usize>,
     /// The singularity components (the obstacles' skeletons), in key order.
@@ -84,9 +84,7 @@ impl<const D: usize> Planner<D> {
         let scene = crate::lower::lower::<D>(spec)?;
         let built = crate::build::build::<D>(&scene, progress)?;
         Ok(Self {
-            memo: EdgeKeys::new(built.lattice.edge_count()),
-            lattice: built.lattice,
-            keys: built.keys,
+            graph: AugmentedGraph::new(built.lattice, built.keys),
             owners: built.owners,
             singularities: built.singularities,
             heuristic: None,
@@ -177,7 +175,7 @@ impl<const D: usize> Planner<D> {
         // Φ at start and goal gives the real part of χ. Cached per vertex; when missing it is
         // evaluated on another core while the search runs (in D = 4 both take milliseconds),
         // unless the search itself needs χ (a |χ| bound).
-        let m = self.keys.len();
+        let m = self.graph.keys().len();
         let known = match (self.potentials.get(&s), self.potentials.get(&g)) {
             (Some(a), Some(b)) => Some(a.iter().zip(b).map(|(a, b)| b - a).collect::<Vec<_>>()),
             _ => None,
@@ -191,7 +189,8 @@ impl<const D: usize> Planner<D> {
             None => None,
         };
         let mut missing: Option<(Vec<f64>, Vec<f64>)> = None;
-        let (keys, lattice, potentials) = (&self.keys, &self.lattice, &self.potentials);
+        let potentials = &self.potentials;
+        let (lattice, keys, memo) = self.graph.parts_mut();
         let (found, st, buffers) = rayon::in_place_scope(|scope| {
             if known.is_none() {
                 let out = &mut missing;
@@ -200,7 +199,7 @@ impl<const D: usize> Planner<D> {
             // Without the offset the search reports χ = key; the offset is added below.
             let run = Enumeration {
                 keys,
-                memo: &mut self.memo,
+                memo,
                 buffers: std::mem::take(&mut self.buffers),
                 start: s,
                 goal: g,
@@ -243,7 +242,13 @@ impl<const D: usize> Planner<D> {
 
     /// Φ at vertices s and g, from the cache or evaluated (both at once) and cached.
     fn potentials_at(&mut self, s: usize, g: usize) -> (Vec<f64>, Vec<f64>) {
-        let (a, b) = potentials_of(&self.keys, &self.lattice, &self.potentials, s, g);
+        let (a, b) = potentials_of(
+            self.graph.keys(),
+            self.graph.graph(),
+            &self.potentials,
+            s,
+            g,
+        );
         self.potentials.insert(s, a.clone());
         self.potentials.insert(g, b.clone());
         (a, b)
@@ -258,7 +263,7 @@ impl<const D: usize> Planner<D> {
     /// The class keys (spanning chains of the singularities).
     #[must_use]
     pub fn keys(&self) -> &ClassKeys<D> {
-        &self.keys
+        self.graph.keys()
     }
 
     /// The singularity components (skeletons), one per χ component, in key order.
@@ -270,7 +275,7 @@ impl<const D: usize> Planner<D> {
     /// The lattice (stored as a CSR graph, or implicitly for large static scenes).
     #[must_use]
     pub fn lattice(&self) -> &AnyLattice<D> {
-        &self.lattice
+        self.graph.graph()
     }
 
     /// Plans from `start` to `goal` with the scene's query options.
@@ -307,7 +312,7 @@ impl<const D: usize> Planner<D> {
                     Point::<D>::from_fn(|k, _| if k < D - 1 { sp[k] } else { t })
                 }
             };
-            self.lattice.locate(&pt).map_err(|e| match (e, t) {
+            self.graph.graph().locate(&pt).map_err(|e| match (e, t) {
                 (LocateError::Blocked(at), Some(t)) => InputError::new(
                     name,
                     format!("{at} is blocked at time t = {t} (an obstacle occupies the cell then)"),
@@ -324,7 +329,7 @@ impl<const D: usize> Planner<D> {
         };
         let (s, g) = (locate(start, "start", t0)?, locate(goal, "goal", t1)?);
         let query = to_query(q)?;
-        check_key_lengths(&query, self.keys.len())?;
+        check_key_lengths(&query, self.graph.keys().len())?;
         if let Some(t) = &self.scene.time
             && query.heuristic == Heuristic::Euclidean
             && t.weight < 1.0
@@ -346,13 +351,13 @@ impl<const D: usize> Planner<D> {
         let kind = resolve_heuristic(
             query.heuristic,
             self.scene.time.is_some(),
-            self.lattice.vertex_count(),
+            self.graph.graph().vertex_count(),
         );
         let wanted: HeuristicFor = (g, kind, (kind == Heuristic::Lazy).then_some(s));
         let h = match &self.heuristic {
             Some((built, table)) if *built == wanted => table.clone(),
             _ => {
-                let table = match &self.lattice {
+                let table = match self.graph.graph() {
                     AnyLattice::Csr(l) => CostToGo::for_query(l, s, g, kind),
                     AnyLattice::Implicit(l) => CostToGo::for_query(l, s, g, kind),
                 };
@@ -381,8 +386,8 @@ impl<const D: usize> Planner<D> {
                 bytes: st.bytes,
                 keys: st.keys,
                 blocked_edges: st.blocked_edges,
-                vertices: self.lattice.free_count(),
-                edges: self.lattice.edge_count(),
+                vertices: self.graph.graph().free_count(),
+                edges: self.graph.graph().edge_count(),
                 components: self.owners.clone(),
                 dropped: self.dropped.clone(),
             },
@@ -407,7 +412,7 @@ impl<const D: usize> Planner<D> {
                 path: c
                     .vertices
                     .iter()
-                    .map(|&v| self.lattice.position(v).iter().copied().collect())
+                    .map(|&v| self.graph.graph().position(v).iter().copied().collect())
                     .collect(),
                 lattice_cost: None,
                 lattice_rank: None,
@@ -422,11 +427,11 @@ impl<const D: usize> Planner<D> {
         let time_weight = self.scene.time.map(|t| t.weight);
         let cells_suffice = *self.cells_suffice.get_or_init(|| {
             time_weight.is_none()
-                && crate::smooth::cells_imply_exact(&self.lattice, &self.scene.obstacles)
+                && crate::smooth::cells_imply_exact(self.graph.graph(), &self.scene.obstacles)
         });
         let smoother = crate::smooth::Smoother::new(
-            &self.lattice,
-            &self.keys,
+            self.graph.graph(),
+            self.graph.keys(),
             &self.scene.obstacles,
             time_weight,
             rounds,
