@@ -197,7 +197,37 @@ pub fn chi_component<const D: usize>(
             });
     }
     let tol = touch_tolerance(chain, std::slice::from_ref(s), opts.rel_touch_tolerance);
-    chi_component_with(chain, s, component, opts, tol)
+    chi_component_with(
+        chain,
+        &bounds_of(chain.simplices()),
+        s,
+        component,
+        opts,
+        tol,
+    )
+}
+
+/// What the pair loop reads of a simplex, computed once: its centroid, the radius of the
+/// ball there holding it, and its largest coordinate magnitude.
+struct Bounds<const D: usize> {
+    centroid: Point<D>,
+    radius: f64,
+    amax: f64,
+}
+
+fn bounds_of<const D: usize>(simplices: &[Simplex<D>]) -> Vec<Bounds<D>> {
+    simplices
+        .iter()
+        .map(|t| Bounds {
+            centroid: t.centroid(),
+            radius: t.radius(),
+            amax: t
+                .vertices()
+                .iter()
+                .map(nalgebra::Matrix::amax)
+                .fold(0.0, f64::max),
+        })
+        .collect()
 }
 
 fn exact_chi<const D: usize>(
@@ -214,6 +244,7 @@ fn exact_chi<const D: usize>(
 
 fn chi_component_with<const D: usize>(
     chain: &Chain<D>,
+    chain_bounds: &[Bounds<D>],
     s: &Singularity<D>,
     component: usize,
     opts: &ChiOptions,
@@ -229,16 +260,12 @@ fn chi_component_with<const D: usize>(
         rel_tol: opts.rel_tol,
         max_regions: opts.max_regions,
     };
-    let bounds: Vec<(Point<D>, f64)> = s
-        .simplices()
-        .iter()
-        .map(|t| (t.centroid(), t.radius()))
-        .collect();
+    let bounds = bounds_of(s.simplices());
     // χ is undefined on S: check every pair first (bounding balls, then the exact distance).
-    for (ei, e) in chain.simplices().iter().enumerate() {
-        let (ec, er) = (e.centroid(), e.radius());
+    for (ei, (e, be)) in chain.simplices().iter().zip(chain_bounds).enumerate() {
+        let (ec, er) = (be.centroid, be.radius);
         for (si, sigma) in s.simplices().iter().enumerate() {
-            let (sc, sr) = bounds[si];
+            let (sc, sr) = (bounds[si].centroid, bounds[si].radius);
             if (ec - sc).norm() - er - sr <= touch {
                 let dist = simplex_distance(e.vertices(), sigma.vertices());
                 if dist <= touch {
@@ -253,10 +280,10 @@ fn chi_component_with<const D: usize>(
             }
         }
     }
-    let per_edge = |e: &Simplex<D>| {
+    let per_edge = |(e, be): (&Simplex<D>, &Bounds<D>)| {
         let mut sum = Estimate::default();
-        for sigma in s.simplices() {
-            sum += pair_solid_angle(e, sigma, &stairs, opts.method, &quad);
+        for (sigma, bs) in s.simplices().iter().zip(&bounds) {
+            sum += pair_solid_angle((e, be), (sigma, bs), &stairs, opts.method, &quad);
         }
         sum
     };
@@ -264,12 +291,14 @@ fn chi_component_with<const D: usize>(
         chain
             .simplices()
             .par_iter()
+            .zip(chain_bounds)
             .map(per_edge)
             .reduce(Estimate::default, |a, b| a + b)
     } else {
         chain
             .simplices()
             .iter()
+            .zip(chain_bounds)
             .map(per_edge)
             .fold(Estimate::default(), |a, b| a + b)
     };
@@ -278,8 +307,8 @@ fn chi_component_with<const D: usize>(
 
 /// Ω(e − σ), un-normalised, summed over the staircase simplices.
 fn pair_solid_angle<const D: usize>(
-    e: &Simplex<D>,
-    sigma: &Simplex<D>,
+    (e, be): (&Simplex<D>, &Bounds<D>),
+    (sigma, bs): (&Simplex<D>, &Bounds<D>),
     stairs: &[Staircase],
     method: Method,
     quad: &QuadratureOptions,
@@ -300,8 +329,11 @@ fn pair_solid_angle<const D: usize>(
             }
             sum
         };
+        // The inputs' magnitude: their coordinates, and the differences of their vertices
+        // (at most twice that).
+        let scale = 2.0 * be.amax.max(bs.amax);
         let error =
-            stairs.len().max(1) as f64 * closed_form_error(pair_scale(a, b), pair_gap(e, sigma));
+            stairs.len().max(1) as f64 * closed_form_error(scale, pair_gap((e, be), (sigma, bs)));
         return Estimate::new(value, error);
     }
     let mut w = [Point::<D>::zeros(); D];
@@ -319,21 +351,14 @@ fn pair_solid_angle<const D: usize>(
     sum
 }
 
-/// The magnitude of the inputs of a pair's closed form: its coordinates, and the differences
-/// of its vertices (at most twice that).
-fn pair_scale<const D: usize>(a: &[Point<D>], b: &[Point<D>]) -> f64 {
-    2.0 * a
-        .iter()
-        .chain(b)
-        .map(nalgebra::Matrix::amax)
-        .fold(0.0, f64::max)
-}
-
 /// A lower bound on the distance between two simplices: their bounding balls' gap when that
 /// is already large (the error bound it gives is then a few ulp), else the exact distance.
-fn pair_gap<const D: usize>(e: &Simplex<D>, sigma: &Simplex<D>) -> f64 {
-    let (ce, cs) = (e.centroid(), sigma.centroid());
-    let gap = (ce - cs).norm() - e.radius() - sigma.radius();
+fn pair_gap<const D: usize>(
+    (e, be): (&Simplex<D>, &Bounds<D>),
+    (sigma, bs): (&Simplex<D>, &Bounds<D>),
+) -> f64 {
+    let (ce, cs) = (be.centroid, bs.centroid);
+    let gap = (ce - cs).norm() - be.radius - bs.radius;
     if gap > 1e-3 * (ce - cs).norm() {
         gap
     } else {
@@ -362,7 +387,10 @@ pub fn chi<const D: usize>(
         .iter()
         .map(|s| s.simplices().len() * chain.simplices().len())
         .sum();
-    let eval = |(i, s): (usize, &Singularity<D>)| chi_component_with(chain, s, i, opts, touch);
+    let chain_bounds = bounds_of(chain.simplices());
+    let eval = |(i, s): (usize, &Singularity<D>)| {
+        chi_component_with(chain, &chain_bounds, s, i, opts, touch)
+    };
     if work > opts.parallel_threshold && singularities.len() > 1 {
         singularities.par_iter().enumerate().map(eval).collect()
     } else {
