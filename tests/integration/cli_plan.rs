@@ -164,8 +164,9 @@ fn on_terminal(args: &str) -> String {
 /// none when stderr is not a terminal.
 #[test]
 fn progress_only_on_a_terminal_and_never_when_quiet() {
-    // About 3 s in a debug build (0.6 s at k = 400 came too close to the half second).
-    let long = format!("plan {} --k 1500 --format table", scene("linked_tori.json"));
+    // About 2.5 s in a debug build, five times the half second (0.6 s at k = 400 came too
+    // close; k = 1500 took 8.7 s of the test run for no more certainty).
+    let long = format!("plan {} --k 800 --format table", scene("linked_tori.json"));
     let drawn = on_terminal(&long);
     assert!(
         drawn.contains("expansions"),

@@ -12,11 +12,24 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-fn classes(spec: &SceneSpec, storage: StateStorageSpec) -> Result<Vec<ClassOut>, String> {
+/// The classes of `spec`'s query with `storage`, from `planner` (one per scene: the storage
+/// is the query's, and the planner's caches — edge deltas, the heuristic table, Φ — hold
+/// nothing a storage writes).
+fn classes(
+    planner: &mut Result<AnyPlanner, String>,
+    spec: &SceneSpec,
+    storage: StateStorageSpec,
+) -> Result<Vec<ClassOut>, String> {
     let mut q = spec.query.clone();
     q.state_storage = Some(storage);
-    let mut planner = AnyPlanner::new(spec).map_err(|e| e.to_string())?;
+    // `auto`'s answer is verified (χ along each path afresh, as every debug-build plan is);
+    // the others must equal it, which verifies them too.
+    if storage != StateStorageSpec::Auto {
+        q.verify = Some(false);
+    }
     planner
+        .as_mut()
+        .map_err(|e| e.clone())?
         .plan(&spec.start, &spec.goal, &q)
         .map(|o| o.classes)
         .map_err(|e| e.to_string())
@@ -25,10 +38,11 @@ fn classes(spec: &SceneSpec, storage: StateStorageSpec) -> Result<Vec<ClassOut>,
 /// Checks the three storages agree; returns how many classes came back (0 for a scene whose
 /// query is refused, identically).
 fn same_everywhere(name: &str, spec: &SceneSpec) -> usize {
-    let auto = classes(spec, StateStorageSpec::Auto);
+    let mut planner = AnyPlanner::new(spec).map_err(|e| e.to_string());
+    let auto = classes(&mut planner, spec, StateStorageSpec::Auto);
     for storage in [StateStorageSpec::Dense, StateStorageSpec::Sparse] {
         assert_eq!(
-            classes(spec, storage),
+            classes(&mut planner, spec, storage),
             auto,
             "{name}: {storage:?} against auto"
         );

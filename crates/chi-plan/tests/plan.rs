@@ -227,9 +227,12 @@ fn repeated_queries_reuse_their_cache_and_agree() {
     };
     assert_eq!(bits(&first), bits(&again));
     assert_eq!(first.stats.expansions, again.stats.expansions);
-    // A fresh planner whose first query needs χ during the search.
+    // A fresh planner whose first query needs χ during the search. Nine classes have
+    // |χ| ≤ 1.5: asking for ten would search on to the expansion limit (10 M, 22 s in a
+    // debug build) for a tenth that does not exist.
     let mut q = spec.query.clone();
     q.max_abs_chi = Some(vec![1.5, 1.5]);
+    q.k = Some(5);
     let mut fresh = Planner::<3>::new(&spec).unwrap();
     let bounded = fresh.plan(&spec.start, &spec.goal, &q).unwrap();
     assert!(!bounded.classes.is_empty());
