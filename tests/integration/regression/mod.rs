@@ -15,6 +15,7 @@ mod newline_in_field_name;
 mod primitive_skeleton_missing_a_hole;
 mod reference_class_refused_by_the_filters;
 mod reference_off_the_cell_centre;
+mod rotating_mesh_passed_through_by_the_swept_test;
 mod sliver_workspace;
 mod solid_angle_branch_next_to_a_face;
 mod spinning_long_capsule;

@@ -19,15 +19,13 @@
 //! Moving obstacles ([`crate::ObstacleSet::segment_blocked_during`]: the robot moves linearly from
 //! a at t₀ to b at t₁ while each obstacle moves rigidly): a translating obstacle is the
 //! static test in its base pose (the robot's relative path is still a segment); a turning
-//! one takes parry's nonlinear time of impact
-//! (`cast_shapes_nonlinear`, conservative advancement) between the robot ball and each part
-//! in its pose at t₀, moving on with the obstacle's velocities; tori and maps by the same
-//! certified bisection as above, on the robot's position mapped back to the obstacle's base
-//! pose, which moves at most |ẋ − v| + |ω|·max |x − vt − c| per unit time.
+//! one, whatever its shape, takes the same certified bisection as above on the robot's
+//! position mapped back to the obstacle's base pose, which moves at most
+//! |ẋ − v| + |ω|·max |x − vt − c| per unit time. (parry's nonlinear time of impact missed a
+//! contact of a rotating mesh, so it is not used.)
 
-use parry3d_f64::math::{Pose, Vector};
-use parry3d_f64::query::NonlinearRigidMotion;
-use parry3d_f64::shape::{Ball, Segment};
+use parry3d_f64::math::Pose;
+use parry3d_f64::shape::Segment;
 
 use crate::motion::Motion;
 
@@ -149,56 +147,25 @@ impl Obstacle {
             };
             return self.segment_within(back(a, t0), back(b, t1), grow);
         }
+        // Every turning shape by certified bisection on the robot's position mapped back to
+        // the obstacle's base pose, over s ∈ [0, 1]. (parry's nonlinear shape cast, used here
+        // for shapes other than tori and maps before, missed a contact of a rotating mesh:
+        // tests/integration/regression/rotating_mesh_passed_through_by_the_swept_test.rs.)
         let dt = t1 - t0;
         let at = |s: f64| -> [f64; 3] { std::array::from_fn(|k| a[k] + (b[k] - a[k]) * s) };
-        match self.shape() {
-            Shape::Torus { .. } | Shape::Voxels(_) => {
-                // The robot's position in the obstacle's base pose, over s ∈ [0, 1].
-                let (w, c) = motion
-                    .rotation
-                    .map_or((0.0, [0.0; 3]), |r| (r.angular_velocity.abs(), r.center));
-                let y = |s: f64| -> [f64; 3] {
-                    let t = t0 + dt * s;
-                    let p = at(s);
-                    std::array::from_fn(|k| p[k] - motion.velocity[k] * t - c[k])
-                };
-                let rel: [f64; 3] = std::array::from_fn(|k| {
-                    (b[k] - a[k]) / dt.max(f64::MIN_POSITIVE) - motion.velocity[k]
-                });
-                let norm = |p: [f64; 3]| crate::geometry::vec3(p).norm();
-                let speed = norm(rel) + w * norm(y(0.0)).max(norm(y(1.0)));
-                let dist = |s: f64| self.distance(motion.invert(at(s), t0 + dt * s));
-                near_somewhere(dist, speed * dt, grow)
-            }
-            _ => {
-                let robot = NonlinearRigidMotion::new(
-                    Pose::from_translation(v(a)),
-                    Vector::ZERO,
-                    (v(b) - v(a)) / dt,
-                    Vector::ZERO,
-                );
-                let ball = Ball::new(grow);
-                let (rc, omega) = motion.rotation.map_or(([0.0; 3], Vector::ZERO), |r| {
-                    (r.center, v(r.axis) * r.angular_velocity)
-                });
-                // The rotation centre at t0 (the axis moves with the translation).
-                let centre_t0: [f64; 3] = std::array::from_fn(|k| rc[k] + motion.velocity[k] * t0);
-                let moved = self.shape().moved(motion, t0);
-                let posed = Obstacle::new(moved);
-                posed.parry_parts().any(|(pose, shape)| {
-                    let m = NonlinearRigidMotion::new(
-                        pose,
-                        pose.inverse() * v(centre_t0),
-                        v(motion.velocity),
-                        omega,
-                    );
-                    // A pair parry cannot cast counts as a contact.
-                    parry3d_f64::query::cast_shapes_nonlinear(
-                        &robot, &ball, &m, shape, 0.0, dt, true,
-                    )
-                    .map_or(true, |hit| hit.is_some())
-                })
-            }
-        }
+        let (w, c) = motion
+            .rotation
+            .map_or((0.0, [0.0; 3]), |r| (r.angular_velocity.abs(), r.center));
+        let y = |s: f64| -> [f64; 3] {
+            let t = t0 + dt * s;
+            let p = at(s);
+            std::array::from_fn(|k| p[k] - motion.velocity[k] * t - c[k])
+        };
+        let rel: [f64; 3] =
+            std::array::from_fn(|k| (b[k] - a[k]) / dt.max(f64::MIN_POSITIVE) - motion.velocity[k]);
+        let norm = |p: [f64; 3]| crate::geometry::vec3(p).norm();
+        let speed = norm(rel) + w * norm(y(0.0)).max(norm(y(1.0)));
+        let dist = |s: f64| self.distance(motion.invert(at(s), t0 + dt * s));
+        near_somewhere(dist, speed * dt, grow)
     }
 }
