@@ -9,8 +9,7 @@ use chi_core::details::chi_intersection;
 use chi_core::prelude::*;
 use proptest::prelude::*;
 
-mod common;
-use common::int_points;
+use crate::common::int_points;
 
 /// The boundary of the cross-polytope conv{c ± r e_a : a ∈ axes} of R^D, an oriented
 /// (|axes| − 1)-sphere: one simplex per sign pattern, oriented by the product of the signs.

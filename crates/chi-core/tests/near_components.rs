@@ -10,8 +10,7 @@
 use chi_core::prelude::*;
 use proptest::prelude::*;
 
-mod common;
-use common::int_points;
+use crate::common::int_points;
 
 /// Checks the three entry points on the closed polygon `ring` against `keys`' full
 /// crossings. `None` when an edge touches a singularity (the case is skipped).

@@ -1,0 +1,6 @@
+//! chi-plan's integration tests in one binary, one module per file: the crate and its
+//! dependencies are linked once instead of once per file (CI time). Run one file's tests
+//! with `cargo test -p chi-plan --test integration <module>::`.
+
+mod plan;
+mod space_time;
