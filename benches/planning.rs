@@ -137,7 +137,7 @@ fn space_time(c: &mut Criterion) {
 /// with 16 694, on the longest problem of each scenario file. Beside each, the baseline a
 /// user would pick: `pathfinding::astar` on the same implicit grid with the octile heuristic.
 fn real_maps(c: &mut Criterion) {
-    let Some(dir) = chi_plan::bench_maps::maps_folder() else {
+    let Some(dir) = chi_cli::bench_maps::maps_folder() else {
         eprintln!("real maps: no shared/maps folder (set CHI_MAPS); skipped");
         return;
     };
@@ -152,12 +152,12 @@ fn real_maps(c: &mut Criterion) {
             .to_string();
         let spec = scene::parse(&text).unwrap();
         let map = spec.map_grid.clone().expect("a map scene has its grid");
-        let grid = chi_plan::bench_maps::grid_of::<2>(&map);
+        let grid = chi_cli::bench_maps::grid_of::<2>(&map);
         let at = |x: &[f64]| grid.locate(&Point::<2>::from_column_slice(x)).unwrap();
         let (s, g) = (at(&p.start), at(&p.goal));
         let mut group = c.benchmark_group(format!("map_{name}"));
         group.bench_function("pathfinding_astar_octile", |b| {
-            b.iter(|| black_box(chi_plan::bench_maps::astar_on(&grid, s, g)));
+            b.iter(|| black_box(chi_cli::bench_maps::astar_on(&grid, s, g)));
         });
         let q = |k: usize, smooth: bool| scene::QuerySpec {
             k: Some(k),

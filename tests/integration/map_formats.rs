@@ -199,7 +199,7 @@ fn map_info_counts_cells_and_the_holes_the_maps_are_known_to_have() {
         ("movingai/Berlin_0_256.map", 18),
         ("ros/turtlebot3_world.yaml", 9),
     ] {
-        let info = chi_plan::map_command::info(&maps().join(file)).unwrap();
+        let info = chi_cli::map_command::info(&maps().join(file)).unwrap();
         let g = map::read(&maps().join(file)).unwrap();
         let [free, occupied, unknown] = g.counts();
         assert_eq!(

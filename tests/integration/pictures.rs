@@ -6,7 +6,7 @@
 
 use std::path::{Path, PathBuf};
 
-use chi_plan::render::{self, Picture};
+use chi_cli::render::{self, Picture};
 use chi_plan::scene::{self, SceneSpec};
 use chi_plan::session::AnyPlanner;
 

@@ -4,12 +4,11 @@
 //! lowered by [`lower`] (every check: a validated [`lower::Scene`]), built once into a
 //! lattice, skeletons and class keys, and planned on many times by [`planner`]; [`verify`]
 //! checks χ of returned paths afresh, [`output`] holds what a plan returns and its formats.
-//! [`session`] is the one facade the skins hold (the command line [`cli`], the C ABI, the
-//! Python module): a scene, its planner of whichever dimension, query overrides and obstacle
-//! moves. Besides: [`render`] (pictures of a planner's scene), [`chi_command`] (χ of given
-//! chains), [`map`] (map files), [`scenario`] (benchmark scenario files), [`progress`] and
-//! [`map_command`]. `cli`, `render`, `progress`, `map_command` and the benches need the
-//! default `cli` feature (plotters, indicatif, clap).
+//! [`session`] is the one facade the skins hold (the command line in the chi-cli crate, the
+//! C ABI, the Python module): a scene, its planner of whichever dimension, query overrides
+//! and obstacle moves. Besides: [`layers`] (what pictures draw of a planner's scene),
+//! [`chi_command`] (χ of given chains), [`map`] (map files) and [`scenario`] (benchmark
+//! scenario files).
 //!
 //! ```
 //! use chi_plan::{planner::Planner, scene};
@@ -24,26 +23,14 @@
 //! assert_eq!((out.classes[0].class[0] - out.classes[1].class[0]).abs(), 1);
 //! ```
 
-#[cfg(feature = "cli")]
-pub mod bench;
-#[cfg(feature = "cli")]
-pub mod bench_maps;
 mod build;
 pub mod chi_command;
-#[cfg(feature = "cli")]
-pub mod cli;
 pub mod holes;
 pub mod layers;
 pub mod lower;
 pub mod map;
-#[cfg(feature = "cli")]
-pub mod map_command;
 pub mod output;
 pub mod planner;
-#[cfg(feature = "cli")]
-pub mod progress;
-#[cfg(feature = "cli")]
-pub mod render;
 pub mod scenario;
 pub mod scene;
 pub mod session;

@@ -10,9 +10,10 @@ use std::fmt::Write;
 
 use chi_core::prelude::*;
 
-use crate::output::{ClassOut, PlanOut};
-use crate::session::Session;
-use crate::{InputError, chi_command, map_command, output, progress, render, scene};
+use crate::{map_command, progress, render};
+use chi_plan::output::{ClassOut, PlanOut};
+use chi_plan::session::Session;
+use chi_plan::{InputError, chi_command, output, scene};
 use clap::{Parser, Subcommand, ValueEnum};
 
 /// Homotopy-aware path planning with the χ invariant: the k cheapest paths in distinct
@@ -313,7 +314,7 @@ fn run(cli: Cli) -> Result<String, InputError> {
         } => {
             let spec =
                 scene::parse_with_base(&read_input(&scene)?, scene_folder(&scene).as_deref())?;
-            let saved: SavedPlan = crate::parse_json(&read_input(&result)?)?;
+            let saved: SavedPlan = chi_plan::parse_json(&read_input(&result)?)?;
             if svg.is_none() && png.is_none() {
                 return Err(InputError::new(
                     "render",
@@ -321,7 +322,7 @@ fn run(cli: Cli) -> Result<String, InputError> {
                 ));
             }
             // The picture shows the planner's skeletons and map: build it (no search).
-            let planner = crate::session::AnyPlanner::new(&spec)?;
+            let planner = chi_plan::session::AnyPlanner::new(&spec)?;
             for file in svg.iter().chain(png.iter()) {
                 render::render(&planner, &saved.classes, file)?;
             }
@@ -468,7 +469,7 @@ fn format_plan(
 
 /// JSON output of either a plan or poses, through one function.
 mod erased {
-    use crate::InputError;
+    use chi_plan::InputError;
 
     pub trait Json {
         fn to_json(&self, pretty: bool) -> Result<String, InputError>;
@@ -548,7 +549,7 @@ fn scenarios(
     format: ScenarioFormat,
     quiet: bool,
 ) -> Result<String, InputError> {
-    use crate::scenario;
+    use chi_plan::scenario;
     if k == 0 {
         return Err(InputError::new("--k", "must be at least 1"));
     }

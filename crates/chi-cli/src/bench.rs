@@ -13,10 +13,10 @@ use chi_core::prelude::Point;
 use chi_graph::prelude::*;
 use ordered_float::OrderedFloat;
 
-use crate::InputError;
-use crate::output::PlanOut;
-use crate::planner::Planner;
-use crate::scene::{self, SceneSpec};
+use chi_plan::InputError;
+use chi_plan::output::PlanOut;
+use chi_plan::planner::Planner;
+use chi_plan::scene::{self, SceneSpec};
 
 const LINKED_TORI: &str = include_str!("../../../examples/scenes/linked_tori.json");
 const ROTATING: &str = include_str!("../../../examples/scenes/rotating_loop_4d.json");

@@ -9,7 +9,7 @@
 //!   that pass an obstacle at different times separate.
 //!
 //! Axes are in world units. Obstacles are drawn from the planner's lowered scene as wireframes; the
-//! skeletons and the map are the planner's own ([`crate::layers::Layers`]): the singularities its keys
+//! skeletons and the map are the planner's own ([`chi_plan::layers::Layers`]): the singularities its keys
 //! count, whichever skeletoniser made them, and the map it read as a raster (2-D: the
 //! occupancy image with unknown cells shaded; 3-D: the occupied voxels projected along each
 //! axis view, darker where more lie behind).
@@ -20,9 +20,9 @@ use obstacles::{ObstacleSet, Workspace};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::InputError;
-use crate::output::ClassOut;
-use crate::session::AnyPlanner;
+use chi_plan::InputError;
+use chi_plan::output::ClassOut;
+use chi_plan::session::AnyPlanner;
 
 mod geometry;
 mod raster;
@@ -76,7 +76,7 @@ struct Scene {
     /// (x, y, z, t).
     skeletons: Vec<Vec<Vec<[f64; 4]>>>,
     /// The map and whether its unknown cells are blocked.
-    map: Option<(std::sync::Arc<crate::map::OccupancyGrid>, bool)>,
+    map: Option<(std::sync::Arc<chi_plan::map::OccupancyGrid>, bool)>,
     /// Per class: (x, y, z, t) points.
     paths: Vec<Vec<[f64; 4]>>,
     labels: Vec<String>,
@@ -110,7 +110,7 @@ impl Scene {
             .iter()
             .enumerate()
             .map(|(i, c)| {
-                let key = crate::output::compact_key(&c.class, 3);
+                let key = chi_plan::output::compact_key(&c.class, 3);
                 format!("#{}  cost {:.2}  class {key}", i + 1, c.cost)
             })
             .collect();

@@ -5,10 +5,10 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use crate::InputError;
-use crate::map::{self, OccupancyGrid};
-use crate::scene::{self, SceneSpec};
-use crate::session::AnyPlanner;
+use chi_plan::InputError;
+use chi_plan::map::{self, OccupancyGrid};
+use chi_plan::scene::{self, SceneSpec};
+use chi_plan::session::AnyPlanner;
 
 /// A point on the command line: `X,Y` or `X,Y,Z`.
 ///

@@ -10,10 +10,10 @@ use chi_core::prelude::Point;
 use chi_graph::prelude::*;
 use ordered_float::OrderedFloat;
 
-use crate::InputError;
-use crate::scenario;
-use crate::scene::{self, QuerySpec};
-use crate::session::AnyPlanner;
+use chi_plan::InputError;
+use chi_plan::scenario;
+use chi_plan::scene::{self, QuerySpec};
+use chi_plan::session::AnyPlanner;
 
 /// The maps measured, by scenario file under the maps folder.
 const SCENARIOS: &[&str] = &[
@@ -58,7 +58,7 @@ pub fn astar_on<const D: usize>(grid: &GridGraph<D>, s: usize, g: usize) -> (f64
 /// A `D`-dimensional grid with the map's blocked cells (unknown cells blocked), all moves:
 /// the baseline's graph.
 #[must_use]
-pub fn grid_of<const D: usize>(map: &crate::map::OccupancyGrid) -> GridGraph<D> {
+pub fn grid_of<const D: usize>(map: &chi_plan::map::OccupancyGrid) -> GridGraph<D> {
     let mut cells = [1usize; D];
     cells.copy_from_slice(&map.dims[..D]);
     let min = Point::<D>::from_fn(|k, _| map.origin[k]);
@@ -131,7 +131,7 @@ fn row<const D: usize>(file: &Path, reps: usize) -> Result<String, InputError> {
         .unwrap_or_default();
     let [_, occupied, _] = map.counts();
     let per_state =
-        |o: &crate::output::PlanOut| o.stats.bytes as f64 / o.stats.states.max(1) as f64;
+        |o: &chi_plan::output::PlanOut| o.stats.bytes as f64 / o.stats.states.max(1) as f64;
     Ok(format!(
         "| {name} ({} cells, {occupied} blocked, {} holes), line {} | {:.2} ms, cost {:.4} (published {}), {} expansions | {:.2} ms = {:.1} × A*, warm {:.2} ms; cost {:.4}, {} expansions, {:.1} MB, {:.0} B/state | {:.2} ms, warm {:.2} ms; 10th cost {:.4}, {} expansions, {:.1} MB, {:.0} B/state; {smooth_txt} |",
         dims(&map.dims),

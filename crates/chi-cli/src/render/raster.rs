@@ -6,7 +6,7 @@
 
 use plotters::style::RGBColor;
 
-use crate::map::{Cell, OccupancyGrid};
+use chi_plan::map::{Cell, OccupancyGrid};
 
 /// An occupied map cell.
 pub(super) const OCCUPIED: RGBColor = RGBColor(95, 95, 95);
