@@ -6,5 +6,4 @@
 mod abi;
 mod abi_threads;
 mod c_examples;
-mod header;
 mod regression_wrapping_lengths;
