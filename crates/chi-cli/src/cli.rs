@@ -1,5 +1,9 @@
 //! The `chi-plan` command line (the binary is the workspace root's `src/bin/chi-plan.rs`).
 //! See `chi-plan --help`.
+//!
+//! (About 600 lines: clap's argument types, whose doc comments are the `--help` text, and
+//! the few lines that hand each subcommand to the library; a reader finds a flag and what
+//! it does in one place.)
 
 use std::io::Read;
 use std::io::Write as _;

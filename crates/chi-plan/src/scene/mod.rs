@@ -12,6 +12,9 @@
 //! A `"time": {"steps": 20, "dt": 1.0, "weight": 1.0}` block makes it a space-time scene
 //! (D = spatial dims + 1), where any obstacle may carry a `"motion"` (a rotation about an
 //! axis, then a velocity). README.md states the exact semantics.
+//!
+//! (About 600 lines: one serde type per JSON object of the format, each field documented,
+//! and the parse entry points; the whole format reads in one file.)
 
 mod pose;
 
