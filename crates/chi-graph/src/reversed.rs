@@ -14,10 +14,6 @@ pub trait Successors {
     fn for_each_successor(&self, v: usize, f: &mut dyn FnMut(usize, f64));
 }
 
-/// A base graph as it is.
-#[derive(Debug, Clone, Copy)]
-pub struct Forward<'g, const D: usize, G>(pub &'g G);
-
 /// A base graph with every edge reversed: the edge u → v of weight w is here v → u of
 /// weight w. Reading it costs what the graph's predecessor lists cost
 /// ([`BaseGraph::for_each_predecessor`]: the forward arrays again when every edge has its
@@ -38,17 +34,6 @@ pub struct Forward<'g, const D: usize, G>(pub &'g G);
 #[derive(Debug, Clone, Copy)]
 pub struct Reversed<'g, const D: usize, G>(pub &'g G);
 
-impl<const D: usize, G: BaseGraph<D>> Successors for Forward<'_, D, G> {
-    fn vertex_count(&self) -> usize {
-        self.0.vertex_count()
-    }
-    fn for_each_successor(&self, v: usize, f: &mut dyn FnMut(usize, f64)) {
-        for (_, w, weight) in self.0.out_edges(v) {
-            f(w, weight);
-        }
-    }
-}
-
 impl<const D: usize, G: BaseGraph<D>> Successors for Reversed<'_, D, G> {
     fn vertex_count(&self) -> usize {
         self.0.vertex_count()
@@ -65,8 +50,8 @@ mod tests {
     use super::*;
     use crate::graph::CsrGraph;
 
-    /// Reversing twice gives the graph back: every edge of the forward view appears, with
-    /// its weight, as an edge of the reversed view the other way, on a graph with one-way
+    /// Every edge of the graph appears, with its weight, as an edge of the reversed view the
+    /// other way, and nothing else does, on a graph with one-way
     /// edges and weights that differ per direction.
     #[test]
     fn the_reversed_view_holds_every_edge_turned_around() {
@@ -79,19 +64,15 @@ mod tests {
             }
             out
         });
-        let edges = |s: &dyn Successors| {
-            let mut all = Vec::new();
-            for v in 0..s.vertex_count() {
-                s.for_each_successor(v, &mut |w, x| all.push((v, w, x.to_bits())));
-            }
-            all.sort_unstable();
-            all
-        };
-        let forward = edges(&Forward(&g));
-        let mut turned: Vec<(usize, usize, u64)> = edges(&Reversed(&g))
-            .into_iter()
-            .map(|(v, w, x)| (w, v, x))
+        let mut forward: Vec<(usize, usize, u64)> = (0..g.vertex_count())
+            .flat_map(|v| g.out_edges(v).map(move |(_, w, x)| (v, w, x.to_bits())))
             .collect();
+        forward.sort_unstable();
+        let back = Reversed(&g);
+        let mut turned = Vec::new();
+        for v in 0..back.vertex_count() {
+            back.for_each_successor(v, &mut |w, x| turned.push((w, v, x.to_bits())));
+        }
         turned.sort_unstable();
         assert_eq!(forward.len(), g.edge_count());
         assert_eq!(forward, turned);
