@@ -8,7 +8,7 @@
 #   git worktree add /tmp/before HEAD~1 && cargo build --release --manifest-path /tmp/before/Cargo.toml --bin chi-plan
 # MAPS_DIR defaults to ../shared/maps beside the checkout (see its README.md); without it
 # only the scenes are compared. Outputs: k = 3 plans of every example, adversarial and
-# fuzz-corpus scene (errors included), plans of every map's last scenario, map-info of every
+# fuzz-corpus scene (errors included), smoothed plans of the examples, plans of every map's last scenario (and its k = 10 smoothed), map-info of every
 # map, and SVG and PNG pictures of the example scenes and the default job.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -27,11 +27,17 @@ snap() {
     "$bin" plan --quiet "$s" --svg "$dir/$name.svg" --png "$dir/$name.png" > /dev/null 2>&1 || true
   done
   (cd "$dir" && "$bin" --quiet > default_job.txt 2>&1 || true)
+  # Smoothing, with relaxation rounds (static and space-time scenes).
+  for s in "$root"/examples/scenes/*.json; do
+    "$bin" plan --quiet "$s" --smooth --smooth-rounds 2 > "$dir/smooth_$(basename "$s")" 2>&1 || true
+  done
   if [ -d "$maps" ]; then
     for m in "$maps"/movingai/*.map; do
       read -r _ _ _ _ sx sy gx gy _ <<< "$(tail -1 "$m.scen")"
       "$bin" plan --quiet --map "$m" --start "$sx.5,$sy.5" --goal "$gx.5,$gy.5" --k 3 \
         > "$dir/map_$(basename "$m").json" 2>&1 || true
+      "$bin" plan --quiet --map "$m" --start "$sx.5,$sy.5" --goal "$gx.5,$gy.5" --k 10 --smooth \
+        > "$dir/smooth_map_$(basename "$m").json" 2>&1 || true
     done
     for m in "$maps"/warframe/*.3dmap; do
       read -r sx sy sz gx gy gz _ <<< "$(tail -1 "$m.3dscen")"

@@ -442,6 +442,17 @@ impl<const D: usize> AnyLattice<D> {
         }
     }
 
+    /// Whether the cell with flat index `c` (axis 0 fastest, as [`AnyLattice::cell_free`]
+    /// numbers them) is free.
+    #[inline]
+    #[must_use]
+    pub fn is_free(&self, c: usize) -> bool {
+        match self {
+            AnyLattice::Csr(l) => l.is_free(c),
+            AnyLattice::Implicit(g) => g.is_free(c),
+        }
+    }
+
     /// Whether the cell with per-axis indices `idx` is free (false outside the box).
     #[must_use]
     pub fn cell_free(&self, idx: [usize; D]) -> bool {

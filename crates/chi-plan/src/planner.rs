@@ -366,11 +366,10 @@ impl<const D: usize> Planner<D> {
             }
         };
         let (found, st, offset) = self.search(s, g, &query, h, reference, progress)?;
-        let classes = self.class_outs(found, &offset);
         let classes = if q.smooth == Some(true) {
-            self.smoothed(classes, q.smooth_rounds.unwrap_or(0))
+            self.smoothed(found, &offset, q.smooth_rounds.unwrap_or(0))
         } else {
-            classes
+            self.class_outs(found, &offset)
         };
         if cfg!(debug_assertions) || q.verify == Some(true) {
             self.verify(&classes)?;
@@ -400,30 +399,21 @@ impl<const D: usize> Planner<D> {
     fn class_outs(&self, found: Vec<PathClass>, offset: &[f64]) -> Vec<ClassOut> {
         found
             .into_iter()
-            .map(|c| ClassOut {
-                cost: c.cost,
-                chi: c
-                    .class
-                    .iter()
-                    .zip(offset)
-                    .map(|(k, o)| *k as f64 + o)
-                    .collect(),
-                class: c.class,
-                path: c
+            .map(|c| {
+                let path = c
                     .vertices
                     .iter()
                     .map(|&v| self.graph.graph().position(v).iter().copied().collect())
-                    .collect(),
-                lattice_cost: None,
-                lattice_rank: None,
+                    .collect();
+                class_out(c, offset, path)
             })
             .collect()
     }
 
-    /// Each class's path shortened within its class (see [`crate::smooth`]), its lattice
-    /// cost and rank kept, the classes re-sorted by the smoothed cost (ties in lattice
-    /// order).
-    fn smoothed(&self, classes: Vec<ClassOut>, rounds: usize) -> Vec<ClassOut> {
+    /// [`Planner::class_outs`] with each class's path shortened within its class (see
+    /// [`crate::smooth`]), its lattice cost and rank kept, the classes re-sorted by the
+    /// smoothed cost (ties in lattice order).
+    fn smoothed(&self, found: Vec<PathClass>, offset: &[f64], rounds: usize) -> Vec<ClassOut> {
         let time_weight = self.scene.time.map(|t| t.weight);
         let cells_suffice = *self.cells_suffice.get_or_init(|| {
             time_weight.is_none()
@@ -437,23 +427,24 @@ impl<const D: usize> Planner<D> {
             rounds,
             cells_suffice,
         );
-        let smooth_one = |rank: usize, c: ClassOut| -> ClassOut {
+        let smooth_one = |rank: usize, c: PathClass| -> ClassOut {
             let pts: Vec<Point<D>> = c
-                .path
+                .vertices
                 .iter()
-                .map(|p| Point::<D>::from_column_slice(p))
+                .map(|&v| self.graph.graph().position(v))
                 .collect();
             let short = smoother.smooth(&pts);
+            let lattice_cost = c.cost;
+            let path = short.iter().map(|p| p.iter().copied().collect()).collect();
             ClassOut {
                 cost: smoother.cost(&short),
-                path: short.iter().map(|p| p.iter().copied().collect()).collect(),
-                lattice_cost: Some(c.cost),
+                lattice_cost: Some(lattice_cost),
                 lattice_rank: Some(rank),
-                ..c
+                ..class_out(c, offset, path)
             }
         };
         // The paths are independent: one task each (rayon keeps the order).
-        let mut out: Vec<ClassOut> = classes
+        let mut out: Vec<ClassOut> = found
             .into_par_iter()
             .with_max_len(1)
             .enumerate()
@@ -466,6 +457,23 @@ impl<const D: usize> Planner<D> {
     /// [`verify_classes`] against this planner's singularities.
     fn verify(&self, classes: &[ClassOut]) -> Result<(), InputError> {
         verify_classes(classes, &self.singularities)
+    }
+}
+
+/// One class as written out, with `path`: χ = key + `offset`.
+fn class_out(c: PathClass, offset: &[f64], path: Vec<Vec<f64>>) -> ClassOut {
+    ClassOut {
+        cost: c.cost,
+        chi: c
+            .class
+            .iter()
+            .zip(offset)
+            .map(|(k, o)| *k as f64 + o)
+            .collect(),
+        class: c.class,
+        path,
+        lattice_cost: None,
+        lattice_rank: None,
     }
 }
 

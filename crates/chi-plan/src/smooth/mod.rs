@@ -33,6 +33,9 @@ use chi_core::prelude::{ClassKeys, Crossing, Point};
 use chi_graph::prelude::AnyLattice;
 use obstacles::ObstacleSet;
 
+mod cells;
+use cells::Cells;
+
 /// Greedy shortcut passes over the lattice path (a second pass shortened the 16³ scene's ten
 /// paths by 0.1 % more and doubled the time).
 const SHORTCUT_PASSES: usize = 1;
@@ -52,23 +55,19 @@ const STEPS: [f64; 4] = [1.0, 0.5, 0.25, 0.125];
 /// midpoints between rounds (static scenes).
 const SPLIT_CELLS: f64 = 2.0;
 
-/// How close (in cells) a coordinate must be to a grid plane to count as on it: the cells
-/// on both sides are then met.
-const ON_PLANE: f64 = 1e-9;
-
 /// What a smoothed path is checked against: the lattice (its free cells and geometry), the
 /// class keys and the obstacles.
 pub(crate) struct Smoother<'a, const D: usize> {
-    lattice: &'a AnyLattice<D>,
     keys: &'a ClassKeys<D>,
     set: &'a ObstacleSet,
     /// Space-time scenes: the time weight of a move's cost; the last axis is time.
     time_weight: Option<f64>,
     /// Rounds of continuous relaxation after the shortcuts (`query.smooth_rounds`).
     rounds: usize,
-    origin: Point<D>,
+    /// The cell size per axis.
     h: Point<D>,
-    cells: [usize; D],
+    /// Which cells are free, and which a segment meets.
+    cells: Cells<'a, D>,
     /// Whether free cells already imply the exact obstacle test (see [`cells_imply_exact`]).
     cells_suffice: bool,
 }
@@ -85,16 +84,14 @@ impl<'a, const D: usize> Smoother<'a, D> {
         rounds: usize,
         cells_suffice: bool,
     ) -> Self {
-        let (origin, h, cells) = lattice.geometry();
+        let spatial = if time_weight.is_some() { D - 1 } else { D };
         Self {
-            lattice,
             keys,
             set,
             time_weight,
             rounds,
-            origin,
-            h,
-            cells,
+            h: lattice.geometry().1,
+            cells: Cells::new(lattice, spatial),
             cells_suffice,
         }
     }
@@ -129,20 +126,21 @@ impl<'a, const D: usize> Smoother<'a, D> {
     /// components meeting the bounding box of both are visited: for the others the net
     /// count is zero anyway (`ClassKeys::components_meeting` says why), and none of them
     /// comes within the touch tolerance of a move.
-    fn same_class(&self, new: &[Point<D>], old: &[Point<D>]) -> bool {
+    fn same_class(&self, new: &[Point<D>], old: &[Point<D>], scratch: &mut Scratch<D>) -> bool {
         let (mut lo, mut hi) = (new[0], new[0]);
         for x in new.iter().chain(old) {
             lo = lo.inf(x);
             hi = hi.sup(x);
         }
-        let mut near = Vec::new();
-        self.keys.components_meeting((&lo, &hi), &mut near);
+        let near = &mut scratch.near;
+        near.clear();
+        self.keys.components_meeting((&lo, &hi), near);
         if near.is_empty() {
             return true;
         }
         if near.len() <= FEW_COMPONENTS {
             // Each component's own simplices, for every move.
-            return near.into_iter().all(|c| {
+            return near.iter().all(|&c| {
                 let count = |path: &[Point<D>]| -> Option<i64> {
                     path.windows(2).try_fold(0i64, |n, w| {
                         Some(n + i64::from(self.keys.component_crossings(&w[0], &w[1], c).ok()?))
@@ -153,8 +151,9 @@ impl<'a, const D: usize> Smoother<'a, D> {
         }
         // Many: each move's candidates once, the exact tests for the near components only.
         let keep = |c: usize| near.binary_search(&c).is_ok();
-        let mut buf: Vec<Crossing> = Vec::new();
-        let sum = |path: &[Point<D>], sign: i32, buf: &mut Vec<Crossing>| -> bool {
+        let buf = &mut scratch.crossings;
+        buf.clear();
+        let mut sum = |path: &[Point<D>], sign: i32| -> bool {
             path.windows(2).all(|w| {
                 let from = buf.len();
                 let ok = self
@@ -167,7 +166,7 @@ impl<'a, const D: usize> Smoother<'a, D> {
                 ok
             })
         };
-        if !(sum(new, 1, &mut buf) && sum(old, -1, &mut buf)) {
+        if !(sum(new, 1) && sum(old, -1)) {
             return false;
         }
         buf.sort_unstable_by_key(|c| c.component);
@@ -175,146 +174,41 @@ impl<'a, const D: usize> Smoother<'a, D> {
             .all(|run| run.iter().map(|c| i64::from(c.delta)).sum::<i64>() == 0)
     }
 
-    /// Whether every move of `path` can be given a class delta (none meets a singularity).
-    fn moves_ok(&self, path: &[Point<D>]) -> bool {
-        let mut near = Vec::new();
-        path.windows(2).all(|w| {
-            near.clear();
-            let (lo, hi) = (w[0].inf(&w[1]), w[0].sup(&w[1]));
-            self.keys.components_meeting((&lo, &hi), &mut near);
-            near.iter()
-                .all(|&c| self.keys.component_crossings(&w[0], &w[1], c).is_ok())
-        })
-    }
-
     /// Whether the move a → b is allowed: its cells free, the exact obstacle test passed,
     /// and in space-time one lattice step at most per spatial axis.
     fn move_free(&self, a: &Point<D>, b: &Point<D>) -> bool {
+        self.move_free_from(a, b, false)
+    }
+
+    /// [`Smoother::move_free`], where `ends_free` says that the cells around a and b are
+    /// known to be free (static scenes: both are points of the path being smoothed, each a
+    /// free cell's centre or the end of a move that passed the test).
+    fn move_free_from(&self, a: &Point<D>, b: &Point<D>, ends_free: bool) -> bool {
         let sd = self.sd();
         let lift =
             |p: &Point<D>| -> [f64; 3] { std::array::from_fn(|k| if k < sd { p[k] } else { 0.0 }) };
         if self.time_weight.is_none() {
-            return self.cells_free(a, b, None)
-                && (self.cells_suffice || !self.set.segment_blocked(lift(a), lift(b)));
+            let cells = if ends_free {
+                self.cells.between_free(a, b, None)
+            } else {
+                self.cells.segment_free(a, b, None)
+            };
+            return cells && (self.cells_suffice || !self.set.segment_blocked(lift(a), lift(b)));
         }
         let (t0, t1) = (a[sd], b[sd]);
         (0..sd).all(|k| (b[k] - a[k]).abs() <= self.h[k] * (1.0 + 1e-9))
-            && self.cells_free(a, b, Some(t0))
-            && self.cells_free(a, b, Some(t1))
+            && self.cells.segment_free(a, b, Some(t0))
+            && self.cells.segment_free(a, b, Some(t1))
             && !self
                 .set
                 .segment_blocked_during((lift(a), t0), (lift(b), t1))
     }
 
-    /// Whether every cell whose closed box meets the spatial segment a → b is a free lattice
-    /// cell (at time `t` in space-time). The segment is cut where it crosses grid planes:
-    /// inside each piece it lies in one cell, and at each cut in the cells around the cut
-    /// (its closed-box cells, which hold the pieces on both sides). The cuts are visited in
-    /// order by merging each axis's crossings (no allocation).
-    fn cells_free(&self, a: &Point<D>, b: &Point<D>, t: Option<f64>) -> bool {
-        let sd = self.sd();
-        // Per axis: the grid coordinates of the ends, the next plane crossed and its step.
-        let mut g0 = [0.0; D];
-        let mut g1 = [0.0; D];
-        let mut plane = [0.0; D];
-        let mut step = [0.0; D];
-        let mut next = [f64::INFINITY; D];
-        for k in 0..sd {
-            g0[k] = (a[k] - self.origin[k]) / self.h[k];
-            g1[k] = (b[k] - self.origin[k]) / self.h[k];
-            if (g1[k] - g0[k]).abs() < ON_PLANE {
-                continue;
-            }
-            // The planes strictly between the ends, from a's side.
-            (plane[k], step[k]) = if g1[k] > g0[k] {
-                (g0[k].floor() + 1.0, 1.0)
-            } else {
-                (g0[k].ceil() - 1.0, -1.0)
-            };
-            if (plane[k] - g0[k]) * step[k] > 0.0 && (g1[k] - plane[k]) * step[k] > 0.0 {
-                next[k] = (plane[k] - g0[k]) / (g1[k] - g0[k]);
-            }
-        }
-        let at = |s: f64| -> Point<D> { a + (b - a) * s };
-        if !self.point_free(&at(0.0), t) {
-            return false;
-        }
-        loop {
-            let (k, s) = (0..sd)
-                .map(|k| (k, next[k]))
-                .min_by(|x, y| x.1.total_cmp(&y.1))
-                .filter(|&(_, s)| s < 1.0)
-                .unwrap_or((usize::MAX, 1.0));
-            // The piece from the last cut to this one lies in one cell, which is among the
-            // cells around either end: the closed tests at the cuts cover it.
-            if !self.point_free(&at(s), t) {
-                return false;
-            }
-            if k == usize::MAX {
-                return true;
-            }
-            plane[k] += step[k];
-            next[k] = if (g1[k] - plane[k]) * step[k] > 0.0 {
-                (plane[k] - g0[k]) / (g1[k] - g0[k])
-            } else {
-                f64::INFINITY
-            };
-        }
-    }
-
-    /// Whether every cell whose closed box holds `x` is free (up to 2^D on a grid corner;
-    /// within [`ON_PLANE`] of a grid plane counts as on it).
-    #[expect(
-        clippy::cast_possible_truncation,
-        clippy::cast_sign_loss,
-        reason = "cell indices, range-checked against the cell counts"
-    )]
-    fn point_free(&self, x: &Point<D>, t: Option<f64>) -> bool {
-        let sd = self.sd();
-        // Per axis the lower cell index; `two` marks the axes where the point is on a grid
-        // plane (within ON_PLANE), whose cells on both sides hold it.
-        let mut idx = [0usize; D];
-        let mut two = 0u32;
-        for k in 0..sd {
-            let g = (x[k] - self.origin[k]) / self.h[k];
-            let r = g.round();
-            let (lo, hi) = if (g - r).abs() <= ON_PLANE {
-                two |= 1 << k;
-                (r - 1.0, r)
-            } else {
-                (g.floor(), g.floor())
-            };
-            // A cell outside the box (the segment meets the workspace boundary) is not free.
-            if !(lo >= 0.0 && hi < self.cells[k] as f64) {
-                return false;
-            }
-            idx[k] = lo as usize;
-        }
-        if let Some(t) = t {
-            let g = (t - self.origin[D - 1]) / self.h[D - 1];
-            if !(g >= 0.0 && g < self.cells[D - 1] as f64) {
-                return false;
-            }
-            idx[D - 1] = g.floor() as usize;
-        }
-        // Every subset of the two-sided axes, stepped to their upper cell.
-        let mut sub = two;
-        loop {
-            let cell: [usize; D] = std::array::from_fn(|k| idx[k] + usize::from(sub >> k & 1 == 1));
-            if !self.lattice.cell_free(cell) {
-                return false;
-            }
-            if sub == 0 {
-                return true;
-            }
-            sub = (sub - 1) & two;
-        }
-    }
-
-    /// `path` shortened within its class (see the module docs). A path whose own moves
-    /// cannot be given a delta is returned as it is.
+    /// `path` shortened within its class (see the module docs). A lattice path's moves are
+    /// search edges, each with a class delta; were one without (it met a singularity), every
+    /// change replacing it would fail the class test, which counts the replaced moves too.
     pub(crate) fn smooth(&self, path: &[Point<D>]) -> Vec<Point<D>> {
-        if path.len() < 3 || !self.moves_ok(path) {
+        if path.len() < 3 {
             return path.to_vec();
         }
         let mut p = path.to_vec();
@@ -359,9 +253,23 @@ impl<'a, const D: usize> Smoother<'a, D> {
 
     /// Whether the shortcut of path[i..=j] is allowed: no longer (against the prefix sums of
     /// the move costs; near a tie the piece's own sum decides), free moves, the same class.
-    fn shortcut_ok(&self, p: &[Point<D>], pre: &Prefix, i: usize, j: usize) -> bool {
-        let q = self.shortcut(p, i, j);
-        let new_cost = self.cost(&q);
+    fn shortcut_ok(
+        &self,
+        p: &[Point<D>],
+        pre: &Prefix,
+        (i, j): (usize, usize),
+        scratch: &mut Scratch<D>,
+    ) -> bool {
+        // The static shortcut is one segment, on the stack.
+        let segment = [p[i], p[j]];
+        let spaced;
+        let q: &[Point<D>] = if self.time_weight.is_none() {
+            &segment
+        } else {
+            spaced = self.shortcut(p, i, j);
+            &spaced
+        };
+        let new_cost = self.cost(q);
         let old_cost = pre.cost[j] - pre.cost[i];
         if new_cost > old_cost + 1e-9
             || (new_cost > old_cost - 1e-9 && new_cost > self.cost(&p[i..=j]) + 1e-12)
@@ -371,12 +279,21 @@ impl<'a, const D: usize> Smoother<'a, D> {
         // The moves first: most shortcuts that fail meet a blocked cell. Then the class
         // against the piece's straight runs (static scenes; in space-time every point has
         // its time).
-        q.windows(2).all(|w| self.move_free(&w[0], &w[1]))
-            && if self.time_weight.is_none() {
-                self.same_class(&q, &pre.piece(p, i, j))
-            } else {
-                self.same_class(&q, &p[i..=j])
-            }
+        let static_ends = self.time_weight.is_none();
+        if !q
+            .windows(2)
+            .all(|w| self.move_free_from(&w[0], &w[1], static_ends))
+        {
+            return false;
+        }
+        if self.time_weight.is_some() {
+            return self.same_class(q, &p[i..=j], scratch);
+        }
+        let mut piece = std::mem::take(&mut scratch.piece);
+        pre.piece_into(p, i, j, &mut piece);
+        let same = self.same_class(q, &piece, scratch);
+        scratch.piece = piece;
+        same
     }
 
     /// One greedy pass: from each point, the farthest later point a shortcut reaches. The
@@ -393,7 +310,8 @@ impl<'a, const D: usize> Smoother<'a, D> {
         let corners: Vec<usize> = (0..n)
             .filter(|&m| m == 0 || m == n - 1 || pre.corner[m - 1] == m)
             .collect();
-        let ok = |i: usize, j: usize| self.shortcut_ok(p, &pre, i, j);
+        let mut scratch = Scratch::default();
+        let mut ok = |i: usize, j: usize| self.shortcut_ok(p, &pre, (i, j), &mut scratch);
         let mut out = vec![p[0]];
         let mut i = 0;
         while i < n - 1 {
@@ -437,6 +355,7 @@ impl<'a, const D: usize> Smoother<'a, D> {
     /// Sweeps moving each interior point towards its neighbours' midpoint (time kept in
     /// space-time) as far as the checks allow; whether any point moved.
     fn relax(&self, p: &mut [Point<D>]) -> bool {
+        let mut scratch = Scratch::default();
         let mut any = false;
         for _ in 0..SWEEPS {
             let mut moved = false;
@@ -454,7 +373,7 @@ impl<'a, const D: usize> Smoother<'a, D> {
                     }
                     if self.move_free(&a, &y)
                         && self.move_free(&y, &b)
-                        && self.same_class(&[a, y, b], &[a, x, b])
+                        && self.same_class(&[a, y, b], &[a, x, b], &mut scratch)
                     {
                         p[m] = y;
                         moved = true;
@@ -534,6 +453,17 @@ pub(crate) fn cells_imply_exact<const D: usize>(
     })
 }
 
+/// Buffers reused across the checks of one pass (a check runs thousands of times a path).
+#[derive(Default)]
+struct Scratch<const D: usize> {
+    /// The piece a shortcut replaces.
+    piece: Vec<Point<D>>,
+    /// The components near a loop.
+    near: Vec<usize>,
+    /// The crossings of a loop's moves.
+    crossings: Vec<Crossing>,
+}
+
 /// A path's move costs, summed from its start, and where its straight runs end.
 struct Prefix {
     /// cost[i]: the cost of the moves before point i.
@@ -560,15 +490,22 @@ impl Prefix {
         Self { cost, corner }
     }
 
-    /// The piece p[i..=j] as the polyline through its ends and the corners between.
-    fn piece<const D: usize>(&self, p: &[Point<D>], i: usize, j: usize) -> Vec<Point<D>> {
-        let mut out = vec![p[i]];
+    /// The piece p[i..=j] as the polyline through its ends and the corners between, into
+    /// `out` (cleared first).
+    fn piece_into<const D: usize>(
+        &self,
+        p: &[Point<D>],
+        i: usize,
+        j: usize,
+        out: &mut Vec<Point<D>>,
+    ) {
+        out.clear();
+        out.push(p[i]);
         let mut m = self.corner[i];
         while m < j {
             out.push(p[m]);
             m = self.corner[m];
         }
         out.push(p[j]);
-        out
     }
 }
