@@ -158,7 +158,7 @@ fn row<const D: usize>(file: &Path, reps: usize) -> Result<String, InputError> {
 }
 
 /// Smoothing the ten classes of problem `p` of the map scene `text`: the warm search with and
-/// without `query.smooth`, alternated, the least of [`SMOOTH_REPS`] each (one planner, so
+/// without `query.smooth`, alternated, the least of [`smooth_reps`] each (one planner, so
 /// the heuristic is built once; not timed where the search takes seconds; the text says so).
 fn smoothing(text: &str, p: &scenario::Problem, search: f64) -> Result<String, InputError> {
     if search >= 2.0 {
@@ -172,8 +172,9 @@ fn smoothing(text: &str, p: &scenario::Problem, search: f64) -> Result<String, I
         ..QuerySpec::default()
     };
     planner.plan(&p.start, &p.goal, &query(true))?;
+    let reps = smooth_reps(search);
     let mut best = [f64::INFINITY; 2];
-    for _ in 0..SMOOTH_REPS {
+    for _ in 0..reps {
         for (i, smooth) in [false, true].into_iter().enumerate() {
             let t = Instant::now();
             planner.plan(&p.start, &p.goal, &query(smooth))?;
@@ -181,15 +182,24 @@ fn smoothing(text: &str, p: &scenario::Problem, search: f64) -> Result<String, I
         }
     }
     Ok(format!(
-        "smoothed: +{:.2} ms = {:.0} % of the warm search ({:.2} ms, least of {SMOOTH_REPS})",
+        "smoothed: +{:.2} ms = {:.0} % of the warm search ({:.2} ms, least of {reps})",
         (best[1] - best[0]) * 1e3,
         100.0 * (best[1] - best[0]) / best[0],
         best[0] * 1e3
     ))
 }
 
-/// Repetitions of the warm search with and without smoothing (each takes milliseconds).
-const SMOOTH_REPS: usize = 5;
+/// Repetitions of the warm search (`search` seconds) with and without smoothing: about a
+/// second in all, 5 to 50 each. Single runs of a few milliseconds vary by 2× on the bench
+/// machine; the least of 5 still varied from 10 to 28 % on the rooms map.
+#[expect(
+    clippy::cast_possible_truncation,
+    clippy::cast_sign_loss,
+    reason = "a small positive count"
+)]
+fn smooth_reps(search: f64) -> usize {
+    ((0.5 / search.max(1e-6)) as usize).clamp(5, 50)
+}
 
 fn dims(d: &[usize]) -> String {
     d.iter()

@@ -443,13 +443,25 @@ impl<const D: usize> Planner<D> {
                 ..class_out(c, offset, path)
             }
         };
-        // The paths are independent: one task each (rayon keeps the order).
-        let mut out: Vec<ClassOut> = found
-            .into_par_iter()
-            .with_max_len(1)
-            .enumerate()
-            .map(|(rank, c)| smooth_one(rank, c))
-            .collect();
+        // The paths are independent. The first is smoothed here; the others too if at its
+        // time each they would take less than [`PARALLEL_SMOOTHING`], else one rayon task
+        // each. Either way the results are the same.
+        let mut out: Vec<ClassOut> = Vec::with_capacity(found.len());
+        let mut rest = found.into_iter().enumerate();
+        if let Some((rank, c)) = rest.next() {
+            let t = std::time::Instant::now();
+            out.push(smooth_one(rank, c));
+            if t.elapsed() * u32::try_from(rest.len()).unwrap_or(u32::MAX) < PARALLEL_SMOOTHING {
+                out.extend(rest.map(|(rank, c)| smooth_one(rank, c)));
+            } else {
+                out.par_extend(
+                    rest.collect::<Vec<_>>()
+                        .into_par_iter()
+                        .with_max_len(1)
+                        .map(|(rank, c)| smooth_one(rank, c)),
+                );
+            }
+        }
         out.sort_by(|a, b| a.cost.total_cmp(&b.cost));
         out
     }
@@ -459,6 +471,15 @@ impl<const D: usize> Planner<D> {
         verify_classes(classes, &self.singularities)
     }
 }
+
+/// Smoothing the paths after the first in parallel pays when, at the first one's time each,
+/// they would take longer than this one after the other. Handing work to a sleeping pool
+/// costs: on the 2-core machine of the benches, of ten paths of the random 512² map
+/// (0.2–0.45 ms each) given to rayon, the first began 0.27 ms after the hand-off and the
+/// second worker's first 0.77 ms after, so that parallel smoothing took no less time than
+/// one path after the other (1.85–2.0 ms against 1.9–2.0 ms); ten paths of the 16³ scene
+/// (0.17 ms in all) took 0.26–0.34 ms in parallel.
+const PARALLEL_SMOOTHING: std::time::Duration = std::time::Duration::from_millis(3);
 
 /// One class as written out, with `path`: χ = key + `offset`.
 fn class_out(c: PathClass, offset: &[f64], path: Vec<Vec<f64>>) -> ClassOut {
