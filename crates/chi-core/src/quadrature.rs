@@ -114,8 +114,15 @@ impl Default for QuadratureOptions {
 /// flagged as not converged.
 pub const FORCED_BUDGET: usize = 16;
 
-/// Order of the rule per axis.
-const ORDER: usize = 5;
+/// Order of the rule per axis, by the dimension m of the region. Measured on the D = 4
+/// bench's tetrahedra (m = 2, tolerance 1e-10; `cargo bench --bench chi_core --
+/// quadrature/d4` with this table edited, before the regions moved to the stack): orders
+/// 5, 6, 7, 8, 9 took 47, 23–27, 11, 11 and 11 regions a tetrahedron (5 of them forced
+/// splits near the singular lines) and ran at 8.8, 10.7, 19.4, 15.1 and 12.0 k/s; order 7
+/// also halved how often the estimate fell short on closed 3-spheres
+/// (`tests/integration/quadrature_calibration.rs`). m = 1 keeps the order the D = 3
+/// calibration was made with; m ≥ 3 was not measured.
+const ORDERS: [usize; MAX_DIM + 1] = [1, 5, 7, 5, 5, 5, 5];
 
 /// The refinement difference is multiplied by this (calibrated by
 /// `tests/integration/quadrature_calibration.rs`).
@@ -158,9 +165,9 @@ pub fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
 }
 
 /// A collapsed tensor rule on the standard m-simplex {λ ≥ 0, Σλ ≤ 1}: barycentric λ_1..λ_m
-/// and weights summing to 1/m!.
+/// (the first m entries of each point) and weights summing to 1/m!.
 struct SimplexRule {
-    points: Vec<Vec<f64>>,
+    points: Vec<[f64; MAX_DIM]>,
     weights: Vec<f64>,
 }
 
@@ -171,10 +178,10 @@ fn simplex_rule(m: usize, k: usize) -> SimplexRule {
     let mut weights = Vec::with_capacity(total);
     for idx in 0..total {
         let mut rem = idx;
-        let mut lam = vec![0.0; m];
+        let mut lam = [0.0; MAX_DIM];
         let mut w = 1.0;
         let mut left = 1.0;
-        for l in &mut lam {
+        for l in &mut lam[..m] {
             let (xi, wi) = gl[rem % k];
             rem /= k;
             // λ_i = Π_{j<i}(1 − ξ_j) ξ_i; the Jacobian is the product of those prefactors.
@@ -191,17 +198,93 @@ fn simplex_rule(m: usize, k: usize) -> SimplexRule {
 /// The rule for dimension m, built once.
 fn rule(m: usize) -> &'static SimplexRule {
     static CACHE: OnceLock<Vec<SimplexRule>> = OnceLock::new();
-    let cache = CACHE.get_or_init(|| (0..=MAX_DIM).map(|m| simplex_rule(m, ORDER)).collect());
+    let cache = CACHE.get_or_init(|| (0..=MAX_DIM).map(|m| simplex_rule(m, ORDERS[m])).collect());
     &cache[m]
 }
 
 /// Largest outer dimension supported (D − 2 for D ≤ 8).
 pub const MAX_DIM: usize = 6;
 
+/// A region: an m-simplex of R^m (m ≤ [`MAX_DIM`]) on the stack, with m! times its volume
+/// (|det| of its edges; a bisection halves it exactly).
+#[derive(Clone, Copy)]
+pub(crate) struct Simplex {
+    m: usize,
+    v: [[f64; MAX_DIM]; MAX_DIM + 1],
+    volume: f64,
+}
+
+impl Simplex {
+    /// The simplex with `vertices` (m + 1 points of R^m).
+    fn new(vertices: &[Vec<f64>]) -> Self {
+        let m = vertices.len() - 1;
+        let mut v = [[0.0; MAX_DIM]; MAX_DIM + 1];
+        for (row, x) in v.iter_mut().zip(vertices) {
+            row[..m].copy_from_slice(&x[..m]);
+        }
+        let volume = if m == 0 {
+            1.0
+        } else {
+            DMatrix::from_fn(m, m, |i, j| vertices[j + 1][i] - vertices[0][i])
+                .determinant()
+                .abs()
+        };
+        Self { m, v, volume }
+    }
+
+    /// The vertices, each m coordinates.
+    pub(crate) fn vertices(&self) -> impl Iterator<Item = &[f64]> {
+        self.v[..=self.m].iter().map(|x| &x[..self.m])
+    }
+
+    fn dist2(&self, i: usize, j: usize) -> f64 {
+        (0..self.m)
+            .map(|d| (self.v[i][d] - self.v[j][d]).powi(2))
+            .sum()
+    }
+
+    fn diameter(&self) -> f64 {
+        let mut d: f64 = 0.0;
+        for i in 0..=self.m {
+            for j in (i + 1)..=self.m {
+                d = d.max(self.dist2(i, j));
+            }
+        }
+        d.sqrt()
+    }
+
+    /// The two halves across the longest edge.
+    fn bisect(&self) -> (Self, Self) {
+        let (mut bi, mut bj, mut best) = (0, 1, -1.0);
+        for i in 0..=self.m {
+            for j in (i + 1)..=self.m {
+                let l = self.dist2(i, j);
+                if l > best {
+                    (bi, bj, best) = (i, j, l);
+                }
+            }
+        }
+        let mut mid = [0.0; MAX_DIM];
+        for (d, x) in mid[..self.m].iter_mut().enumerate() {
+            *x = f64::midpoint(self.v[bi][d], self.v[bj][d]);
+        }
+        let (mut a, mut b) = (*self, *self);
+        a.v[bi] = mid;
+        b.v[bj] = mid;
+        a.volume *= 0.5;
+        b.volume *= 0.5;
+        (a, b)
+    }
+}
+
 struct Region {
-    /// The region's two halves (its bisection) and the order-5 value on each.
-    halves: [(Vec<Vec<f64>>, f64); 2],
-    /// Value (the halves' sum) and error (its difference from the whole-region value).
+    /// The region.
+    simplex: Simplex,
+    /// Its two halves (its bisection) and the rule's value on each; `None` for a region
+    /// split before any estimate (nothing evaluated on it).
+    halves: Option<[(Simplex, f64); 2]>,
+    /// Value (the halves' sum) and error (its difference from the whole-region value); zero
+    /// while `halves` is `None`.
     est: Estimate,
     /// Priority: the error estimate, or +∞ while the region must be split regardless.
     priority: f64,
@@ -224,100 +307,66 @@ impl Ord for Region {
     }
 }
 
-fn volume_factor(vertices: &[Vec<f64>]) -> f64 {
-    let m = vertices.len() - 1;
-    if m == 0 {
-        return 1.0;
+fn apply_rule(rule: &SimplexRule, s: &Simplex, f: &mut impl FnMut(&[f64]) -> f64) -> f64 {
+    let m = s.m;
+    let v0 = s.v[0];
+    let mut edges = [[0.0; MAX_DIM]; MAX_DIM];
+    for (i, e) in edges[..m].iter_mut().enumerate() {
+        for d in 0..m {
+            e[d] = s.v[i + 1][d] - v0[d];
+        }
     }
-    let mat = DMatrix::from_fn(m, m, |i, j| vertices[j + 1][i] - vertices[0][i]);
-    mat.determinant().abs()
-}
-
-fn apply_rule(rule: &SimplexRule, vertices: &[Vec<f64>], f: &mut impl FnMut(&[f64]) -> f64) -> f64 {
-    let m = vertices.len() - 1;
-    let mut y = vec![0.0; m];
     let mut sum = 0.0;
     for (lam, w) in rule.points.iter().zip(&rule.weights) {
-        for (d, yd) in y.iter_mut().enumerate() {
-            let mut v = vertices[0][d];
-            for (i, l) in lam.iter().enumerate() {
-                v += l * (vertices[i + 1][d] - vertices[0][d]);
+        let mut y = v0;
+        for (l, e) in lam[..m].iter().zip(&edges[..m]) {
+            for d in 0..m {
+                y[d] += l * e[d];
             }
-            *yd = v;
         }
-        sum += w * f(&y);
+        sum += w * f(&y[..m]);
     }
-    sum * volume_factor(vertices)
+    sum * s.volume
 }
 
-/// Estimates a region whose order-5 value `whole` is known: the rule on its two halves, the
-/// halves' sum as the value and its difference from `whole` as the error.
-fn estimate_region(
-    vertices: &[Vec<f64>],
-    whole: f64,
+/// The region `s`, whose rule value `whole` may be known (from its parent's halves). If
+/// `must_split(s)` holds (and `depth_ok`) it is to be split before its estimate counts, and
+/// nothing is evaluated on it; otherwise it is estimated: the rule on its two halves, their
+/// sum as the value, and its difference from the rule on `s` as the error. Skipping the rule
+/// on regions split anyway took the D = 4 bench from 23 to 18 rule applications a
+/// tetrahedron (all its 5 splits were forced).
+fn region(
+    s: &Simplex,
+    whole: Option<f64>,
     f: &mut impl FnMut(&[f64]) -> f64,
-    must_split: &mut impl FnMut(&[Vec<f64>]) -> bool,
+    must_split: &mut impl FnMut(&Simplex) -> bool,
     depth_ok: bool,
 ) -> Region {
-    let rule = rule(vertices.len() - 1);
-    let (a, b) = bisect(vertices);
+    if depth_ok && must_split(s) {
+        return Region {
+            simplex: *s,
+            halves: None,
+            est: Estimate::exact(0.0),
+            priority: f64::INFINITY,
+        };
+    }
+    estimated(s, whole, f)
+}
+
+/// The region `s` estimated (see [`region`]).
+fn estimated(s: &Simplex, whole: Option<f64>, f: &mut impl FnMut(&[f64]) -> f64) -> Region {
+    let rule = rule(s.m);
+    let whole = whole.unwrap_or_else(|| apply_rule(rule, s, f));
+    let (a, b) = s.bisect();
     let (qa, qb) = (apply_rule(rule, &a, f), apply_rule(rule, &b, f));
     let value = qa + qb;
     let error = SAFETY * (value - whole).abs();
-    let priority = if depth_ok && must_split(vertices) {
-        f64::INFINITY
-    } else {
-        error
-    };
     Region {
-        halves: [(a, qa), (b, qb)],
+        simplex: *s,
+        halves: Some([(a, qa), (b, qb)]),
         est: Estimate::new(value, error),
-        priority,
+        priority: error,
     }
-}
-
-fn diameter(vertices: &[Vec<f64>]) -> f64 {
-    let mut d: f64 = 0.0;
-    for (i, a) in vertices.iter().enumerate() {
-        for b in &vertices[i + 1..] {
-            d = d.max(
-                a.iter()
-                    .zip(b)
-                    .map(|(x, y)| (x - y) * (x - y))
-                    .sum::<f64>()
-                    .sqrt(),
-            );
-        }
-    }
-    d
-}
-
-/// Bisects a simplex across its longest edge.
-fn bisect(vertices: &[Vec<f64>]) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
-    let n = vertices.len();
-    let (mut bi, mut bj, mut best) = (0, 1, -1.0);
-    for i in 0..n {
-        for j in (i + 1)..n {
-            let l: f64 = vertices[i]
-                .iter()
-                .zip(&vertices[j])
-                .map(|(a, b)| (a - b) * (a - b))
-                .sum();
-            if l > best {
-                (bi, bj, best) = (i, j, l);
-            }
-        }
-    }
-    let mid: Vec<f64> = vertices[bi]
-        .iter()
-        .zip(&vertices[bj])
-        .map(|(a, b)| f64::midpoint(*a, *b))
-        .collect();
-    let mut a = vertices.to_vec();
-    let mut b = vertices.to_vec();
-    a[bi].clone_from(&mid);
-    b[bj] = mid;
-    (a, b)
 }
 
 /// Integrates `f` over the m-simplex with the given vertices (m + 1 points of R^m), adaptively.
@@ -344,31 +393,30 @@ pub fn integrate_simplex(
     integrate_simplex_separated(vertices, opts, f, |_| false)
 }
 
-/// [`integrate_simplex`] for integrands with a known nearby singularity: a region for which
-/// `must_split(vertices)` holds is bisected before its error estimate is trusted (down to
+/// [`integrate_simplex`] for integrands with a known nearby singularity: a region `s` for
+/// which `must_split(s)` holds is bisected before its error estimate is trusted (down to
 /// 2⁻³⁰ of the initial diameter). Callers say "too close to the singularity for the rule
 /// pair to see it" — where the order-4/order-5 difference can miss a peak that both rules
 /// miss alike.
 ///
 /// # Panics
 /// As [`integrate_simplex`].
-pub fn integrate_simplex_separated(
+pub(crate) fn integrate_simplex_separated(
     vertices: &[Vec<f64>],
     opts: &QuadratureOptions,
     mut f: impl FnMut(&[f64]) -> f64,
-    mut must_split: impl FnMut(&[Vec<f64>]) -> bool,
+    mut must_split: impl FnMut(&Simplex) -> bool,
 ) -> Estimate {
     let m = vertices.len().saturating_sub(1);
     if m == 0 {
         return Estimate::exact(f(&[]));
     }
     assert!(m <= MAX_DIM, "quadrature dimension {m} exceeds {MAX_DIM}");
-    let floor = diameter(vertices) * 2f64.powi(-30);
-    let rule = rule(m);
-    let whole = apply_rule(rule, vertices, &mut f);
-    let first = estimate_region(vertices, whole, &mut f, &mut must_split, true);
+    let simplex = Simplex::new(vertices);
+    let floor = simplex.diameter() * 2f64.powi(-30);
+    let first = region(&simplex, None, &mut f, &mut must_split, true);
     let mut total = first.est;
-    let mut forced = usize::from(first.priority.is_infinite());
+    let mut forced = usize::from(first.halves.is_none());
     let mut heap = BinaryHeap::new();
     heap.push(first);
     // Regions still too close to the singularity are split past the budget (up to
@@ -379,23 +427,30 @@ pub fn integrate_simplex_separated(
             && heap.len() < opts.max_regions)
     {
         let Some(worst) = heap.pop() else { break };
-        if worst.priority.is_infinite() {
+        let [(a, qa), (b, qb)] = if let Some([(a, qa), (b, qb)]) = worst.halves {
+            [(a, Some(qa)), (b, Some(qb))]
+        } else {
             forced -= 1;
-        }
-        let [(a, qa), (b, qb)] = worst.halves;
-        let depth_ok = diameter(&a) > floor;
-        let ra = estimate_region(&a, qa, &mut f, &mut must_split, depth_ok);
-        let rb = estimate_region(&b, qb, &mut f, &mut must_split, depth_ok);
-        forced += usize::from(ra.priority.is_infinite()) + usize::from(rb.priority.is_infinite());
+            let (a, b) = worst.simplex.bisect();
+            [(a, None), (b, None)]
+        };
+        let depth_ok = a.diameter() > floor;
+        let ra = region(&a, qa, &mut f, &mut must_split, depth_ok);
+        let rb = region(&b, qb, &mut f, &mut must_split, depth_ok);
+        forced += usize::from(ra.halves.is_none()) + usize::from(rb.halves.is_none());
         total.value += ra.est.value + rb.est.value - worst.est.value;
         total.error += ra.est.error + rb.est.error - worst.est.error;
         heap.push(ra);
         heap.push(rb);
     }
-    // Re-sum to shed the drift of the running updates.
+    // Re-sum to shed the drift of the running updates; regions still to be split (out of
+    // budget) are estimated now, so that the value stays the rule's best.
     let mut sum = Estimate::default();
-    for r in &heap {
-        sum += r.est;
+    for r in heap {
+        sum += match r.halves {
+            Some(_) => r.est,
+            None => estimated(&r.simplex, None, &mut f).est,
+        };
     }
     // Out of regions while some region was still too close to the singularity for the rule
     // pair to see it: its estimate, and so the sum's, is not a measure of the error. (Out of

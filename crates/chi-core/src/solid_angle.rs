@@ -6,7 +6,9 @@
 //! D = 2 and in general when `det[w] > 0`. Divided by [`sphere_area`] it is the fraction of the
 //! whole sphere of directions the simplex covers.
 
-use crate::quadrature::{Estimate, QuadratureOptions, integrate_simplex_separated};
+use crate::quadrature::{
+    Estimate, MAX_DIM, QuadratureOptions, Simplex, integrate_simplex_separated,
+};
 use crate::simplex::Point;
 
 /// The area A_{D−1} = D π^{D/2} / Γ(D/2 + 1) of the unit (D − 1)-sphere in R^D.
@@ -126,9 +128,10 @@ fn cos_power_integral(k: usize, t0: (f64, f64, f64), t1: (f64, f64, f64)) -> f64
 /// catastrophically (then multiplied by h^{1−D}); there the substitution v = 1/|u| gives
 /// (1/a) ∫ v^{D−2} (1 + h² v²)^{−D/2} dv, whose integrand is analytic with h v ≤ ½, and a
 /// 10-point Gauss–Legendre rule is exact to ~1e-18 relative (Bernstein ellipse ρ > 8).
-fn line_integral<const D: usize>(c: &Point<D>, g: &Point<D>, len: f64) -> f64 {
-    let a2 = g.norm_squared();
-    let a = a2.sqrt();
+///
+/// `a` is |g| (the same for every line of a quadrature, so computed once).
+fn line_integral<const D: usize>(c: &Point<D>, g: &Point<D>, a: f64, len: f64) -> f64 {
+    let a2 = a * a;
     let mut minors = 0.0;
     for i in 0..D {
         for j in (i + 1)..D {
@@ -159,6 +162,13 @@ fn line_integral<const D: usize>(c: &Point<D>, g: &Point<D>, len: f64) -> f64 {
             }
         }
         return sum * half / a;
+    }
+    if D == 4 {
+        // ∫ cos²θ dθ = (θ1 − θ0 + sin θ1 cos θ1 − sin θ0 cos θ0) / 2 with sin θ cos θ =
+        // u h / (u² + h²): the general path's sines and cosines without their square roots.
+        let dtheta = (h * (u1 - u0)).atan2(h * h + u0 * u1);
+        let sc = |u: f64| u * h / (u * u + h * h);
+        return 0.5 * (dtheta + sc(u1) - sc(u0)) / (a * h * h * h);
     }
     // ∫ cos^k needs θ itself only for even k (D even), and then only θ1 − θ0.
     let ends = |u: f64| {
@@ -218,19 +228,21 @@ pub fn simplex_quadrature<const D: usize>(w: &[Point<D>], opts: &QuadratureOptio
     // inner line passes through the origin: seen across g (projected on the plane ⊥ g), a
     // region's lines fill the hull of its vertices' projections. Until that hull lies at least
     // its own radius from the origin, the region is split before its estimate is trusted.
-    let gh = g / g.norm();
-    let slab_too_close = |region: &[Vec<f64>]| {
-        let pts: Vec<Point<D>> = region
-            .iter()
-            .map(|y| {
-                let mut c = w[0];
-                for (yj, s) in y.iter().zip(&steps) {
-                    c += s * *yj;
-                }
-                c - gh * c.dot(&gh)
-            })
-            .collect();
-        let centre = pts.iter().fold(Point::<D>::zeros(), |a, p| a + p) / pts.len() as f64;
+    let a = g.norm();
+    let gh = g / a;
+    let slab_too_close = |region: &Simplex| {
+        let mut pts = [Point::<D>::zeros(); MAX_DIM + 1];
+        let mut n = 0;
+        for (p, y) in pts.iter_mut().zip(region.vertices()) {
+            let mut c = w[0];
+            for (yj, s) in y.iter().zip(&steps) {
+                c += s * *yj;
+            }
+            *p = c - gh * c.dot(&gh);
+            n += 1;
+        }
+        let pts = &pts[..n];
+        let centre = pts.iter().fold(Point::<D>::zeros(), |a, p| a + p) / n as f64;
         let radius = pts.iter().map(|p| (p - centre).norm()).fold(0.0, f64::max);
         centre.norm() < 2.0 * radius
     };
@@ -246,7 +258,7 @@ pub fn simplex_quadrature<const D: usize>(w: &[Point<D>], opts: &QuadratureOptio
             if len <= 0.0 {
                 return 0.0;
             }
-            line_integral(&c, &g, len)
+            line_integral(&c, &g, a, len)
         },
         slab_too_close,
     );
