@@ -98,10 +98,12 @@ impl<const D: usize> Bvh<D> {
         let axis = (0..D)
             .max_by(|&a, &b| (chi[a] - clo[a]).total_cmp(&(chi[b] - clo[b])))
             .unwrap_or(0);
-        order.sort_unstable_by(|&a, &b| {
+        // A partition at the median is all a split needs (a full sort made the build
+        // O(n log² n): 16 694 holes' boxes took a few milliseconds).
+        let mid = order.len() / 2;
+        order.select_nth_unstable_by(mid, |&a, &b| {
             centres[a as usize][axis].total_cmp(&centres[b as usize][axis])
         });
-        let mid = order.len() / 2;
         let (left, right) = order.split_at_mut(mid);
         self.nodes[id].count = 0;
         self.build(left, start, centres);

@@ -40,7 +40,7 @@ pub struct EdgeKeys {
     /// Distinct non-zero deltas; edges with equal deltas share an entry, so a search can
     /// cache "key + delta" per entry.
     pool: Vec<Box<[Crossing]>>,
-    pool_ids: std::collections::HashMap<Box<[Crossing]>, u32>,
+    pool_ids: rustc_hash::FxHashMap<Box<[Crossing]>, u32>,
     blocked: usize,
 }
 
@@ -147,7 +147,7 @@ impl EdgeKeys {
                 crossing: rustc_hash::FxHashMap::default(),
             },
             pool: Vec::new(),
-            pool_ids: std::collections::HashMap::new(),
+            pool_ids: rustc_hash::FxHashMap::default(),
             blocked: 0,
         }
     }
