@@ -3,8 +3,9 @@
 //! * the D = 3 closed form: segment × segment pairs (target ≥ 20 M/s on one core);
 //! * integer class keys: every edge of a 16³ 26-connected lattice against the cones of two
 //!   linked 96-segment loops (target ≤ 5 ms);
-//! * the general quadrature in D = 4: solid angles of tetrahedra in R^4, and the same
-//!   D = 3 pairs by quadrature, for the cost ratio of the general method;
+//! * the general quadrature in D = 4 and 5: solid angles of tetrahedra in R^4 and of
+//!   4-simplices in R^5, and D = 3 triangles by quadrature, for the cost ratio of the
+//!   general method;
 //! * exact χ of closed candidates: the paper's section 4.1 (D = 5, N = 3) three spheres
 //!   (528 triangles each) against the 1 920-triangle torus (target ≤ 1 s for the three).
 
@@ -144,6 +145,31 @@ fn quadrature(c: &mut Criterion) {
             )
         });
     });
+    // 4-simplices in R^5 at unit-ish distance (the D = 5 inner loop: a three-dimensional
+    // outer region), fewer of them: each takes about as long as 20 tetrahedra in R^4.
+    let fours: Vec<[Point<5>; 5]> = (0..16)
+        .map(|i| {
+            let t = f64::from(i) * 0.37;
+            [
+                Point::<5>::new(1.0 + t.sin() * 0.2, 0.1, 0.2, 0.5, 0.1),
+                Point::<5>::new(0.3, 1.2, -0.1, 0.4 + 0.1 * t.cos(), 0.2),
+                Point::<5>::new(-0.2, 0.4, 1.1, 0.6, -0.1),
+                Point::<5>::new(0.5, 0.2, 0.3, 1.3, 0.3),
+                Point::<5>::new(0.2, -0.3, 0.1, 0.2, 1.2),
+            ]
+        })
+        .collect();
+    g.throughput(Throughput::Elements(fours.len() as u64));
+    g.bench_function("d5_4_simplex_solid_angles", |bch| {
+        bch.iter(|| {
+            black_box(
+                fours
+                    .iter()
+                    .map(|w| simplex_quadrature(w, &opts).value)
+                    .sum::<f64>(),
+            )
+        });
+    });
     let tris: Vec<[Point<3>; 3]> = (0..64)
         .map(|i| {
             let t = f64::from(i) * 0.37;
@@ -154,6 +180,7 @@ fn quadrature(c: &mut Criterion) {
             ]
         })
         .collect();
+    g.throughput(Throughput::Elements(tris.len() as u64));
     g.bench_function("d3_triangle_solid_angles_by_quadrature", |bch| {
         bch.iter(|| {
             black_box(
