@@ -17,15 +17,20 @@ use chi_core::details::{simplex_quadrature, sphere_area, triangle_3d};
 use chi_core::prelude::Point;
 use chi_core::prelude::QuadratureOptions;
 
-/// (cases, cases whose true error exceeded the estimate, the largest true error / estimate).
-fn calibrate(cases: usize, seed: u64) -> (usize, usize, f64) {
+/// Uniform numbers in [0, 1) from `seed` (xorshift64).
+fn uniform(seed: u64) -> impl FnMut() -> f64 {
     let mut x = seed;
-    let mut next = move || {
+    move || {
         x ^= x << 13;
         x ^= x >> 7;
         x ^= x << 17;
         (x >> 11) as f64 / (1u64 << 53) as f64
-    };
+    }
+}
+
+/// (cases, cases whose true error exceeded the estimate, the largest true error / estimate).
+fn calibrate(cases: usize, seed: u64) -> (usize, usize, f64) {
+    let mut next = uniform(seed);
     let mut pt = || {
         Point::<3>::new(
             -3.0 + 7.0 * next(),
@@ -76,13 +81,7 @@ fn the_error_estimate_holds_on_random_solid_angles() {
 /// estimate, the cases with the origin inside) on random 4-simplices whose boundary keeps
 /// at least `gap` from the origin.
 fn calibrate_d4(cases: usize, seed: u64, gap: f64) -> (usize, usize, f64, usize) {
-    let mut x = seed;
-    let mut next = move || {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        (x >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut next = uniform(seed);
     let opts = QuadratureOptions {
         abs_tol: 1e-10,
         rel_tol: 1e-10,
