@@ -64,6 +64,7 @@ fn rounded(x: f64) -> i64 {
 #[test]
 fn paper_section_4_1_unit_sphere_links_once() {
     let v = chi5(&sphere(1.0, 0.0));
+    println!("χ(ω(1.0)) = {} ± {:.1e} (README)", v.value, v.error);
     assert!(
         (v.value.abs() - 1.0).abs() <= v.error.max(1e-9),
         "χ(ω(1.0)) = {v:?}"
@@ -75,6 +76,7 @@ fn paper_section_4_1_unit_sphere_links_once() {
 #[test]
 fn paper_section_4_1_radius_two_gives_zero() {
     let v = chi5(&sphere(2.0, 0.0));
+    println!("χ(ω(2.0)) = {} ± {:.1e} (README)", v.value, v.error);
     assert!(v.value.abs() <= v.error.max(1e-9), "χ(ω(2.0)) = {v:?}");
     assert!(v.error < 1e-5, "{v:?}");
     assert_eq!(exact5(&sphere(2.0, 0.0), &torus()), 0);
@@ -83,6 +85,7 @@ fn paper_section_4_1_radius_two_gives_zero() {
 #[test]
 fn paper_section_4_1_lifted_sphere_gives_zero() {
     let v = chi5(&sphere(2f64.sqrt(), 1.0));
+    println!("χ(ω'(1.0)) = {} ± {:.1e} (README)", v.value, v.error);
     assert!(v.value.abs() <= v.error.max(1e-9), "χ(ω'(1.0)) = {v:?}");
     assert!(v.error < 1e-5, "{v:?}");
     assert_eq!(exact5(&sphere(2f64.sqrt(), 1.0), &torus()), 0);

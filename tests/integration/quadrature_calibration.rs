@@ -7,10 +7,11 @@
 //! `cargo test --release --test integration quadrature_calibration:: -- --nocapture` prints the README's
 //! figures (20 000 cases, under a second).
 //!
-//! In D = 4 (where the outer integral is two-dimensional and has its own rule order) the
-//! exact values come from topology: the five boundary tetrahedra of a 4-simplex, summed with
-//! their boundary signs, subtend the whole 3-sphere (area 2π²) when the origin lies inside
-//! and nothing when it lies outside, which barycentric coordinates decide.
+//! In D = 4 and 5 (where the outer integral is two- and three-dimensional, each with its own
+//! rule order) the exact values come from topology: the D + 1 boundary facets of a
+//! D-simplex, summed with their boundary signs, subtend the whole sphere (2π² in D = 4,
+//! 8π²/3 in D = 5) when the origin lies inside and nothing when it lies outside, which
+//! barycentric coordinates decide.
 
 use chi_core::details::simplex_distance;
 use chi_core::details::{simplex_quadrature, sphere_area, triangle_3d};
@@ -78,34 +79,48 @@ fn the_error_estimate_holds_on_random_solid_angles() {
 }
 
 /// (cases, cases whose true error exceeded the summed estimate, the largest true error /
-/// estimate, the cases with the origin inside) on random 4-simplices whose boundary keeps
-/// at least `gap` from the origin.
-fn calibrate_d4(cases: usize, seed: u64, gap: f64) -> (usize, usize, f64, usize) {
+/// estimate, the cases with the origin inside) on random D-simplices whose boundary keeps
+/// at least `gap` from the origin. With `centred`, every second simplex is moved to have
+/// its centroid at the origin (so that it lies inside; random simplices in a box rarely
+/// hold it in D = 5).
+fn calibrate_closed<const D: usize>(
+    cases: usize,
+    seed: u64,
+    gap: f64,
+    centred: bool,
+) -> (usize, usize, f64, usize) {
     let mut next = uniform(seed);
     let opts = QuadratureOptions {
         abs_tol: 1e-10,
         rel_tol: 1e-10,
         max_regions: 4000,
     };
-    let area = sphere_area(4);
+    let area = sphere_area(D);
     let (mut done, mut over, mut worst, mut inside_count) = (0, 0, 0.0f64, 0);
     let mut orientation_sign: Option<bool> = None;
     while done < cases {
-        let v: Vec<Point<4>> = (0..5)
-            .map(|_| Point::<4>::from_fn(|_, _| -1.5 + 3.0 * next()))
+        let mut v: Vec<Point<D>> = (0..=D)
+            .map(|_| Point::<D>::from_fn(|_, _| -1.5 + 3.0 * next()))
             .collect();
-        let facets: Vec<Vec<Point<4>>> = (0..5)
-            .map(|i| (0..5).filter(|&j| j != i).map(|j| v[j]).collect())
+        if centred && done % 2 == 1 {
+            let c = v.iter().fold(Point::<D>::zeros(), |a, p| a + p) / (D + 1) as f64;
+            for p in &mut v {
+                *p -= c;
+            }
+        }
+        let facets: Vec<Vec<Point<D>>> = (0..=D)
+            .map(|i| (0..=D).filter(|&j| j != i).map(|j| v[j]).collect())
             .collect();
         if facets
             .iter()
-            .any(|f| chi_core::details::simplex_distance(f, &[Point::<4>::zeros()]) <= gap)
+            .any(|f| chi_core::details::simplex_distance(f, &[Point::<D>::zeros()]) <= gap)
         {
             continue;
         }
         // The origin's barycentric coordinates: v0 + E λ = 0.
-        let e = nalgebra::Matrix4::from_fn(|r, c| v[c + 1][r] - v[0][r]);
-        let Some(lambda) = e.lu().solve(&(-v[0])) else {
+        let e = nalgebra::DMatrix::from_fn(D, D, |r, c| v[c + 1][r] - v[0][r]);
+        let rhs = nalgebra::DVector::from_fn(D, |r, _| -v[0][r]);
+        let Some(lambda) = e.clone().lu().solve(&rhs) else {
             continue;
         };
         let inside = lambda.iter().all(|&l| l > 0.0) && lambda.sum() < 1.0;
@@ -139,15 +154,66 @@ fn calibrate_d4(cases: usize, seed: u64, gap: f64) -> (usize, usize, f64, usize)
 }
 
 #[test]
-fn d4_estimates_fall_short_on_at_most_a_quarter_of_closed_3_spheres() {
-    // A known defect, measured here so that it cannot grow unseen: in D = 4 the estimate is
-    // optimistic on many inputs (with the order-5 outer rule the true error exceeded it on
-    // 243 of these 400 boundaries, by up to 579×; with order 7 on 76, by up to 226×). A
-    // correct estimator would pass `over <= 2` as D = 3 does; this asserts the order-7 state.
-    let (n, over, worst, inside) = calibrate_d4(400, 0x5eed_4444_0000_0001, 0.05);
+fn d4_estimates_hold_on_closed_3_spheres() {
+    // Catches an estimate that repeats the rule's own error. When the estimate compared a
+    // region with its two halves only, the halves could repeat the whole region's error (a
+    // bisection cuts one edge; `levels` in quadrature.rs), and the true error exceeded the
+    // estimate on 76 of the first 400 of these boundaries, by up to 226× (243, by up to
+    // 579×, with the order-5 rule before that). The README states 1 of 1 000, by 1.11×.
+    let (n, over, worst, inside) = calibrate_closed::<4>(1000, 0x5eed_4444_0000_0001, 0.05, false);
     println!(
         "{n} 4-simplex boundaries ({inside} around the origin): the true error exceeded the estimate in {over}, by at most {worst:.2}×"
     );
     assert!(inside >= 5 && n - inside >= 5, "{inside} of {n} inside");
-    assert!(over <= 100, "{over} of {n} exceeded, worst {worst:.2}×");
+    assert!(
+        over <= 2 && worst <= 5.0,
+        "{over} of {n} exceeded, worst {worst:.2}×"
+    );
+}
+
+#[test]
+fn d5_estimates_hold_on_closed_4_spheres() {
+    // The same in D = 5 (three-dimensional outer regions, 8π²/3 or 0). With halves only,
+    // the true error exceeded the estimate on 41 of 60 random boundaries, by up to 24×. The
+    // README states this seed's figures (12 boundaries, 6 around the origin: none).
+    let (n, over, worst, inside) = calibrate_closed::<5>(12, 0x5eed_5555_0000_0001, 0.1, true);
+    println!(
+        "{n} 5-simplex boundaries ({inside} around the origin): the true error exceeded the estimate in {over}, by at most {worst:.2}×"
+    );
+    assert!(inside >= 5 && n - inside >= 5, "{inside} of {n} inside");
+    assert!(
+        over <= 1 && worst <= 5.0,
+        "{over} of {n} exceeded, worst {worst:.2}×"
+    );
+}
+
+#[test]
+fn halves_that_repeat_the_whole_rule_do_not_hide_its_error() {
+    // The bug behind `levels`, on an integrand with an analytic value: a function of x + y
+    // on the unit triangle, constant along the hypotenuse the first bisection cuts. Its two
+    // halves are cones from the right-angle vertex as deep as the whole, and their rule
+    // summed to the whole triangle's bit for bit: for a = 1 an error of 6e-10 with an
+    // estimate of exactly 0, for a = 0.3 an error of 1.7e-4 with an estimate of exactly 0.
+    // ∫_T (a + x + y)⁻⁴ = ∫_0^1 s (a + s)⁻⁴ ds = 1/(6a²) − 1/(2(a+1)²) + a/(3(a+1)³).
+    let tri = vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![0.0, 1.0]];
+    for a in [0.3, 0.5, 1.0, 2.0] {
+        let exact = 1.0 / (6.0 * a * a) - 1.0 / (2.0 * (a + 1.0) * (a + 1.0))
+            + a / (3.0 * (a + 1.0) * (a + 1.0) * (a + 1.0));
+        for tol in [1e-8, 1e-10, 1e-12] {
+            let opts = QuadratureOptions {
+                abs_tol: tol,
+                rel_tol: tol,
+                max_regions: 4000,
+            };
+            let q =
+                chi_core::details::integrate_simplex(&tri, &opts, |p| (a + p[0] + p[1]).powi(-4));
+            let err = (q.value - exact).abs();
+            assert!(
+                err <= q.error.max(1e-15),
+                "a = {a}, tol {tol:e}: {} ± {:.2e}, exact {exact}, error {err:.2e}",
+                q.value,
+                q.error
+            );
+        }
+    }
 }

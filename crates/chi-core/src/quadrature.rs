@@ -1,10 +1,11 @@
 //! Adaptive Gauss–Legendre quadrature over simplices, with an error estimate.
 //!
 //! A region is an m-simplex, integrated by the collapsed (Duffy / Stroud conical product)
-//! tensor Gauss–Legendre rule of order 5 per axis. Its error estimate compares the rule on
-//! the whole region with the rule on its two halves (bisection across the longest edge); the
-//! halves' sum is kept as the value. Globally the region with the largest estimate is split
-//! (its halves, already evaluated, become the new regions) until the summed estimate falls
+//! tensor Gauss–Legendre rule ([`ORDERS`] points per axis). Its error estimate compares the
+//! rule on the whole region with the rule on its descendants after m bisections across the
+//! longest edge (its two halves when m = 1; up to 8 descendants, see [`levels`]), whose sum
+//! is kept as the value. Globally the region with the largest estimate is split (its
+//! descendants, already evaluated, become the new regions) until the summed estimate falls
 //! below the tolerance or the region budget runs out. Integrands with a known nearby
 //! singularity can force splits before an estimate is trusted
 //! ([`integrate_simplex_separated`]).
@@ -114,19 +115,26 @@ impl Default for QuadratureOptions {
 /// flagged as not converged.
 pub const FORCED_BUDGET: usize = 16;
 
-/// Order of the rule per axis, by the dimension m of the region. Measured on the D = 4
-/// bench's tetrahedra (m = 2, tolerance 1e-10; `cargo bench --bench chi_core --
-/// quadrature/d4` with this table edited, before the regions moved to the stack): orders
-/// 5, 6, 7, 8, 9 took 47, 23–27, 11, 11 and 11 regions a tetrahedron (5 of them forced
-/// splits near the singular lines) and ran at 8.8, 10.7, 19.4, 15.1 and 12.0 k/s; order 7
-/// also halved how often the estimate fell short on closed 3-spheres
-/// (`tests/integration/quadrature_calibration.rs`). m = 1 keeps the order the D = 3
-/// calibration was made with; m ≥ 3 was not measured.
+/// Order of the rule per axis, by the dimension m of the region, measured with the estimate
+/// of [`levels`]. m = 2 (D = 4), on the bench's tetrahedra (tolerance 1e-10): orders 5, 6,
+/// 7, 8 ran at 4.2, 6.0, 15.6 and 13.5 k/s. m = 3 (D = 5): on the bench's 4-simplices near
+/// the origin orders 5, 6, 7 ran at 37, 54 and 65 /s, but the paper's section 4.1 check
+/// (`tests/integration/paper_d5.rs`, 20 736 mostly distant simplices a candidate, where
+/// the first estimate usually suffices) took 22.5, 37.0 and 39.6 s for its three
+/// candidates: 5 is kept for the workload. m = 1 keeps the order the D = 3 calibration was
+/// made with; m ≥ 4 was not measured.
 const ORDERS: [usize; MAX_DIM + 1] = [1, 5, 7, 5, 5, 5, 5];
 
-/// The refinement difference is multiplied by this (calibrated by
-/// `tests/integration/quadrature_calibration.rs`).
-const SAFETY: f64 = 4.0;
+/// The refinement difference is multiplied by this, by the dimension m of the region
+/// (calibrated by `tests/integration/quadrature_calibration.rs`). In one dimension the
+/// halves are compared with the whole: 4 (1 of 20 000 D = 3 solid angles exceeded the
+/// estimate, by 1.81×). From m = 2 on the descendants are 2^m times finer than the whole,
+/// so the difference is nearly the whole region's own error, far above theirs: 1 (1 of
+/// 1 000 closed 3-spheres exceeded it, by 1.11×, and none of 12 closed 4-spheres; with 4
+/// the D = 4 calibration ran more than five times longer).
+fn safety(m: usize) -> f64 {
+    if m <= 1 { 4.0 } else { 1.0 }
+}
 
 /// Gauss–Legendre nodes and weights on [0, 1] of order `n` (Newton on P_n).
 #[must_use]
@@ -277,14 +285,47 @@ impl Simplex {
     }
 }
 
+/// The most descendants an estimate compares a region with (2^[`levels`]).
+const MAX_PARTS: usize = 8;
+
+/// How many bisections separate a region from the descendants its estimate compares it
+/// with: m, up to 3. One bisection cuts a region across one edge only. When the integrand
+/// varies mostly across the cut edge (seen from the vertex opposite it, both halves are as
+/// deep as the whole) the rule on the halves repeats the whole region's error and their
+/// difference does not see it: with halves only, 1/(0.3 + x + y)⁴ on the unit triangle came
+/// out 1.7e-4 off with an estimate of exactly 0, and in D = 4 the true error exceeded the
+/// estimate on 76 of 400 closed 3-spheres, by up to 226×. Each further bisection cuts
+/// another edge (the longest left), so that m of them shrink the region across all of its
+/// m directions for the shapes bisection makes here (not a theorem for every sliver; the
+/// calibration is the evidence). Past m = 3 (D ≥ 6) the count stays at 3, to bound the
+/// cost (8 rule applications a region).
+fn levels(m: usize) -> usize {
+    m.min(3)
+}
+
+/// The descendants of `s` after [`levels`] bisections, into `out`; returns how many.
+fn descendants(s: &Simplex, out: &mut [Simplex; MAX_PARTS]) -> usize {
+    out[0] = *s;
+    let mut n = 1;
+    for _ in 0..levels(s.m) {
+        for i in (0..n).rev() {
+            let (a, b) = out[i].bisect();
+            out[2 * i] = a;
+            out[2 * i + 1] = b;
+        }
+        n *= 2;
+    }
+    n
+}
+
 struct Region {
     /// The region.
     simplex: Simplex,
-    /// Its two halves (its bisection) and the rule's value on each; `None` for a region
+    /// The rule's value on each of its [`descendants`], in their order; `None` for a region
     /// split before any estimate (nothing evaluated on it).
-    halves: Option<[(Simplex, f64); 2]>,
-    /// Value (the halves' sum) and error (its difference from the whole-region value); zero
-    /// while `halves` is `None`.
+    parts: Option<[f64; MAX_PARTS]>,
+    /// Value (the descendants' sum) and error (its difference from the whole-region value);
+    /// zero while `parts` is `None`.
     est: Estimate,
     /// Priority: the error estimate, or +∞ while the region must be split regardless.
     priority: f64,
@@ -329,15 +370,16 @@ fn apply_rule(rule: &SimplexRule, s: &Simplex, f: &mut impl FnMut(&[f64]) -> f64
     sum * s.volume
 }
 
-/// The region `s`, whose rule value `whole` may be known (from its parent's halves). If
-/// `must_split(s)` holds (and `depth_ok`) it is to be split before its estimate counts, and
-/// nothing is evaluated on it; otherwise it is estimated: the rule on its two halves, their
-/// sum as the value, and its difference from the rule on `s` as the error. Skipping the rule
-/// on regions split anyway took the D = 4 bench from 23 to 18 rule applications a
-/// tetrahedron (all its 5 splits were forced).
+/// The region `s`, whose rule value `whole` may be known (from its parent's descendants).
+/// If `must_split(s)` holds (and `depth_ok`) it is to be split before its estimate counts,
+/// and nothing is evaluated on it; otherwise it is estimated: the rule on its
+/// [`descendants`], their sum as the value, and its difference from the rule on `s` as the
+/// error. Skipping the rule on regions split anyway took the D = 4 bench from 23 to 18 rule
+/// applications a tetrahedron (all its 5 splits were forced).
 fn region(
     s: &Simplex,
     whole: Option<f64>,
+    scratch: &mut [Simplex; MAX_PARTS],
     f: &mut impl FnMut(&[f64]) -> f64,
     must_split: &mut impl FnMut(&Simplex) -> bool,
     depth_ok: bool,
@@ -345,25 +387,35 @@ fn region(
     if depth_ok && must_split(s) {
         return Region {
             simplex: *s,
-            halves: None,
+            parts: None,
             est: Estimate::exact(0.0),
             priority: f64::INFINITY,
         };
     }
-    estimated(s, whole, f)
+    estimated(s, whole, scratch, f)
 }
 
 /// The region `s` estimated (see [`region`]).
-fn estimated(s: &Simplex, whole: Option<f64>, f: &mut impl FnMut(&[f64]) -> f64) -> Region {
+/// `scratch` holds the descendants (reused: filling a fresh array each time cost the D = 3
+/// bench about 4 %).
+fn estimated(
+    s: &Simplex,
+    whole: Option<f64>,
+    scratch: &mut [Simplex; MAX_PARTS],
+    f: &mut impl FnMut(&[f64]) -> f64,
+) -> Region {
     let rule = rule(s.m);
     let whole = whole.unwrap_or_else(|| apply_rule(rule, s, f));
-    let (a, b) = s.bisect();
-    let (qa, qb) = (apply_rule(rule, &a, f), apply_rule(rule, &b, f));
-    let value = qa + qb;
-    let error = SAFETY * (value - whole).abs();
+    let n = descendants(s, scratch);
+    let mut parts = [0.0; MAX_PARTS];
+    for (q, d) in parts.iter_mut().zip(&scratch[..n]) {
+        *q = apply_rule(rule, d, f);
+    }
+    let value: f64 = parts[..n].iter().sum();
+    let error = safety(s.m) * (value - whole).abs();
     Region {
         simplex: *s,
-        halves: Some([(a, qa), (b, qb)]),
+        parts: Some(parts),
         est: Estimate::new(value, error),
         priority: error,
     }
@@ -414,42 +466,47 @@ pub(crate) fn integrate_simplex_separated(
     assert!(m <= MAX_DIM, "quadrature dimension {m} exceeds {MAX_DIM}");
     let simplex = Simplex::new(vertices);
     let floor = simplex.diameter() * 2f64.powi(-30);
-    let first = region(&simplex, None, &mut f, &mut must_split, true);
+    let mut scratch = [simplex; MAX_PARTS];
+    let first = region(&simplex, None, &mut scratch, &mut f, &mut must_split, true);
     let mut total = first.est;
-    let mut forced = usize::from(first.halves.is_none());
+    let mut forced = usize::from(first.parts.is_none());
     let mut heap = BinaryHeap::new();
     heap.push(first);
     // Regions still too close to the singularity are split past the budget (up to
     // [`FORCED_BUDGET`] times it): until they are, the sum has no meaningful estimate.
     let hard = opts.max_regions.saturating_mul(FORCED_BUDGET);
+    let mut below = [simplex; MAX_PARTS];
     while (forced > 0 && heap.len() < hard)
         || (total.error > opts.abs_tol.max(opts.rel_tol * total.value.abs())
             && heap.len() < opts.max_regions)
     {
         let Some(worst) = heap.pop() else { break };
-        let [(a, qa), (b, qb)] = if let Some([(a, qa), (b, qb)]) = worst.halves {
-            [(a, Some(qa)), (b, Some(qb))]
+        let (n, parts) = if let Some(parts) = worst.parts {
+            (descendants(&worst.simplex, &mut below), Some(parts))
         } else {
             forced -= 1;
-            let (a, b) = worst.simplex.bisect();
-            [(a, None), (b, None)]
+            (below[0], below[1]) = worst.simplex.bisect();
+            (2, None)
         };
-        let depth_ok = a.diameter() > floor;
-        let ra = region(&a, qa, &mut f, &mut must_split, depth_ok);
-        let rb = region(&b, qb, &mut f, &mut must_split, depth_ok);
-        forced += usize::from(ra.halves.is_none()) + usize::from(rb.halves.is_none());
-        total.value += ra.est.value + rb.est.value - worst.est.value;
-        total.error += ra.est.error + rb.est.error - worst.est.error;
-        heap.push(ra);
-        heap.push(rb);
+        total.value -= worst.est.value;
+        total.error -= worst.est.error;
+        let depth_ok = below[0].diameter() > floor;
+        for (i, d) in below[..n].iter().enumerate() {
+            let whole = parts.map(|p| p[i]);
+            let r = region(d, whole, &mut scratch, &mut f, &mut must_split, depth_ok);
+            forced += usize::from(r.parts.is_none());
+            total.value += r.est.value;
+            total.error += r.est.error;
+            heap.push(r);
+        }
     }
     // Re-sum to shed the drift of the running updates; regions still to be split (out of
     // budget) are estimated now, so that the value stays the rule's best.
     let mut sum = Estimate::default();
     for r in heap {
-        sum += match r.halves {
+        sum += match r.parts {
             Some(_) => r.est,
-            None => estimated(&r.simplex, None, &mut f).est,
+            None => estimated(&r.simplex, None, &mut scratch, &mut f).est,
         };
     }
     // Out of regions while some region was still too close to the singularity for the rule
