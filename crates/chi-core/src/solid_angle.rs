@@ -170,6 +170,16 @@ fn line_integral<const D: usize>(c: &Point<D>, g: &Point<D>, a: f64, len: f64) -
         let sc = |u: f64| u * h / (u * u + h * h);
         return 0.5 * (dtheta + sc(u1) - sc(u0)) / (a * h * h * h);
     }
+    if D == 5 {
+        // ∫ cos³θ dθ = sin θ − sin³θ / 3 with sin θ = u / √(u² + h²): the Wallis recurrence
+        // below without its loop (it was a fifth of the D = 5 bench).
+        let j = |u: f64| {
+            let s = u / (u * u + h * h).sqrt();
+            s * (1.0 - s * s / 3.0)
+        };
+        let h2 = h * h;
+        return (j(u1) - j(u0)) / (a * h2 * h2);
+    }
     // ∫ cos^k needs θ itself only for even k (D even), and then only θ1 − θ0.
     let ends = |u: f64| {
         let r = (u * u + h * h).sqrt();
