@@ -112,8 +112,8 @@ proptest! {
         let exact = triangle_3d(&p1, &p2, &p3) + triangle_3d(&p1, &p3, &p4);
         let opts = QuadratureOptions { abs_tol: 1e-11, rel_tol: 1e-11, max_regions: 40_000 };
         let q = simplex_quadrature(&[p1, p2, p3], &opts) + simplex_quadrature(&[p1, p3, p4], &opts);
-        // The estimate is calibrated to stay within 5× of the true error (see the quadrature
-        // module: 1 of 20 000 random cases exceeded it, by 2.5×), and must be met.
+        // The estimate is calibrated (tests/integration/quadrature_calibration.rs: none of
+        // 40 000 random cases exceeded it); 5× is the standard it must meet.
         prop_assert!((q.value - exact).abs() <= 5.0 * q.error + 1e-13, "quad {q:?} exact {exact}");
         prop_assert!(q.error < 1e-9, "{q:?}");
     }

@@ -1,11 +1,11 @@
 //! The calibration behind the quadrature's error estimate (README, "How it is computed"):
 //! random D = 3 solid angles of parallelograms e − σ (segments in the box of the property
-//! tests, at least 0.05 apart) by the general quadrature at tolerance 1e-11, against the
-//! Van Oosterom–Strackee closed form. Counts the cases whose true error exceeds the
-//! returned estimate, and by how much.
+//! tests, at least 0.05 apart) by the general quadrature at tolerances 1e-11 and 1e-8,
+//! against the Van Oosterom–Strackee closed form. Counts the cases whose true error exceeds
+//! the returned estimate plus the closed form's own rounding bound, and by how much.
 //!
 //! `cargo test --release --test integration quadrature_calibration:: -- --nocapture` prints the README's
-//! figures (20 000 cases, under a second).
+//! figures (2 × 20 000 cases, about a second).
 //!
 //! In D = 4 and 5 (where the outer integral is two- and three-dimensional, each with its own
 //! rule order) the exact values come from topology: the D + 1 boundary facets of a
@@ -14,7 +14,7 @@
 //! barycentric coordinates decide.
 
 use chi_core::details::simplex_distance;
-use chi_core::details::{simplex_quadrature, sphere_area, triangle_3d};
+use chi_core::details::{closed_form_error, simplex_quadrature, sphere_area, triangle_3d};
 use chi_core::prelude::Point;
 use chi_core::prelude::QuadratureOptions;
 
@@ -30,7 +30,7 @@ fn uniform(seed: u64) -> impl FnMut() -> f64 {
 }
 
 /// (cases, cases whose true error exceeded the estimate, the largest true error / estimate).
-fn calibrate(cases: usize, seed: u64) -> (usize, usize, f64) {
+fn calibrate(cases: usize, seed: u64, tol: f64) -> (usize, usize, f64) {
     let mut next = uniform(seed);
     let mut pt = || {
         Point::<3>::new(
@@ -40,8 +40,8 @@ fn calibrate(cases: usize, seed: u64) -> (usize, usize, f64) {
         )
     };
     let opts = QuadratureOptions {
-        abs_tol: 1e-11,
-        rel_tol: 1e-11,
+        abs_tol: tol,
+        rel_tol: tol,
         max_regions: 40_000,
     };
     let (mut done, mut over, mut worst) = (0, 0, 0.0f64);
@@ -53,10 +53,19 @@ fn calibrate(cases: usize, seed: u64) -> (usize, usize, f64) {
         done += 1;
         let (p1, p2, p3, p4) = (a0 - b0, a0 - b1, a1 - b1, a1 - b0);
         let exact = triangle_3d(&p1, &p2, &p3) + triangle_3d(&p1, &p3, &p4);
+        // The closed form's own rounding bound (README; checked against mpmath by the Python
+        // tests): a difference below it says nothing about the quadrature.
+        let reference = [[p1, p2, p3], [p1, p3, p4]]
+            .iter()
+            .map(|t| {
+                let scale = t.iter().map(|p| p.amax()).fold(0.0, f64::max);
+                closed_form_error(scale, simplex_distance(t, &[Point::<3>::zeros()]))
+            })
+            .sum::<f64>();
         let q = simplex_quadrature(&[p1, p2, p3], &opts) + simplex_quadrature(&[p1, p3, p4], &opts);
         assert!(q.converged);
         let err = (q.value - exact).abs();
-        if err > q.error {
+        if err > q.error + reference {
             over += 1;
             worst = worst.max(err / q.error);
         }
@@ -66,16 +75,20 @@ fn calibrate(cases: usize, seed: u64) -> (usize, usize, f64) {
 
 #[test]
 fn the_error_estimate_holds_on_random_solid_angles() {
-    let (n, over, worst) = calibrate(20_000, 0x5eed_1234_abcd_0002);
-    println!(
-        "{n} solid angles: the true error exceeded the estimate in {over}, by at most {worst:.2}×"
-    );
-    // The README states 1 case, by 1.81× (this seed); a regression of the estimator shows as
-    // more cases or a larger factor.
-    assert!(
-        over <= 2 && worst <= 5.0,
-        "{over} of {n} exceeded, worst {worst:.2}×"
-    );
+    // At the property tests' tolerance and at the library's default (1e-8), where the old
+    // halves-only estimate fell shortest.
+    for (tol, seed) in [(1e-11, 0x5eed_1234_abcd_0002), (1e-8, 0x5eed_1234_abcd_0003)] {
+        let (n, over, worst) = calibrate(20_000, seed, tol);
+        println!(
+            "{n} solid angles at tolerance {tol:e}: the true error exceeded the estimate in \
+             {over}, by at most {worst:.2}×"
+        );
+        // The README states none; a regression of the estimator shows as cases.
+        assert!(
+            over <= 2 && worst <= 5.0,
+            "tolerance {tol:e}: {over} of {n} exceeded, worst {worst:.2}×"
+        );
+    }
 }
 
 /// (cases, cases whose true error exceeded the summed estimate, the largest true error /
@@ -215,5 +228,49 @@ fn halves_that_repeat_the_whole_rule_do_not_hide_its_error() {
                 q.error
             );
         }
+    }
+}
+
+#[test]
+fn interval_halves_that_repeat_the_whole_rule_do_not_hide_its_error() {
+    // In D = 3 the outer region is an interval. Its estimate compared the rule (order 5) on
+    // it with the rule on its two halves, × 4; where the integrand's nearest complex
+    // singularity is about as far as the interval is long, the halves erred as much as the
+    // whole and the difference missed it. Two solid angles against Van Oosterom–Strackee:
+    // the first, found by CI's random property test, came out 8.6e-11 off with an estimate
+    // of 1.0e-11 at tolerance 1e-11 (one region, [0.5, 0.75], 5.3e-11 off in the whole and
+    // in the halves alike, with 1.2e-13 as their difference); the second 1.2e-7 off with an
+    // estimate of 6.8e-9 at tolerance 1e-8.
+    let p = |x: f64, y: f64, z: f64| Point::<3>::new(x, y, z);
+    let (a0, a1) = (
+        p(-0.2082054199443064, 0.3429682199297398, 0.3622057386568037),
+        p(0.4337273017268404, 1.2920555697647487, -0.29932058934901745),
+    );
+    let (b0, b1) = (
+        p(-1.0021318401091381, 2.411667199235458, -0.20271534426883164),
+        p(-0.06327340951343954, 0.6403316633459665, -0.6103637386510593),
+    );
+    let ci = [a0 - b0, a0 - b1, a1 - b1];
+    let loose = [
+        p(-5.081846677604091, 1.6420698854643172, 3.3578191848730397),
+        p(5.401426116411904, -0.06505611017742385, -3.0826867918798193),
+        p(0.5052572371703947, 2.2800560127184477, 0.24792411789099367),
+    ];
+    for (w, tol) in [(ci, 1e-11), (loose, 1e-8)] {
+        let opts = QuadratureOptions {
+            abs_tol: tol,
+            rel_tol: tol,
+            max_regions: 40_000,
+        };
+        let q = simplex_quadrature(&w, &opts);
+        let exact = triangle_3d(&w[0], &w[1], &w[2]);
+        let err = (q.value - exact).abs();
+        // 1e-13: the closed form's own rounding (64ε(1 + s/d), README).
+        assert!(
+            err <= q.error + 1e-13,
+            "tolerance {tol:e}: {} ± {:.2e}, exact {exact}, error {err:.2e}",
+            q.value,
+            q.error
+        );
     }
 }

@@ -3,7 +3,7 @@
 //! A region is an m-simplex, integrated by the collapsed (Duffy / Stroud conical product)
 //! tensor Gauss–Legendre rule ([`ORDERS`] points per axis). Its error estimate compares the
 //! rule on the whole region with the rule on its descendants after m bisections across the
-//! longest edge (its two halves when m = 1; up to 8 descendants, see [`levels`]), whose sum
+//! longest edge (at least 2 and at most 3 bisections: 4 to 8 descendants, see [`levels`]), whose sum
 //! is kept as the value. Globally the region with the largest estimate is split (its
 //! descendants, already evaluated, become the new regions) until the summed estimate falls
 //! below the tolerance or the region budget runs out. Integrands with a known nearby
@@ -11,7 +11,9 @@
 //! ([`integrate_simplex_separated`]).
 //!
 //! The estimate is a-posteriori, not a rigorous bound; `tests/integration/quadrature_calibration.rs`
-//! measures how often it falls short (README, "How it is computed"). A result is flagged
+//! measures how often it falls short (README, "How it is computed"). It measures the
+//! rule's truncation error only, not rounding (a few ε of the integral's magnitude), and
+//! can be 0 for an integrand the rule integrates exactly. A result is flagged
 //! [`Estimate::converged`] = false when regions the caller marked as too close to the
 //! singularity remain unsplit at the end, since their estimates mean nothing.
 
@@ -116,25 +118,16 @@ impl Default for QuadratureOptions {
 pub const FORCED_BUDGET: usize = 16;
 
 /// Order of the rule per axis, by the dimension m of the region, measured with the estimate
-/// of [`levels`]. m = 2 (D = 4), on the bench's tetrahedra (tolerance 1e-10): orders 5, 6,
-/// 7, 8 ran at 4.2, 6.0, 15.6 and 13.5 k/s. m = 3 (D = 5): on the bench's 4-simplices near
-/// the origin orders 5, 6, 7 ran at 37, 54 and 65 /s, but the paper's section 4.1 check
+/// of [`levels`]. m = 1 (D = 3), on the bench's triangles (tolerance 1e-10), with quarters:
+/// orders 8, 9, 10 ran at 218, 207 and 179 k/s; 9 is kept for its margin (no case of
+/// 600 000 random solid angles at tolerances 1e-6 to 1e-12 exceeded its estimate). m = 2
+/// (D = 4), on the bench's tetrahedra (tolerance 1e-10): orders 5, 6, 7, 8 ran at 4.2,
+/// 6.0, 15.6 and 13.5 k/s. m = 3 (D = 5): on the bench's 4-simplices near the origin
+/// orders 5, 6, 7 ran at 37, 54 and 65 /s, but the paper's section 4.1 check
 /// (`tests/integration/paper_d5.rs`, 20 736 mostly distant simplices a candidate, where
 /// the first estimate usually suffices) took 22.5, 37.0 and 39.6 s for its three
-/// candidates: 5 is kept for the workload. m = 1 keeps the order the D = 3 calibration was
-/// made with; m ≥ 4 was not measured.
-const ORDERS: [usize; MAX_DIM + 1] = [1, 5, 7, 5, 5, 5, 5];
-
-/// The refinement difference is multiplied by this, by the dimension m of the region
-/// (calibrated by `tests/integration/quadrature_calibration.rs`). In one dimension the
-/// halves are compared with the whole: 4 (1 of 20 000 D = 3 solid angles exceeded the
-/// estimate, by 1.81×). From m = 2 on the descendants are 2^m times finer than the whole,
-/// so the difference is nearly the whole region's own error, far above theirs: 1 (1 of
-/// 1 000 closed 3-spheres exceeded it, by 1.11×, and none of 12 closed 4-spheres; with 4
-/// the D = 4 calibration ran more than five times longer).
-fn safety(m: usize) -> f64 {
-    if m <= 1 { 4.0 } else { 1.0 }
-}
+/// candidates: 5 is kept for the workload. m ≥ 4 was not measured.
+const ORDERS: [usize; MAX_DIM + 1] = [1, 9, 7, 5, 5, 5, 5];
 
 /// Gauss–Legendre nodes and weights on [0, 1] of order `n` (Newton on P_n).
 #[must_use]
@@ -289,18 +282,28 @@ impl Simplex {
 const MAX_PARTS: usize = 8;
 
 /// How many bisections separate a region from the descendants its estimate compares it
-/// with: m, up to 3. One bisection cuts a region across one edge only. When the integrand
-/// varies mostly across the cut edge (seen from the vertex opposite it, both halves are as
-/// deep as the whole) the rule on the halves repeats the whole region's error and their
-/// difference does not see it: with halves only, 1/(0.3 + x + y)⁴ on the unit triangle came
-/// out 1.7e-4 off with an estimate of exactly 0, and in D = 4 the true error exceeded the
-/// estimate on 76 of 400 closed 3-spheres, by up to 226×. Each further bisection cuts
-/// another edge (the longest left), so that m of them shrink the region across all of its
-/// m directions for the shapes bisection makes here (not a theorem for every sliver; the
-/// calibration is the evidence). Past m = 3 (D ≥ 6) the count stays at 3, to bound the
-/// cost (8 rule applications a region).
+/// with: m, at least 2 and at most 3. One bisection cuts a region across one edge only.
+/// When the integrand varies mostly across the cut edge (seen from the vertex opposite it,
+/// both halves are as deep as the whole) the rule on the halves repeats the whole region's
+/// error and their difference does not see it: with halves only, 1/(0.3 + x + y)⁴ on the
+/// unit triangle came out 1.7e-4 off with an estimate of exactly 0, and in D = 4 the true
+/// error exceeded the estimate on 76 of 400 closed 3-spheres, by up to 226×. Each further
+/// bisection cuts another edge (the longest left), so that m of them shrink the region
+/// across all of its m directions for the shapes bisection makes here (not a theorem for
+/// every sliver; the calibration is the evidence). On an interval (m = 1) two halves can
+/// still err as much as the whole where the integrand's nearest complex singularity is
+/// about as far as the interval is long (the rule is not yet in its asymptotic regime):
+/// with halves, order 5 and the error × 4, 11 of 200 000 random D = 3 solid angles at
+/// tolerance 1e-11 exceeded the estimate, by up to 57×, and at 1e-8 one was 5.9e-7 off with
+/// an estimate of 7.9e-9. Quarters need the rule to fail alike on pieces four times
+/// shorter. Past m = 3 (D ≥ 6) the count stays at 3, to bound the cost (8 rule
+/// applications a region).
+///
+/// The estimate is the plain difference (× 1): the descendants are 4 to 8 times finer than
+/// the whole, so the difference is nearly the whole region's own error, far above theirs
+/// (with × 4 the D = 4 calibration ran more than five times longer).
 fn levels(m: usize) -> usize {
-    m.min(3)
+    m.clamp(2, 3)
 }
 
 /// The descendants of `s` after [`levels`] bisections, into `out`; returns how many.
@@ -412,7 +415,7 @@ fn estimated(
         *q = apply_rule(rule, d, f);
     }
     let value: f64 = parts[..n].iter().sum();
-    let error = safety(s.m) * (value - whole).abs();
+    let error = (value - whole).abs();
     Region {
         simplex: *s,
         parts: Some(parts),
