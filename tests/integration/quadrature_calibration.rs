@@ -77,7 +77,10 @@ fn calibrate(cases: usize, seed: u64, tol: f64) -> (usize, usize, f64) {
 fn the_error_estimate_holds_on_random_solid_angles() {
     // At the property tests' tolerance and at the library's default (1e-8), where the old
     // halves-only estimate fell shortest.
-    for (tol, seed) in [(1e-11, 0x5eed_1234_abcd_0002), (1e-8, 0x5eed_1234_abcd_0003)] {
+    for (tol, seed) in [
+        (1e-11, 0x5eed_1234_abcd_0002),
+        (1e-8, 0x5eed_1234_abcd_0003),
+    ] {
         let (n, over, worst) = calibrate(20_000, seed, tol);
         println!(
             "{n} solid angles at tolerance {tol:e}: the true error exceeded the estimate in \
@@ -248,7 +251,11 @@ fn interval_halves_that_repeat_the_whole_rule_do_not_hide_its_error() {
     );
     let (b0, b1) = (
         p(-1.0021318401091381, 2.411667199235458, -0.20271534426883164),
-        p(-0.06327340951343954, 0.6403316633459665, -0.6103637386510593),
+        p(
+            -0.06327340951343954,
+            0.6403316633459665,
+            -0.6103637386510593,
+        ),
     );
     let ci = [a0 - b0, a0 - b1, a1 - b1];
     let loose = [

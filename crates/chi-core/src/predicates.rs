@@ -12,6 +12,9 @@ use num_traits::{Signed, ToPrimitive, Zero};
 
 const U: f64 = f64::EPSILON / 2.0;
 
+/// Room for the D × D minors of [`Hyperplane`] on the stack (D ≤ 8).
+const MINOR_CAPACITY: usize = 64;
+
 /// Value and permanent of the determinant of the `n × n` row-major matrix `a` restricted to
 /// rows `row..n` and the columns in `cols` (a bit mask), by Laplace expansion along the row.
 fn laplace(a: &[f64], n: usize, row: usize, cols: u32) -> (f64, f64) {
@@ -144,6 +147,13 @@ pub fn det_with_error(a: &[f64], n: usize) -> (f64, f64) {
     if n == 0 {
         return (1.0, 0.0);
     }
+    // A zero row or column makes it exactly 0; without this shortcut such minors (every
+    // cone simplex of a D = 2 ray has them) went to the big integers, since their bound
+    // underflows.
+    let zero_row = (0..n).any(|r| a[r * n..(r + 1) * n].iter().all(|x| *x == 0.0));
+    if zero_row || (0..n).any(|c| (0..n).all(|r| a[r * n + c] == 0.0)) {
+        return (0.0, 0.0);
+    }
     let (det, perm) = laplace(a, n, 0, (1u32 << n) - 1);
     let bound = 4.0 * (n * n) as f64 * U * perm;
     if perm.is_finite() && perm > 1e-290 {
@@ -202,17 +212,26 @@ pub struct Hyperplane<const D: usize> {
 }
 
 impl<const D: usize> Hyperplane<D> {
-    /// The hyperplane through homogeneous rows (each of length D + 1).
+    /// The hyperplane through D homogeneous rows (each of length D + 1), given row-major in
+    /// one slice.
+    ///
+    /// # Panics
+    /// If `rows` does not hold D × (D + 1) numbers, or D > 8.
     #[must_use]
-    pub fn new(rows: &[Vec<f64>]) -> Self {
-        debug_assert_eq!(rows.len(), D);
-        let flat: Vec<f64> = rows.iter().flat_map(|r| r.iter().copied()).collect();
+    pub fn new(rows: &[f64]) -> Self {
+        assert_eq!(
+            rows.len(),
+            D * (D + 1),
+            "a hyperplane takes D rows of D + 1"
+        );
+        let flat = rows.to_vec();
         let mut n = [0.0; D];
         let mut c = 0.0;
         let mut en = [0.0; D];
         let mut ec = 0.0;
         // Cofactor of column k in the last row: (−1)^{D+k} · minor(D, k).
-        let mut minor = vec![0.0; D * D];
+        let mut storage = [0.0; MINOR_CAPACITY];
+        let minor = &mut storage[..D * D];
         for k in 0..=D {
             for r in 0..D {
                 let mut cc = 0;
@@ -223,7 +242,7 @@ impl<const D: usize> Hyperplane<D> {
                     }
                 }
             }
-            let (v, e) = det_with_error(&minor, D);
+            let (v, e) = det_with_error(minor, D);
             let v = if (D + k).is_multiple_of(2) { v } else { -v };
             if k < D {
                 (n[k], en[k]) = (v, e);
@@ -247,7 +266,8 @@ impl<const D: usize> Hyperplane<D> {
         if self.c.abs() > self.ec || self.n.iter().zip(&self.en).any(|(v, e)| v.abs() > *e) {
             return false;
         }
-        let mut minor = vec![0.0; D * D];
+        let mut storage = [0.0; MINOR_CAPACITY];
+        let minor = &mut storage[..D * D];
         (0..=D).all(|k| {
             for r in 0..D {
                 let mut cc = 0;
@@ -258,7 +278,7 @@ impl<const D: usize> Hyperplane<D> {
                     }
                 }
             }
-            exact_sign(&minor, D) == 0
+            exact_sign(minor, D) == 0
         })
     }
 
@@ -404,7 +424,7 @@ mod tests {
                             .collect()
                     })
                     .collect();
-                let plane = Hyperplane::<D>::new(&rows);
+                let plane = Hyperplane::<D>::new(&rows.concat());
                 assert!(!plane.is_degenerate());
                 // x: random, or an affine combination of the rows (on the plane up to
                 // rounding, often exactly), or nudged off it by one ulp.
@@ -436,12 +456,24 @@ mod tests {
     fn degenerate_hyperplane_is_recognised() {
         let p = vec![0.1, 0.7, 0.3, 1.0];
         let q = vec![0.9, 0.2, 0.4, 1.0];
-        assert!(Hyperplane::<3>::new(&[p.clone(), p.clone(), q.clone()]).is_degenerate());
+        assert!(Hyperplane::<3>::new(&[p.clone(), p.clone(), q.clone()].concat()).is_degenerate());
         // Three collinear points with exactly representable coordinates.
         let a = vec![1.0, 2.0, 3.0, 1.0];
         let b = vec![2.0, 4.0, 6.0, 1.0];
         let c = vec![3.0, 6.0, 9.0, 1.0];
-        assert!(Hyperplane::<3>::new(&[a, b, c]).is_degenerate());
-        assert!(!Hyperplane::<3>::new(&[p, q, vec![0.0, 0.0, 1.0, 1.0]]).is_degenerate());
+        assert!(Hyperplane::<3>::new(&[a, b, c].concat()).is_degenerate());
+        assert!(!Hyperplane::<3>::new(&[p, q, vec![0.0, 0.0, 1.0, 1.0]].concat()).is_degenerate());
+    }
+
+    /// The zero-row and zero-column shortcut of `det_with_error` agrees with the exact
+    /// determinant.
+    #[test]
+    fn zero_rows_and_columns_give_an_exact_zero() {
+        let row = [0.3, -1.5, 2.0, 0.0, 0.0, 0.0, 7.0, 1.0, 4.0];
+        let col = [0.0, 1.0, 2.0, 0.0, 3.0, 4.0, 0.0, 5.0, 6.0];
+        for a in [row, col] {
+            assert_eq!(det_with_error(&a, 3), (0.0, 0.0));
+            assert_eq!(exact_sign(&a, 3), 0);
+        }
     }
 }

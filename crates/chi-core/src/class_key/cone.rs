@@ -52,18 +52,19 @@ pub(super) fn line_coordinates<const D: usize>(
 }
 
 /// K_jk = (−1)^{j+k+1} det(rows without columns j, k), from the generalised Laplace expansion
-/// of det[A, B, rows] along its first two rows.
+/// of det[A, B, rows] along its first two rows, appended to `out`.
 ///
 /// Each comes with a bound on its absolute error (floating-point minors, [`det_with_error`]):
-/// the returned vector holds the values, then the bounds.
+/// `out` gains the values, then the bounds.
 ///
 /// [`det_with_error`]: crate::predicates::det_with_error
-fn pluecker_coefficients<const D: usize>(rows: &[f64]) -> Vec<f64> {
+fn pluecker_coefficients<const D: usize>(rows: &[f64], out: &mut Vec<f64>) {
     let n = D + 1;
     let r = rows.len() / n; // D − 1 rows
-    let mut out = Vec::with_capacity(2 * pair_count(D));
-    let mut errs = Vec::with_capacity(pair_count(D));
-    let mut minor = vec![0.0; r * r];
+    let mut errs = [0.0; MAX_PAIRS];
+    let mut storage = [0.0; (MAX_ROW - 2) * (MAX_ROW - 2)];
+    let minor = &mut storage[..r * r];
+    let mut idx = 0;
     for j in 0..n {
         for k in (j + 1)..n {
             for row in 0..r {
@@ -78,15 +79,21 @@ fn pluecker_coefficients<const D: usize>(rows: &[f64]) -> Vec<f64> {
             let (v, e) = if r == 0 {
                 (1.0, 0.0)
             } else {
-                crate::predicates::det_with_error(&minor, r)
+                crate::predicates::det_with_error(minor, r)
             };
             out.push(if (j + k) % 2 == 0 { -v } else { v });
-            errs.push(e);
+            errs[idx] = e;
+            idx += 1;
         }
     }
-    out.extend(errs);
-    out
+    out.extend_from_slice(&errs[..idx]);
 }
+
+/// Room on the stack for the Plücker coordinates of a line, D ≤ 8: C(9, 2).
+const MAX_PAIRS: usize = 36;
+
+/// Room on the stack for one homogeneous row, D ≤ 8.
+const MAX_ROW: usize = 9;
 
 impl<const D: usize> ConeSimplex<D> {
     /// The signed crossing of the edge a b (`aa`, `bb` the same points as arrays, `qbox`
@@ -128,8 +135,8 @@ impl<const D: usize> ConeSimplex<D> {
         // first evaluated as Σ L_jk K_jk with a proven error bound, exactly only if needed.
         let n = D + 1;
         let pc = pair_count(D);
-        let mut l = [0.0f64; 36];
-        let mut lmag = [0.0f64; 36];
+        let mut l = [0.0f64; MAX_PAIRS];
+        let mut lmag = [0.0f64; MAX_PAIRS];
         line_coordinates(aa, bb, &mut l[..pc], &mut lmag[..pc]);
         let mut signs = 0i8;
         let mut zero = false;
@@ -273,62 +280,75 @@ pub(super) fn cone_box<const D: usize>(c: &ConeSimplex<D>) -> Aabb<D> {
 }
 
 /// The cone (or D = 2 ray) over one component, with a non-degenerate apex.
+///
+/// Each cone simplex owns its rows, Plücker coefficients and σ (three allocations, plus its
+/// hyperplane's copy of the rows); everything else is on the stack. With 16 694 point
+/// components (the random 512² map) the twenty-odd temporaries a simplex used to take were
+/// most of the class keys' build.
 pub(super) fn build_cone<const D: usize>(
     ci: usize,
     s: &Singularity<D>,
     given: Option<Point<D>>,
 ) -> Result<(Point<D>, Vec<ConeSimplex<D>>), ChiError> {
-    let verts: Vec<Point<D>> = s.vertices().copied().collect();
-    let (lo, hi) = bounding_box(&verts);
+    let (mut lo, mut hi) = (
+        Point::<D>::repeat(f64::INFINITY),
+        Point::<D>::repeat(f64::NEG_INFINITY),
+    );
+    let (mut sum, mut count) = (Point::<D>::zeros(), 0usize);
+    for v in s.vertices() {
+        lo = lo.inf(v);
+        hi = hi.sup(v);
+        sum += v;
+        count += 1;
+    }
     let diam = (hi - lo).norm().max(f64::MIN_POSITIVE);
-    let centroid = verts.iter().fold(Point::<D>::zeros(), |acc, v| acc + v) / verts.len() as f64;
+    let centroid = sum / count as f64;
     let attempts = if given.is_some() { 1 } else { 16 };
+    let n = D + 1;
     for attempt in 0..attempts {
         let dir = generic_direction::<D>(attempt);
-        let (apex, apex_row): (Point<D>, Vec<f64>) = if let Some(g) = given {
-            let w = if D == 2 { 0.0 } else { 1.0 };
-            (g, g.iter().copied().chain(std::iter::once(w)).collect())
+        // The apex's homogeneous row: a point (weight 1), or for D = 2 a direction (0).
+        let (apex, weight) = if let Some(g) = given {
+            (g, if D == 2 { 0.0 } else { 1.0 })
         } else if D == 2 {
-            (
-                dir,
-                dir.iter().copied().chain(std::iter::once(0.0)).collect(),
-            )
+            (dir, 0.0)
         } else {
-            let o = centroid + dir * (diam * 1e-3 * (attempt as f64 + 1.0));
-            (o, o.iter().copied().chain(std::iter::once(1.0)).collect())
+            (centroid + dir * (diam * 1e-3 * (attempt as f64 + 1.0)), 1.0)
         };
+        let mut apex_row = [0.0; MAX_ROW];
+        apex_row[..D].copy_from_slice(apex.as_slice());
+        apex_row[D] = weight;
         let mut out = Vec::with_capacity(s.simplices().len());
         let mut ok = true;
         for (si, sigma) in s.simplices().iter().enumerate() {
-            let mut rows: Vec<Vec<f64>> = vec![apex_row.clone()];
-            rows.extend(
-                sigma
-                    .vertices()
-                    .iter()
-                    .map(|v| v.iter().copied().chain(std::iter::once(1.0)).collect()),
-            );
+            let mut rows = Vec::with_capacity(D * n);
+            rows.extend_from_slice(&apex_row[..n]);
+            for v in sigma.vertices() {
+                rows.extend_from_slice(v.as_slice());
+                rows.push(1.0);
+            }
             let plane = Hyperplane::<D>::new(&rows);
             if plane.is_degenerate() {
                 ok = false;
                 break;
             }
             let (slo, shi) = bounding_box(sigma.vertices());
-            let flat: Vec<f64> = rows.iter().flatten().copied().collect();
-            let n = D + 1;
             let mut pluecker = Vec::with_capacity(2 * D * pair_count(D));
+            let mut others = [0.0; MAX_ROW * (MAX_ROW - 2)];
             for i in 0..D {
-                let others: Vec<f64> = (0..D)
-                    .filter(|t| *t != i)
-                    .flat_map(|t| flat[t * n..(t + 1) * n].iter().copied())
-                    .collect();
-                pluecker.extend(pluecker_coefficients::<D>(&others));
+                let mut len = 0;
+                for t in (0..D).filter(|t| *t != i) {
+                    others[len..len + n].copy_from_slice(&rows[t * n..(t + 1) * n]);
+                    len += n;
+                }
+                pluecker_coefficients::<D>(&others[..len], &mut pluecker);
             }
             out.push(ConeSimplex {
                 pluecker,
                 component: ci,
                 singularity_simplex: si,
                 weight: if s.sign() < 0.0 { -1 } else { 1 },
-                rows: rows.into_iter().flatten().collect(),
+                rows,
                 plane,
                 sigma: sigma.vertices().to_vec(),
                 sigma_box: (to_array(&slo), to_array(&shi)),
@@ -372,7 +392,8 @@ mod tests {
                             .collect::<Vec<_>>()
                     })
                     .collect();
-                let k = pluecker_coefficients::<D>(&rows);
+                let mut k = Vec::new();
+                pluecker_coefficients::<D>(&rows, &mut k);
                 let pc = pair_count(D);
                 let (mut l, mut m) = (vec![0.0; pc], vec![0.0; pc]);
                 line_coordinates(&a, &b, &mut l, &mut m);

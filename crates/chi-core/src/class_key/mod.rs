@@ -192,7 +192,6 @@ impl<const D: usize> ClassKeys<D> {
             cones.extend(c);
         }
         first_cone.push(cones.len());
-        let boxes: Vec<Aabb<D>> = cones.iter().map(cone_box).collect();
         let all: Vec<Point<D>> = singularities
             .iter()
             .flat_map(|s| s.vertices().copied())
@@ -206,9 +205,14 @@ impl<const D: usize> ClassKeys<D> {
         let component_boxes: Vec<Aabb<D>> = singularities
             .iter()
             .map(|s| {
-                let v: Vec<Point<D>> = s.vertices().copied().collect();
-                let (lo, hi) = bounding_box(&v);
-                (to_array(&lo), to_array(&hi))
+                let (mut lo, mut hi) = ([f64::INFINITY; D], [f64::NEG_INFINITY; D]);
+                for v in s.vertices() {
+                    for k in 0..D {
+                        lo[k] = lo[k].min(v[k]);
+                        hi[k] = hi[k].max(v[k]);
+                    }
+                }
+                (lo, hi)
             })
             .collect();
         // Rays along one direction are found through their index; a BVH over their boxes
@@ -217,7 +221,7 @@ impl<const D: usize> ClassKeys<D> {
         let bvh = if rays.is_some() {
             Bvh::new(&[])
         } else {
-            Bvh::new(&boxes)
+            Bvh::new(&cones.iter().map(cone_box).collect::<Vec<_>>())
         };
         Ok(Self {
             bvh,
@@ -448,13 +452,13 @@ impl<const D: usize> ClassKeys<D> {
             let omega = if side == 0 {
                 Estimate::exact(on_plane_limit(c, x) * area)
             } else {
-                let w: Vec<Point<D>> = (0..D)
-                    .map(|r| {
-                        let row = &c.rows[r * (D + 1)..(r + 1) * (D + 1)];
-                        let p = Point::<D>::from_fn(|k, _| row[k]);
-                        if row[D] == 0.0 { p } else { p - x }
-                    })
-                    .collect();
+                // On the stack: one allocation per cone simplex was a fifth of this function
+                // on the random 512² map (16 694 components).
+                let w: [Point<D>; D] = std::array::from_fn(|r| {
+                    let row = &c.rows[r * (D + 1)..(r + 1) * (D + 1)];
+                    let p = Point::<D>::from_fn(|k, _| row[k]);
+                    if row[D] == 0.0 { p } else { p - x }
+                });
                 simplex_solid_angle(&w, &self.opts.quadrature)
             };
             (

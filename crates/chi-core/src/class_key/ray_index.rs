@@ -7,9 +7,11 @@ use super::cone::ConeSimplex;
 #[derive(Debug, Clone)]
 pub(super) struct RayIndex {
     normal: [f64; 2],
-    /// (p·n, cone index), ascending.
-    sorted: Vec<(f64, usize)>,
-    /// The largest |p·n|, for the filter's rounding margin.
+    /// The rays' common direction d.
+    dir: [f64; 2],
+    /// (p·n, p·d, cone index), ascending in p·n.
+    sorted: Vec<(f64, f64, usize)>,
+    /// The largest |p·n| and |p·d|, for the filter's rounding margin.
     reach: f64,
 }
 
@@ -34,36 +36,56 @@ impl RayIndex {
         }
         let d0 = [cones[0].rows[0], cones[0].rows[1]];
         let normal = [-d0[1], d0[0]];
-        let mut sorted: Vec<(f64, usize)> = cones
+        let mut sorted: Vec<(f64, f64, usize)> = cones
             .iter()
             .enumerate()
-            .map(|(i, c)| (c.rows[3] * normal[0] + c.rows[4] * normal[1], i))
+            .map(|(i, c)| {
+                let p = [c.rows[3], c.rows[4]];
+                (
+                    p[0] * normal[0] + p[1] * normal[1],
+                    p[0] * d0[0] + p[1] * d0[1],
+                    i,
+                )
+            })
             .collect();
-        sorted.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        let reach = sorted.iter().map(|r| r.0.abs()).fold(0.0, f64::max);
+        sorted.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.2.cmp(&b.2)));
+        let reach = sorted
+            .iter()
+            .map(|r| r.0.abs().max(r.1.abs()))
+            .fold(0.0, f64::max);
         Some(Self {
             normal,
+            dir: d0,
             sorted,
             reach,
         })
     }
 
-    /// Calls `f` with every ray whose offset is within the segment a b's range of offsets,
-    /// widened by `margin` and by the rounding of the offsets (a conservative filter: the
-    /// exact predicates decide).
+    /// Calls `f` with every ray whose offset is within the segment a b's range of offsets
+    /// and whose point does not lie beyond both ends along the rays' direction (such a ray
+    /// starts past the segment and cannot meet it), both widened by `margin` and by the
+    /// rounding of the projections: a conservative filter, the exact predicates decide.
     pub(super) fn query(&self, a: &[f64], b: &[f64], margin: f64, mut f: impl FnMut(usize)) {
         let (sa, sb) = (
             a[0] * self.normal[0] + a[1] * self.normal[1],
             b[0] * self.normal[0] + b[1] * self.normal[1],
         );
-        let round = 16.0 * f64::EPSILON * (sa.abs().max(sb.abs()) + self.reach + 1.0);
+        let (ta, tb) = (
+            a[0] * self.dir[0] + a[1] * self.dir[1],
+            b[0] * self.dir[0] + b[1] * self.dir[1],
+        );
+        let size = sa.abs().max(sb.abs()).max(ta.abs()).max(tb.abs());
+        let round = 16.0 * f64::EPSILON * (size + self.reach + 1.0);
         let (lo, hi) = (sa.min(sb) - margin - round, sa.max(sb) + margin + round);
+        let ahead = ta.max(tb) + margin + round;
         let start = self.sorted.partition_point(|r| r.0 < lo);
-        for &(s, i) in &self.sorted[start..] {
+        for &(s, t, i) in &self.sorted[start..] {
             if s > hi {
                 break;
             }
-            f(i);
+            if t <= ahead {
+                f(i);
+            }
         }
     }
 }
