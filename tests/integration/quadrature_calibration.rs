@@ -58,7 +58,7 @@ fn calibrate(cases: usize, seed: u64, tol: f64) -> (usize, usize, f64) {
         let reference = [[p1, p2, p3], [p1, p3, p4]]
             .iter()
             .map(|t| {
-                let scale = t.iter().map(|p| p.amax()).fold(0.0, f64::max);
+                let scale = t.iter().map(nalgebra::Matrix::amax).fold(0.0, f64::max);
                 closed_form_error(scale, simplex_distance(t, &[Point::<3>::zeros()]))
             })
             .sum::<f64>();
@@ -235,6 +235,10 @@ fn halves_that_repeat_the_whole_rule_do_not_hide_its_error() {
 }
 
 #[test]
+#[expect(
+    clippy::unreadable_literal,
+    reason = "the inputs as proptest and the harness printed them, digit for digit"
+)]
 fn interval_halves_that_repeat_the_whole_rule_do_not_hide_its_error() {
     // In D = 3 the outer region is an interval. Its estimate compared the rule (order 5) on
     // it with the rule on its two halves, × 4; where the integrand's nearest complex
