@@ -111,7 +111,10 @@ impl ClassFilters {
 pub enum StateStorage {
     /// Dense rows while they fit [`DENSE_BUDGET`](crate::DENSE_BUDGET) (and a quarter of `max_bytes`), then the
     /// table; the table from the start if the rows of 4 keys per singularity component (and
-    /// one) would not fit.
+    /// one) would not fit. A search in the table that comes to hold states for half the
+    /// vertices moves to rows once those of the keys met so far take at most four times the
+    /// table's bytes and fit a quarter of `max_bytes` (and back to the table, for good, if
+    /// new keys outgrow that).
     #[default]
     Auto,
     /// Dense rows while they fit a quarter of `max_bytes`, then the table.

@@ -9,8 +9,10 @@
 //!   512² map whose paths see a thousand keys; a 62-million-cell voxel map).
 //!
 //! The enumerator starts dense when one row fits [`DENSE_BUDGET`] and moves its states to the
-//! sparse table the first time the rows would outgrow it ([`SparseStates::from_dense`]);
-//! results do not depend on which one holds them.
+//! sparse table the first time the rows would outgrow it ([`SparseStates::from_dense`]). A
+//! sparse search that comes to cover a large part of the graph moves back to rows once they
+//! take no more than four times the table's bytes ([`DenseRows::from_sparse`]); results do not
+//! depend on which one holds them.
 
 use hashbrown::HashTable;
 
@@ -89,9 +91,36 @@ pub(crate) struct DenseRows {
     pub(crate) slots: Vec<u32>,
     pub(crate) costs: Vec<f64>,
     pub(crate) nv: usize,
+    /// The bytes these rows may grow to, when set by [`DenseRows::from_sparse`] (the
+    /// query's budget otherwise).
+    pub(crate) budget: Option<usize>,
 }
 
 impl DenseRows {
+    /// The states of the sparse table moved to rows for `keys` keys over `nv` vertices,
+    /// which may then grow to `budget` bytes.
+    pub(crate) fn from_sparse(
+        sparse: &SparseStates,
+        states: &[State],
+        keys: usize,
+        nv: usize,
+        budget: usize,
+    ) -> Self {
+        let n = keys * nv;
+        let mut rows = Self {
+            slots: vec![NONE; n],
+            costs: vec![f64::INFINITY; n],
+            nv,
+            budget: Some(budget),
+        };
+        for (id, st) in states.iter().enumerate() {
+            let i = st.key as usize * nv + st.vertex as usize;
+            rows.slots[i] = u32::try_from(id).unwrap_or(NONE);
+            rows.costs[i] = sparse.costs[id];
+        }
+        rows
+    }
+
     /// Whether rows for `keys` keys fit `budget` bytes.
     pub(crate) fn fits(&self, keys: usize, budget: usize) -> bool {
         keys.saturating_mul(self.nv)

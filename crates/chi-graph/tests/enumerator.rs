@@ -454,3 +454,60 @@ fn limits_stop_the_search_with_a_reason() {
     assert_eq!(st.stop, Some(StopReason::Exhausted));
     assert_eq!(st.expansions, 0);
 }
+
+#[test]
+fn a_sparse_search_that_grows_moves_to_rows_and_returns_the_same_classes() {
+    // Under `auto` a search that starts in the sparse table (here: a byte cap whose quarter
+    // is below the rows of the five keys expected for one hole) moves its states to dense
+    // rows once it holds states for half the vertices, and back to the table if new keys
+    // outgrow the rows' budget. Both moves must leave the answer alone: the same classes,
+    // costs and paths as the table alone and as rows alone.
+    let hole = Point::<2>::new(30.5, 30.5);
+    let lat = Lattice::<2>::new(
+        Point::<2>::zeros(),
+        Point::<2>::new(60.0, 60.0),
+        [60, 60],
+        Connectivity::Full,
+        |c| (c - hole).norm() > 0.1,
+    );
+    let keys = ClassKeys::new(
+        &[Singularity::point(hole, 1.0).unwrap()],
+        KeyOptions::default(),
+    )
+    .unwrap();
+    let s = lat.locate(&Point::<2>::new(0.5, 0.5)).unwrap();
+    let g = lat.locate(&Point::<2>::new(59.5, 59.5)).unwrap();
+    // Five rows of 3 600 vertices are 216 000 bytes: a cap of 850 000 leaves 212 500 for
+    // rows, enough for four keys (k = 3 needs about that many) and not for nine (k = 8).
+    let cap = 850_000;
+    for (k, ends_in_rows) in [(3, true), (8, false)] {
+        let q = |storage: StateStorage, max_bytes: usize| Query {
+            k,
+            storage,
+            limits: Limits {
+                max_bytes,
+                ..Limits::default()
+            },
+            ..Query::default()
+        };
+        let mut memo = EdgeKeys::new(lat.edge_count());
+        let mut it =
+            ClassEnumerator::new(&lat, &keys, &mut memo, s, g, &q(StateStorage::Auto, cap));
+        let auto: Vec<PathClass> = it.by_ref().collect();
+        let st = it.stats();
+        assert_eq!(it.is_sparse(), !ends_in_rows, "k = {k}: {st:?}");
+        assert!(st.bytes <= cap, "k = {k}: {} > {cap}", st.bytes);
+        assert_eq!(auto.len(), k, "k = {k}: {st:?}");
+        for (storage, bytes) in [(StateStorage::Sparse, cap), (StateStorage::Dense, 1 << 30)] {
+            let (other, _) = enumerate(&lat, &keys, s, g, &q(storage, bytes));
+            assert_eq!(other.len(), auto.len(), "k = {k}, {storage:?}");
+            for (a, b) in auto.iter().zip(&other) {
+                assert_eq!(
+                    (a.cost.to_bits(), &a.class, &a.vertices),
+                    (b.cost.to_bits(), &b.class, &b.vertices),
+                    "k = {k}, {storage:?}"
+                );
+            }
+        }
+    }
+}

@@ -35,12 +35,21 @@ use crate::heuristic::CostToGo;
 use crate::key_space::KeySpace;
 use crate::open_list::OpenList;
 use crate::query::{Query, StateStorage};
-use crate::state_store::{CLOSED, DenseRows, NONE, Probe, SparseStates, State, StateStore};
+use crate::state_store::{
+    BYTES_PER_ROW_VERTEX, CLOSED, DenseRows, NONE, Probe, SparseStates, State, StateStore,
+};
 pub use outcome::{ClassKey, PathClass, ReferenceError, SearchStats, StopReason, reference_key};
 use relax::{
     BYTES_PER_OPEN, ROWS_PER_COMPONENT, Relax, Relaxation, SPARSE_STATE_BOUND, Store, dense_budget,
     priority, state_limit,
 };
+
+/// A sparse search first considers dense rows ([`ClassEnumerator::consider_rows`]) once it
+/// holds states for this fraction of the vertices: 1/2.
+const ROWS_CHECK_FRACTION: usize = 2;
+
+/// How many times the sparse table's bytes the rows may take when a search moves to them.
+const ROWS_OVER_TABLE: usize = 4;
 
 /// Expansions between two looks at the clock when [`crate::query::Limits::max_time`] is set.
 pub const TIME_CHECK_EVERY: usize = 1 << 10;
@@ -98,6 +107,9 @@ pub struct ClassEnumerator<'a, const D: usize, G: BaseGraph<D>> {
     /// States that may be stored before a cap is hit: `max_states`, lowered so that states,
     /// open-list entries and rows stay within `max_bytes` (recomputed when rows grow).
     state_limit: usize,
+    /// Under [`StateStorage::Auto`] with the sparse table: the state count at which to
+    /// consider moving to dense rows ([`ClassEnumerator::consider_rows`]); 0 never.
+    rows_check: usize,
     /// When `max_time` runs out (set on the first step).
     deadline: Option<std::time::Instant>,
 }
@@ -200,6 +212,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             pruned_by_cost: false,
             progress: None,
             state_limit: 0,
+            rows_check: 0,
             deadline: None,
         }
     }
@@ -256,9 +269,10 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
     #[must_use]
     pub fn into_buffers(self) -> SearchBuffers {
         SearchBuffers {
+            // Rows adopted from the sparse table may be a quarter of `max_bytes`: not kept.
             rows: match self.store {
-                Store::Dense(rows) => rows,
-                Store::Sparse(_) => DenseRows::default(),
+                Store::Dense(rows) if rows.budget.is_none() => rows,
+                Store::Dense(_) | Store::Sparse(_) => DenseRows::default(),
             },
             states: self.states,
             heap: self.heap,
@@ -295,6 +309,9 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         };
         self.store = dense.map_or_else(|| Store::Sparse(SparseStates::default()), Store::Dense);
         self.state_limit = self.limit();
+        if self.is_sparse() && self.query.storage == StateStorage::Auto {
+            self.rows_check = (nv / ROWS_CHECK_FRACTION).max(1);
+        }
         if self.state_limit == 0 {
             self.stats.stop = Some(StopReason::MemoryCap);
             return;
@@ -371,10 +388,45 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
     /// budget).
     fn go_sparse(&mut self) {
         if let Store::Dense(rows) = &self.store {
+            // Rows adopted mid-search that outgrow a quarter of `max_bytes` are not tried again.
+            if rows.budget.is_none() && self.query.storage == StateStorage::Auto {
+                let nv = self.graph.vertex_count();
+                self.rows_check = (2 * self.states.len()).max(nv / ROWS_CHECK_FRACTION);
+            }
             let sparse = SparseStates::from_dense(rows, &self.states);
             self.store = Store::Sparse(sparse);
         }
         self.state_limit = self.limit();
+    }
+
+    /// A sparse search that has come to hold many states moves them to dense rows when the
+    /// rows of the keys met so far take at most [`ROWS_OVER_TABLE`] times the table's bytes, fit a quarter of
+    /// `max_bytes` and leave room for at least as many states: a probe is then one array
+    /// read instead of a hash lookup. On the Warframe map Simple (1.45 M cells, 1 hole) k = 10
+    /// stores 10 M states under 10 keys; all in rows it ran in 13.7 s, all in the table
+    /// 34.5 s. Otherwise it looks again at twice as many states.
+    fn consider_rows(&mut self) {
+        let Store::Sparse(sparse) = &self.store else {
+            self.rows_check = 0;
+            return;
+        };
+        let (nv, keys) = (self.graph.vertex_count(), self.space.len());
+        let bytes = keys.saturating_mul(nv).saturating_mul(BYTES_PER_ROW_VERTEX);
+        let budget = self.query.limits.max_bytes / 4;
+        if bytes > budget {
+            // Keys are never dropped: the rows will not fit later either.
+            self.rows_check = 0;
+            return;
+        }
+        let limit = state_limit(self.space.bytes() + bytes, 0, &self.query);
+        if bytes > ROWS_OVER_TABLE * sparse.bytes() || limit < self.state_limit {
+            self.rows_check = self.states.len().saturating_mul(2);
+            return;
+        }
+        let rows = DenseRows::from_sparse(sparse, &self.states, keys, nv, budget);
+        self.store = Store::Dense(rows);
+        self.state_limit = self.limit();
+        self.rows_check = 0;
     }
 
     fn new_state(&mut self, v: usize, key: u32, g: f64, parent: u32) -> u32 {
@@ -537,6 +589,9 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             if let Err(stop) = self.relax_all(s, v, key, g) {
                 self.stats.stop = Some(stop);
                 return None;
+            }
+            if self.rows_check != 0 && self.states.len() >= self.rows_check {
+                self.consider_rows();
             }
             if v == self.goal {
                 self.stats.goal_states += 1;

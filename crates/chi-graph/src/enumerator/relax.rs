@@ -68,7 +68,8 @@ impl StoreRows for DenseRows {
         self.has_row(key)
     }
     fn add_key(&mut self, keys: usize, query: &Query) -> bool {
-        self.grow(keys, dense_budget(query))
+        let budget = self.budget.unwrap_or_else(|| dense_budget(query));
+        self.grow(keys, budget)
     }
     fn fixed_bytes(&self) -> usize {
         self.bytes()
