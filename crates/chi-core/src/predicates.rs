@@ -213,18 +213,17 @@ pub struct Hyperplane<const D: usize> {
 
 impl<const D: usize> Hyperplane<D> {
     /// The hyperplane through D homogeneous rows (each of length D + 1), given row-major in
-    /// one slice.
+    /// one vector (kept: [`Hyperplane::rows`]).
     ///
     /// # Panics
-    /// If `rows` does not hold D × (D + 1) numbers, or D > 8.
+    /// If `flat` does not hold D × (D + 1) numbers, or D > 8.
     #[must_use]
-    pub fn new(rows: &[f64]) -> Self {
+    pub fn new(flat: Vec<f64>) -> Self {
         assert_eq!(
-            rows.len(),
+            flat.len(),
             D * (D + 1),
             "a hyperplane takes D rows of D + 1"
         );
-        let flat = rows.to_vec();
         let mut n = [0.0; D];
         let mut c = 0.0;
         let mut en = [0.0; D];
@@ -257,6 +256,12 @@ impl<const D: usize> Hyperplane<D> {
             en,
             ec,
         }
+    }
+
+    /// The homogeneous rows it was built from, D × (D + 1), row-major.
+    #[must_use]
+    pub fn rows(&self) -> &[f64] {
+        &self.rows
     }
 
     /// True when all cofactors vanish exactly: the defining points do not span a hyperplane.
@@ -424,7 +429,7 @@ mod tests {
                             .collect()
                     })
                     .collect();
-                let plane = Hyperplane::<D>::new(&rows.concat());
+                let plane = Hyperplane::<D>::new(rows.concat());
                 assert!(!plane.is_degenerate());
                 // x: random, or an affine combination of the rows (on the plane up to
                 // rounding, often exactly), or nudged off it by one ulp.
@@ -456,13 +461,13 @@ mod tests {
     fn degenerate_hyperplane_is_recognised() {
         let p = vec![0.1, 0.7, 0.3, 1.0];
         let q = vec![0.9, 0.2, 0.4, 1.0];
-        assert!(Hyperplane::<3>::new(&[p.clone(), p.clone(), q.clone()].concat()).is_degenerate());
+        assert!(Hyperplane::<3>::new([p.clone(), p.clone(), q.clone()].concat()).is_degenerate());
         // Three collinear points with exactly representable coordinates.
         let a = vec![1.0, 2.0, 3.0, 1.0];
         let b = vec![2.0, 4.0, 6.0, 1.0];
         let c = vec![3.0, 6.0, 9.0, 1.0];
-        assert!(Hyperplane::<3>::new(&[a, b, c].concat()).is_degenerate());
-        assert!(!Hyperplane::<3>::new(&[p, q, vec![0.0, 0.0, 1.0, 1.0]].concat()).is_degenerate());
+        assert!(Hyperplane::<3>::new([a, b, c].concat()).is_degenerate());
+        assert!(!Hyperplane::<3>::new([p, q, vec![0.0, 0.0, 1.0, 1.0]].concat()).is_degenerate());
     }
 
     /// The zero-row and zero-column shortcut of `det_with_error` agrees with the exact

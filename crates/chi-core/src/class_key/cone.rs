@@ -16,8 +16,8 @@ pub(super) struct ConeSimplex<const D: usize> {
     pub(super) component: usize,
     pub(super) singularity_simplex: usize,
     pub(super) weight: i32,
-    /// Homogeneous rows, apex first: D × (D + 1).
-    pub(super) rows: Vec<f64>,
+    /// The hyperplane of the simplex; its homogeneous rows ([`Hyperplane::rows`]), apex
+    /// first, D × (D + 1), are the simplex's.
     pub(super) plane: Hyperplane<D>,
     /// For each i < D the coefficients K_jk of g_i = det[A, B, T without row i] as a linear
     /// form in the Plücker coordinates L_jk of the line a b (j < k ≤ D), exact and rounded.
@@ -165,7 +165,7 @@ impl<const D: usize> ConeSimplex<D> {
                 let mut r = 2;
                 for t in 0..D {
                     if t != i {
-                        m[r * n..(r + 1) * n].copy_from_slice(&c.rows[t * n..(t + 1) * n]);
+                        m[r * n..(r + 1) * n].copy_from_slice(&c.plane.rows()[t * n..(t + 1) * n]);
                         r += 1;
                     }
                 }
@@ -225,7 +225,7 @@ pub(super) fn on_plane_limit<const D: usize>(c: &ConeSimplex<D>, x: &Point<D>) -
     // path: the integer key never depends on it).
     let finite: Vec<(Point<D>, bool)> = (0..D)
         .map(|r| {
-            let row = &c.rows[r * (D + 1)..(r + 1) * (D + 1)];
+            let row = &c.plane.rows()[r * (D + 1)..(r + 1) * (D + 1)];
             (Point::<D>::from_fn(|k, _| row[k]), row[D] != 0.0)
         })
         .collect();
@@ -261,7 +261,7 @@ pub(super) fn cone_box<const D: usize>(c: &ConeSimplex<D>) -> Aabb<D> {
     let mut lo = [f64::INFINITY; D];
     let mut hi = [f64::NEG_INFINITY; D];
     for r in 0..D {
-        let row = &c.rows[r * (D + 1)..(r + 1) * (D + 1)];
+        let row = &c.plane.rows()[r * (D + 1)..(r + 1) * (D + 1)];
         for k in 0..D {
             if row[D] == 0.0 {
                 // A direction: the box extends to infinity where it points.
@@ -281,8 +281,8 @@ pub(super) fn cone_box<const D: usize>(c: &ConeSimplex<D>) -> Aabb<D> {
 
 /// The cone (or D = 2 ray) over one component, with a non-degenerate apex.
 ///
-/// Each cone simplex owns its rows, Plücker coefficients and σ (three allocations, plus its
-/// hyperplane's copy of the rows); everything else is on the stack. With 16 694 point
+/// Each cone simplex owns its hyperplane's rows, its Plücker coefficients and σ (three
+/// allocations); everything else is on the stack. With 16 694 point
 /// components (the random 512² map) the twenty-odd temporaries a simplex used to take were
 /// most of the class keys' build.
 pub(super) fn build_cone<const D: usize>(
@@ -327,7 +327,7 @@ pub(super) fn build_cone<const D: usize>(
                 rows.extend_from_slice(v.as_slice());
                 rows.push(1.0);
             }
-            let plane = Hyperplane::<D>::new(&rows);
+            let plane = Hyperplane::<D>::new(rows);
             if plane.is_degenerate() {
                 ok = false;
                 break;
@@ -335,6 +335,7 @@ pub(super) fn build_cone<const D: usize>(
             let (slo, shi) = bounding_box(sigma.vertices());
             let mut pluecker = Vec::with_capacity(2 * D * pair_count(D));
             let mut others = [0.0; MAX_ROW * (MAX_ROW - 2)];
+            let rows = plane.rows();
             for i in 0..D {
                 let mut len = 0;
                 for t in (0..D).filter(|t| *t != i) {
@@ -348,7 +349,6 @@ pub(super) fn build_cone<const D: usize>(
                 component: ci,
                 singularity_simplex: si,
                 weight: if s.sign() < 0.0 { -1 } else { 1 },
-                rows,
                 plane,
                 sigma: sigma.vertices().to_vec(),
                 sigma_box: (to_array(&slo), to_array(&shi)),

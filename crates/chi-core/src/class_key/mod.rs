@@ -110,9 +110,10 @@ pub struct ClassKeys<const D: usize> {
     /// with 16 541 holes every edge met thousands of boxes.)
     rays: Option<RayIndex>,
     /// Per component, the bounding box of its singularity, and a BVH over them (for
-    /// [`ClassKeys::components_meeting`]).
+    /// [`ClassKeys::components_meeting`], built on its first call: a plan that never asks
+    /// does not pay for it, 16 694 boxes on the random 512² map).
     component_boxes: Vec<Aabb<D>>,
-    component_bvh: Bvh<D>,
+    component_bvh: std::sync::OnceLock<Bvh<D>>,
     /// Component c's cone simplices are `cones[first_cone[c]..first_cone[c + 1]]`.
     first_cone: Vec<usize>,
 }
@@ -226,7 +227,7 @@ impl<const D: usize> ClassKeys<D> {
         Ok(Self {
             bvh,
             rays,
-            component_bvh: Bvh::new(&component_boxes),
+            component_bvh: std::sync::OnceLock::new(),
             component_boxes,
             first_cone,
             cones,
@@ -309,7 +310,10 @@ impl<const D: usize> ClassKeys<D> {
             std::array::from_fn(|k| hi[k] + t),
         );
         let first = out.len();
-        self.component_bvh.query(&region, |c| {
+        let bvh = self
+            .component_bvh
+            .get_or_init(|| Bvh::new(&self.component_boxes));
+        bvh.query(&region, |c| {
             let bx = &self.component_boxes[c];
             if (0..D).all(|k| bx.0[k] <= region.1[k] && region.0[k] <= bx.1[k]) {
                 out.push(c);
@@ -455,7 +459,7 @@ impl<const D: usize> ClassKeys<D> {
                 // On the stack: one allocation per cone simplex was a fifth of this function
                 // on the random 512² map (16 694 components).
                 let w: [Point<D>; D] = std::array::from_fn(|r| {
-                    let row = &c.rows[r * (D + 1)..(r + 1) * (D + 1)];
+                    let row = &c.plane.rows()[r * (D + 1)..(r + 1) * (D + 1)];
                     let p = Point::<D>::from_fn(|k, _| row[k]);
                     if row[D] == 0.0 { p } else { p - x }
                 });

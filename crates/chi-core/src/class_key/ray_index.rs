@@ -25,22 +25,26 @@ impl RayIndex {
         // Compared bit for bit: one direction means the very same numbers.
         let dir = |c: &ConeSimplex<D>| {
             [
-                c.rows[0].to_bits(),
-                c.rows[1].to_bits(),
-                c.rows[2].to_bits(),
+                c.plane.rows()[0].to_bits(),
+                c.plane.rows()[1].to_bits(),
+                c.plane.rows()[2].to_bits(),
             ]
         };
         let d0 = dir(&cones[0]);
-        if d0[2] != 0.0f64.to_bits() || cones.iter().any(|c| c.rows.len() != 6 || dir(c) != d0) {
+        if d0[2] != 0.0f64.to_bits()
+            || cones
+                .iter()
+                .any(|c| c.plane.rows().len() != 6 || dir(c) != d0)
+        {
             return None;
         }
-        let d0 = [cones[0].rows[0], cones[0].rows[1]];
+        let d0 = [cones[0].plane.rows()[0], cones[0].plane.rows()[1]];
         let normal = [-d0[1], d0[0]];
         let mut sorted: Vec<(f64, f64, usize)> = cones
             .iter()
             .enumerate()
             .map(|(i, c)| {
-                let p = [c.rows[3], c.rows[4]];
+                let p = [c.plane.rows()[3], c.plane.rows()[4]];
                 (
                     p[0] * normal[0] + p[1] * normal[1],
                     p[0] * d0[0] + p[1] * d0[1],
