@@ -456,8 +456,8 @@ impl<const D: usize> ClassKeys<D> {
             let omega = if side == 0 {
                 Estimate::exact(on_plane_limit(c, x) * area)
             } else {
-                // On the stack: one allocation per cone simplex was a fifth of this function
-                // on the random 512² map (16 694 components).
+                // On the stack, not a Vec per cone simplex (16 694 of them on the random 512²
+                // map; no gain was measurable end to end).
                 let w: [Point<D>; D] = std::array::from_fn(|r| {
                     let row = &c.plane.rows()[r * (D + 1)..(r + 1) * (D + 1)];
                     let p = Point::<D>::from_fn(|k, _| row[k]);

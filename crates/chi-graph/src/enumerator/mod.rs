@@ -400,11 +400,12 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
     }
 
     /// A sparse search that has come to hold many states moves them to dense rows when the
-    /// rows of the keys met so far take at most [`ROWS_OVER_TABLE`] times the table's bytes, fit a quarter of
-    /// `max_bytes` and leave room for at least as many states: a probe is then one array
-    /// read instead of a hash lookup. On the Warframe map Simple (1.45 M cells, 1 hole) k = 10
-    /// stores 10 M states under 10 keys; all in rows it ran in 13.7 s, all in the table
-    /// 34.5 s. Otherwise it looks again at twice as many states.
+    /// rows of the keys met so far take at most [`ROWS_OVER_TABLE`] times the table's
+    /// bytes, fit a quarter of `max_bytes` and leave room for at least as many states: a
+    /// probe is then one array read instead of a hash lookup. On the Warframe map Simple
+    /// (1.45 M cells, 1 hole) k = 10 stores 10 M states under 10 keys; all in rows it ran
+    /// in 13.7 s, all in the table 34.5 s. Otherwise it looks again at twice as many
+    /// states.
     fn consider_rows(&mut self) {
         let Store::Sparse(sparse) = &self.store else {
             self.rows_check = 0;
