@@ -9,7 +9,7 @@
 //! * exact χ of closed candidates: the paper's section 4.1 (D = 5, N = 3) three spheres
 //!   (528 triangles each) against the 1 920-triangle torus (target ≤ 1 s for the three).
 
-use chi_core::details::{segment_pair_3d, simplex_quadrature};
+use chi_core::details::{segment_pair_3d, simplex_quadrature, tetrahedron_4d};
 use chi_core::prelude::QuadratureOptions;
 use chi_core::prelude::*;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
@@ -141,6 +141,16 @@ fn quadrature(c: &mut Criterion) {
             black_box(
                 tets.iter()
                     .map(|w| simplex_quadrature(w, &opts).value)
+                    .sum::<f64>(),
+            )
+        });
+    });
+    // The same tetrahedra by Schläfli's formula (what `chi` uses in D = 4).
+    g.bench_function("d4_tetrahedron_solid_angles_schlafli", |bch| {
+        bch.iter(|| {
+            black_box(
+                tets.iter()
+                    .map(|w| tetrahedron_4d(w, &opts).value)
                     .sum::<f64>(),
             )
         });

@@ -14,7 +14,9 @@
 //! barycentric coordinates decide.
 
 use chi_core::details::simplex_distance;
-use chi_core::details::{closed_form_error, simplex_quadrature, sphere_area, triangle_3d};
+use chi_core::details::{
+    closed_form_error, simplex_quadrature, sphere_area, tetrahedron_4d, triangle_3d,
+};
 use chi_core::prelude::Point;
 use chi_core::prelude::QuadratureOptions;
 
@@ -104,6 +106,8 @@ fn calibrate_closed<const D: usize>(
     seed: u64,
     gap: f64,
     centred: bool,
+    near: Option<f64>,
+    solid_angle: fn(&[Point<D>], &QuadratureOptions) -> chi_core::prelude::Estimate,
 ) -> (usize, usize, f64, usize) {
     let mut next = uniform(seed);
     let opts = QuadratureOptions {
@@ -122,6 +126,25 @@ fn calibrate_closed<const D: usize>(
             let c = v.iter().fold(Point::<D>::zeros(), |a, p| a + p) / (D + 1) as f64;
             for p in &mut v {
                 *p -= c;
+            }
+        }
+        if let Some(d) = near {
+            // The origin at distance d (along a random direction) from a random point of a
+            // facet (each facet in turn).
+            let skip = done % (D + 1);
+            let mut lam: Vec<f64> = (0..D).map(|_| next() + 1e-3).collect();
+            let total: f64 = lam.iter().sum();
+            for l in &mut lam {
+                *l /= total;
+            }
+            let on = (0..=D)
+                .filter(|&j| j != skip)
+                .zip(&lam)
+                .fold(Point::<D>::zeros(), |a, (j, l)| a + v[j] * *l);
+            let dir = Point::<D>::from_fn(|_, _| 2.0 * next() - 1.0).normalize();
+            let shift = on + dir * d;
+            for p in &mut v {
+                *p -= shift;
             }
         }
         let facets: Vec<Vec<Point<D>>> = (0..=D)
@@ -144,7 +167,7 @@ fn calibrate_closed<const D: usize>(
         let mut q = chi_core::prelude::Estimate::exact(0.0);
         for (i, f) in facets.iter().enumerate() {
             let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
-            q += simplex_quadrature(f, &opts) * sign;
+            q += solid_angle(f, &opts) * sign;
         }
         assert!(q.converged);
         let exact = if inside {
@@ -176,7 +199,14 @@ fn d4_estimates_hold_on_closed_3_spheres() {
     // bisection cuts one edge; `levels` in quadrature.rs), and the true error exceeded the
     // estimate on 76 of the first 400 of these boundaries, by up to 226× (243, by up to
     // 579×, with the order-5 rule before that). The README states 1 of 1 000, by 1.11×.
-    let (n, over, worst, inside) = calibrate_closed::<4>(1000, 0x5eed_4444_0000_0001, 0.05, false);
+    let (n, over, worst, inside) = calibrate_closed::<4>(
+        1000,
+        0x5eed_4444_0000_0001,
+        0.05,
+        false,
+        None,
+        simplex_quadrature::<4>,
+    );
     println!(
         "{n} 4-simplex boundaries ({inside} around the origin): the true error exceeded the estimate in {over}, by at most {worst:.2}×"
     );
@@ -188,11 +218,43 @@ fn d4_estimates_hold_on_closed_3_spheres() {
 }
 
 #[test]
+fn d4_schlafli_estimates_hold_on_closed_3_spheres() {
+    // The same boundaries by Schläfli's formula (`tetrahedron_4d`, what `chi` uses in
+    // D = 4), and more with the origin about 1e-3 and 1e-6 from a facet, where the integrand's
+    // complex singularities near the segment force splits and the nearest hand their
+    // tetrahedra to the paper's quadrature. Catches a forced-split rule that lets a
+    // singularity hide between the rule's nodes (then both rules miss it alike).
+    for (cases, seed, gap, near) in [
+        (1000, 0x5eed_4444_0000_0001, 0.05, None),
+        (1000, 0x5eed_4444_0000_0002, 1e-4, Some(1e-3)),
+        (1000, 0x5eed_4444_0000_0003, 1e-7, Some(1e-6)),
+    ] {
+        let (n, over, worst, inside) =
+            calibrate_closed::<4>(cases, seed, gap, false, near, tetrahedron_4d);
+        println!(
+            "gap {gap:.0e}: {n} 4-simplex boundaries ({inside} around the origin): the true error exceeded the estimate in {over}, by at most {worst:.2}×"
+        );
+        assert!(inside >= 5 && n - inside >= 5, "{inside} of {n} inside");
+        assert!(
+            over <= 2 && worst <= 5.0,
+            "gap {gap:.0e}: {over} of {n} exceeded, worst {worst:.2}×"
+        );
+    }
+}
+
+#[test]
 fn d5_estimates_hold_on_closed_4_spheres() {
     // The same in D = 5 (three-dimensional outer regions, 8π²/3 or 0). With halves only,
     // the true error exceeded the estimate on 41 of 60 random boundaries, by up to 24×. The
     // README states this seed's figures (12 boundaries, 6 around the origin: none).
-    let (n, over, worst, inside) = calibrate_closed::<5>(12, 0x5eed_5555_0000_0001, 0.1, true);
+    let (n, over, worst, inside) = calibrate_closed::<5>(
+        12,
+        0x5eed_5555_0000_0001,
+        0.1,
+        true,
+        None,
+        simplex_quadrature::<5>,
+    );
     println!(
         "{n} 5-simplex boundaries ({inside} around the origin): the true error exceeded the estimate in {over}, by at most {worst:.2}×"
     );
@@ -282,6 +344,29 @@ fn interval_halves_that_repeat_the_whole_rule_do_not_hide_its_error() {
             "tolerance {tol:e}: {} ± {:.2e}, exact {exact}, error {err:.2e}",
             q.value,
             q.error
+        );
+    }
+}
+#[test]
+#[ignore = "a measurement for the README (about 40 s in release): run with --ignored"]
+fn d4_paper_estimates_near_a_facet() {
+    // The paper's method on the near-origin boundaries of
+    // `d4_schlafli_estimates_hold_on_closed_3_spheres`: with the origin about 1e-6 from a
+    // facet its estimate falls short on 88 of 1 000 (by at most 3.5×); at 1e-3, on none.
+    // Schläfli's form (the default in D = 4) falls short on none of either. Asserts that
+    // this does not get worse.
+    for (seed, gap, near, allowed) in [
+        (0x5eed_4444_0000_0002, 1e-4, 1e-3, 2),
+        (0x5eed_4444_0000_0003, 1e-7, 1e-6, 100),
+    ] {
+        let (n, over, worst, inside) =
+            calibrate_closed::<4>(1000, seed, gap, false, Some(near), simplex_quadrature::<4>);
+        println!(
+            "the paper's method, origin about {near:.0e} from a facet: {n} 4-simplex boundaries ({inside} around the origin): the true error exceeded the estimate in {over}, by at most {worst:.2}×"
+        );
+        assert!(
+            over <= allowed && worst <= 5.0,
+            "{over} of {n} exceeded, worst {worst:.2}×"
         );
     }
 }

@@ -26,12 +26,13 @@ use crate::solid_angle::{
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Method {
     /// A closed chain (a cycle, N ≥ 2): the exact intersection number
-    /// ([`crate::details::chi_intersection`]). Otherwise the closed forms in D = 2 and D = 3, and the
-    /// quadrature in higher D.
+    /// ([`crate::details::chi_intersection`]). Otherwise the closed forms in D = 2 and D = 3,
+    /// Schläfli's one-dimensional form in D = 4 ([`crate::details::tetrahedron_4d`]) and the
+    /// paper's quadrature from D = 5.
     #[default]
     Auto,
     /// The integral of ψ_S for every chain, closed or not: closed forms in D ≤ 3, the
-    /// quadrature above (what `Auto` did before closed chains had an exact path).
+    /// quadratures of `Auto` above (what `Auto` did before closed chains had an exact path).
     Integral,
     /// The paper's general quadrature in every dimension (for cross-checks).
     Quadrature,

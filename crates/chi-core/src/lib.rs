@@ -39,6 +39,7 @@ mod invariant;
 mod predicates;
 mod product;
 mod quadrature;
+mod schlafli;
 mod simplex;
 mod singularity;
 mod solid_angle;
@@ -67,6 +68,7 @@ pub mod details {
     pub use crate::predicates::det_sign;
     pub use crate::product::{Staircase, staircase};
     pub use crate::quadrature::{MAX_DIM, integrate_simplex};
+    pub use crate::schlafli::tetrahedron_4d;
     pub use crate::simplex::MAX_COORDINATE;
     pub use crate::solid_angle::{
         CLOSED_FORM_ULPS, closed_form_error, segment_pair_3d, simplex_quadrature, sphere_area,

@@ -117,6 +117,10 @@ impl Default for QuadratureOptions {
 /// flagged as not converged.
 pub const FORCED_BUDGET: usize = 16;
 
+/// How many bisections below the first region the forced splits of the paper's quadrature
+/// may go (2⁻³⁰ of its diameter).
+pub(crate) const SPLIT_DEPTH: i32 = 30;
+
 /// Order of the rule per axis, by the dimension m of the region, measured with the estimate
 /// of [`levels`]. m = 1 (D = 3), on the bench's triangles (tolerance 1e-10), with quarters:
 /// orders 8, 9, 10 ran at 218, 207 and 179 k/s; 9 is kept for its margin (no case of
@@ -445,12 +449,12 @@ pub fn integrate_simplex(
     opts: &QuadratureOptions,
     f: impl FnMut(&[f64]) -> f64,
 ) -> Estimate {
-    integrate_simplex_separated(vertices, opts, f, |_| false)
+    integrate_simplex_separated(vertices, opts, f, |_| false, SPLIT_DEPTH)
 }
 
 /// [`integrate_simplex`] for integrands with a known nearby singularity: a region `s` for
 /// which `must_split(s)` holds is bisected before its error estimate is trusted (down to
-/// 2⁻³⁰ of the initial diameter). Callers say "too close to the singularity for the rule
+/// 2^−`depth` of the initial diameter: [`SPLIT_DEPTH`] for the paper's quadrature). Callers say "too close to the singularity for the rule
 /// pair to see it" — where the order-4/order-5 difference can miss a peak that both rules
 /// miss alike.
 ///
@@ -461,6 +465,7 @@ pub(crate) fn integrate_simplex_separated(
     opts: &QuadratureOptions,
     mut f: impl FnMut(&[f64]) -> f64,
     mut must_split: impl FnMut(&Simplex) -> bool,
+    depth: i32,
 ) -> Estimate {
     let m = vertices.len().saturating_sub(1);
     if m == 0 {
@@ -468,7 +473,7 @@ pub(crate) fn integrate_simplex_separated(
     }
     assert!(m <= MAX_DIM, "quadrature dimension {m} exceeds {MAX_DIM}");
     let simplex = Simplex::new(vertices);
-    let floor = simplex.diameter() * 2f64.powi(-30);
+    let floor = simplex.diameter() * 2f64.powi(-depth);
     let mut scratch = [simplex; MAX_PARTS];
     let first = region(&simplex, None, &mut scratch, &mut f, &mut must_split, true);
     let mut total = first.est;

@@ -271,12 +271,14 @@ pub fn simplex_quadrature<const D: usize>(w: &[Point<D>], opts: &QuadratureOptio
             line_integral(&c, &g, a, len)
         },
         slab_too_close,
+        crate::quadrature::SPLIT_DEPTH,
     );
     est * det
 }
 
 /// The signed solid angle of `w` seen from the origin: exact closed forms in D = 2 and 3,
-/// [`simplex_quadrature`] otherwise. The closed forms' error is [`closed_form_error`] with the
+/// Schläfli's formula by a one-dimensional quadrature in D = 4
+/// ([`crate::details::tetrahedron_4d`]), [`simplex_quadrature`] otherwise. The closed forms' error is [`closed_form_error`] with the
 /// magnitude of `w` and its distance from the origin.
 #[must_use]
 pub fn simplex_solid_angle<const D: usize>(w: &[Point<D>], opts: &QuadratureOptions) -> Estimate {
@@ -290,6 +292,11 @@ pub fn simplex_solid_angle<const D: usize>(w: &[Point<D>], opts: &QuadratureOpti
                 crate::distance::hull_distance(w)
             };
             Estimate::new(value, closed_form_error(scale, d))
+        }
+        None if D == 4 => {
+            let p: [Point<4>; 4] =
+                std::array::from_fn(|i| Point::<4>::from_iterator(w[i].iter().copied()));
+            crate::schlafli::tetrahedron_4d(&p, opts)
         }
         None => simplex_quadrature(w, opts),
     }

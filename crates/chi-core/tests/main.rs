@@ -5,3 +5,4 @@
 mod common;
 mod intersection;
 mod near_components;
+mod schlafli;

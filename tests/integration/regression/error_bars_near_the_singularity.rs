@@ -1,6 +1,6 @@
 //! Regression: error bars that lied near S.
 //!
-//! * Quadrature (D = 4): an octahedron (a 2-sphere in the hyperplane x₄ = 0) linked once by a
+//! * Quadrature (D = 4, the paper's method, then the default in D = 4): an octahedron (a 2-sphere in the hyperplane x₄ = 0) linked once by a
 //!   loop passing 1e-7 from one of its faces gave χ = 0.464 ± 0.072, and at 1e-5
 //!   0.616 ± 0.28, where the truth is the linking number 1: the region budget ran out while
 //!   regions next to the singularity still awaited the splits that make their estimates
@@ -64,37 +64,57 @@ fn threading_loop(gap: f64) -> Chain<4> {
 #[test]
 fn a_loop_grazing_a_sphere_in_r4_gets_an_error_bar_that_holds() {
     let s = octahedron();
-    for gap in [1e-3, 1e-5, 1e-7] {
-        let x = chi(&threading_loop(gap), std::slice::from_ref(&s), &integral()).unwrap()[0];
-        assert!(x.converged, "gap {gap}: {x:?}");
-        assert!((x.value.abs() - 1.0).abs() <= x.error, "gap {gap}: {x:?}");
-        // The default method counts the same loop exactly, and agrees.
-        let exact = chi(
-            &threading_loop(gap),
-            std::slice::from_ref(&s),
-            &ChiOptions::default(),
-        )
-        .unwrap()[0];
-        assert!(
-            exact.error == 0.0 && (exact.value - x.value.round()).abs() < 1e-12,
-            "gap {gap}: {exact:?}"
-        );
+    // Schläfli's form (what `Integral` uses in D = 4) and the paper's quadrature.
+    for method in [Method::Integral, Method::Quadrature] {
+        let opts = ChiOptions {
+            method,
+            ..ChiOptions::default()
+        };
+        for gap in [1e-3, 1e-5, 1e-7] {
+            let x = chi(&threading_loop(gap), std::slice::from_ref(&s), &opts).unwrap()[0];
+            assert!(x.converged, "{method:?}, gap {gap}: {x:?}");
+            assert!(
+                (x.value.abs() - 1.0).abs() <= x.error,
+                "{method:?}, gap {gap}: {x:?}"
+            );
+            // The default method counts the same loop exactly, and agrees.
+            let exact = chi(
+                &threading_loop(gap),
+                std::slice::from_ref(&s),
+                &ChiOptions::default(),
+            )
+            .unwrap()[0];
+            assert!(
+                exact.error == 0.0 && (exact.value - x.value.round()).abs() < 1e-12,
+                "gap {gap}: {exact:?}"
+            );
+        }
     }
 }
 
 #[test]
 fn a_budget_too_small_is_reported_not_hidden() {
     let s = octahedron();
-    let opts = ChiOptions {
-        max_regions: 4,
-        ..integral()
+    let run = |method| {
+        let opts = ChiOptions {
+            max_regions: 4,
+            method,
+            ..ChiOptions::default()
+        };
+        chi(&threading_loop(1e-7), std::slice::from_ref(&s), &opts).unwrap()[0]
     };
-    let x = chi(&threading_loop(1e-7), std::slice::from_ref(&s), &opts).unwrap()[0];
     // Either not converged, or converged with an error bar that holds.
-    assert!(
-        !x.converged || (x.value.abs() - 1.0).abs() <= x.error,
-        "{x:?}"
-    );
+    for method in [Method::Integral, Method::Quadrature] {
+        let x = run(method);
+        assert!(
+            !x.converged || (x.value.abs() - 1.0).abs() <= x.error,
+            "{method:?}: {x:?}"
+        );
+    }
+    // The paper's quadrature cannot resolve a face 1e-7 away in 4 regions (its forced
+    // splits exceed 16 times that). Schläfli's form can: its singularities near the face
+    // are split on an interval, within the same allowance.
+    let x = run(Method::Quadrature);
     assert!(
         !x.converged,
         "4 regions cannot resolve a face 1e-7 away: {x:?}"
