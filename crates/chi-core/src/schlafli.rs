@@ -262,12 +262,18 @@ impl Family {
 
 /// The signed solid angle of the tetrahedron `w` (four points of R⁴) seen from the origin —
 /// the signed volume of the spherical tetrahedron it spans, 2π² for the whole of S³, positive
-/// when det[w] > 0 — by Schläfli's formula integrated along a shrinking family (see the
-/// module docs), with an error estimate: the quadrature's (Gauss–Legendre of order 9 on
-/// intervals against their quarters) plus 8 ε times the integrand's rounding scale over the
-/// largest sine of its corners (the face normals' conditioning).
-/// Tetrahedra whose hyperplane passes within [`FALLBACK_DISTANCE`] of the origin near a
-/// feature's span, and flat cones (see [`FLAT`]), go to the paper's quadrature. Returns 0 (exactly) when det[w] = 0.
+/// when `det[w] > 0` — by Schläfli's formula integrated along a shrinking family: each
+/// vertex moved towards the centroid inside the tetrahedron's hyperplane, V = ½ ∫₀¹ Σ_e ℓ_e
+/// θ_e′ dt over the six edges' arc lengths ℓ_e and dihedral angles θ_e. The error estimate
+/// is the quadrature's (Gauss–Legendre of order 9 on intervals against their quarters,
+/// intervals split first while a complex singularity of the integrand lies within their
+/// Bernstein ellipse of parameter 3) plus 8 ε times the integrand's rounding scale over the
+/// largest sine of the tetrahedron's corners (the face normals' conditioning).
+///
+/// Two cases go to the paper's quadrature ([`crate::details::simplex_quadrature`]): a
+/// singularity within 1e-13 of [0, 1] in t (the origin that close, relatively, to the
+/// hyperplane near the span of a vertex, edge or face), and a nearly flat tetrahedron
+/// (every corner's sine below 1e-6). Returns 0 (exactly) when `det[w] = 0`.
 ///
 /// ```
 /// use chi_core::details::tetrahedron_4d;
