@@ -353,6 +353,9 @@ fn d4_paper_estimates_near_a_facet() {
     // The paper's method on the near-origin boundaries of
     // `d4_schlafli_estimates_hold_on_closed_3_spheres`: with the origin about 1e-6 from a
     // facet its estimate falls short on 88 of 1 000 (by at most 3.5×); at 1e-3, on none.
+    // Those 88 exhaust their 4 000 regions (estimates 1.8e-9 to 4.8e-9 against the 1e-10
+    // target; true errors 1.9e-9 to 1.05e-8). Splitting slab regions until their lines'
+    // hull lies 4 (not 2) radii from the origin made it worse at 1e-3 (78 short, by 2.6×).
     // Schläfli's form (the default in D = 4) falls short on none of either. Asserts that
     // this does not get worse.
     for (seed, gap, near, allowed) in [
