@@ -26,6 +26,15 @@ fn uniform(seed: u64) -> impl FnMut() -> f64 {
     }
 }
 
+/// Absolute and relative tolerance `t`, with `max_regions` regions an integral.
+fn tol(t: f64, max_regions: usize) -> QuadratureOptions {
+    QuadratureOptions {
+        abs_tol: t,
+        rel_tol: t,
+        max_regions,
+    }
+}
+
 fn e(i: usize) -> Point<4> {
     Point::<4>::from_fn(|r, _| if r == i { 1.0 } else { 0.0 })
 }
@@ -80,11 +89,7 @@ fn lune_volumes_hold_under_rotation_scaling_and_permutation() {
     // Catches a wrong formula (Schläfli's sign or factor, a dihedral angle taken as its
     // supplement, an edge paired with the wrong faces) and a wrong orientation: the volume
     // πα/4 is known for every α, and the sign by the permutation's parity.
-    let opts = QuadratureOptions {
-        abs_tol: 1e-10,
-        rel_tol: 1e-10,
-        max_regions: 400,
-    };
+    let opts = tol(1e-10, 400);
     // Vertex scales up to 10^±5 put the origin within 1e-10 of the hyperplane of a
     // tetrahedron 1e5 across; there 2 of 2 000 exceeded their estimates, by at most 1.75×.
     for (spread, seed, allowed) in [(0.0, 1u64, 2), (1.0, 2, 2), (3.0, 3, 2), (5.0, 4, 10)] {
@@ -112,11 +117,7 @@ fn the_orthant_corner_is_a_sixteenth_of_the_sphere() {
 fn schlafli_agrees_with_the_paper_quadrature_on_random_tetrahedra() {
     // Two independent methods on the same tetrahedra (random in a box, so some pass near
     // the origin): their difference must stay within the sum of their estimates.
-    let opts = QuadratureOptions {
-        abs_tol: 1e-10,
-        rel_tol: 1e-10,
-        max_regions: 4000,
-    };
+    let opts = tol(1e-10, 4000);
     let mut next = uniform(0x5c41_aaaa_0000_0001);
     let (mut done, mut over) = (0, 0);
     while done < 500 {
@@ -142,11 +143,7 @@ fn flat_and_nearly_flat_tetrahedra_agree_with_the_paper_quadrature() {
     // Three collinear vertices (a triangle swept along time meets its own copies so) gave
     // NaN: the faces of a flat tetrahedron have no normals. Tetrahedra squashed towards a
     // face's plane by 10⁻¹ … 10⁻¹⁵, and exactly flat ones, against the paper's method.
-    let opts = QuadratureOptions {
-        abs_tol: 1e-10,
-        rel_tol: 1e-10,
-        max_regions: 4000,
-    };
+    let opts = tol(1e-10, 4000);
     let mut next = uniform(0x5c41_f1a7_0000_0001);
     let mut done = 0;
     while done < 300 {
@@ -227,11 +224,7 @@ fn a_face_of_two_near_vertices_and_one_far_keeps_its_normal() {
         assert!(v[i].normalize().dot(&v[j].normalize()).abs() < 1e-14);
     }
     let exact = -PI * alpha / 4.0;
-    let opts = QuadratureOptions {
-        abs_tol: 1e-10,
-        rel_tol: 1e-10,
-        max_regions: 400,
-    };
+    let opts = tol(1e-10, 400);
     let got = tetrahedron_4d(&v, &opts);
     assert!(
         (got.value - exact).abs() <= got.error && got.error < 1e-9,
