@@ -39,7 +39,11 @@ type Bivector = [f64; 6];
 
 /// The Bernstein-ellipse parameter inside which a singularity forces an interval's split:
 /// ρ = 3 keeps every singularity at least 4/3 of the interval's half-length away from its
-/// midpoint (the nine-point rule's error there is below 3⁻¹⁸ of the integrand's scale).
+/// midpoint (the nine-point rule's error then decays like 3⁻¹⁸ of the integrand's scale).
+/// Measured on one sample of 2 000 lunes a scale (`crates/chi-core/tests/schlafli.rs`
+/// before its transpositions were taken in turn): with 2, 3 at vertex scales 10^±3
+/// exceeded their estimates (by up to 2.35×), none with 3; 4 ran at 59.7 k/s against 63.2
+/// on the bench, with 1 and 3 exceeding at 10^±3 and 10^±5 against 0 and 5 with 3.
 pub const RHO: f64 = 3.0;
 
 /// The largest sine of a tetrahedron's corners below which it counts as flat and goes to
