@@ -141,9 +141,9 @@ fn root(r0: &[f64], r1: &[f64]) -> Option<(f64, f64)> {
 /// The shrinking family of one tetrahedron, precomputed for the integrand. Every quantity
 /// that is affine in t is kept by its values at both ends, t = 0 (the centroid) and t = 1
 /// (the tetrahedron), and interpolated: expanded in powers of t instead, a tetrahedron with
-/// three vertices 1e-3 from the origin and one 800 away lost 1e-5 of its edge angles to
-/// cancellation near t = 1 (the centroid is 200 away), and its volume came out 1.2e-6 off
-/// with an estimate of 3e-8.
+/// three vertices 1e-3 from the origin and one 800 away lost digits to cancellation near
+/// t = 1 (products of the centroid's coordinates, about 200, cancelling to those of
+/// vertices 1e-3 long), and its volume came out 1.2e-6 off with an estimate of 3e-8.
 struct Family {
     /// The centroid and the vertices: w_i(t) = (1 − t) g + t w_i.
     g: P4,

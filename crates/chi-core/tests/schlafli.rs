@@ -186,7 +186,7 @@ fn flat_and_nearly_flat_tetrahedra_agree_with_the_paper_quadrature() {
 fn a_face_of_two_near_vertices_and_one_far_keeps_its_normal() {
     // Three vertices 1e-3 from the origin and one 800 away (a member of the analytic
     // family). Expanded in powers of t, the family's edge bivectors and face normals lost
-    // 1e-5 of the edge angles to cancellation near t = 1 (1.2e-6 off, estimate 3e-8); with
+    // digits to cancellation near t = 1 (the volume 1.2e-6 off, estimate 3e-8); with
     // the normal of the face of the far vertex and two near ones taken from differences at
     // the far vertex (nearly parallel), its dihedral angles at t = 1 were 4.7e-7 off π/2 and
     // the volume 6.6e-7 off with an estimate of 1.1e-10.
