@@ -100,7 +100,8 @@ fn the_error_estimate_holds_on_random_solid_angles() {
 /// estimate, the cases with the origin inside) on random D-simplices whose boundary keeps
 /// at least `gap` from the origin. With `centred`, every second simplex is moved to have
 /// its centroid at the origin (so that it lies inside; random simplices in a box rarely
-/// hold it in D = 5).
+/// hold it in D = 5). With `near = Some(d)`, each simplex is moved so that the origin lies
+/// about d from a point of one of its facets. `solid_angle` is the method under test.
 fn calibrate_closed<const D: usize>(
     cases: usize,
     seed: u64,
@@ -221,8 +222,8 @@ fn d4_estimates_hold_on_closed_3_spheres() {
 fn d4_schlafli_estimates_hold_on_closed_3_spheres() {
     // The same boundaries by Schläfli's formula (`tetrahedron_4d`, what `chi` uses in
     // D = 4), and more with the origin about 1e-3 and 1e-6 from a facet, where the integrand's
-    // complex singularities near the segment force splits and the nearest hand their
-    // tetrahedra to the paper's quadrature. Catches a forced-split rule that lets a
+    // complex singularities near the segment force splits (one within 1e-13 of it would hand
+    // its tetrahedron to the paper's quadrature). Catches a forced-split rule that lets a
     // singularity hide between the rule's nodes (then both rules miss it alike).
     for (cases, seed, gap, near) in [
         (1000, 0x5eed_4444_0000_0001, 0.05, None),
