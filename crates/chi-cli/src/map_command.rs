@@ -100,25 +100,25 @@ fn component_sizes(grid: &OccupancyGrid) -> Vec<(usize, usize, usize)> {
     let sd = grid.dims.len();
     let mut dims = [1usize; 3];
     dims[..sd].copy_from_slice(&grid.dims);
-    let g = obstacles::skeleton::voxel::VoxelGrid {
-        min: [0.0; 3],
-        size: [1.0; 3],
+    // The blocked cells only: a Warframe map of 240 M cells has a few hundred thousand.
+    let blocked: Vec<usize> = grid
+        .codes()
+        .iter()
+        .enumerate()
+        .filter(|&(_, &c)| c != 0)
+        .map(|(i, _)| i)
+        .collect();
+    let (labels, n) = obstacles::skeleton::voxel::betti::solid_components_of(
+        &blocked,
         dims,
-        solid: grid.blocked(true),
-        planar: sd == 2,
-    };
-    let (labels, n) = obstacles::skeleton::voxel::betti::solid_components(
-        &g,
+        sd == 2,
         obstacles::skeleton::voxel::Adjacency::Closed,
     );
     let mut count = vec![0usize; n];
     let mut border = vec![false; n];
-    for (i, &l) in labels.iter().enumerate() {
-        if l == u32::MAX {
-            continue;
-        }
+    for (&i, &l) in blocked.iter().zip(&labels) {
         count[l as usize] += 1;
-        let c = g.coords(i);
+        let c = [i % dims[0], (i / dims[0]) % dims[1]];
         if sd == 2 && (c[0] == 0 || c[1] == 0 || c[0] + 1 == dims[0] || c[1] + 1 == dims[1]) {
             border[l as usize] = true;
         }

@@ -115,6 +115,87 @@ pub fn solid_components(g: &VoxelGrid, adjacency: Adjacency) -> (Vec<u32>, usize
     (out, n)
 }
 
+/// As [`solid_components`] for the solid voxels listed in `solid` (flat indices, x fastest,
+/// of a grid of `dims`, ascending): a label per listed voxel and the number of pieces, in
+/// time and memory proportional to the listed voxels, not to the box (a union-find over
+/// them, neighbours found by binary search). Pieces are numbered in the order of their first
+/// voxel, as [`solid_components`] numbers them.
+///
+/// ```
+/// use obstacles::skeleton::voxel::Adjacency;
+/// use obstacles::skeleton::voxel::betti::solid_components_of;
+/// // Two voxels touching at a corner, and one apart, in a 4 × 4 × 1 plane.
+/// let (label, n) = solid_components_of(&[0, 5, 15], [4, 4, 1], true, Adjacency::Closed);
+/// assert_eq!((label, n), (vec![0, 0, 1], 2));
+/// ```
+///
+/// # Panics
+/// If `solid` is not ascending or holds an index outside the grid.
+#[must_use]
+pub fn solid_components_of(
+    solid: &[usize],
+    dims: [usize; 3],
+    planar: bool,
+    adjacency: Adjacency,
+) -> (Vec<u32>, usize) {
+    assert!(
+        solid.windows(2).all(|w| w[0] < w[1]),
+        "solid voxels must be listed in ascending order"
+    );
+    assert!(
+        solid.last().is_none_or(|&i| i < dims.iter().product()),
+        "a solid voxel lies outside the grid"
+    );
+    // Half the offsets: each joined pair is seen once, from its lower index.
+    let forward: Vec<[i8; 3]> = adjacency_offsets(adjacency, planar)
+        .into_iter()
+        .filter(|o| (o[2], o[1], o[0]) > (0, 0, 0))
+        .collect();
+    let mut parent: Vec<u32> = (0..solid.len())
+        .map(|i| u32::try_from(i).unwrap_or(u32::MAX))
+        .collect();
+    let (nx, ny) = (dims[0], dims[1]);
+    for (a, &i) in solid.iter().enumerate() {
+        let c = [i % nx, (i / nx) % ny, i / (nx * ny)];
+        for &o in &forward {
+            let Some(n) = crate::skeleton::voxel::offset_within(c, o, dims) else {
+                continue;
+            };
+            let j = (n[2] * ny + n[1]) * nx + n[0];
+            if let Ok(b) = solid[a + 1..].binary_search(&j) {
+                let (ra, rb) = (
+                    root(&mut parent, u32::try_from(a).unwrap_or(u32::MAX)),
+                    root(&mut parent, u32::try_from(a + 1 + b).unwrap_or(u32::MAX)),
+                );
+                // The lower root stays: a piece's root is its first voxel.
+                let (lo, hi) = (ra.min(rb), ra.max(rb));
+                parent[hi as usize] = lo;
+            }
+        }
+    }
+    let mut label = vec![u32::MAX; solid.len()];
+    let mut n = 0u32;
+    for a in 0..solid.len() {
+        let r = root(&mut parent, u32::try_from(a).unwrap_or(u32::MAX)) as usize;
+        if label[r] == u32::MAX {
+            label[r] = n;
+            n += 1;
+        }
+        label[a] = label[r];
+    }
+    (label, n as usize)
+}
+
+/// The root of `a` in the union-find `parent`, halving the path on the way.
+fn root(parent: &mut [u32], mut a: u32) -> u32 {
+    while parent[a as usize] != a {
+        let up = parent[parent[a as usize] as usize];
+        parent[a as usize] = up;
+        a = up;
+    }
+    a
+}
+
 /// The offsets joining voxels in `adjacency` (in the plane z = 0 when `planar`).
 fn adjacency_offsets(adjacency: Adjacency, planar: bool) -> Vec<[i8; 3]> {
     N26.iter()
@@ -290,5 +371,44 @@ mod tests {
         assert_eq!(WEIGHTS[0], 0);
         // A vertex inside a solid block contributes nothing.
         assert_eq!(WEIGHTS[255], 0);
+    }
+
+    /// The union-find over listed voxels numbers the same pieces as the flood fill over the
+    /// whole box, on random grids in 3-D and in the plane, in both adjacencies.
+    #[test]
+    fn listed_voxels_label_as_the_whole_box_does() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        for case in 0..200 {
+            let planar = case % 2 == 0;
+            let dims = [
+                2 + (next() % 9) as usize,
+                2 + (next() % 9) as usize,
+                if planar { 1 } else { 1 + (next() % 7) as usize },
+            ];
+            let fill = next() % 60;
+            let n: usize = dims.iter().product();
+            let solid: Vec<bool> = (0..n).map(|_| next() % 100 < fill).collect();
+            let g = VoxelGrid {
+                min: [0.0; 3],
+                size: [1.0; 3],
+                dims,
+                solid: solid.clone(),
+                planar,
+            };
+            let listed: Vec<usize> = (0..n).filter(|&i| solid[i]).collect();
+            for adjacency in [Adjacency::Closed, Adjacency::Face] {
+                let (whole, pieces) = solid_components(&g, adjacency);
+                let (mine, count) = solid_components_of(&listed, dims, planar, adjacency);
+                assert_eq!(count, pieces, "case {case} {dims:?}");
+                let expect: Vec<u32> = listed.iter().map(|&i| whole[i]).collect();
+                assert_eq!(mine, expect, "case {case} {dims:?}");
+            }
+        }
     }
 }
