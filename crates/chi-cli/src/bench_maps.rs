@@ -182,7 +182,7 @@ fn smoothing(text: &str, p: &scenario::Problem, search: f64) -> Result<String, I
         }
     }
     Ok(format!(
-        "smoothed: +{:.2} ms = {:.0} % of the warm search ({:.2} ms, least of {reps})",
+        "smoothed: {:+.2} ms = {:.0} % of the warm search ({:.2} ms, least of {reps})",
         (best[1] - best[0]) * 1e3,
         100.0 * (best[1] - best[0]) / best[0],
         best[0] * 1e3
@@ -212,26 +212,40 @@ fn dims(d: &[usize]) -> String {
 ///
 /// # Errors
 /// If a map or scenario file there fails to read or plan.
-pub fn table(reps: usize, mut progress: impl FnMut(&str)) -> Result<String, InputError> {
+pub fn table(reps: usize, progress: impl FnMut(&str)) -> Result<String, InputError> {
     let Some(dir) = maps_folder() else {
         return Ok("(real maps: no shared/maps folder found; set CHI_MAPS)\n".into());
     };
+    let files: Vec<PathBuf> = SCENARIOS
+        .iter()
+        .map(|s| dir.join(s))
+        .filter(|f| f.is_file())
+        .collect();
+    table_of(&files, reps, progress)
+}
+
+/// The real-map table of the scenario files `files` (`.3dscen` 3-D, else 2-D): a row each,
+/// on its longest problem.
+///
+/// # Errors
+/// If a map or scenario file fails to read or plan.
+pub fn table_of(
+    files: &[PathBuf],
+    reps: usize,
+    mut progress: impl FnMut(&str),
+) -> Result<String, InputError> {
     let mut t = String::new();
     let _ = writeln!(
         t,
         "| map, problem (its longest) | `pathfinding::astar`, same grid, octile | k = 1: scene → path | k = 10 |"
     );
     let _ = writeln!(t, "|---|---|---|---|");
-    for scen in SCENARIOS {
-        let file = dir.join(scen);
-        if !file.is_file() {
-            continue;
-        }
-        progress(scen);
-        let r = if scen.ends_with(".3dscen") {
-            row::<3>(&file, reps)?
+    for file in files {
+        progress(&file.display().to_string());
+        let r = if file.extension().is_some_and(|e| e == "3dscen") {
+            row::<3>(file, reps)?
         } else {
-            row::<2>(&file, reps)?
+            row::<2>(file, reps)?
         };
         let _ = writeln!(t, "{r}");
     }

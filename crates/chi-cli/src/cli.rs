@@ -71,6 +71,10 @@ enum Command {
         /// Only the real-map rows (the maps from CHI_MAPS or ../shared/maps).
         #[arg(long)]
         maps_only: bool,
+        /// A MovingAI scenario file (.scen, .3dscen) to measure instead of the shipped maps
+        /// (repeatable; implies --maps-only): its longest problem, A* beside the planner.
+        #[arg(long, value_name = "FILE")]
+        scenario: Vec<PathBuf>,
     },
     /// Runs the problems of a MovingAI scenario file (.scen 2-D, .3dscen 3-D) and compares
     /// each k = 1 cost with the published optimum; exits 1 if any differs by more than 1e-5
@@ -275,6 +279,13 @@ fn run(cli: Cli) -> Result<String, InputError> {
             pretty,
         } => chi(&input, method, tolerance, max_regions, pretty),
         Command::Plan(args) => plan_command(args, quiet),
+        Command::Bench { scenario, .. } if !scenario.is_empty() => {
+            crate::bench_maps::table_of(&scenario, 1, |m| {
+                if !quiet {
+                    eprintln!("bench: {m}");
+                }
+            })
+        }
         Command::Bench {
             maps_only: true, ..
         } => crate::bench_maps::table(1, |m| {
