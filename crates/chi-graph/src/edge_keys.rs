@@ -209,10 +209,29 @@ impl EdgeKeys {
         u: usize,
         e: usize,
     ) {
-        let (s, r) = self.compute(g, keys, u, e);
-        self.slot.set(e, s);
-        if let Some(rev) = g.reverse(e) {
-            self.slot.set(rev, r);
+        // All of u's edges at once: one box query decides them when no cone is near (most
+        // of a map's vertices), and the search relaxes them all next anyway.
+        let p = g.position(u);
+        let (mut lo, mut hi) = (p, p);
+        for (_, w, _) in g.out_edges(u) {
+            let q = g.position(w);
+            lo = lo.inf(&q);
+            hi = hi.sup(&q);
+        }
+        let clear = !keys.may_cross_in(&lo, &hi);
+        for (f, _, _) in g.out_edges(u).chain(std::iter::once((e, 0, 0.0))) {
+            if self.slot.get(f) != UNKNOWN {
+                continue;
+            }
+            let (s, r) = if clear {
+                (ZERO, ZERO)
+            } else {
+                self.compute(g, keys, u, f)
+            };
+            self.slot.set(f, s);
+            if let Some(rev) = g.reverse(f) {
+                self.slot.set(rev, r);
+            }
         }
     }
 

@@ -1,18 +1,21 @@
 //! Where the enumerator keeps each (vertex, key) state's id and best cost.
 //!
-//! * [`DenseRows`]: each key id owns a row of state slots and costs over all vertices, so the
-//!   common relaxation (a neighbour already closed or as cheap) is one array read next to the
-//!   neighbours' entries. Fast, and right while keys × vertices is small (16³ to 64³ with
-//!   tens of keys).
+//! * [`DenseRows`]: each key id owns a row of state slots and costs over all vertices, cut
+//!   into pages (the whole row on graphs of up to 64 Ki vertices, 64 vertices a page above)
+//!   that take memory only once a state falls in them, so the common relaxation (a
+//!   neighbour already closed or as cheap) is two array reads next to the neighbours'
+//!   entries. Fast, and small while the search's states fill the pages they touch.
 //! * [`SparseStates`]: a hash table from (key, vertex) to state id, costs per state: memory
 //!   grows with the states the search creates, whatever the number of keys or vertices (a
-//!   512² map whose paths see a thousand keys; a 62-million-cell voxel map).
+//!   512² map whose paths see a thousand keys). Once it holds many states under few keys it
+//!   keeps two mark bits per (key, vertex) in pages ([`Marks`]), which answer the probes of
+//!   absent and closed states without a hash lookup.
 //!
-//! The enumerator starts dense when one row fits [`DENSE_BUDGET`] and moves its states to the
-//! sparse table the first time the rows would outgrow it ([`SparseStates::from_dense`]). A
-//! sparse search that comes to cover a large part of the graph moves back to rows once they
-//! take no more than four times the table's bytes ([`DenseRows::from_sparse`]); results do not
-//! depend on which one holds them.
+//! The enumerator starts dense when whole rows of the keys it expects fit [`DENSE_BUDGET`],
+//! and moves its states to the sparse table the first time the rows would outgrow their
+//! budget ([`SparseStates::from_dense`]). A sparse search moves back to rows once the pages
+//! its states touch are few enough ([`DenseRows::from_sparse`]); results do not depend on
+//! which one holds them.
 
 use hashbrown::HashTable;
 
@@ -36,6 +39,34 @@ pub const DENSE_BUDGET: usize = 32 << 20;
 
 /// Bytes per vertex of one key's dense row (state slot and best cost).
 pub(crate) const BYTES_PER_ROW_VERTEX: usize = 12;
+
+/// A page of marks holds 2^`PAGE_BITS` consecutive vertices (4 Ki: 1 KiB of marks), or the
+/// whole graph when it has fewer.
+pub(crate) const PAGE_BITS: u32 = 12;
+
+/// A row page holds 2^`ROW_PAGE_BITS` consecutive vertices (64: 768 bytes of slots and
+/// costs; along x on a grid, so that a search's neighbourhood fills the pages it touches).
+pub(crate) const ROW_PAGE_BITS: u32 = 6;
+
+/// Graphs of up to this many vertices (64 Ki) have one row page per key: the page table
+/// then costs one read that stays in L1.
+pub(crate) const ONE_PAGE_VERTICES: usize = 1 << 16;
+
+/// The distinct (key, page) pairs of `states` for pages of 2^`bits` vertices, `ppk` pages a
+/// key, `keys` keys.
+fn pages_touched(states: &[State], keys: usize, ppk: usize, bits: u32) -> usize {
+    let mut seen = vec![0u64; (keys * ppk).div_ceil(64)];
+    let mut n = 0;
+    for st in states {
+        let i = st.key as usize * ppk + (st.vertex as usize >> bits);
+        let (w, b) = (i / 64, 1u64 << (i % 64));
+        if seen[w] & b == 0 {
+            seen[w] |= b;
+            n += 1;
+        }
+    }
+    n
+}
 
 /// Bytes one state takes in the sparse table besides its slot in the index: its cost.
 pub(crate) const BYTES_PER_SPARSE_STATE: usize = 8;
@@ -74,6 +105,9 @@ pub(crate) trait StateStore {
         let at = self.probe(key, v, states);
         (self.slot(at), at.cost())
     }
+    /// Whether recording a state at probe `at` takes new memory beyond the state itself (a
+    /// row page).
+    fn needs_page(&self, at: Self::At) -> bool;
     /// Records a new state `s` for (key, v) at cost g; `states` holds its record already.
     fn insert(&mut self, key: u32, v: usize, s: u32, g: f64, states: &[State]);
     /// Lowers the cost of state `s` = (key, v).
@@ -85,18 +119,64 @@ pub(crate) trait StateStore {
     fn improve_at(&mut self, at: Self::At, s: u32, g: f64);
 }
 
-/// Dense rows: index key · V + v.
+/// Dense rows, in pages: each key's row over all vertices is cut into pages of
+/// 2^[`PAGE_BITS`] consecutive vertex ids, and a page takes memory only once a state of
+/// that key falls in it. A probe is two array reads (the page table, then the page), and
+/// memory grows with the (key, page) pairs the search touches, not with keys × vertices: a
+/// search on a 7.8 M-cell voxel map whose classes wind around 20 keys holds the pages around
+/// its paths only.
 #[derive(Debug, Default)]
 pub(crate) struct DenseRows {
+    /// Per key, per page of its row: the page's number in `slots` and `costs`, or `NONE`.
+    table: Vec<u32>,
     pub(crate) slots: Vec<u32>,
     pub(crate) costs: Vec<f64>,
-    pub(crate) nv: usize,
+    nv: usize,
+    /// A vertex's page in its key's row is v >> `bits`.
+    bits: u32,
+    /// Vertices per page: 2^`bits`, or `nv` when a key's row is one page.
+    page_len: usize,
     /// The bytes these rows may grow to, when set by [`DenseRows::from_sparse`] (the
     /// query's budget otherwise).
     pub(crate) budget: Option<usize>,
 }
 
+/// The probe of a vertex whose page is not there.
+const NO_PAGE: usize = usize::MAX;
+
 impl DenseRows {
+    /// Empties the rows (keeping their capacity) for a graph of `nv` vertices.
+    pub(crate) fn reset(&mut self, nv: usize) {
+        self.table.clear();
+        self.slots.clear();
+        self.costs.clear();
+        self.nv = nv;
+        let whole = nv.max(1).next_power_of_two().trailing_zeros();
+        (self.bits, self.page_len) = if nv <= ONE_PAGE_VERTICES {
+            (whole, nv.max(1))
+        } else {
+            (ROW_PAGE_BITS, 1 << ROW_PAGE_BITS)
+        };
+        self.budget = None;
+    }
+
+    /// Pages in one key's row.
+    fn pages_per_key(&self) -> usize {
+        self.nv.div_ceil(1 << self.bits).max(1)
+    }
+
+    /// The bytes rows of `keys` keys take when they hold the (key, page) pairs `pages`
+    /// (the page table included).
+    pub(crate) fn bytes_with(&self, keys: usize, pages: usize) -> usize {
+        keys.saturating_mul(self.pages_per_key()).saturating_mul(4)
+            + pages.saturating_mul(BYTES_PER_ROW_VERTEX * self.page_len)
+    }
+
+    /// The distinct (key, page) pairs of `states`: what rows holding them would take.
+    pub(crate) fn pages_of(&self, keys: usize, states: &[State]) -> usize {
+        pages_touched(states, keys, self.pages_per_key(), self.bits)
+    }
+
     /// The states of the sparse table moved to rows for `keys` keys over `nv` vertices,
     /// which may then grow to `budget` bytes.
     pub(crate) fn from_sparse(
@@ -106,54 +186,81 @@ impl DenseRows {
         nv: usize,
         budget: usize,
     ) -> Self {
-        let n = keys * nv;
-        let mut rows = Self {
-            slots: vec![NONE; n],
-            costs: vec![f64::INFINITY; n],
-            nv,
-            budget: Some(budget),
-        };
+        let mut rows = Self::default();
+        rows.reset(nv);
+        rows.budget = Some(budget);
+        rows.grow(keys, usize::MAX);
         for (id, st) in states.iter().enumerate() {
-            let i = st.key as usize * nv + st.vertex as usize;
-            rows.slots[i] = u32::try_from(id).unwrap_or(NONE);
-            rows.costs[i] = sparse.costs[id];
+            let id = u32::try_from(id).unwrap_or(NONE);
+            rows.insert(
+                st.key,
+                st.vertex as usize,
+                id,
+                sparse.costs[id as usize],
+                states,
+            );
         }
         rows
     }
 
-    /// Whether rows for `keys` keys fit `budget` bytes.
+    /// Whether whole rows (every page) for `keys` keys would fit `budget` bytes.
     pub(crate) fn fits(&self, keys: usize, budget: usize) -> bool {
         keys.saturating_mul(self.nv)
             .saturating_mul(BYTES_PER_ROW_VERTEX)
             <= budget
     }
 
-    /// Rows for `keys` keys, if they fit `budget` bytes.
+    /// Page tables for `keys` keys, if they fit `budget` bytes beside the pages held.
     pub(crate) fn grow(&mut self, keys: usize, budget: usize) -> bool {
-        if !self.fits(keys, budget) {
+        let n = keys.saturating_mul(self.pages_per_key());
+        if self.table.len() >= n {
+            return true;
+        }
+        if self.bytes_with(keys, self.slots.len() / self.page_len) > budget {
             return false;
         }
-        let n = keys * self.nv;
-        if self.slots.len() < n {
-            self.slots.resize(n, NONE);
-            self.costs.resize(n, f64::INFINITY);
-        }
+        self.table.resize(n, NONE);
         true
     }
 
-    /// Bytes held by the rows in use.
+    /// Whether one more page fits `budget` bytes.
+    pub(crate) fn page_fits(&self, budget: usize) -> bool {
+        self.bytes() + BYTES_PER_ROW_VERTEX * self.page_len <= budget
+    }
+
+    /// Bytes held by the rows in use (pages and page tables).
     pub(crate) fn bytes(&self) -> usize {
-        self.slots.len() * BYTES_PER_ROW_VERTEX
+        self.slots.len() * BYTES_PER_ROW_VERTEX + self.table.len() * 4
+    }
+
+    /// Bytes of capacity held.
+    pub(crate) fn capacity_bytes(&self) -> usize {
+        self.slots.capacity() * 4 + self.costs.capacity() * 8 + self.table.capacity() * 4
     }
 
     /// Whether key `key` has its row.
     #[inline]
     pub(crate) fn has_row(&self, key: u32) -> bool {
-        (key as usize + 1) * self.nv <= self.slots.len()
+        (key as usize + 1) * self.pages_per_key() <= self.table.len()
+    }
+
+    /// The index of (row, v) in the pages, allocating its page.
+    fn index_or_page(&mut self, row: usize, v: usize) -> usize {
+        let t = row + (v >> self.bits);
+        let mut p = self.table[t];
+        if p == NONE {
+            p = u32::try_from(self.slots.len() / self.page_len).unwrap_or(NONE);
+            self.table[t] = p;
+            let len = self.slots.len() + self.page_len;
+            self.slots.resize(len, NONE);
+            self.costs.resize(len, f64::INFINITY);
+        }
+        p as usize * self.page_len + (v & ((1 << self.bits) - 1))
     }
 }
 
-/// A dense probe: the row index and the cost read there.
+/// A dense probe: the index in the pages ([`NO_PAGE`] if the page is not there) and the
+/// cost read there.
 #[derive(Clone, Copy)]
 pub(crate) struct DenseAt(usize, f64);
 
@@ -180,31 +287,48 @@ impl StateStore for DenseRows {
     type Row = usize;
     #[inline]
     fn row(&self, key: u32) -> usize {
-        key as usize * self.nv
+        key as usize * self.pages_per_key()
     }
     #[inline]
     fn probe_row(&self, row: usize, v: usize, _states: &[State]) -> DenseAt {
-        let i = row + v;
+        let p = self.table[row + (v >> self.bits)];
+        if p == NONE {
+            return DenseAt(NO_PAGE, f64::INFINITY);
+        }
+        let i = p as usize * self.page_len + (v & ((1 << self.bits) - 1));
         DenseAt(i, self.costs[i])
     }
     #[inline]
     fn slot(&self, at: DenseAt) -> u32 {
-        self.slots[at.0]
+        if at.0 == NO_PAGE {
+            NONE
+        } else {
+            self.slots[at.0]
+        }
+    }
+    #[inline]
+    fn needs_page(&self, at: DenseAt) -> bool {
+        at.0 == NO_PAGE
     }
     #[inline]
     fn insert(&mut self, key: u32, v: usize, s: u32, g: f64, _states: &[State]) {
-        let i = key as usize * self.nv + v;
+        let i = self.index_or_page(self.row(key), v);
         self.slots[i] = s;
         self.costs[i] = g;
     }
     #[inline]
     fn improve(&mut self, key: u32, v: usize, _s: u32, g: f64) {
-        self.costs[key as usize * self.nv + v] = g;
+        let i = self.index_or_page(self.row(key), v);
+        self.costs[i] = g;
     }
     #[inline]
-    fn insert_at(&mut self, at: DenseAt, _key: u32, _v: usize, s: u32, g: f64, _states: &[State]) {
-        self.slots[at.0] = s;
-        self.costs[at.0] = g;
+    fn insert_at(&mut self, at: DenseAt, key: u32, v: usize, s: u32, g: f64, states: &[State]) {
+        if at.0 == NO_PAGE {
+            self.insert(key, v, s, g, states);
+        } else {
+            self.slots[at.0] = s;
+            self.costs[at.0] = g;
+        }
     }
     #[inline]
     fn improve_at(&mut self, at: DenseAt, _s: u32, g: f64) {
@@ -213,12 +337,89 @@ impl StateStore for DenseRows {
 }
 
 /// The sparse table: (key, vertex) → state id, and each state's best cost. The index holds
-/// state ids only, hashed by their (key, vertex) read from the state records.
+/// state ids only, hashed by their (key, vertex) read from the state records. Once a search
+/// holds many states under few keys it also keeps [`Marks`], which answer the common probes
+/// (no state yet, or closed) without the hash lookup's two cache misses.
 #[derive(Debug, Default)]
 pub(crate) struct SparseStates {
     index: HashTable<u32>,
     /// Per state id, its best cost ([`CLOSED`] once expanded).
     pub(crate) costs: Vec<f64>,
+    marks: Option<Marks>,
+}
+
+/// Two bits per (key, vertex) — a state exists; it is closed — in pages of 2^[`PAGE_BITS`]
+/// vertices (1 KiB) allocated where states fall, found through a page table per key.
+#[derive(Debug)]
+pub(crate) struct Marks {
+    table: Vec<u32>,
+    words: Vec<u64>,
+    /// Pages per key.
+    ppk: usize,
+    bits: u32,
+}
+
+/// The mark of a (key, vertex) with a state.
+const MARK_STATE: u64 = 1;
+/// The mark of a (key, vertex) whose state is closed.
+const MARK_CLOSED: u64 = 2;
+
+impl Marks {
+    /// Empty marks for a graph of `nv` vertices.
+    fn new(nv: usize) -> Self {
+        let bits = nv
+            .max(1)
+            .next_power_of_two()
+            .trailing_zeros()
+            .min(PAGE_BITS);
+        Self {
+            table: Vec::new(),
+            words: Vec::new(),
+            ppk: nv.div_ceil(1 << bits).max(1),
+            bits,
+        }
+    }
+
+    /// The bytes marks of the states `states` under `keys` keys would take on a graph of
+    /// `nv` vertices.
+    pub(crate) fn bytes_for(nv: usize, keys: usize, states: &[State]) -> usize {
+        let m = Self::new(nv);
+        let pages = pages_touched(states, keys, m.ppk, m.bits);
+        keys.saturating_mul(m.ppk).saturating_mul(4) + pages.saturating_mul((2 << m.bits) / 8)
+    }
+
+    fn bytes(&self) -> usize {
+        self.table.capacity() * 4 + self.words.capacity() * 8
+    }
+
+    /// The two mark bits of (key, v): 0 if no state was recorded.
+    #[inline]
+    fn get(&self, key: u32, v: usize) -> u64 {
+        let t = key as usize * self.ppk + (v >> self.bits);
+        match self.table.get(t) {
+            Some(&p) if p != NONE => {
+                let i = 2 * (((p as usize) << self.bits) | (v & ((1 << self.bits) - 1)));
+                (self.words[i / 64] >> (i % 64)) & 3
+            }
+            _ => 0,
+        }
+    }
+
+    /// Adds `mark` to (key, v).
+    fn set(&mut self, key: u32, v: usize, mark: u64) {
+        let t = key as usize * self.ppk + (v >> self.bits);
+        if self.table.len() <= t {
+            self.table.resize((key as usize + 1) * self.ppk, NONE);
+        }
+        if self.table[t] == NONE {
+            let words_per_page = (2usize << self.bits).div_ceil(64);
+            self.table[t] = u32::try_from(self.words.len() / words_per_page).unwrap_or(NONE);
+            self.words.resize(self.words.len() + words_per_page, 0);
+        }
+        let p = self.table[t] as usize;
+        let i = 2 * ((p << self.bits) | (v & ((1 << self.bits) - 1)));
+        self.words[i / 64] |= mark << (i % 64);
+    }
 }
 
 /// The index hash of (key, vertex): a folded 128-bit multiply, so that both halves reach
@@ -248,6 +449,7 @@ impl SparseStates {
         let mut s = Self {
             index: HashTable::with_capacity(states.len()),
             costs: Vec::with_capacity(states.len()),
+            marks: None,
         };
         for (id, st) in states.iter().enumerate() {
             let (key, v) = (st.key, st.vertex as usize);
@@ -260,16 +462,54 @@ impl SparseStates {
         s
     }
 
-    /// Bytes held: the index at its capacity and the costs.
+    /// Bytes held: the index at its capacity, the costs and the marks.
     pub(crate) fn bytes(&self) -> usize {
         self.index.capacity() * BYTES_PER_INDEX_SLOT
             + self.costs.capacity() * BYTES_PER_SPARSE_STATE
+            + self.marks.as_ref().map_or(0, Marks::bytes)
+    }
+
+    /// Bytes of the marks.
+    pub(crate) fn marks_bytes(&self) -> usize {
+        self.marks.as_ref().map_or(0, Marks::bytes)
+    }
+
+    /// Whether the table keeps marks.
+    pub(crate) fn has_marks(&self) -> bool {
+        self.marks.is_some()
+    }
+
+    /// Starts keeping marks (for a graph of `nv` vertices), from the states held.
+    pub(crate) fn start_marks(&mut self, nv: usize, states: &[State]) {
+        let mut m = Marks::new(nv);
+        for (st, &g) in states.iter().zip(&self.costs) {
+            let closed = if g == CLOSED { MARK_CLOSED } else { 0 };
+            m.set(st.key, st.vertex as usize, MARK_STATE | closed);
+        }
+        self.marks = Some(m);
     }
 
     /// Marks state `s` expanded.
     #[inline]
-    pub(crate) fn close(&mut self, s: u32) {
+    pub(crate) fn close(&mut self, s: u32, states: &[State]) {
         self.costs[s as usize] = CLOSED;
+        if let Some(m) = &mut self.marks {
+            let st = &states[s as usize];
+            m.set(st.key, st.vertex as usize, MARK_CLOSED);
+        }
+    }
+
+    /// The state of (key, v) by the index alone.
+    #[inline]
+    fn find(&self, key: u32, v: usize, states: &[State]) -> SparseAt {
+        let found = self.index.find(hash(key, v), |&s| {
+            let st = &states[s as usize];
+            st.key == key && st.vertex as usize == v
+        });
+        match found {
+            Some(&s) => SparseAt(s, self.costs[s as usize]),
+            None => SparseAt(NONE, f64::INFINITY),
+        }
     }
 }
 
@@ -282,18 +522,29 @@ impl StateStore for SparseStates {
     }
     #[inline]
     fn probe_row(&self, key: u32, v: usize, states: &[State]) -> SparseAt {
-        let found = self.index.find(hash(key, v), |&s| {
-            let st = &states[s as usize];
-            st.key == key && st.vertex as usize == v
-        });
-        match found {
-            Some(&s) => SparseAt(s, self.costs[s as usize]),
-            None => SparseAt(NONE, f64::INFINITY),
+        match &self.marks {
+            // A closed state's id is never asked for by the relaxation (no cost beats it);
+            // `get` looks it up.
+            Some(m) => match m.get(key, v) {
+                0 => SparseAt(NONE, f64::INFINITY),
+                m if m & MARK_CLOSED != 0 => SparseAt(NONE, CLOSED),
+                _ => self.find(key, v, states),
+            },
+            None => self.find(key, v, states),
         }
+    }
+    #[inline]
+    fn get(&self, key: u32, v: usize, states: &[State]) -> (u32, f64) {
+        let at = self.find(key, v, states);
+        (at.0, at.1)
     }
     #[inline]
     fn slot(&self, at: SparseAt) -> u32 {
         at.0
+    }
+    #[inline]
+    fn needs_page(&self, _at: SparseAt) -> bool {
+        false
     }
     #[inline]
     fn insert(&mut self, key: u32, v: usize, s: u32, g: f64, states: &[State]) {
@@ -301,6 +552,9 @@ impl StateStore for SparseStates {
             .insert_unique(hash(key, v), s, |&i| hash_state(states, i));
         debug_assert_eq!(s as usize, self.costs.len(), "state ids are dense");
         self.costs.push(g);
+        if let Some(m) = &mut self.marks {
+            m.set(key, v, MARK_STATE);
+        }
     }
     #[inline]
     fn improve(&mut self, _key: u32, _v: usize, s: u32, g: f64) {
@@ -313,5 +567,130 @@ impl StateStore for SparseStates {
     #[inline]
     fn improve_at(&mut self, _at: SparseAt, s: u32, g: f64) {
         self.costs[s as usize] = g;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::HashMap;
+
+    /// A xorshift stream for the random operations.
+    fn stream(mut x: u64) -> impl FnMut() -> u64 {
+        move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        }
+    }
+
+    /// Random inserts, improvements and closes on both stores, with the marks started
+    /// part-way, against a plain map: every probe (of a present, closed or absent pair)
+    /// gives the map's cost, and the slot wherever the relaxation reads one.
+    fn stores_agree_with_a_map(nv: usize, keys: u32, ops: usize, seed: u64) {
+        let mut next = stream(seed);
+        let mut rows = DenseRows::default();
+        rows.reset(nv);
+        assert!(rows.grow(keys as usize, usize::MAX));
+        let mut sparse = SparseStates::default();
+        let mut states: Vec<State> = Vec::new();
+        let mut oracle: HashMap<(u32, usize), (u32, f64)> = HashMap::new();
+        #[expect(clippy::cast_possible_truncation, reason = "small test values")]
+        for op in 0..ops {
+            if op == ops / 3 {
+                sparse.start_marks(nv, &states);
+            }
+            let r = next();
+            // Clustered vertices (a few pages), and some anywhere.
+            let v = if r.is_multiple_of(3) {
+                (r >> 8) as usize % nv
+            } else {
+                ((r >> 8) as usize % 200 + (nv / 2)) % nv
+            };
+            let key = ((r >> 40) % u64::from(keys)) as u32;
+            let g = ((r >> 20) % 1000) as f64;
+            match oracle.get(&(key, v)).copied() {
+                None => {
+                    let s = states.len() as u32;
+                    states.push(State {
+                        parent: NONE,
+                        vertex: v as u32,
+                        key,
+                    });
+                    let at = rows.probe(key, v, &states);
+                    assert_eq!(at.cost().to_bits(), f64::INFINITY.to_bits());
+                    rows.insert_at(at, key, v, s, g, &states);
+                    sparse.insert(key, v, s, g, &states);
+                    oracle.insert((key, v), (s, g));
+                }
+                Some((s, c)) if c != CLOSED && r.is_multiple_of(2) => {
+                    rows.improve(key, v, s, CLOSED);
+                    sparse.close(s, &states);
+                    oracle.insert((key, v), (s, CLOSED));
+                }
+                Some((s, c)) if c != CLOSED => {
+                    let at = rows.probe(key, v, &states);
+                    rows.improve_at(at, s, g);
+                    sparse.improve(key, v, s, g);
+                    oracle.insert((key, v), (s, g));
+                }
+                Some(_) => {}
+            }
+        }
+        assert!(sparse.has_marks());
+        for key in 0..keys {
+            for v in (0..nv).step_by(7).chain(nv / 2..(nv / 2 + 200).min(nv)) {
+                let (s, c) = oracle
+                    .get(&(key, v))
+                    .copied()
+                    .unwrap_or((NONE, f64::INFINITY));
+                let (d, sp) = (rows.probe(key, v, &states), sparse.probe(key, v, &states));
+                let bits = (d.cost().to_bits(), sp.cost().to_bits());
+                assert_eq!(bits, (c.to_bits(), c.to_bits()), "key {key} v {v}");
+                if c != CLOSED {
+                    assert_eq!((rows.slot(d), sparse.slot(sp)), (s, s), "key {key} v {v}");
+                }
+                for (slot, cost) in [rows.get(key, v, &states), sparse.get(key, v, &states)] {
+                    assert_eq!((slot, cost.to_bits()), (s, c.to_bits()), "key {key} v {v}");
+                }
+            }
+        }
+    }
+
+    /// Small graphs (one page a key, of exactly `nv` vertices) and large ones (pages of 64
+    /// vertices, allocated where states fall).
+    #[test]
+    fn paged_rows_and_marked_table_return_what_was_stored() {
+        stores_agree_with_a_map(3_600, 4, 20_000, 0x9e37_79b9_7f4a_7c15);
+        stores_agree_with_a_map(ONE_PAGE_VERTICES + 1_000, 3, 20_000, 0x2545_f491_4f6c_dd1d);
+        stores_agree_with_a_map(1 << 20, 5, 30_000, 0x1234_5678_9abc_def1);
+    }
+
+    /// Pages are allocated only where states fall: rows for 5 keys of a 1 Mi-vertex graph
+    /// holding states in one cluster take a few pages, not 5 × 12 MiB.
+    #[test]
+    fn paged_rows_take_memory_where_states_are() {
+        let nv = 1 << 20;
+        let mut rows = DenseRows::default();
+        rows.reset(nv);
+        assert!(rows.grow(5, usize::MAX));
+        let mut states = Vec::new();
+        #[expect(clippy::cast_possible_truncation, reason = "small test values")]
+        for k in 0..5u32 {
+            for v in 1000..1300 {
+                states.push(State {
+                    parent: NONE,
+                    vertex: v as u32,
+                    key: k,
+                });
+                let s = states.len() as u32 - 1;
+                rows.insert(k, v, s, 1.0, &states);
+            }
+        }
+        // 300 vertices from 1000 span pages 15..=20 (64 vertices each): 6 per key.
+        assert_eq!(rows.pages_of(5, &states), 30);
+        let tables = 5 * (nv / 64) * 4;
+        assert_eq!(rows.bytes(), tables + 30 * 64 * BYTES_PER_ROW_VERTEX);
     }
 }

@@ -511,3 +511,67 @@ fn a_sparse_search_that_grows_moves_to_rows_and_returns_the_same_classes() {
         }
     }
 }
+
+#[test]
+fn paged_rows_on_a_large_graph_return_the_classes_of_the_table_and_of_whole_rows() {
+    // Rows are paged (64 vertices a page) on graphs of more than 64 Ki vertices, and a sparse
+    // search moves to them after 45 000 states here (half the vertices), taking pages only
+    // where its states are. A page indexed wrongly, or a state lost in a move, changes a
+    // class, a cost or a path. Dijkstra order (no heuristic) makes the search wide; the byte
+    // caps make it start in the table, then move to rows, and (at the smallest) back.
+    let hole = Point::<2>::new(150.5, 150.5);
+    let lat = Lattice::<2>::new(
+        Point::<2>::zeros(),
+        Point::<2>::new(300.0, 300.0),
+        [300, 300],
+        Connectivity::Full,
+        |c| (c - hole).norm() > 0.1,
+    );
+    assert!(lat.vertex_count() > 1 << 16);
+    let keys = ClassKeys::new(
+        &[Singularity::point(hole, 1.0).unwrap()],
+        KeyOptions::default(),
+    )
+    .unwrap();
+    let s = lat.locate(&Point::<2>::new(100.5, 140.5)).unwrap();
+    let g = lat.locate(&Point::<2>::new(200.5, 160.5)).unwrap();
+    let q = |storage: StateStorage, max_bytes: usize| Query {
+        k: 4,
+        storage,
+        heuristic: Heuristic::Zero,
+        limits: Limits {
+            max_bytes,
+            ..Limits::default()
+        },
+        ..Query::default()
+    };
+    let (table, st) = enumerate(&lat, &keys, s, g, &q(StateStorage::Sparse, 1 << 30));
+    assert_eq!(table.len(), 4, "{st:?}");
+    assert!(st.states > 90_000, "a wide search: {st:?}");
+    let mut ended_in_rows = false;
+    // 5 whole rows of 90 000 vertices are 5.4 MB: a quarter of these caps does not hold
+    // them, so `auto` starts in the table.
+    for cap in [16 << 20, 20 << 20, 1 << 30] {
+        let mut memo = EdgeKeys::new(lat.edge_count());
+        let mut it =
+            ClassEnumerator::new(&lat, &keys, &mut memo, s, g, &q(StateStorage::Auto, cap));
+        let auto: Vec<PathClass> = it.by_ref().collect();
+        // The largest cap starts in rows; the others start in the table.
+        ended_in_rows |= cap < 1 << 30 && !it.is_sparse();
+        let (rows, _) = enumerate(&lat, &keys, s, g, &q(StateStorage::Dense, 1 << 30));
+        for other in [&auto, &rows] {
+            assert_eq!(other.len(), table.len(), "cap {cap}");
+            for (a, b) in table.iter().zip(other.iter()) {
+                assert_eq!(
+                    (a.cost.to_bits(), &a.class, &a.vertices),
+                    (b.cost.to_bits(), &b.class, &b.vertices),
+                    "cap {cap}"
+                );
+            }
+        }
+    }
+    assert!(
+        ended_in_rows,
+        "a search that started in the table ended in paged rows"
+    );
+}

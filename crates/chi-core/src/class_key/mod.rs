@@ -349,6 +349,47 @@ impl<const D: usize> ClassKeys<D> {
             })
     }
 
+    /// Whether a segment inside the box [lo, hi] may cross a cone or touch a singularity:
+    /// false only when no cone simplex's bounding box meets [lo, hi] widened by the touch
+    /// tolerance, so that [`ClassKeys::edge_crossings`] of every segment in the box visits
+    /// no cone and finds a zero delta. Always true in D = 2, whose ray index tests segments
+    /// one by one. A graph's memo asks it once for all the edges out of a vertex.
+    ///
+    /// ```
+    /// use chi_core::prelude::*;
+    /// // A unit square loop in the plane z = 0: an edge through its middle may cross its
+    /// // cone; a box that misses every cone holds no crossing edge.
+    /// let p = |x: f64, y: f64, z: f64| Point::<3>::new(x, y, z);
+    /// let sq = [p(0.0, 0.0, 0.0), p(1.0, 0.0, 0.0), p(1.0, 1.0, 0.0), p(0.0, 1.0, 0.0)];
+    /// let keys = ClassKeys::new(&[Singularity::closed_polyline(&sq).unwrap()], Default::default())
+    ///     .unwrap();
+    /// assert!(keys.may_cross_in(&p(0.4, 0.4, -0.1), &p(0.6, 0.6, 0.1)));
+    /// let mut out = Vec::new();
+    /// for far in [p(50.0, 50.0, 50.0), p(-50.0, -50.0, -50.0)] {
+    ///     let near = far + p(1.0, 1.0, 1.0);
+    ///     if !keys.may_cross_in(&far, &near) {
+    ///         keys.edge_crossings(&far, &near, &mut out).unwrap();
+    ///         assert!(out.is_empty());
+    ///     }
+    /// }
+    /// assert!(!keys.may_cross_in(&p(50.0, 50.0, 50.0), &p(51.0, 51.0, 51.0))
+    ///     || !keys.may_cross_in(&p(-50.0, -50.0, -50.0), &p(-49.0, -49.0, -49.0)));
+    /// ```
+    #[must_use]
+    pub fn may_cross_in(&self, lo: &Point<D>, hi: &Point<D>) -> bool {
+        if self.rays.is_some() {
+            return true;
+        }
+        let t = self.touch;
+        let qbox: Aabb<D> = (
+            std::array::from_fn(|k| lo[k] - t),
+            std::array::from_fn(|k| hi[k] + t),
+        );
+        let mut any = false;
+        self.bvh.query(&qbox, |_| any = true);
+        any
+    }
+
     /// [`ClassKeys::edge_crossings`] for only the components `keep` admits: the same
     /// candidates are found, and the exact tests run only for those admitted (for a few
     /// components out of thousands, [`ClassKeys::component_crossings`] visits fewer).

@@ -35,21 +35,34 @@ use crate::heuristic::CostToGo;
 use crate::key_space::KeySpace;
 use crate::open_list::OpenList;
 use crate::query::{Query, StateStorage};
-use crate::state_store::{
-    BYTES_PER_ROW_VERTEX, CLOSED, DenseRows, NONE, Probe, SparseStates, State, StateStore,
-};
+use crate::state_store::{CLOSED, DenseRows, Marks, NONE, Probe, SparseStates, State, StateStore};
 pub use outcome::{ClassKey, PathClass, ReferenceError, SearchStats, StopReason, reference_key};
 use relax::{
     BYTES_PER_OPEN, ROWS_PER_COMPONENT, Relax, Relaxation, SPARSE_STATE_BOUND, Store, dense_budget,
     priority, state_limit,
 };
 
-/// A sparse search first considers dense rows ([`ClassEnumerator::consider_rows`]) once it
-/// holds states for this fraction of the vertices: 1/2.
-const ROWS_CHECK_FRACTION: usize = 2;
+/// A sparse search first considers paged rows ([`ClassEnumerator::consider_rows`]) once it
+/// holds this many states, or states for half the vertices if fewer (then at twice as many
+/// each time): counting the pages its states
+/// touch is one pass over them, so looking early costs little, and a search that covers a
+/// 7.8 M-cell map under tens of keys spends most of its expansions in rows instead of the
+/// table.
+const ROWS_CHECK_FIRST: usize = 1 << 16;
 
 /// How many times the sparse table's bytes the rows may take when a search moves to them.
 const ROWS_OVER_TABLE: usize = 4;
+
+/// Beyond [`ROWS_SMALL`] bytes, the most bytes a state the paged rows may take when a
+/// search moves to them: with the state's record and open-list entry (24 bytes) a stored
+/// state of a large search stays under 64.
+const ROWS_BYTES_PER_STATE: usize = 36;
+
+/// Rows up to this size (4 MiB) need only fit [`ROWS_OVER_TABLE`].
+const ROWS_SMALL: usize = 4 << 20;
+
+/// The sparse table's marks may take at most this fraction (1/4) of its bytes.
+const MARKS_OVER_TABLE: usize = 4;
 
 /// Expansions between two looks at the clock when [`crate::query::Limits::max_time`] is set.
 pub const TIME_CHECK_EVERY: usize = 1 << 10;
@@ -128,8 +141,7 @@ impl SearchBuffers {
     /// Bytes of capacity held.
     #[must_use]
     pub fn capacity_bytes(&self) -> usize {
-        self.rows.slots.capacity() * 4
-            + self.rows.costs.capacity() * 8
+        self.rows.capacity_bytes()
             + self.states.capacity() * std::mem::size_of::<State>()
             + self.heap.capacity_bytes()
     }
@@ -229,8 +241,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                 mut states,
                 mut heap,
             } = buffers;
-            rows.slots.clear();
-            rows.costs.clear();
+            rows.reset(0);
             states.clear();
             heap.clear();
             self.store = Store::Dense(rows);
@@ -302,7 +313,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         };
         let dense = match std::mem::take(&mut self.store) {
             Store::Dense(mut rows) => {
-                rows.nv = nv;
+                rows.reset(nv);
                 (rows.fits(expected, budget) && rows.grow(1, budget)).then_some(rows)
             }
             Store::Sparse(_) => None,
@@ -310,7 +321,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         self.store = dense.map_or_else(|| Store::Sparse(SparseStates::default()), Store::Dense);
         self.state_limit = self.limit();
         if self.is_sparse() && self.query.storage == StateStorage::Auto {
-            self.rows_check = (nv / ROWS_CHECK_FRACTION).max(1);
+            self.rows_check = (nv / 2).clamp(1, ROWS_CHECK_FIRST);
         }
         if self.state_limit == 0 {
             self.stats.stop = Some(StopReason::MemoryCap);
@@ -380,7 +391,9 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         let fixed = self.space.bytes();
         match &self.store {
             Store::Dense(rows) => state_limit(fixed + rows.bytes(), 0, &self.query),
-            Store::Sparse(_) => state_limit(fixed, SPARSE_STATE_BOUND, &self.query),
+            Store::Sparse(sp) => {
+                state_limit(fixed + sp.marks_bytes(), SPARSE_STATE_BOUND, &self.query)
+            }
         }
     }
 
@@ -391,7 +404,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             // Rows adopted mid-search that outgrow a quarter of `max_bytes` are not tried again.
             if rows.budget.is_none() && self.query.storage == StateStorage::Auto {
                 let nv = self.graph.vertex_count();
-                self.rows_check = (2 * self.states.len()).max(nv / ROWS_CHECK_FRACTION);
+                self.rows_check = (2 * self.states.len()).max((nv / 2).min(ROWS_CHECK_FIRST));
             }
             let sparse = SparseStates::from_dense(rows, &self.states);
             self.store = Store::Sparse(sparse);
@@ -399,35 +412,53 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         self.state_limit = self.limit();
     }
 
-    /// A sparse search that has come to hold many states moves them to dense rows when the
-    /// rows of the keys met so far take at most [`ROWS_OVER_TABLE`] times the table's
-    /// bytes, fit a quarter of `max_bytes` and leave room for at least as many states: a
-    /// probe is then one array read instead of a hash lookup. On the Warframe map Simple
+    /// A sparse search that has come to hold many states moves them to paged rows when
+    /// those take at most [`ROWS_BYTES_PER_STATE`] bytes a state (the pages its states
+    /// touch), fit a quarter of `max_bytes` and leave room for at least as many states: a
+    /// probe is then two array reads instead of a hash lookup. On the Warframe map Simple
     /// (1.45 M cells, 1 hole) k = 10 stores 10 M states under 10 keys; all in rows it ran
-    /// in 13.7 s, all in the table 34.5 s. Otherwise it looks again at twice as many
-    /// states.
+    /// in 13.7 s, all in the table 34.5 s. A search that stays in the table starts keeping
+    /// its [`Marks`](crate::state_store::Marks) once they take at most a
+    /// [`MARKS_OVER_TABLE`]th of the table's bytes. Otherwise it looks again at twice as
+    /// many states.
     fn consider_rows(&mut self) {
-        let Store::Sparse(sparse) = &self.store else {
+        let Store::Sparse(sparse) = &mut self.store else {
             self.rows_check = 0;
             return;
         };
         let (nv, keys) = (self.graph.vertex_count(), self.space.len());
-        let bytes = keys.saturating_mul(nv).saturating_mul(BYTES_PER_ROW_VERTEX);
+        let mut rows = DenseRows::default();
+        rows.reset(nv);
+        let pages = rows.pages_of(keys, &self.states);
+        let bytes = rows.bytes_with(keys, pages);
         let budget = self.query.limits.max_bytes / 4;
-        if bytes > budget {
-            // Keys are never dropped: the rows will not fit later either.
+        let limit = state_limit(self.space.bytes() + bytes, 0, &self.query);
+        if bytes <= budget
+            && bytes <= ROWS_OVER_TABLE.saturating_mul(sparse.bytes())
+            && (bytes <= ROWS_SMALL
+                || bytes <= ROWS_BYTES_PER_STATE.saturating_mul(self.states.len()))
+            && limit >= self.state_limit
+        {
+            let rows = DenseRows::from_sparse(sparse, &self.states, keys, nv, budget);
+            self.store = Store::Dense(rows);
+            self.state_limit = self.limit();
             self.rows_check = 0;
             return;
         }
-        let limit = state_limit(self.space.bytes() + bytes, 0, &self.query);
-        if bytes > ROWS_OVER_TABLE * sparse.bytes() || limit < self.state_limit {
-            self.rows_check = self.states.len().saturating_mul(2);
-            return;
+        if !sparse.has_marks()
+            && Marks::bytes_for(nv, keys, &self.states).saturating_mul(MARKS_OVER_TABLE)
+                <= sparse.bytes()
+        {
+            sparse.start_marks(nv, &self.states);
         }
-        let rows = DenseRows::from_sparse(sparse, &self.states, keys, nv, budget);
-        self.store = Store::Dense(rows);
+        let marks = sparse.has_marks();
         self.state_limit = self.limit();
-        self.rows_check = 0;
+        // Keys are never dropped: rows over the budget will not fit later either.
+        self.rows_check = if bytes > budget && marks {
+            0
+        } else {
+            self.states.len().saturating_mul(2)
+        };
     }
 
     fn new_state(&mut self, v: usize, key: u32, g: f64, parent: u32) -> u32 {
@@ -578,7 +609,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             }
             match &mut self.store {
                 Store::Dense(rows) => rows.improve(key, v, s, CLOSED),
-                Store::Sparse(sp) => sp.close(s),
+                Store::Sparse(sp) => sp.close(s, &self.states),
             }
             self.stats.expansions += 1;
             if self.stats.expansions.is_multiple_of(PROGRESS_EVERY)

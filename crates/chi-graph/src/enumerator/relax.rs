@@ -56,6 +56,8 @@ pub(super) trait StoreRows: StateStore {
     fn has_key(&self, key: u32) -> bool;
     /// Makes room for `keys` keys within `query`'s budget for rows; false if they do not fit.
     fn add_key(&mut self, keys: usize, query: &Query) -> bool;
+    /// Whether one more row page fits `query`'s budget for rows.
+    fn page_fits(&self, query: &Query) -> bool;
     /// Bytes held besides the per-state ones.
     fn fixed_bytes(&self) -> usize;
     /// Bytes per state besides its record and open-list entry (for the state cap).
@@ -71,6 +73,10 @@ impl StoreRows for DenseRows {
         let budget = self.budget.unwrap_or_else(|| dense_budget(query));
         self.grow(keys, budget)
     }
+    #[inline]
+    fn page_fits(&self, query: &Query) -> bool {
+        DenseRows::page_fits(self, self.budget.unwrap_or_else(|| dense_budget(query)))
+    }
     fn fixed_bytes(&self) -> usize {
         self.bytes()
     }
@@ -85,6 +91,9 @@ impl StoreRows for SparseStates {
         true
     }
     fn add_key(&mut self, _keys: usize, _query: &Query) -> bool {
+        true
+    }
+    fn page_fits(&self, _query: &Query) -> bool {
         true
     }
     fn fixed_bytes(&self) -> usize {
@@ -252,6 +261,11 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
                 continue;
             }
             let slot = store.slot(at);
+            let new_page = store.needs_page(at);
+            if new_page && !store.page_fits(query) {
+                // The rows cannot take another page: move to the sparse table.
+                return Err(Relax::RowsFull);
+            }
             let t = if slot == NONE {
                 if states.len() >= *state_limit {
                     return Err(Relax::Stop(StopReason::MemoryCap));
@@ -267,6 +281,9 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
                     key: nkey,
                 });
                 store.insert_at(at, nkey, w, t, ng, states);
+                if new_page {
+                    *state_limit = state_limit_for(store, space, query);
+                }
                 t
             } else {
                 states[slot as usize].parent = s;
