@@ -145,15 +145,18 @@ pub(crate) struct DenseRows {
 const NO_PAGE: usize = usize::MAX;
 
 impl DenseRows {
-    /// Empties the rows (keeping their capacity) for a graph of `nv` vertices.
-    pub(crate) fn reset(&mut self, nv: usize) {
+    /// Empties the rows (keeping their capacity) for a graph of `nv` vertices, in whole rows
+    /// (one page a key) when `whole` or when the graph has at most [`ONE_PAGE_VERTICES`],
+    /// else in pages of 2^[`ROW_PAGE_BITS`] vertices. Whole rows spare the probe a
+    /// dependent read of the page table (it is one entry a key).
+    pub(crate) fn reset(&mut self, nv: usize, whole: bool) {
         self.table.clear();
         self.slots.clear();
         self.costs.clear();
         self.nv = nv;
-        let whole = nv.max(1).next_power_of_two().trailing_zeros();
-        (self.bits, self.page_len) = if nv <= ONE_PAGE_VERTICES {
-            (whole, nv.max(1))
+        let all = nv.max(1).next_power_of_two().trailing_zeros();
+        (self.bits, self.page_len) = if whole || nv <= ONE_PAGE_VERTICES {
+            (all, nv.max(1))
         } else {
             (ROW_PAGE_BITS, 1 << ROW_PAGE_BITS)
         };
@@ -177,17 +180,18 @@ impl DenseRows {
         pages_touched(states, keys, self.pages_per_key(), self.bits)
     }
 
-    /// The states of the sparse table moved to rows for `keys` keys over `nv` vertices,
-    /// which may then grow to `budget` bytes.
+    /// The states of the sparse table moved to rows for `keys` keys over `nv` vertices (in
+    /// whole rows if `whole`, see [`DenseRows::reset`]), which may then grow to `budget`
+    /// bytes.
     pub(crate) fn from_sparse(
         sparse: &SparseStates,
         states: &[State],
         keys: usize,
-        nv: usize,
+        (nv, whole): (usize, bool),
         budget: usize,
     ) -> Self {
         let mut rows = Self::default();
-        rows.reset(nv);
+        rows.reset(nv, whole);
         rows.budget = Some(budget);
         rows.grow(keys, usize::MAX);
         for (id, st) in states.iter().enumerate() {
@@ -591,7 +595,7 @@ mod tests {
     fn stores_agree_with_a_map(nv: usize, keys: u32, ops: usize, seed: u64) {
         let mut next = stream(seed);
         let mut rows = DenseRows::default();
-        rows.reset(nv);
+        rows.reset(nv, false);
         assert!(rows.grow(keys as usize, usize::MAX));
         let mut sparse = SparseStates::default();
         let mut states: Vec<State> = Vec::new();
@@ -673,7 +677,7 @@ mod tests {
     fn paged_rows_take_memory_where_states_are() {
         let nv = 1 << 20;
         let mut rows = DenseRows::default();
-        rows.reset(nv);
+        rows.reset(nv, false);
         assert!(rows.grow(5, usize::MAX));
         let mut states = Vec::new();
         #[expect(clippy::cast_possible_truncation, reason = "small test values")]

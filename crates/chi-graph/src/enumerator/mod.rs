@@ -35,7 +35,9 @@ use crate::heuristic::CostToGo;
 use crate::key_space::KeySpace;
 use crate::open_list::OpenList;
 use crate::query::{Query, StateStorage};
-use crate::state_store::{CLOSED, DenseRows, Marks, NONE, Probe, SparseStates, State, StateStore};
+use crate::state_store::{
+    BYTES_PER_ROW_VERTEX, CLOSED, DenseRows, Marks, NONE, Probe, SparseStates, State, StateStore,
+};
 pub use outcome::{ClassKey, PathClass, ReferenceError, SearchStats, StopReason, reference_key};
 use relax::{
     BYTES_PER_OPEN, ROWS_PER_COMPONENT, Relax, Relaxation, SPARSE_STATE_BOUND, Store, dense_budget,
@@ -241,7 +243,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                 mut states,
                 mut heap,
             } = buffers;
-            rows.reset(0);
+            rows.reset(0, true);
             states.clear();
             heap.clear();
             self.store = Store::Dense(rows);
@@ -313,7 +315,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         };
         let dense = match std::mem::take(&mut self.store) {
             Store::Dense(mut rows) => {
-                rows.reset(nv);
+                rows.reset(nv, true);
                 (rows.fits(expected, budget) && rows.grow(1, budget)).then_some(rows)
             }
             Store::Sparse(_) => None,
@@ -427,24 +429,38 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             return;
         };
         let (nv, keys) = (self.graph.vertex_count(), self.space.len());
-        let mut rows = DenseRows::default();
-        rows.reset(nv);
-        let pages = rows.pages_of(keys, &self.states);
-        let bytes = rows.bytes_with(keys, pages);
         let budget = self.query.limits.max_bytes / 4;
-        let limit = state_limit(self.space.bytes() + bytes, 0, &self.query);
-        if bytes <= budget
-            && bytes <= ROWS_OVER_TABLE.saturating_mul(sparse.bytes())
-            && (bytes <= ROWS_SMALL
-                || bytes <= ROWS_BYTES_PER_STATE.saturating_mul(self.states.len()))
-            && limit >= self.state_limit
-        {
-            let rows = DenseRows::from_sparse(sparse, &self.states, keys, nv, budget);
+        // Whole rows if they pass (a probe is then one read), else pages where the states
+        // are (see `DenseRows::reset`).
+        let mut paged = DenseRows::default();
+        paged.reset(nv, false);
+        let whole = keys
+            .saturating_mul(nv)
+            .saturating_mul(BYTES_PER_ROW_VERTEX)
+            .saturating_add(keys * 4);
+        let pages = paged.bytes_with(keys, paged.pages_of(keys, &self.states));
+        let passes = |bytes: usize| {
+            bytes <= budget
+                && bytes <= ROWS_OVER_TABLE.saturating_mul(sparse.bytes())
+                && (bytes <= ROWS_SMALL
+                    || bytes <= ROWS_BYTES_PER_STATE.saturating_mul(self.states.len()))
+                && state_limit(self.space.bytes() + bytes, 0, &self.query) >= self.state_limit
+        };
+        let choice = if passes(whole) {
+            Some(true)
+        } else if passes(pages) {
+            Some(false)
+        } else {
+            None
+        };
+        if let Some(whole) = choice {
+            let rows = DenseRows::from_sparse(sparse, &self.states, keys, (nv, whole), budget);
             self.store = Store::Dense(rows);
             self.state_limit = self.limit();
             self.rows_check = 0;
             return;
         }
+        let bytes = pages;
         if !sparse.has_marks()
             && Marks::bytes_for(nv, keys, &self.states).saturating_mul(MARKS_OVER_TABLE)
                 <= sparse.bytes()
