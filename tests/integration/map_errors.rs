@@ -203,3 +203,68 @@ fn scenarios_exits_1_when_a_published_optimum_is_perturbed() {
         "{err}"
     );
 }
+
+#[test]
+fn scenarios_against_astar_need_no_published_optimum() {
+    // `scenarios --astar` takes its reference from `pathfinding::astar` on the same grid,
+    // for maps whose optimum is not published: with the optimum column zeroed a plain run
+    // fails on every problem and the --astar run passes, and on the file as published the
+    // A* costs it reports equal the published optima (an outside check of the reference).
+    let dir = scratch("astar");
+    let maps = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/maps/movingai");
+    let text = std::fs::read_to_string(maps.join("arena.map.scen")).unwrap();
+    let lines: Vec<String> = text.lines().take(21).map(ToString::to_string).collect();
+    let zeroed: Vec<String> = lines
+        .iter()
+        .enumerate()
+        .map(|(i, l)| {
+            if i == 0 {
+                return l.clone();
+            }
+            let mut f: Vec<&str> = l.split('\t').collect();
+            f[8] = "0";
+            f.join("\t")
+        })
+        .collect();
+    std::fs::write(dir.join("zero.scen"), zeroed.join("\n")).unwrap();
+    std::fs::write(dir.join("ok.scen"), lines.join("\n")).unwrap();
+    let maps_arg = maps.display().to_string();
+    let (code, err) = run(&dir, &["scenarios", "zero.scen", "--maps", &maps_arg]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("20 of 20 problems differ"), "{err}");
+    let (code, err) = run(
+        &dir,
+        &["scenarios", "zero.scen", "--maps", &maps_arg, "--astar"],
+    );
+    assert_eq!(code, 0, "{err}");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_chi-plan"))
+        .current_dir(&dir)
+        .args([
+            "scenarios",
+            "ok.scen",
+            "--maps",
+            &maps_arg,
+            "--astar",
+            "--format",
+            "json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let problems = json["problems"].as_array().unwrap();
+    assert_eq!(problems.len(), 20);
+    for (p, line) in problems.iter().zip(&lines[1..]) {
+        let published: f64 = line.split('\t').nth(8).unwrap().parse().unwrap();
+        let astar = p["optimal"].as_f64().unwrap();
+        assert!(
+            (astar - published).abs() <= 1e-5 * published,
+            "{line}: A* {astar}"
+        );
+        assert_eq!(p["reference"], "A* cost");
+    }
+}

@@ -55,6 +55,26 @@ pub fn astar_on<const D: usize>(grid: &GridGraph<D>, s: usize, g: usize) -> (f64
     (secs, found.map_or(f64::NAN, |(_, c)| c.0), expansions.get())
 }
 
+/// The cost of `pathfinding::astar` on `map`'s grid (unknown cells blocked) for problem
+/// `p`: NaN if a point is off the grid or there is no path. The reference of `chi-plan
+/// scenarios --astar`.
+#[must_use]
+pub fn astar_cost(map: &chi_plan::map::OccupancyGrid, p: &scenario::Problem) -> f64 {
+    fn on<const D: usize>(map: &chi_plan::map::OccupancyGrid, p: &scenario::Problem) -> f64 {
+        let grid = grid_of::<D>(map);
+        let at = |x: &[f64]| grid.locate(&Point::<D>::from_column_slice(x)).ok();
+        match (at(&p.start), at(&p.goal)) {
+            (Some(s), Some(g)) => astar_on(&grid, s, g).1,
+            _ => f64::NAN,
+        }
+    }
+    if map.dims.len() == 3 {
+        on::<3>(map, p)
+    } else {
+        on::<2>(map, p)
+    }
+}
+
 /// A `D`-dimensional grid with the map's blocked cells (unknown cells blocked), all moves:
 /// the baseline's graph.
 #[must_use]

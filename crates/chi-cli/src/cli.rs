@@ -95,6 +95,11 @@ enum Command {
         /// `table` (default) or `json`.
         #[arg(long, value_enum, default_value_t = ScenarioFormat::Table)]
         format: ScenarioFormat,
+        /// Compare with `pathfinding::astar` on the same grid (the map's moves, octile
+        /// heuristic) instead of the file's optimum column: for scenario files of maps whose
+        /// optimum is not published.
+        #[arg(long)]
+        astar: bool,
     },
     /// What a map file holds: cells, resolution, bounds, occupied/free/unknown counts and
     /// the number of holes a plan tells apart.
@@ -311,7 +316,8 @@ fn run(cli: Cli) -> Result<String, InputError> {
             k,
             maps,
             format,
-        } => scenarios(&file, limit, k, maps, format, quiet),
+            astar,
+        } => scenarios(&file, (limit, k, maps), format, astar, quiet),
         Command::MapInfo { file, format } => {
             let info = map_command::info(&file)?;
             match format {
@@ -558,10 +564,9 @@ fn chi(
 /// differs from its published optimum.
 fn scenarios(
     file: &std::path::Path,
-    limit: Option<usize>,
-    k: usize,
-    maps: Option<PathBuf>,
+    (limit, k, maps): (Option<usize>, usize, Option<PathBuf>),
     format: ScenarioFormat,
+    astar: bool,
     quiet: bool,
 ) -> Result<String, InputError> {
     use chi_plan::scenario;
@@ -569,11 +574,18 @@ fn scenarios(
         return Err(InputError::new("--k", "must be at least 1"));
     }
     let bar = progress::Counter::new(quiet, "problems");
-    let outcomes = scenario::run(
-        file,
-        &scenario::RunOptions { limit, k, maps },
-        |done, total| bar.set(done, total),
-    )?;
+    let opts = scenario::RunOptions { limit, k, maps };
+    let progress = |done, total| bar.set(done, total);
+    let outcomes = if astar {
+        scenario::run_against(
+            file,
+            &opts,
+            ("A* cost", crate::bench_maps::astar_cost),
+            progress,
+        )?
+    } else {
+        scenario::run(file, &opts, progress)?
+    };
     bar.finish();
     let text = match format {
         ScenarioFormat::Table => scenario::table(&outcomes, k),
@@ -590,8 +602,13 @@ fn scenarios(
         return Err(InputError::new(
             "scenarios",
             format!(
-                "{differ} of {} problems differ from their published optimum",
-                outcomes.len()
+                "{differ} of {} problems differ from their {}",
+                outcomes.len(),
+                if astar {
+                    "A* cost"
+                } else {
+                    "published optimum"
+                }
             ),
         ));
     }

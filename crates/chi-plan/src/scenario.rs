@@ -201,8 +201,10 @@ pub struct Outcome {
     pub line: usize,
     /// Our cheapest cost (`None`: no path found).
     pub cost: Option<f64>,
-    /// The published optimum.
+    /// The reference cost: the published optimum, or a second method's ([`run_against`]).
     pub optimal: f64,
+    /// What `optimal` is ("published optimum", "A* cost").
+    pub reference: &'static str,
     /// |cost − optimal| / max(optimal, 1).
     pub relative_difference: f64,
     /// Wall time of the query (the planner is built once per map).
@@ -238,13 +240,41 @@ impl Outcome {
 pub fn run(
     file: &Path,
     opts: &RunOptions,
+    progress: impl FnMut(usize, usize),
+) -> Result<Vec<Outcome>, crate::InputError> {
+    run_against(
+        file,
+        opts,
+        ("published optimum", |_, p| p.optimal),
+        progress,
+    )
+}
+
+/// A map's planner and its grid, built once per map of a scenario run.
+type Built = (
+    crate::session::AnyPlanner,
+    Option<std::sync::Arc<crate::map::OccupancyGrid>>,
+);
+
+/// [`run`] with each problem's reference cost from `reference` = (its name, the cost given
+/// the map and the problem) instead of the file's `optimal` column: a second method's
+/// shortest path, for scenario files whose optimum is not published.
+///
+/// # Errors
+/// As [`run`].
+pub fn run_against(
+    file: &Path,
+    opts: &RunOptions,
+    (name, mut reference): (
+        &'static str,
+        impl FnMut(&crate::map::OccupancyGrid, &Problem) -> f64,
+    ),
     mut progress: impl FnMut(usize, usize),
 ) -> Result<Vec<Outcome>, crate::InputError> {
     use crate::InputError;
     let problems = read(file).map_err(|e| InputError::new("scenarios", e))?;
     let take = opts.limit.unwrap_or(problems.len()).min(problems.len());
-    let mut planners: std::collections::HashMap<PathBuf, crate::session::AnyPlanner> =
-        std::collections::HashMap::new();
+    let mut planners: std::collections::HashMap<PathBuf, Built> = std::collections::HashMap::new();
     let mut out = Vec::with_capacity(take);
     let query = crate::scene::QuerySpec {
         k: Some(opts.k.max(1)),
@@ -257,11 +287,16 @@ pub fn run(
             let text = serde_json::json!({"map": {"file": map}, "start": p.start, "goal": p.goal})
                 .to_string();
             let spec = crate::scene::parse(&text)?;
-            planners.insert(map.clone(), crate::session::AnyPlanner::new(&spec)?);
+            let planner = crate::session::AnyPlanner::new(&spec)?;
+            planners.insert(map.clone(), (planner, spec.map_grid));
         }
-        let planner = planners
+        let (planner, grid) = planners
             .get_mut(&map)
             .ok_or_else(|| InputError::new("scenarios", "the planner was just built"))?;
+        let optimal = match grid {
+            Some(g) => reference(g, p),
+            None => p.optimal,
+        };
         let t = std::time::Instant::now();
         let plan = planner
             .plan(&p.start, &p.goal, &query)
@@ -271,10 +306,10 @@ pub fn run(
         out.push(Outcome {
             line: p.line,
             cost,
-            optimal: p.optimal,
-            relative_difference: cost.map_or(f64::INFINITY, |c| {
-                (c - p.optimal).abs() / p.optimal.max(1.0)
-            }),
+            optimal,
+            reference: name,
+            relative_difference: cost
+                .map_or(f64::INFINITY, |c| (c - optimal).abs() / optimal.max(1.0)),
             seconds,
             expansions: plan.stats.expansions,
             classes: plan.classes.len(),
@@ -340,8 +375,11 @@ pub fn summary(outcomes: &[Outcome]) -> String {
     times.sort_by(f64::total_cmp);
     let median = times.get(times.len() / 2).copied().unwrap_or(0.0);
     let total: f64 = times.iter().sum();
+    let reference = outcomes
+        .first()
+        .map_or("published optimum", |o| o.reference);
     format!(
-        "{} problems, {matched} equal to the published optimum (within {MATCH_TOLERANCE:e} relative); largest relative difference {worst:.1e}; query time median {:.2} ms, total {:.3} s",
+        "{} problems, {matched} equal to the {reference} (within {MATCH_TOLERANCE:e} relative); largest relative difference {worst:.1e}; query time median {:.2} ms, total {:.3} s",
         outcomes.len(),
         median * 1e3,
         total
