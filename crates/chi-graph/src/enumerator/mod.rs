@@ -44,12 +44,11 @@ use relax::{
     priority, state_limit,
 };
 
-/// A sparse search first considers paged rows ([`ClassEnumerator::consider_rows`]) once it
-/// holds this many states, or states for half the vertices if fewer (then at twice as many
-/// each time): counting the pages its states
-/// touch is one pass over them, so looking early costs little, and a search that covers a
-/// 7.8 M-cell map under tens of keys spends most of its expansions in rows instead of the
-/// table.
+/// A sparse search first considers rows ([`ClassEnumerator::consider_rows`]) once it holds
+/// this many states, or states for half the vertices if fewer (then at twice as many each
+/// time): counting the pages its states touch is one pass over them, so looking early
+/// costs little, and a search that covers a 7.8 M-cell map under tens of keys spends most
+/// of its expansions in rows instead of the table.
 const ROWS_CHECK_FIRST: usize = 1 << 16;
 
 /// How many times the sparse table's bytes the rows may take when a search moves to them.
@@ -414,14 +413,15 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         self.state_limit = self.limit();
     }
 
-    /// A sparse search that has come to hold many states moves them to paged rows when
-    /// those take at most [`ROWS_BYTES_PER_STATE`] bytes a state (the pages its states
-    /// touch), fit a quarter of `max_bytes` and leave room for at least as many states: a
-    /// probe is then two array reads instead of a hash lookup. On the Warframe map Simple
-    /// (1.45 M cells, 1 hole) k = 10 stores 10 M states under 10 keys; all in rows it ran
-    /// in 13.7 s, all in the table 34.5 s. A search that stays in the table starts keeping
-    /// its [`Marks`](crate::state_store::Marks) once they take at most a
-    /// [`MARKS_OVER_TABLE`]th of the table's bytes. Otherwise it looks again at twice as
+    /// A sparse search that has come to hold many states moves them to rows when those take
+    /// at most [`ROWS_OVER_TABLE`] times the table's bytes, beyond [`ROWS_SMALL`] at most
+    /// [`ROWS_BYTES_PER_STATE`] bytes a state, fit a quarter of `max_bytes` and leave room
+    /// for at least as many states: whole rows if they pass (a probe is one array read),
+    /// else rows in pages where its states are (two reads), instead of a hash lookup. On the
+    /// Warframe map Simple (1.45 M cells, 1 hole) k = 10 stores 10 M states under 10 keys;
+    /// all in rows it ran in 13.7 s, all in the table 34.5 s. A search that stays in the
+    /// table starts keeping its [`Marks`](crate::state_store::Marks) once they take at most
+    /// a [`MARKS_OVER_TABLE`]th of the table's bytes. Otherwise it looks again at twice as
     /// many states.
     fn consider_rows(&mut self) {
         let Store::Sparse(sparse) = &mut self.store else {
