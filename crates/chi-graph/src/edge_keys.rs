@@ -223,11 +223,13 @@ impl EdgeKeys {
             if self.slot.get(f) != UNKNOWN {
                 continue;
             }
-            let (s, r) = if clear {
-                (ZERO, ZERO)
-            } else {
-                self.compute(g, keys, u, f)
-            };
+            if clear {
+                // Not the reverse edges: those sit with the other vertices (a cache miss
+                // each), whose own box query decides them as cheaply when they are left.
+                self.slot.set(f, ZERO);
+                continue;
+            }
+            let (s, r) = self.compute(g, keys, u, f);
             self.slot.set(f, s);
             if let Some(rev) = g.reverse(f) {
                 self.slot.set(rev, r);
