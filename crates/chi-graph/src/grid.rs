@@ -45,6 +45,12 @@ pub struct GridGraph<const D: usize> {
     mirror: Vec<usize>,
     /// Per move: the flat shifts of the cells of its box besides its two ends.
     corners: Vec<Vec<i64>>,
+    /// The cells around a vertex that some move's box holds: their flat shift and per-axis
+    /// offset, in the order of the bits of [`GridGraph::free_around`]'s mask (empty when
+    /// there are more than 128, D ≥ 5: the moves are then tested one by one).
+    around: Vec<(i64, [i64; D])>,
+    /// Per move, the bits of `around` its box needs free (its target and corners).
+    need: Vec<u128>,
 }
 
 impl<const D: usize> GridGraph<D> {
@@ -120,6 +126,7 @@ impl<const D: usize> GridGraph<D> {
                     .collect()
             })
             .collect();
+        let (around, need) = around_and_need(&offsets, &flat);
         Self {
             min,
             h,
@@ -132,7 +139,29 @@ impl<const D: usize> GridGraph<D> {
             weights,
             mirror,
             corners,
+            around,
+            need,
         }
+    }
+
+    /// The free cells among [`GridGraph::around`]'s of v (at coordinates c), as bits: one
+    /// pass of bit tests serves all of v's moves, whose boxes share cells (26 moves in 3-D
+    /// test 98 box cells, 26 of them distinct).
+    #[inline]
+    fn free_around(&self, v: usize, c: &[usize; D]) -> u128 {
+        let base = i64::try_from(v).unwrap_or(i64::MAX);
+        let mut mask = 0u128;
+        for (i, (s, o)) in self.around.iter().enumerate() {
+            let inside = (0..D).all(|k| match o[k] {
+                -1 => c[k] > 0,
+                1 => c[k] + 1 < self.cells[k],
+                _ => true,
+            });
+            if inside && usize::try_from(base + s).is_ok_and(|x| self.is_free(x)) {
+                mask |= 1 << i;
+            }
+        }
+        mask
     }
 
     /// Whether cell `c` (flat index) is free.
@@ -257,7 +286,22 @@ impl<const D: usize> BaseGraph<D> for GridGraph<D> {
         let c = self.coords(v);
         let n = self.offsets.len();
         let base = i64::try_from(v).unwrap_or(i64::MAX);
+        let mask = if self.around.is_empty() {
+            0
+        } else {
+            self.free_around(v, &c)
+        };
         (0..n).filter_map(move |m| {
+            if !self.around.is_empty() {
+                let need = self.need[m];
+                #[expect(
+                    clippy::cast_sign_loss,
+                    clippy::cast_possible_truncation,
+                    reason = "a free target is inside the lattice: 0 ≤ t < cells < 2³²"
+                )]
+                return (mask & need == need)
+                    .then(|| (v * n + m, (base + self.shift[m]) as usize, self.weights[m]));
+            }
             let o = &self.offsets[m];
             let inside = (0..D).all(|k| match o[k] {
                 -1 => c[k] > 0,
@@ -300,6 +344,39 @@ impl<const D: usize> BaseGraph<D> for GridGraph<D> {
             self.offsets.len() == 2 * D,
         )
     }
+}
+
+/// The cells around a vertex that the boxes of `offsets`' moves hold (flat shift by `flat`,
+/// per-axis offset), and per move the bits of those cells its box needs: every combination
+/// of 0 or o[k] per axis but the start. Empty when they are more than 128.
+fn around_and_need<const D: usize>(
+    offsets: &[[i64; D]],
+    flat: &impl Fn(&[i64; D]) -> i64,
+) -> (Vec<(i64, [i64; D])>, Vec<u128>) {
+    let mut around: Vec<(i64, [i64; D])> = Vec::new();
+    let mut need = Vec::with_capacity(offsets.len());
+    for o in offsets {
+        let moved: Vec<usize> = (0..D).filter(|&k| o[k] != 0).collect();
+        let mut bits = 0u128;
+        for m in 1..1usize << moved.len() {
+            let mut c = [0i64; D];
+            for (b, &k) in moved.iter().enumerate() {
+                if m & (1 << b) != 0 {
+                    c[k] = o[k];
+                }
+            }
+            let i = around.iter().position(|(_, a)| *a == c).unwrap_or_else(|| {
+                around.push((flat(&c), c));
+                around.len() - 1
+            });
+            if i >= 128 {
+                return (Vec::new(), Vec::new());
+            }
+            bits |= 1 << i;
+        }
+        need.push(bits);
+    }
+    (around, need)
 }
 
 impl<const D: usize> GridGraph<D> {
