@@ -17,6 +17,7 @@ grid, is the check).
 """
 
 import argparse
+import os
 import random
 
 
@@ -117,6 +118,7 @@ def main():
         problems.append(free_near(rng.randrange(a.n), rng.randrange(a.n))
                         + free_near(rng.randrange(a.n), rng.randrange(a.n)))
     problems.append(free_near(1, 1) + free_near(a.n - 2, a.n - 2))
+    os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
     with open(a.out + ".map", "w") as f:
         f.write(f"type octile\nheight {a.n}\nwidth {a.n}\nmap\n")
         for row in g:

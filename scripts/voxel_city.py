@@ -14,6 +14,7 @@ A* cost of the same grid beside the planner's, which is the check.
 """
 
 import argparse
+import os
 import random
 
 
@@ -75,6 +76,7 @@ def main():
         p = (rng.randrange(a.x), rng.randrange(a.y), rng.randrange(a.z))
         if p not in blocked:
             free.append(p)
+    os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
     with open(a.out + ".3dmap", "w") as f:
         f.write(f"voxel {a.x} {a.y} {a.z}\n")
         for x, y, z in sorted(blocked):
