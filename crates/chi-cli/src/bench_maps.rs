@@ -55,23 +55,42 @@ pub fn astar_on<const D: usize>(grid: &GridGraph<D>, s: usize, g: usize) -> (f64
     (secs, found.map_or(f64::NAN, |(_, c)| c.0), expansions.get())
 }
 
-/// The cost of `pathfinding::astar` on `map`'s grid (unknown cells blocked) for problem
-/// `p`: NaN if a point is off the grid or there is no path. The reference of `chi-plan
-/// scenarios --astar`.
-#[must_use]
-pub fn astar_cost(map: &chi_plan::map::OccupancyGrid, p: &scenario::Problem) -> f64 {
-    fn on<const D: usize>(map: &chi_plan::map::OccupancyGrid, p: &scenario::Problem) -> f64 {
-        let grid = grid_of::<D>(map);
-        let at = |x: &[f64]| grid.locate(&Point::<D>::from_column_slice(x)).ok();
-        match (at(&p.start), at(&p.goal)) {
-            (Some(s), Some(g)) => astar_on(&grid, s, g).1,
-            _ => f64::NAN,
+/// `pathfinding::astar` as the reference of `chi-plan scenarios --astar`: the cost of each
+/// problem on its map's grid (unknown cells blocked), the grid built once per map.
+#[derive(Default)]
+pub struct AstarReference {
+    /// The last map's address and its grid.
+    plane: Option<(usize, GridGraph<2>)>,
+    space: Option<(usize, GridGraph<3>)>,
+}
+
+impl AstarReference {
+    /// The A* cost of problem `p` on `map`: NaN if a point is off the grid or there is no
+    /// path.
+    pub fn cost(&mut self, map: &chi_plan::map::OccupancyGrid, p: &scenario::Problem) -> f64 {
+        fn on<const D: usize>(
+            cache: &mut Option<(usize, GridGraph<D>)>,
+            map: &chi_plan::map::OccupancyGrid,
+            p: &scenario::Problem,
+        ) -> f64 {
+            let id = std::ptr::from_ref(map) as usize;
+            if cache.as_ref().is_none_or(|(m, _)| *m != id) {
+                *cache = Some((id, grid_of::<D>(map)));
+            }
+            let Some((_, grid)) = cache.as_ref() else {
+                return f64::NAN;
+            };
+            let at = |x: &[f64]| grid.locate(&Point::<D>::from_column_slice(x)).ok();
+            match (at(&p.start), at(&p.goal)) {
+                (Some(s), Some(g)) => astar_on(grid, s, g).1,
+                _ => f64::NAN,
+            }
         }
-    }
-    if map.dims.len() == 3 {
-        on::<3>(map, p)
-    } else {
-        on::<2>(map, p)
+        if map.dims.len() == 3 {
+            on::<3>(&mut self.space, map, p)
+        } else {
+            on::<2>(&mut self.plane, map, p)
+        }
     }
 }
 

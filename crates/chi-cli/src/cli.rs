@@ -577,10 +577,11 @@ fn scenarios(
     let opts = scenario::RunOptions { limit, k, maps };
     let progress = |done, total| bar.set(done, total);
     let outcomes = if astar {
+        let mut reference = crate::bench_maps::AstarReference::default();
         scenario::run_against(
             file,
             &opts,
-            ("A* cost", crate::bench_maps::astar_cost),
+            ("A* cost", |map, p| reference.cost(map, p)),
             progress,
         )?
     } else {
