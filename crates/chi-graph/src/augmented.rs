@@ -59,6 +59,11 @@ impl<const D: usize, G: BaseGraph<D>> AugmentedGraph<D, G> {
         &self.keys
     }
 
+    /// The memo of the edges' crossing deltas found so far.
+    pub fn memo(&self) -> &EdgeKeys {
+        &self.memo
+    }
+
     /// The classes from `start` to `goal` in cost order, as [`k_classes`] finds them, with
     /// this graph's memo (kept for the next query).
     pub fn classes(

@@ -34,14 +34,33 @@ const FIRST: u32 = 3;
 /// an edge in pages allocated where a search has been (an implicit 62-million-cell lattice
 /// has 1.6 billion edge slots), and the pool index of the few edges that cross something in
 /// a hash table.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct EdgeKeys {
     slot: Slots,
-    /// Distinct non-zero deltas; edges with equal deltas share an entry, so a search can
-    /// cache "key + delta" per entry.
-    pool: Vec<Box<[Crossing]>>,
-    pool_ids: rustc_hash::FxHashMap<Box<[Crossing]>, u32>,
+    /// Distinct non-zero deltas, end to end: delta i is `pool[starts[i]..starts[i + 1]]`.
+    /// Edges with equal deltas share an entry, so a search can cache "key + delta" per
+    /// entry. On a map with thousands of holes most crossing edges have a delta of their own
+    /// (a 512² random map's rays are 32 to a unit of width), so each is stored once, with
+    /// no allocation of its own.
+    pool: Vec<Crossing>,
+    starts: Vec<usize>,
+    /// Delta ids (from 0) by the hash of their entries.
+    pool_ids: hashbrown::HashTable<u32>,
     blocked: usize,
+}
+
+impl Default for EdgeKeys {
+    fn default() -> Self {
+        Self::new(0)
+    }
+}
+
+/// The hash of a delta's entries.
+fn hash_of(c: &[Crossing]) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = rustc_hash::FxHasher::default();
+    c.hash(&mut h);
+    h.finish()
 }
 
 /// The most edges whose memo is a flat array (4 bytes an edge: 128 MiB).
@@ -147,9 +166,22 @@ impl EdgeKeys {
                 crossing: rustc_hash::FxHashMap::default(),
             },
             pool: Vec::new(),
-            pool_ids: rustc_hash::FxHashMap::default(),
+            starts: vec![0],
+            pool_ids: hashbrown::HashTable::new(),
             blocked: 0,
         }
+    }
+
+    /// Forgets every delta (keeping the flat table's allocation): the memo is a cache, and
+    /// a caller that keeps it across queries may bound it so.
+    pub fn clear(&mut self) {
+        self.slot.flat.fill(UNKNOWN);
+        self.slot.pages.fill(None);
+        self.slot.crossing = rustc_hash::FxHashMap::default();
+        self.pool = Vec::new();
+        self.starts = vec![0];
+        self.pool_ids = hashbrown::HashTable::new();
+        self.blocked = 0;
     }
 
     /// Number of edges found to touch a singularity so far.
@@ -168,11 +200,16 @@ impl EdgeKeys {
     #[must_use]
     pub fn bytes(&self) -> usize {
         self.slot.bytes()
-            + self
-                .pool
-                .iter()
-                .map(|p| 2 * (p.len() * 16 + 16))
-                .sum::<usize>()
+            + self.pool.capacity() * std::mem::size_of::<Crossing>()
+            + self.starts.capacity() * 8
+            + self.pool_ids.capacity() * 5
+    }
+
+    /// Bytes [`EdgeKeys::clear`] gives back: all but the flat table of a small graph's
+    /// slots.
+    #[must_use]
+    pub fn cache_bytes(&self) -> usize {
+        self.bytes() - self.slot.flat.len() * 4
     }
 
     /// Whether edge `e` is known to cross nothing (most edges): the search's fast path.
@@ -242,19 +279,33 @@ impl EdgeKeys {
         match self.slot.get(e) {
             ZERO => Delta::Zero,
             BLOCKED => Delta::Blocked,
-            s => Delta::Crossings(&self.pool[(s - FIRST) as usize], s),
+            s => {
+                let i = (s - FIRST) as usize;
+                Delta::Crossings(&self.pool[self.starts[i]..self.starts[i + 1]], s)
+            }
         }
     }
 
-    fn intern(&mut self, c: Vec<Crossing>) -> u32 {
-        let c = c.into_boxed_slice();
-        if let Some(&id) = self.pool_ids.get(&c) {
-            return id;
+    fn intern(&mut self, c: &[Crossing]) -> u32 {
+        let Self {
+            pool,
+            starts,
+            pool_ids,
+            ..
+        } = self;
+        let h = hash_of(c);
+        let entries = |id: u32| &pool[starts[id as usize]..starts[id as usize + 1]];
+        if let Some(&id) = pool_ids.find(h, |&id| entries(id) == c) {
+            return id + FIRST;
         }
-        self.pool.push(c.clone());
-        let id = u32::try_from(self.pool.len() - 1).unwrap_or(u32::MAX - FIRST) + FIRST;
-        self.pool_ids.insert(c, id);
-        id
+        let id = u32::try_from(starts.len() - 1).unwrap_or(u32::MAX - FIRST);
+        pool.extend_from_slice(c);
+        starts.push(pool.len());
+        let (pool, starts) = (&*pool, &*starts);
+        pool_ids.insert_unique(h, id, |&id| {
+            hash_of(&pool[starts[id as usize]..starts[id as usize + 1]])
+        });
+        id + FIRST
     }
 
     fn compute<const D: usize, G: BaseGraph<D>>(
@@ -274,7 +325,7 @@ impl EdgeKeys {
                         delta: -x.delta,
                     })
                     .collect();
-                (self.intern(c), self.intern(neg))
+                (self.intern(&c), self.intern(&neg))
             }
             Err(_) => {
                 self.blocked += 1;
@@ -299,7 +350,7 @@ impl EdgeKeys {
         for (e, r) in results {
             let s = match r {
                 Ok(c) if c.is_empty() => ZERO,
-                Ok(c) => self.intern(c),
+                Ok(c) => self.intern(&c),
                 Err(_) => {
                     self.blocked += 1;
                     BLOCKED

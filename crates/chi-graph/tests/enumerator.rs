@@ -575,3 +575,85 @@ fn paged_rows_on_a_large_graph_return_the_classes_of_the_table_and_of_whole_rows
         "a search that started in the table ended in paged rows"
     );
 }
+
+/// The memo's deltas, stored end to end in one pool and found again by hash, are what
+/// chi-core's crossing counts give for every edge, before and after [`EdgeKeys::clear`]
+/// (which gives their memory back), and a search with a cleared memo returns the classes of
+/// a fresh one.
+#[test]
+fn memo_deltas_equal_the_crossing_counts_before_and_after_clearing() {
+    // 14 point holes on a 24 × 24 lattice: rays of nearby holes overlap, so edges cross
+    // several at once and many deltas are distinct.
+    let holes: Vec<Point<2>> = (0..14)
+        .map(|i| {
+            // Off every edge's line: (n + 0.3, m + 0.6) is on no row or column of cell
+            // centres and on neither diagonal through them.
+            let (n, m) = ((i * 7) % 17, (i * 4 + i / 3) % 17);
+            Point::<2>::new(f64::from(3 + n) + 0.3, f64::from(3 + m) + 0.6)
+        })
+        .collect();
+    let lat = Lattice::<2>::new(
+        Point::<2>::zeros(),
+        Point::<2>::new(24.0, 24.0),
+        [24, 24],
+        Connectivity::Full,
+        |c| holes.iter().all(|h| (c - h).norm() > 0.3),
+    );
+    let sings: Vec<Singularity<2>> = holes
+        .iter()
+        .map(|h| Singularity::point(*h, 1.0).unwrap())
+        .collect();
+    let keys = ClassKeys::new(&sings, KeyOptions::default()).unwrap();
+    let mut memo = EdgeKeys::new(lat.edge_count());
+    let check = |memo: &mut EdgeKeys, order: &mut dyn Iterator<Item = usize>| {
+        let mut distinct = std::collections::HashSet::new();
+        for u in order {
+            for (e, w, _) in lat.out_edges(u) {
+                let want = keys.crossings(&lat.position(u), &lat.position(w)).unwrap();
+                let mut got = vec![0; keys.len()];
+                match memo.get(&lat, &keys, u, e) {
+                    chi_graph::edge_keys::Delta::Zero => {}
+                    chi_graph::edge_keys::Delta::Blocked => panic!("edge {e} blocked"),
+                    chi_graph::edge_keys::Delta::Crossings(c, slot) => {
+                        distinct.insert((slot, c.len() > 1));
+                        for x in c {
+                            got[x.component] += x.delta;
+                        }
+                    }
+                }
+                assert_eq!(got, want, "edge {e} from {u}");
+            }
+        }
+        (distinct.len(), distinct.iter().filter(|d| d.1).count())
+    };
+    let n = lat.vertex_count();
+    let distinct = check(&mut memo, &mut (0..n));
+    assert!(
+        distinct.0 > 30 && distinct.1 > 5,
+        "{distinct:?} distinct deltas, of several crossings"
+    );
+    let full = memo.cache_bytes();
+    memo.clear();
+    assert!(
+        memo.cache_bytes() < full / 4,
+        "{} of {full}",
+        memo.cache_bytes()
+    );
+    assert_eq!(memo.known(), 0);
+    assert_eq!(check(&mut memo, &mut (0..n).rev()), distinct);
+
+    let (s, g) = (lat.locate(&Point::<2>::new(0.5, 0.5)).unwrap(), n - 1);
+    let q = Query {
+        k: 8,
+        ..Query::default()
+    };
+    memo.clear();
+    let again: Vec<PathClass> = ClassEnumerator::new(&lat, &keys, &mut memo, s, g, &q).collect();
+    let (fresh, _) = enumerate(&lat, &keys, s, g, &q);
+    assert_eq!(again.len(), 8);
+    for (a, b) in again.iter().zip(&fresh) {
+        assert_eq!(a.class, b.class);
+        assert_eq!(a.vertices, b.vertices);
+        assert_eq!(a.cost.to_bits(), b.cost.to_bits());
+    }
+}

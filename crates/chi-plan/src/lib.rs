@@ -31,6 +31,7 @@ pub mod lower;
 pub mod map;
 pub mod output;
 pub mod planner;
+mod potentials;
 pub mod scenario;
 pub mod scene;
 pub mod session;

@@ -28,8 +28,8 @@ pub struct Planner<const D: usize> {
     heuristic: Option<(HeuristicFor, CostToGo)>,
     /// The last search's storage, reused by the next (no fresh pages per query).
     buffers: SearchBuffers,
-    /// Φ per component at the vertices queried so far (start and goal cells).
-    potentials: std::collections::HashMap<usize, Vec<f64>>,
+    /// Φ per component at recently queried start and goal cells.
+    potentials: crate::potentials::Potentials,
     /// Skeleton components left out of the keys (`skeleton.min_size`, `skeleton.ignore`).
     dropped: Vec<crate::holes::DroppedOut>,
     /// Whether free lattice cells imply smoothing's exact obstacle test (found at the first
@@ -39,6 +39,34 @@ pub struct Planner<const D: usize> {
 
 fn arr<const D: usize>(v: &[f64], path: &str) -> Result<Point<D>, InputError> {
     crate::point::<D>(v, path, "workspace.min")
+}
+
+/// The most bytes of search storage, and of the edge memo's deltas, a planner keeps from
+/// one query to the next (256 MiB each): beyond, they are given back and rebuilt as needed.
+const KEEP_BETWEEN_QUERIES: usize = 256 << 20;
+
+/// The bytes a [`Planner`] keeps between queries ([`Planner::held_bytes`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct HeldBytes {
+    /// The edge memo: a slot per edge (4 bytes on graphs of up to 2²⁵ edges, 2 bits in
+    /// pages where searches went above) and the deltas of the crossing edges met, which are
+    /// forgotten after a query once they take over 256 MiB.
+    pub edge_memo: usize,
+    /// The last search's storage, kept for reuse when it took at most 256 MiB.
+    pub search: usize,
+    /// The last goal's heuristic.
+    pub heuristic: usize,
+    /// Φ at recent start and goal cells: at most 16 MiB (the last query's two cells
+    /// whatever their size), least recently used dropped first.
+    pub potentials: usize,
+}
+
+impl HeldBytes {
+    /// The sum.
+    #[must_use]
+    pub fn total(&self) -> usize {
+        self.edge_memo + self.search + self.heuristic + self.potentials
+    }
 }
 
 /// What a cached heuristic was built for: the goal, the kind, and for the lazy one the
@@ -89,7 +117,7 @@ impl<const D: usize> Planner<D> {
             singularities: built.singularities,
             heuristic: None,
             buffers: SearchBuffers::default(),
-            potentials: std::collections::HashMap::new(),
+            potentials: crate::potentials::Potentials::default(),
             dropped: built.dropped,
             scene,
             cells_suffice: std::sync::OnceLock::new(),
@@ -176,7 +204,9 @@ impl<const D: usize> Planner<D> {
         // evaluated on another core while the search runs (in D = 4 both take milliseconds),
         // unless the search itself needs χ (a |χ| bound).
         let m = self.graph.keys().len();
-        let known = match (self.potentials.get(&s), self.potentials.get(&g)) {
+        self.potentials.touch(s);
+        self.potentials.touch(g);
+        let known = match (self.potentials.get(s), self.potentials.get(g)) {
             (Some(a), Some(b)) => Some(a.iter().zip(b).map(|(a, b)| b - a).collect::<Vec<_>>()),
             _ => None,
         };
@@ -215,8 +245,14 @@ impl<const D: usize> Planner<D> {
             }
         })?;
         // Keep at most 256 MiB between queries: one huge search should not pin its memory.
-        if buffers.capacity_bytes() <= 256 << 20 {
+        if buffers.capacity_bytes() <= KEEP_BETWEEN_QUERIES {
             self.buffers = buffers;
+        }
+        // The memo grows with the edges the queries have crossed: on a map with thousands
+        // of holes nearly every crossing edge has a delta of its own.
+        let (_, _, memo) = self.graph.parts_mut();
+        if memo.cache_bytes() > KEEP_BETWEEN_QUERIES {
+            memo.clear();
         }
         let offset = match (known, missing) {
             (Some(o), _) => o,
@@ -276,6 +312,18 @@ impl<const D: usize> Planner<D> {
     #[must_use]
     pub fn lattice(&self) -> &AnyLattice<D> {
         self.graph.graph()
+    }
+
+    /// What this planner keeps from one query to the next besides its scene, lattice and
+    /// keys; bounded however many queries are planned.
+    #[must_use]
+    pub fn held_bytes(&self) -> HeldBytes {
+        HeldBytes {
+            edge_memo: self.graph.memo().bytes(),
+            search: self.buffers.capacity_bytes(),
+            heuristic: self.heuristic.as_ref().map_or(0, |(_, h)| h.bytes()),
+            potentials: self.potentials.bytes(),
+        }
     }
 
     /// Plans from `start` to `goal` with the scene's query options.
@@ -573,12 +621,12 @@ pub const BYTES_PER_PATH_POINT: usize = 8 + 24 + 8 * 4;
 fn potentials_of<const D: usize>(
     keys: &ClassKeys<D>,
     lattice: &AnyLattice<D>,
-    cache: &std::collections::HashMap<usize, Vec<f64>>,
+    cache: &crate::potentials::Potentials,
     s: usize,
     g: usize,
 ) -> (Vec<f64>, Vec<f64>) {
     let at = |v: usize| {
-        cache.get(&v).cloned().unwrap_or_else(|| {
+        cache.get(v).cloned().unwrap_or_else(|| {
             // A potential whose quadrature did not converge is unknown (NaN): `search`
             // refuses to report a χ built on it.
             keys.potential(&lattice.position(v))

@@ -135,6 +135,12 @@ impl AnyPlanner {
     pub fn scene(&self) -> &crate::lower::Scene {
         with_planner!(self, p => p.scene())
     }
+
+    /// As [`Planner::held_bytes`].
+    #[must_use]
+    pub fn held_bytes(&self) -> crate::planner::HeldBytes {
+        with_planner!(self, p => p.held_bytes())
+    }
 }
 
 /// One scene and its planner: build once, plan many times, move obstacles between plans.

@@ -12,6 +12,7 @@ mod huge_time_limit;
 mod map_beyond_two_to_the_27_voxels;
 mod motion_faster_than_the_workspace;
 mod newline_in_field_name;
+mod planner_memory_across_queries;
 mod primitive_skeleton_missing_a_hole;
 mod reference_class_refused_by_the_filters;
 mod reference_off_the_cell_centre;
