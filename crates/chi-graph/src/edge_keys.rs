@@ -81,11 +81,22 @@ struct Slots {
 }
 
 impl Slots {
-    #[inline]
+    #[expect(
+        clippy::inline_always,
+        reason = "the search's zero-delta test on every edge: left to itself the compiler \
+                  made it a call (1.2 M a 16³ query, callgrind)"
+    )]
+    #[inline(always)]
     fn get(&self, e: usize) -> u32 {
         if let Some(&s) = self.flat.get(e) {
             return s;
         }
+        self.get_paged(e)
+    }
+
+    /// [`Slots::get`] beyond the flat table.
+    #[inline]
+    fn get_paged(&self, e: usize) -> u32 {
         let Some(Some(page)) = self.pages.get(e / PAGE_EDGES) else {
             return self.crossing.get(&e).copied().unwrap_or(UNKNOWN);
         };

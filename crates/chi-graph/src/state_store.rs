@@ -136,6 +136,10 @@ pub(crate) struct DenseRows {
     bits: u32,
     /// Vertices per page: 2^`bits`, or `nv` when a key's row is one page.
     page_len: usize,
+    /// Pages in one key's row.
+    ppk: usize,
+    /// Whether a key's row is one page (whole rows).
+    whole: bool,
     /// The bytes these rows may grow to, when set by [`DenseRows::from_sparse`] (the
     /// query's budget otherwise).
     pub(crate) budget: Option<usize>,
@@ -155,17 +159,20 @@ impl DenseRows {
         self.costs.clear();
         self.nv = nv;
         let all = nv.max(1).next_power_of_two().trailing_zeros();
-        (self.bits, self.page_len) = if whole || nv <= ONE_PAGE_VERTICES {
+        self.whole = whole || nv <= ONE_PAGE_VERTICES;
+        (self.bits, self.page_len) = if self.whole {
             (all, nv.max(1))
         } else {
             (ROW_PAGE_BITS, 1 << ROW_PAGE_BITS)
         };
+        self.ppk = nv.div_ceil(1 << self.bits).max(1);
         self.budget = None;
     }
 
     /// Pages in one key's row.
+    #[inline]
     fn pages_per_key(&self) -> usize {
-        self.nv.div_ceil(1 << self.bits).max(1)
+        self.ppk
     }
 
     /// The bytes rows of `keys` keys take when they hold the (key, page) pairs `pages`
@@ -286,16 +293,35 @@ impl Probe for SparseAt {
     }
 }
 
+/// A key located in the rows: the start of its page table and, in whole rows, of its one
+/// page ([`NO_PAGE`] if it has none yet, or the rows are paged).
+#[derive(Clone, Copy)]
+pub(crate) struct DenseRow {
+    table: usize,
+    page: usize,
+}
+
 impl StateStore for DenseRows {
     type At = DenseAt;
-    type Row = usize;
+    type Row = DenseRow;
     #[inline]
-    fn row(&self, key: u32) -> usize {
-        key as usize * self.pages_per_key()
+    fn row(&self, key: u32) -> DenseRow {
+        let table = key as usize * self.pages_per_key();
+        let page = match self.table.get(table) {
+            Some(&p) if self.whole && p != NONE => p as usize * self.page_len,
+            _ => NO_PAGE,
+        };
+        DenseRow { table, page }
     }
     #[inline]
-    fn probe_row(&self, row: usize, v: usize, _states: &[State]) -> DenseAt {
-        let p = self.table[row + (v >> self.bits)];
+    fn probe_row(&self, row: DenseRow, v: usize, _states: &[State]) -> DenseAt {
+        // Whole rows (the common case on small lattices): one read. A row located before
+        // its page was made reads through the table below and finds it.
+        if row.page != NO_PAGE {
+            let i = row.page + v;
+            return DenseAt(i, self.costs[i]);
+        }
+        let p = self.table[row.table + (v >> self.bits)];
         if p == NONE {
             return DenseAt(NO_PAGE, f64::INFINITY);
         }
@@ -316,13 +342,13 @@ impl StateStore for DenseRows {
     }
     #[inline]
     fn insert(&mut self, key: u32, v: usize, s: u32, g: f64, _states: &[State]) {
-        let i = self.index_or_page(self.row(key), v);
+        let i = self.index_or_page(key as usize * self.pages_per_key(), v);
         self.slots[i] = s;
         self.costs[i] = g;
     }
     #[inline]
     fn improve(&mut self, key: u32, v: usize, _s: u32, g: f64) {
-        let i = self.index_or_page(self.row(key), v);
+        let i = self.index_or_page(key as usize * self.pages_per_key(), v);
         self.costs[i] = g;
     }
     #[inline]
