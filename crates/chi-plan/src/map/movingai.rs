@@ -32,8 +32,21 @@ pub(super) fn parse_movingai(text: &str) -> Result<OccupancyGrid, LineError> {
         Some(_) => return Err((1, format!("expected `type octile`, found {:?}", lines[0]))),
         None => return Err((1, "the file is empty: expected `type octile`".into())),
     }
-    let h = header_count(&lines, 2, "height")?;
-    let w = header_count(&lines, 3, "width")?;
+    // `height` then `width`, as the format says; some copies give them the other way.
+    let swapped = lines
+        .get(1)
+        .is_some_and(|l| l.split_whitespace().next() == Some("width"));
+    let (h, w) = if swapped {
+        (
+            header_count(&lines, 3, "height")?,
+            header_count(&lines, 2, "width")?,
+        )
+    } else {
+        (
+            header_count(&lines, 2, "height")?,
+            header_count(&lines, 3, "width")?,
+        )
+    };
     if lines.get(3).map(|l| l.trim()) != Some("map") {
         return Err((4, "expected the line `map` before the rows".into()));
     }
@@ -47,7 +60,8 @@ pub(super) fn parse_movingai(text: &str) -> Result<OccupancyGrid, LineError> {
     }
     let mut g = OccupancyGrid::new(vec![w, h], vec![0.0, 0.0], 1.0, Cell::Free);
     for (y, row) in rows.iter().take(h).enumerate() {
-        let row = row.trim_end_matches('\r');
+        // A line ending in \r\n, or trailing blanks: no map character is white space.
+        let row = row.trim_end();
         if row.len() != w {
             return Err((
                 5 + y,
@@ -151,6 +165,35 @@ mod tests {
         );
         assert_eq!(
             parse_movingai("type octile\nheight 2\nwidth 3\nmap\n.@\nT.G\n")
+                .unwrap_err()
+                .0,
+            5
+        );
+    }
+
+    /// Copies of MovingAI maps met elsewhere: `width` before `height`, rows ending in
+    /// `\r\n` or trailing blanks. A map 3 wide and 2 high is read the same from each.
+    #[test]
+    fn octile_maps_with_swapped_header_lines_or_trailing_blanks_read_alike() {
+        let plain = parse_movingai("type octile\nheight 2\nwidth 3\nmap\n.@.\nT.G\n").unwrap();
+        for text in [
+            "type octile\nwidth 3\nheight 2\nmap\n.@.\nT.G\n",
+            "type octile\r\nheight 2\r\nwidth 3\r\nmap\r\n.@.\r\nT.G\r\n",
+            "type octile\nheight 2\nwidth 3\nmap\n.@.  \nT.G\t\n\n",
+        ] {
+            let g = parse_movingai(text).unwrap();
+            assert_eq!(g.dims, plain.dims, "{text:?}");
+            assert!((0..6).all(|i| g.get(i) == plain.get(i)), "{text:?}");
+        }
+        // Still refused: a header naming neither, and a row one short.
+        assert_eq!(
+            parse_movingai("type octile\nwidth 3\nwidth 2\nmap\n.@.\nT.G\n")
+                .unwrap_err()
+                .0,
+            3
+        );
+        assert_eq!(
+            parse_movingai("type octile\nwidth 3\nheight 2\nmap\n.@\nT.G\n")
                 .unwrap_err()
                 .0,
             5
