@@ -52,6 +52,11 @@ pub(crate) const ROW_PAGE_BITS: u32 = 6;
 /// then costs one read that stays in L1.
 pub(crate) const ONE_PAGE_VERTICES: usize = 1 << 16;
 
+/// The bits a vertex id of a graph of `nv` vertices takes: a page of 2^that holds them all.
+fn vertex_bits(nv: usize) -> u32 {
+    nv.max(1).next_power_of_two().trailing_zeros()
+}
+
 /// The distinct (key, page) pairs of `states` for pages of 2^`bits` vertices, `ppk` pages a
 /// key, `keys` keys.
 fn pages_touched(states: &[State], keys: usize, ppk: usize, bits: u32) -> usize {
@@ -158,7 +163,7 @@ impl DenseRows {
         self.slots.clear();
         self.costs.clear();
         self.nv = nv;
-        let all = nv.max(1).next_power_of_two().trailing_zeros();
+        let all = vertex_bits(nv);
         self.whole = whole || nv <= ONE_PAGE_VERTICES;
         (self.bits, self.page_len) = if self.whole {
             (all, nv.max(1))
@@ -216,9 +221,15 @@ impl DenseRows {
 
     /// Whether whole rows (every page) for `keys` keys would fit `budget` bytes.
     pub(crate) fn fits(&self, keys: usize, budget: usize) -> bool {
-        keys.saturating_mul(self.nv)
+        Self::whole_bytes(self.nv, keys) <= budget
+    }
+
+    /// The bytes whole rows of `keys` keys over `nv` vertices take (one page and one page
+    /// table entry a key).
+    pub(crate) fn whole_bytes(nv: usize, keys: usize) -> usize {
+        keys.saturating_mul(nv)
             .saturating_mul(BYTES_PER_ROW_VERTEX)
-            <= budget
+            .saturating_add(keys.saturating_mul(4))
     }
 
     /// Page tables for `keys` keys, if they fit `budget` bytes beside the pages held.
@@ -397,11 +408,7 @@ const MARK_CLOSED: u64 = 2;
 impl Marks {
     /// Empty marks for a graph of `nv` vertices.
     fn new(nv: usize) -> Self {
-        let bits = nv
-            .max(1)
-            .next_power_of_two()
-            .trailing_zeros()
-            .min(PAGE_BITS);
+        let bits = vertex_bits(nv).min(PAGE_BITS);
         Self {
             table: Vec::new(),
             words: Vec::new(),

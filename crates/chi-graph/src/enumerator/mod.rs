@@ -35,9 +35,7 @@ use crate::heuristic::CostToGo;
 use crate::key_space::KeySpace;
 use crate::open_list::OpenList;
 use crate::query::{Query, StateStorage};
-use crate::state_store::{
-    BYTES_PER_ROW_VERTEX, CLOSED, DenseRows, Marks, NONE, Probe, SparseStates, State, StateStore,
-};
+use crate::state_store::{CLOSED, DenseRows, Marks, NONE, Probe, SparseStates, State, StateStore};
 pub use outcome::{ClassKey, PathClass, ReferenceError, SearchStats, StopReason, reference_key};
 use relax::{
     BYTES_PER_OPEN, ROWS_PER_COMPONENT, Relax, Relaxation, SPARSE_STATE_BOUND, Store, dense_budget,
@@ -434,10 +432,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         // are (see `DenseRows::reset`).
         let mut paged = DenseRows::default();
         paged.reset(nv, false);
-        let whole = keys
-            .saturating_mul(nv)
-            .saturating_mul(BYTES_PER_ROW_VERTEX)
-            .saturating_add(keys * 4);
+        let whole = DenseRows::whole_bytes(nv, keys);
         let pages = paged.bytes_with(keys, paged.pages_of(keys, &self.states));
         let passes = |bytes: usize| {
             bytes <= budget
