@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Warm k = 10 queries on the 16³ linked-tori scene, for commits side by side: the README's
+# comparison of the search's speed across commits (the `bench` subcommand and criterion
+# benches do not exist at every commit, the library's Planner API does).
+#
+#   scripts/warm_queries.sh COMMIT [COMMIT ...]
+#
+# For each commit: a worktree under /tmp/warm_queries/COMMIT, a harness example written into
+# it (build the planner, plan once cold, then 2 000 warm queries), built in release. Then the
+# binaries run alternately, three rounds, each printing ms per warm query; with valgrind
+# installed, the instructions of one warm query (callgrind: 6 queries less 1, over 5).
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+scene="$root/examples/scenes/linked_tori.json"
+work=/tmp/warm_queries
+mkdir -p "$work"
+bins=()
+for c in "$@"; do
+  wt="$work/$c"
+  [ -d "$wt" ] || git -C "$root" worktree add -f "$wt" "$c" > /dev/null
+  cat > "$wt/examples/zz_warm_queries.rs" <<'RS'
+//! Warm queries on one scene (written by scripts/warm_queries.sh).
+use chi_plan::{planner::Planner, scene};
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let file = args.next().expect("scene file");
+    let n: usize = args.next().map_or(0, |a| a.parse().expect("a count"));
+    let spec = scene::parse(&std::fs::read_to_string(file).expect("readable")).expect("a scene");
+    let mut p = Planner::<3>::new(&spec).expect("a planner");
+    let mut q = spec.query.clone();
+    q.k = Some(10);
+    let mut plan = || p.plan(&spec.start, &spec.goal, &q).expect("a plan").classes.len();
+    if n > 0 {
+        // n queries, for instruction counts: the first is cold.
+        let found: usize = (0..n).map(|_| plan()).sum();
+        assert_eq!(found, 10 * n);
+        return;
+    }
+    plan();
+    let reps = 2000;
+    let t = std::time::Instant::now();
+    let found: usize = (0..reps).map(|_| plan()).sum();
+    assert_eq!(found, 10 * reps);
+    println!("{:.3} ms a warm query", t.elapsed().as_secs_f64() * 1e3 / reps as f64);
+}
+RS
+  (cd "$wt" && CARGO_TARGET_DIR="$work/target_$c" cargo build -q --release --example zz_warm_queries)
+  bins+=("$work/target_$c/release/examples/zz_warm_queries")
+done
+for round in 1 2 3; do
+  for i in "${!bins[@]}"; do
+    echo "${*:$((i + 1)):1}: $("${bins[$i]}" "$scene")"
+  done
+done
+if command -v valgrind > /dev/null; then
+  for i in "${!bins[@]}"; do
+    count() {
+      valgrind --tool=callgrind --callgrind-out-file=/dev/null "${bins[$i]}" "$scene" "$1" 2>&1 |
+        sed -n 's/.*refs: *//p' | tr -d ,
+    }
+    one=$(count 1); six=$(count 6)
+    echo "${*:$((i + 1)):1}: $(( (six - one) / 5 )) instructions a warm query"
+  done
+fi
