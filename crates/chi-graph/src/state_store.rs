@@ -115,8 +115,6 @@ pub(crate) trait StateStore {
     fn needs_page(&self, at: Self::At) -> bool;
     /// Records a new state `s` for (key, v) at cost g; `states` holds its record already.
     fn insert(&mut self, key: u32, v: usize, s: u32, g: f64, states: &[State]);
-    /// Lowers the cost of state `s` = (key, v).
-    fn improve(&mut self, key: u32, v: usize, s: u32, g: f64);
     /// Records a new state `s` at probe `at` (of (key, v)) at cost g; `states` holds its
     /// record already.
     fn insert_at(&mut self, at: Self::At, key: u32, v: usize, s: u32, g: f64, states: &[State]);
@@ -260,6 +258,12 @@ impl DenseRows {
         self.slots.capacity() * 4 + self.costs.capacity() * 8 + self.table.capacity() * 4
     }
 
+    /// Where key `key`'s page table starts in `table`.
+    #[inline]
+    fn table_start(&self, key: u32) -> usize {
+        key as usize * self.pages_per_key()
+    }
+
     /// Whether key `key` has its row.
     #[inline]
     pub(crate) fn has_row(&self, key: u32) -> bool {
@@ -317,7 +321,7 @@ impl StateStore for DenseRows {
     type Row = DenseRow;
     #[inline]
     fn row(&self, key: u32) -> DenseRow {
-        let table = key as usize * self.pages_per_key();
+        let table = self.table_start(key);
         let page = match self.table.get(table) {
             Some(&p) if self.whole && p != NONE => p as usize * self.page_len,
             _ => NO_PAGE,
@@ -353,13 +357,8 @@ impl StateStore for DenseRows {
     }
     #[inline]
     fn insert(&mut self, key: u32, v: usize, s: u32, g: f64, _states: &[State]) {
-        let i = self.index_or_page(key as usize * self.pages_per_key(), v);
+        let i = self.index_or_page(self.table_start(key), v);
         self.slots[i] = s;
-        self.costs[i] = g;
-    }
-    #[inline]
-    fn improve(&mut self, key: u32, v: usize, _s: u32, g: f64) {
-        let i = self.index_or_page(key as usize * self.pages_per_key(), v);
         self.costs[i] = g;
     }
     #[inline]
@@ -594,10 +593,6 @@ impl StateStore for SparseStates {
         }
     }
     #[inline]
-    fn improve(&mut self, _key: u32, _v: usize, s: u32, g: f64) {
-        self.costs[s as usize] = g;
-    }
-    #[inline]
     fn insert_at(&mut self, _at: SparseAt, key: u32, v: usize, s: u32, g: f64, states: &[State]) {
         self.insert(key, v, s, g, states);
     }
@@ -662,14 +657,16 @@ mod tests {
                     oracle.insert((key, v), (s, g));
                 }
                 Some((s, c)) if c != CLOSED && r.is_multiple_of(2) => {
-                    rows.improve(key, v, s, CLOSED);
+                    let at = rows.probe(key, v, &states);
+                    rows.improve_at(at, s, CLOSED);
                     sparse.close(s, &states);
                     oracle.insert((key, v), (s, CLOSED));
                 }
                 Some((s, c)) if c != CLOSED => {
                     let at = rows.probe(key, v, &states);
                     rows.improve_at(at, s, g);
-                    sparse.improve(key, v, s, g);
+                    let at = sparse.probe(key, v, &states);
+                    sparse.improve_at(at, s, g);
                     oracle.insert((key, v), (s, g));
                 }
                 Some(_) => {}

@@ -21,6 +21,13 @@ pub(crate) struct Potentials {
     entries: HashMap<usize, (Vec<f64>, u64)>,
     /// The use counter.
     clock: u64,
+    /// Bytes held by the entries.
+    bytes: usize,
+}
+
+/// Bytes an entry of `phi` takes.
+fn entry_bytes(phi: &[f64]) -> usize {
+    phi.len() * 8 + 32
 }
 
 impl Potentials {
@@ -41,20 +48,22 @@ impl Potentials {
     /// than the two newest until the cache is within [`BUDGET`].
     pub(crate) fn insert(&mut self, v: usize, phi: Vec<f64>) {
         self.clock += 1;
-        self.entries.insert(v, (phi, self.clock));
-        while self.bytes() > BUDGET && self.entries.len() > 2 {
+        self.bytes += entry_bytes(&phi);
+        if let Some((old, _)) = self.entries.insert(v, (phi, self.clock)) {
+            self.bytes -= entry_bytes(&old);
+        }
+        while self.bytes > BUDGET && self.entries.len() > 2 {
             let oldest = self.entries.iter().min_by_key(|(_, (_, used))| *used);
             let Some((&old, _)) = oldest else { break };
-            self.entries.remove(&old);
+            if let Some((phi, _)) = self.entries.remove(&old) {
+                self.bytes -= entry_bytes(&phi);
+            }
         }
     }
 
     /// Bytes held by the cached values.
     pub(crate) fn bytes(&self) -> usize {
-        self.entries
-            .values()
-            .map(|(p, _)| p.capacity() * 8 + 32)
-            .sum()
+        self.bytes
     }
 }
 

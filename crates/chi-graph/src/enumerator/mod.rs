@@ -601,15 +601,6 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             let si = s as usize;
             let st = self.states[si];
             let (v, key) = (st.vertex as usize, st.key);
-            // The dense probe is kept to close the state below without a second lookup.
-            let (g, at) = match &self.store {
-                Store::Dense(rows) => {
-                    let at = rows.probe(key, v, &self.states);
-                    (at.cost(), Some(at))
-                }
-                Store::Sparse(sp) => (sp.costs[si], None),
-            };
-            debug_assert!(g != CLOSED, "the open list holds one entry per open state");
             if self.stats.expansions >= self.query.limits.max_expansions {
                 self.stats.stop = Some(StopReason::MaxExpansions);
                 return None;
@@ -622,11 +613,20 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                 self.stats.stop = Some(StopReason::TimeLimit);
                 return None;
             }
-            match (&mut self.store, at) {
-                (Store::Dense(rows), Some(at)) => rows.improve_at(at, s, CLOSED),
-                (Store::Dense(rows), None) => rows.improve(key, v, s, CLOSED),
-                (Store::Sparse(sp), _) => sp.close(s, &self.states),
-            }
+            // Its cost, and the state closed: in rows through the one probe.
+            let g = match &mut self.store {
+                Store::Dense(rows) => {
+                    let at = rows.probe(key, v, &self.states);
+                    rows.improve_at(at, s, CLOSED);
+                    at.cost()
+                }
+                Store::Sparse(sp) => {
+                    let g = sp.costs[si];
+                    sp.close(s, &self.states);
+                    g
+                }
+            };
+            debug_assert!(g != CLOSED, "the open list holds one entry per open state");
             self.stats.expansions += 1;
             if self.stats.expansions.is_multiple_of(PROGRESS_EVERY)
                 && let Some(mut f) = self.progress.take()
