@@ -47,6 +47,8 @@ pub struct EdgeKeys {
     /// Delta ids (from 0) by the hash of their entries.
     pool_ids: hashbrown::HashTable<u32>,
     blocked: usize,
+    /// Times a vertex's deltas were computed ([`EdgeKeys::fills`]).
+    fills: u64,
 }
 
 impl Default for EdgeKeys {
@@ -77,6 +79,8 @@ const CROSSES: u64 = 3;
 struct Slots {
     flat: Vec<u32>,
     pages: Vec<Option<Box<[u64; PAGE_EDGES / 32]>>>,
+    /// Pages allocated (so that [`Slots::bytes`] costs no walk over `pages`).
+    paged: usize,
     crossing: rustc_hash::FxHashMap<usize, u32>,
 }
 
@@ -119,7 +123,10 @@ impl Slots {
             self.crossing.insert(e, s);
             return;
         };
-        let page = entry.get_or_insert_with(|| Box::new([0u64; PAGE_EDGES / 32]));
+        let page = entry.get_or_insert_with(|| {
+            self.paged += 1;
+            Box::new([0u64; PAGE_EDGES / 32])
+        });
         let code = if s >= FIRST {
             self.crossing.insert(e, s);
             CROSSES
@@ -149,11 +156,19 @@ impl Slots {
         self.flat.iter().filter(|&&s| s != UNKNOWN).count() + paged + beyond
     }
 
+    /// Bytes of the entries stored (see [`EdgeKeys::used_bytes`]).
+    fn used_bytes(&self) -> usize {
+        self.flat.len() * 4
+            + self.pages.len() * 8
+            + self.paged * (PAGE_EDGES / 4)
+            + self.crossing.len() * 17
+    }
+
     /// Approximate bytes held.
     fn bytes(&self) -> usize {
         self.flat.len() * 4
             + self.pages.len() * 8
-            + self.pages.iter().flatten().count() * (PAGE_EDGES / 4)
+            + self.paged * (PAGE_EDGES / 4)
             + self.crossing.capacity() * 17
     }
 }
@@ -174,12 +189,14 @@ impl EdgeKeys {
                 } else {
                     vec![None; edges.div_ceil(PAGE_EDGES)]
                 },
+                paged: 0,
                 crossing: rustc_hash::FxHashMap::default(),
             },
             pool: Vec::new(),
             starts: vec![0],
             pool_ids: hashbrown::HashTable::new(),
             blocked: 0,
+            fills: 0,
         }
     }
 
@@ -188,6 +205,7 @@ impl EdgeKeys {
     pub fn clear(&mut self) {
         self.slot.flat.fill(UNKNOWN);
         self.slot.pages.fill(None);
+        self.slot.paged = 0;
         self.slot.crossing = rustc_hash::FxHashMap::default();
         self.pool = Vec::new();
         self.starts = vec![0];
@@ -207,13 +225,32 @@ impl EdgeKeys {
         self.slot.known()
     }
 
-    /// Approximate bytes held (the slots, and the pool of deltas).
+    /// Approximate bytes held (the slots, and the pool of deltas): allocated capacity.
     #[must_use]
     pub fn bytes(&self) -> usize {
         self.slot.bytes()
             + self.pool.capacity() * std::mem::size_of::<Crossing>()
             + self.starts.capacity() * 8
             + self.pool_ids.capacity() * 5
+    }
+
+    /// Bytes in use (the entries stored, not the capacity around them), in constant time: a
+    /// search reads it after each delta it computes, to count the memo's growth against its
+    /// cap. Spare capacity is left out because it grows by doubling: counting it would
+    /// charge a search for a reallocation's untouched half.
+    #[must_use]
+    pub fn used_bytes(&self) -> usize {
+        self.slot.used_bytes()
+            + self.pool.len() * std::mem::size_of::<Crossing>()
+            + self.starts.len() * 8
+            + self.pool_ids.len() * 5
+    }
+
+    /// How many times the memo has computed deltas (a vertex's edges at once): a change
+    /// tells a search that [`EdgeKeys::used_bytes`] may have grown, for one read.
+    #[must_use]
+    pub fn fills(&self) -> u64 {
+        self.fills
     }
 
     /// Bytes [`EdgeKeys::clear`] gives back: all but the flat table of a small graph's
@@ -257,6 +294,7 @@ impl EdgeKeys {
         u: usize,
         e: usize,
     ) {
+        self.fills += 1;
         // All of u's edges at once: one box query decides them when no cone is near (most
         // of a map's vertices), and the search relaxes them all next anyway.
         let p = g.position(u);
@@ -397,6 +435,7 @@ mod tests {
         let mut slots = Slots {
             flat: Vec::new(),
             pages: vec![None; edges.div_ceil(PAGE_EDGES)],
+            paged: 0,
             crossing: rustc_hash::FxHashMap::default(),
         };
         let mut oracle = std::collections::HashMap::new();
@@ -435,6 +474,7 @@ mod tests {
         // Only the touched pages are allocated (3; 6 and 7 either side of 7 · 4096; the
         // last), and every stored edge of the table counts as known.
         assert_eq!(slots.pages.iter().flatten().count(), 4);
+        assert_eq!(slots.paged, 4, "the page count kept as pages are made");
         let inside = oracle.keys().filter(|&&e| e < edges).count();
         assert_eq!(slots.known(), inside);
     }

@@ -27,6 +27,12 @@ use rustc_hash::FxHashMap;
 /// A delta's non-zero entries: (component, count), ascending by component.
 type SparseDelta = Box<[(u32, i32)]>;
 
+/// The bytes a delta met is counted at in [`KeySpace::bytes`]: its fingerprint, the boxed
+/// slice and its entries.
+fn delta_bytes(d: &SparseDelta) -> usize {
+    16 + 16 + d.len() * 8
+}
+
 /// No key (the zero key's parent).
 const NONE: u32 = u32::MAX;
 
@@ -44,6 +50,9 @@ pub(crate) struct KeySpace {
     slot_delta: FxHashMap<u32, u32>,
     /// The distinct deltas met: fingerprint and non-zero entries, ascending by component.
     deltas: Vec<(u64, SparseDelta)>,
+    /// The bytes of `deltas` (kept as they are added, so that [`KeySpace::bytes`] is
+    /// constant time: the search reads it after each new delta).
+    delta_bytes: usize,
     /// (key id, delta slot of the edge memo) → the key reached, for the first
     /// [`DENSE_KEYS`] keys and [`DENSE_SLOTS`] slots: a flat table (index key · DENSE_SLOTS
     /// + slot, `u32::MAX` unknown), one read on the search's crossing edges.
@@ -146,6 +155,7 @@ impl KeySpace {
             ids: HashTable::new(),
             slot_delta: FxHashMap::default(),
             deltas: Vec::new(),
+            delta_bytes: 0,
             near: Vec::new(),
             cache: Vec::new(),
             mask,
@@ -164,11 +174,10 @@ impl KeySpace {
     /// tables (bounded); the deltas met (their entries). None of it depends on the number of
     /// components.
     pub(crate) fn bytes(&self) -> usize {
-        let entries: usize = self.deltas.iter().map(|(_, d)| 16 + 16 + d.len() * 8).sum();
         self.prints.len() * BYTES_PER_KEY
             + self.cache.len() * std::mem::size_of::<Transition>()
             + self.slot_delta.capacity() * 9
-            + entries
+            + self.delta_bytes
             + self.near.len() * 4
     }
 
@@ -234,6 +243,7 @@ impl KeySpace {
             )
         }));
         let d = u32::try_from(self.deltas.len()).unwrap_or(NONE);
+        self.delta_bytes += delta_bytes(&entries);
         self.deltas.push((fingerprint(&entries), entries));
         self.slot_delta.insert(slot, d);
         d
@@ -362,6 +372,10 @@ mod tests {
         // A delta whose crossings cancel leaves the key as it is.
         assert_eq!(s.next(a, 40, &[c(1, 2), c(1, -2)]), a);
         assert_eq!(s.len(), 3);
+        // The running byte count of the deltas met is their sum.
+        let summed: usize = s.deltas.iter().map(|(_, d)| 32 + d.len() * 8).sum();
+        assert_eq!(s.delta_bytes, summed);
+        assert!(!s.deltas.is_empty());
     }
 
     /// Fingerprints are only a lookup aid: with 2-bit fingerprints nearly every pair of keys

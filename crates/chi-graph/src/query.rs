@@ -59,7 +59,8 @@ pub struct Limits {
     /// bytes plus its open-list entry).
     pub max_states: usize,
     /// Stop before the search holds more bytes than this: states, open-list entries and
-    /// the per-key rows together (the total [`SearchStats::bytes`](crate::enumerator::SearchStats::bytes) reports). Default 4 GiB.
+    /// the per-key rows together (the total [`SearchStats::bytes`](crate::enumerator::SearchStats::bytes) reports), with the
+    /// edge deltas the memo gains on the way ([`SearchStats::memo_bytes`](crate::enumerator::SearchStats::memo_bytes)). Default 4 GiB.
     pub max_bytes: usize,
     /// Stop once this much wall-clock time has passed since the search started (its first
     /// `next`; the clock is read every [`TIME_CHECK_EVERY`](crate::enumerator::TIME_CHECK_EVERY) expansions). Default: no limit.

@@ -41,8 +41,11 @@ pub struct StatsOut {
     pub expansions: usize,
     /// States stored.
     pub states: usize,
-    /// Approximate bytes held by the search and the returned paths (what `max_bytes` caps).
+    /// Approximate bytes held by the search and the returned paths.
     pub bytes: usize,
+    /// Bytes the edge memo gained during the search (deltas of edges met for the first
+    /// time, kept for later queries). `max_bytes` caps `bytes + memo_bytes`.
+    pub memo_bytes: usize,
     /// Distinct class keys seen.
     pub keys: usize,
     /// Edges skipped because they touch a singularity.

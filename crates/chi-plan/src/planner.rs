@@ -431,6 +431,7 @@ impl<const D: usize> Planner<D> {
                 expansions: st.expansions,
                 states: st.states,
                 bytes: st.bytes,
+                memo_bytes: st.memo_bytes,
                 keys: st.keys,
                 blocked_edges: st.blocked_edges,
                 vertices: self.graph.graph().free_count(),
@@ -597,11 +598,13 @@ impl<const D: usize> Enumeration<'_, '_, D> {
         let mut over = false;
         while let Some(c) = it.next() {
             let more = c.vertices.len() * BYTES_PER_PATH_POINT;
-            if it.stats().bytes + out_bytes + more > query.limits.max_bytes {
+            let st = it.stats();
+            if st.bytes + st.memo_bytes + out_bytes + more > query.limits.max_bytes {
                 over = true;
                 break;
             }
             out_bytes += more;
+            it.hold_outside(out_bytes);
             found.push(c);
         }
         let mut st = it.stats();

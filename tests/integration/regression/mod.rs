@@ -5,6 +5,7 @@
 
 mod closed_stdout_and_long_csv_keys;
 mod discs_crossing_in_space_time;
+mod edge_memo_within_the_byte_cap;
 mod error_bars_near_the_singularity;
 mod extreme_aspect_workspace;
 mod huge_robot_radius;

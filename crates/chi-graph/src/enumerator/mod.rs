@@ -38,8 +38,8 @@ use crate::query::{Query, StateStorage};
 use crate::state_store::{CLOSED, DenseRows, Marks, NONE, Probe, SparseStates, State, StateStore};
 pub use outcome::{ClassKey, PathClass, ReferenceError, SearchStats, StopReason, reference_key};
 use relax::{
-    BYTES_PER_OPEN, ROWS_PER_COMPONENT, Relax, Relaxation, SPARSE_STATE_BOUND, Store, dense_budget,
-    priority, state_limit,
+    BYTES_PER_OPEN, OtherBytes, ROWS_PER_COMPONENT, Relax, Relaxation, SPARSE_STATE_BOUND, Store,
+    dense_budget, priority, state_limit,
 };
 
 /// A sparse search first considers rows ([`ClassEnumerator::consider_rows`]) once it holds
@@ -124,6 +124,9 @@ pub struct ClassEnumerator<'a, const D: usize, G: BaseGraph<D>> {
     rows_check: usize,
     /// When `max_time` runs out (set on the first step).
     deadline: Option<std::time::Instant>,
+    /// What the edge memo has gained during this search, and what the caller holds of its
+    /// results (counted against `max_bytes`).
+    growth: OtherBytes,
 }
 
 /// The storage of one enumeration (state table, per-key rows, open list), kept between
@@ -189,6 +192,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                 "one heuristic value per vertex"
             );
         }
+        let growth = OtherBytes::new(memo);
         Self {
             graph,
             keys,
@@ -211,6 +215,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                 returned: 0,
                 blocked_edges: 0,
                 bytes: 0,
+                memo_bytes: 0,
                 stop: None,
             },
             target: query.filters.target.clone(),
@@ -225,6 +230,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             state_limit: 0,
             rows_check: 0,
             deadline: None,
+            growth,
         }
     }
 
@@ -376,7 +382,18 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             + self.store.bytes()
             + self.space.bytes()
             + self.heap.len() * BYTES_PER_OPEN;
+        s.memo_bytes = self.growth.bytes();
         s
+    }
+
+    /// Counts `bytes` held by the caller (e.g. the paths of the classes returned so far)
+    /// against `max_bytes` from now on, in place of any count given before: the search then
+    /// stops at `memory_cap` before it and they together pass the cap.
+    pub fn hold_outside(&mut self, bytes: usize) {
+        self.growth.outside = bytes;
+        if self.seeded {
+            self.state_limit = self.limit();
+        }
     }
 
     /// Whether the states live in the sparse table (rather than dense rows per key).
@@ -387,7 +404,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
 
     /// The state limit for the store in use (see `state_limit`).
     fn limit(&self) -> usize {
-        let fixed = self.space.bytes();
+        let fixed = self.space.bytes() + self.growth.counted();
         match &self.store {
             Store::Dense(rows) => state_limit(fixed + rows.bytes(), 0, &self.query),
             Store::Sparse(sp) => {
@@ -439,7 +456,11 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                 && bytes <= ROWS_OVER_TABLE.saturating_mul(sparse.bytes())
                 && (bytes <= ROWS_SMALL
                     || bytes <= ROWS_BYTES_PER_STATE.saturating_mul(self.states.len()))
-                && state_limit(self.space.bytes() + bytes, 0, &self.query) >= self.state_limit
+                && state_limit(
+                    self.space.bytes() + self.growth.counted() + bytes,
+                    0,
+                    &self.query,
+                ) >= self.state_limit
         };
         let choice = if passes(whole) {
             Some(true)
@@ -540,6 +561,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                 heap,
                 pruned_by_cost,
                 state_limit,
+                growth,
                 ..
             } = self;
             let search = Relaxation {
@@ -553,6 +575,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                 heap,
                 pruned_by_cost,
                 state_limit,
+                growth,
             };
             let r = match store {
                 Store::Dense(rows) => search.relax(rows, s, v, key, g),

@@ -129,6 +129,9 @@ pub struct SearchStats {
     pub blocked_edges: usize,
     /// Bytes held by states, state slots and the heap (approximately).
     pub bytes: usize,
+    /// Bytes the edge memo gained during this search: the deltas of the edges it met for
+    /// the first time (kept for later queries). `max_bytes` caps `bytes + memo_bytes`.
+    pub memo_bytes: usize,
     /// Why it stopped; `None` while it runs.
     pub stop: Option<StopReason>,
 }

@@ -104,13 +104,91 @@ impl StoreRows for SparseStates {
     }
 }
 
-/// The state limit once `store` holds room for every key of `space`.
-fn state_limit_for<S: StoreRows>(store: &S, space: &KeySpace, query: &Query) -> usize {
+/// The bytes counted against `max_bytes` beside the states, store and keys: what the edge
+/// memo has grown by during one search (the deltas of the edges it met: on a 2048² map with
+/// 268 k one-cell holes a 2 934-expansion search added 66 MB of them, as an edge there
+/// crosses about 65 rays), and what the caller holds of the search's results (returned
+/// paths). The memo learns a vertex's deltas all at once, and their size only once
+/// computed, so the largest such step so far is kept in reserve: the search stops while the
+/// next one would still fit if it is no larger.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct OtherBytes {
+    start: usize,
+    seen: usize,
+    largest_step: usize,
+    /// Keys in the search's key space, and the memo's fills, when last noted.
+    keys: usize,
+    fills: u64,
+    /// Bytes the caller holds ([`ClassEnumerator::hold_outside`](super::ClassEnumerator::hold_outside)).
+    pub(super) outside: usize,
+}
+
+impl OtherBytes {
+    /// Growth counted from the bytes `memo` holds now.
+    pub(super) fn new(memo: &EdgeKeys) -> Self {
+        let b = memo.used_bytes();
+        Self {
+            start: b,
+            seen: b,
+            largest_step: 0,
+            keys: 0,
+            fills: memo.fills(),
+            outside: 0,
+        }
+    }
+
+    /// Bytes the memo has gained since the search began (as last seen).
+    pub(super) fn bytes(self) -> usize {
+        self.seen.saturating_sub(self.start)
+    }
+
+    /// The bytes counted against the cap: those gained, the reserve for the next step, and
+    /// those held outside.
+    pub(super) fn counted(self) -> usize {
+        self.bytes() + self.largest_step + self.outside
+    }
+
+    /// Whether the memo has computed deltas, or `space` gained keys, since last noted.
+    #[inline]
+    fn changed(&self, memo: &EdgeKeys, space: &KeySpace) -> bool {
+        memo.fills() != self.fills || space.len() != self.keys
+    }
+
+    /// Notes the memo's bytes and the keys now.
+    #[cold]
+    fn note(&mut self, memo: &EdgeKeys, space: &KeySpace) {
+        let b = memo.used_bytes();
+        self.fills = memo.fills();
+        self.keys = space.len();
+        self.largest_step = self.largest_step.max(b.saturating_sub(self.seen));
+        self.seen = b;
+    }
+}
+
+/// The state limit once `store` holds room for every key of `space` and the memo has grown
+/// by `memo` bytes.
+fn state_limit_for<S: StoreRows>(store: &S, space: &KeySpace, memo: usize, query: &Query) -> usize {
     state_limit(
-        store.fixed_bytes() + space.bytes(),
+        store.fixed_bytes() + space.bytes() + memo,
         store.per_state(),
         query,
     )
+}
+
+/// The state limit after `store`, `space` or `other` grew, or the memory cap if the
+/// `states` stored already pass it.
+fn recount<S: StoreRows>(
+    store: &S,
+    space: &KeySpace,
+    other: OtherBytes,
+    query: &Query,
+    states: usize,
+) -> Result<usize, Relax> {
+    let limit = state_limit_for(store, space, other.counted(), query);
+    if states > limit {
+        return Err(Relax::Stop(StopReason::MemoryCap));
+    }
+    Ok(limit)
 }
 
 /// Under [`StateStorage::Auto`] the search starts with dense rows only if the rows of
@@ -169,10 +247,16 @@ pub(super) struct Relaxation<'r, 'a, const D: usize, G: BaseGraph<D>> {
     pub(super) heap: &'r mut OpenList,
     pub(super) pruned_by_cost: &'r mut bool,
     pub(super) state_limit: &'r mut usize,
+    pub(super) growth: &'r mut OtherBytes,
 }
 
 impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
     /// Relaxes the edges out of state `s` = (v, key) at cost g in `store`: the hot loop.
+    #[expect(
+        clippy::too_many_lines,
+        reason = "the hot loop in one piece: split into functions it spilled its values \
+                  (callgrind: 17.4 M instructions a 16³ query became 18.1 M)"
+    )]
     #[inline]
     pub(super) fn relax<S: StoreRows>(
         self,
@@ -193,6 +277,7 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
             heap,
             pruned_by_cost,
             state_limit,
+            growth,
         } = self;
         let graph: &G = graph;
         let query: &Query = query;
@@ -230,20 +315,27 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
                     *pruned_by_cost |= hw.is_finite();
                     continue;
                 }
-                match memo.get(graph, keys, v, e) {
-                    Delta::Zero => (key, row),
-                    Delta::Blocked => continue,
-                    Delta::Crossings(c, slot) => {
-                        let nkey = space.next(key, slot, c);
+                let next = match memo.get(graph, keys, v, e) {
+                    Delta::Zero => Some(key),
+                    Delta::Blocked => None,
+                    Delta::Crossings(c, slot) => Some(space.next(key, slot, c)),
+                };
+                // A delta computed just now, or a new key, takes memory the cap counts (the
+                // dense rows count new keys below, as they make room for them).
+                if growth.changed(memo, space) {
+                    growth.note(memo, space);
+                    *state_limit = recount(store, space, *growth, query, states.len())?;
+                }
+                match next {
+                    None => continue,
+                    Some(nkey) if nkey == key => (key, row),
+                    Some(nkey) => {
                         if !store.has_key(nkey) {
                             // A new key: its row, if it fits.
                             if !store.add_key(space.len(), query) {
                                 return Err(Relax::RowsFull);
                             }
-                            *state_limit = state_limit_for(store, space, query);
-                            if states.len() > *state_limit {
-                                return Err(Relax::Stop(StopReason::MemoryCap));
-                            }
+                            *state_limit = recount(store, space, *growth, query, states.len())?;
                         }
                         (nkey, store.row(nkey))
                     }
@@ -282,7 +374,7 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
                 });
                 store.insert_at(at, nkey, w, t, ng, states);
                 if new_page {
-                    *state_limit = state_limit_for(store, space, query);
+                    *state_limit = state_limit_for(store, space, growth.counted(), query);
                 }
                 t
             } else {
