@@ -21,7 +21,31 @@ pub enum Delta<'a> {
     /// The edge meets a singularity: χ is undefined along it, so the search skips it.
     Blocked,
     /// Non-zero crossing counts, one entry per crossed component.
-    Crossings(&'a [Crossing], u32),
+    Crossings(&'a [EdgeCrossing], u32),
+}
+
+/// One entry of a memoised edge delta: a component and its signed crossing count, in 8
+/// bytes where a [`Crossing`] (whose component is a `usize`) takes 16. On maps with
+/// thousands of holes the deltas are most of what the memo holds: an edge of a 2048² random
+/// map crosses about 65 holes' rays.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct EdgeCrossing {
+    /// The component index.
+    pub component: u32,
+    /// The signed number of crossings.
+    pub delta: i32,
+}
+
+/// `c` as memo entries, each count times `sign`.
+fn compact(c: &[Crossing], sign: i32) -> Vec<EdgeCrossing> {
+    c.iter()
+        .map(|x| EdgeCrossing {
+            // Component ids index per-component tables: far below 2³² in any key set
+            // that fits in memory.
+            component: u32::try_from(x.component).unwrap_or(u32::MAX),
+            delta: sign * x.delta,
+        })
+        .collect()
 }
 
 const UNKNOWN: u32 = 0;
@@ -42,7 +66,7 @@ pub struct EdgeKeys {
     /// entry. On a map with thousands of holes most crossing edges have a delta of their own
     /// (a 512² random map's rays are 32 to a unit of width), so each is stored once, with
     /// no allocation of its own.
-    pool: Vec<Crossing>,
+    pool: Vec<EdgeCrossing>,
     starts: Vec<usize>,
     /// Delta ids (from 0) by the hash of their entries.
     pool_ids: hashbrown::HashTable<u32>,
@@ -58,7 +82,7 @@ impl Default for EdgeKeys {
 }
 
 /// The hash of a delta's entries.
-fn hash_of(c: &[Crossing]) -> u64 {
+fn hash_of(c: &[EdgeCrossing]) -> u64 {
     use std::hash::{Hash, Hasher};
     let mut h = rustc_hash::FxHasher::default();
     c.hash(&mut h);
@@ -229,7 +253,7 @@ impl EdgeKeys {
     #[must_use]
     pub fn bytes(&self) -> usize {
         self.slot.bytes()
-            + self.pool.capacity() * std::mem::size_of::<Crossing>()
+            + self.pool.capacity() * std::mem::size_of::<EdgeCrossing>()
             + self.starts.capacity() * 8
             + self.pool_ids.capacity() * 5
     }
@@ -241,7 +265,7 @@ impl EdgeKeys {
     #[must_use]
     pub fn used_bytes(&self) -> usize {
         self.slot.used_bytes()
-            + self.pool.len() * std::mem::size_of::<Crossing>()
+            + self.pool.len() * std::mem::size_of::<EdgeCrossing>()
             + self.starts.len() * 8
             + self.pool_ids.len() * 5
     }
@@ -335,7 +359,7 @@ impl EdgeKeys {
         }
     }
 
-    fn intern(&mut self, c: &[Crossing]) -> u32 {
+    fn intern(&mut self, c: &[EdgeCrossing]) -> u32 {
         let Self {
             pool,
             starts,
@@ -366,16 +390,7 @@ impl EdgeKeys {
     ) -> (u32, u32) {
         match edge_delta(g, keys, u, e) {
             Ok(c) if c.is_empty() => (ZERO, ZERO),
-            Ok(c) => {
-                let neg: Vec<Crossing> = c
-                    .iter()
-                    .map(|x| Crossing {
-                        component: x.component,
-                        delta: -x.delta,
-                    })
-                    .collect();
-                (self.intern(&c), self.intern(&neg))
-            }
+            Ok(c) => (self.intern(&compact(&c, 1)), self.intern(&compact(&c, -1))),
             Err(_) => {
                 self.blocked += 1;
                 (BLOCKED, BLOCKED)
@@ -399,7 +414,7 @@ impl EdgeKeys {
         for (e, r) in results {
             let s = match r {
                 Ok(c) if c.is_empty() => ZERO,
-                Ok(c) => self.intern(&c),
+                Ok(c) => self.intern(&compact(&c, 1)),
                 Err(_) => {
                     self.blocked += 1;
                     BLOCKED

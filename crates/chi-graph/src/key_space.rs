@@ -20,7 +20,7 @@
 //! with the table's load); plus bounded transition tables and the deltas met. See
 //! [`KeySpace::bytes`].
 
-use chi_core::prelude::Crossing;
+use crate::edge_keys::EdgeCrossing;
 use hashbrown::HashTable;
 use rustc_hash::FxHashMap;
 
@@ -184,7 +184,7 @@ impl KeySpace {
     /// The key reached from `key` over an edge whose delta is pool entry `slot` of the edge
     /// memo, with crossings `crossings`.
     #[inline]
-    pub(crate) fn next(&mut self, key: u32, slot: u32, crossings: &[Crossing]) -> u32 {
+    pub(crate) fn next(&mut self, key: u32, slot: u32, crossings: &[EdgeCrossing]) -> u32 {
         let known = if key < DENSE_KEYS && slot < DENSE_SLOTS {
             self.near
                 .get((key * DENSE_SLOTS + slot) as usize)
@@ -204,7 +204,7 @@ impl KeySpace {
 
     #[cold]
     #[inline(never)]
-    fn add_transition(&mut self, key: u32, slot: u32, crossings: &[Crossing]) -> u32 {
+    fn add_transition(&mut self, key: u32, slot: u32, crossings: &[EdgeCrossing]) -> u32 {
         let d = self.delta_of(slot, crossings);
         let id = self.sum(key, d);
         if key < DENSE_KEYS && slot < DENSE_SLOTS {
@@ -232,16 +232,11 @@ impl KeySpace {
     }
 
     /// The index in `deltas` of the memo slot's delta (added on first use).
-    fn delta_of(&mut self, slot: u32, crossings: &[Crossing]) -> u32 {
+    fn delta_of(&mut self, slot: u32, crossings: &[EdgeCrossing]) -> u32 {
         if let Some(&d) = self.slot_delta.get(&slot) {
             return d;
         }
-        let entries = canonical(crossings.iter().map(|c| {
-            (
-                u32::try_from(c.component).unwrap_or(u32::MAX),
-                i64::from(c.delta),
-            )
-        }));
+        let entries = canonical(crossings.iter().map(|c| (c.component, i64::from(c.delta))));
         let d = u32::try_from(self.deltas.len()).unwrap_or(NONE);
         self.delta_bytes += delta_bytes(&entries);
         self.deltas.push((fingerprint(&entries), entries));
@@ -350,8 +345,11 @@ mod tests {
     use super::*;
     use std::collections::BTreeMap;
 
-    fn c(component: usize, delta: i32) -> Crossing {
-        Crossing { component, delta }
+    fn c(component: usize, delta: i32) -> EdgeCrossing {
+        EdgeCrossing {
+            component: u32::try_from(component).unwrap(),
+            delta,
+        }
     }
 
     /// Equal keys interned once whatever the order of the crossings that built them, and the
@@ -394,7 +392,7 @@ mod tests {
         for bits in [1, 2, 4, 64] {
             let mut s = KeySpace::with_fingerprint_bits(bits);
             // 40 slots, each a fixed delta over 6 components.
-            let slots: Vec<Vec<Crossing>> = (0..40)
+            let slots: Vec<Vec<EdgeCrossing>> = (0..40)
                 .map(|_| {
                     (0..=next() % 3)
                         .map(|_| c((next() % 6) as usize, (next() % 5) as i32 - 2))
@@ -411,7 +409,7 @@ mod tests {
                 let id = s.next(ids[i], slot, &slots[slot as usize]);
                 let mut key = full[i].clone();
                 for x in &slots[slot as usize] {
-                    *key.entry(x.component).or_insert(0) += i64::from(x.delta);
+                    *key.entry(x.component as usize).or_insert(0) += i64::from(x.delta);
                 }
                 key.retain(|_, n| *n != 0);
                 if let Some(k) = by_id.get(&id) {

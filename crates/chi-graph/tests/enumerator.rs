@@ -617,7 +617,7 @@ fn memo_deltas_equal_the_crossing_counts_before_and_after_clearing() {
                     chi_graph::edge_keys::Delta::Crossings(c, slot) => {
                         distinct.insert((slot, c.len() > 1));
                         for x in c {
-                            got[x.component] += x.delta;
+                            got[x.component as usize] += x.delta;
                         }
                     }
                 }

@@ -1,9 +1,9 @@
 //! Regression: `max_bytes` counted a search's states, open list, keys and store, but not the
 //! edge deltas the memo computed on the way. On a map with thousands of one-cell holes an
-//! edge crosses many holes' rays, so the deltas outweigh the states: on the shipped 512²
-//! random map (16 694 holes) the file's longest problem at k = 10 held 1.6 MB of
-//! states and 2.3 MB of new deltas (4.3 MB of memo capacity), so a 3 MB cap was passed while the
-//! search ran on to `found_k`. The memo's growth is now `stats.memo_bytes` and counts against
+//! edge crosses many holes' rays, so the deltas weigh as much as the states: on the shipped
+//! 512² random map (16 694 holes) the file's longest problem at k = 10 holds 1.6 MB of states
+//! and 1.2 MB of new deltas (2.3 MB before they were stored in 8 bytes an entry), so a cap
+//! between the two figures was passed while the search ran on to `found_k`. The memo's growth is now `stats.memo_bytes` and counts against
 //! the cap: the capped search stops at `memory_cap` with its states and the memo's growth
 //! within the cap, and what it returned is the uncapped search's cheapest classes. The
 //! growth reported is checked against the planner's own `held_bytes`, which measures the
@@ -44,10 +44,11 @@ fn edge_memo_growth_counts_against_max_bytes() {
         "{}",
         all.classes[0].cost
     );
-    // The premise: here the memo outweighs the states, and the stats report its growth.
+    // The premise: here the memo weighs about as much as the states, and the stats report
+    // its growth.
     let used = all.stats.memo_bytes;
     assert!(
-        used > all.stats.bytes,
+        2 * used > all.stats.bytes,
         "memo grew {used} bytes beside {} of states: not the map this test is about",
         all.stats.bytes
     );
@@ -56,8 +57,8 @@ fn edge_memo_growth_counts_against_max_bytes() {
         "{used} bytes in use against {grown} allocated"
     );
 
-    let cap = 3 << 20;
-    assert!(all.stats.bytes < cap && all.stats.bytes + used > cap);
+    // A cap the states alone stay under, and states and deltas together pass.
+    let cap = all.stats.bytes + used / 2;
     let mut capped = planner();
     let memo_before = capped.held_bytes().edge_memo;
     let out = capped.plan(&start, &goal, &query(Some(cap))).unwrap();

@@ -105,9 +105,9 @@ impl StoreRows for SparseStates {
 }
 
 /// The bytes counted against `max_bytes` beside the states, store and keys: what the edge
-/// memo has grown by during one search (the deltas of the edges it met: on a 2048² map with
-/// 268 k one-cell holes a 2 934-expansion search added 66 MB of them, as an edge there
-/// crosses about 65 rays), and what the caller holds of the search's results (returned
+/// memo has grown by during one search (the deltas of the edges it met: on the 512² random
+/// map, 16 694 one-cell holes, as many bytes as the states, since an edge crosses tens of
+/// holes' rays), and what the caller holds of the search's results (returned
 /// paths). The memo learns a vertex's deltas all at once, and their size only once
 /// computed, so the largest such step so far is kept in reserve: the search stops while the
 /// next one would still fit if it is no larger.
