@@ -126,7 +126,7 @@ pub struct ClassEnumerator<'a, const D: usize, G: BaseGraph<D>> {
     deadline: Option<std::time::Instant>,
     /// What the edge memo has gained during this search, and what the caller holds of its
     /// results (counted against `max_bytes`).
-    growth: OtherBytes,
+    other: OtherBytes,
 }
 
 /// The storage of one enumeration (state table, per-key rows, open list), kept between
@@ -192,7 +192,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                 "one heuristic value per vertex"
             );
         }
-        let growth = OtherBytes::new(memo);
+        let other = OtherBytes::new(memo);
         Self {
             graph,
             keys,
@@ -230,7 +230,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             state_limit: 0,
             rows_check: 0,
             deadline: None,
-            growth,
+            other,
         }
     }
 
@@ -382,7 +382,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             + self.store.bytes()
             + self.space.bytes()
             + self.heap.len() * BYTES_PER_OPEN;
-        s.memo_bytes = self.growth.bytes();
+        s.memo_bytes = self.other.bytes();
         s
     }
 
@@ -390,7 +390,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
     /// against `max_bytes` from now on, in place of any count given before: the search then
     /// stops at `memory_cap` before it and they together pass the cap.
     pub fn hold_outside(&mut self, bytes: usize) {
-        self.growth.outside = bytes;
+        self.other.outside = bytes;
         if self.seeded {
             self.state_limit = self.limit();
         }
@@ -404,7 +404,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
 
     /// The state limit for the store in use (see `state_limit`).
     fn limit(&self) -> usize {
-        let fixed = self.space.bytes() + self.growth.counted();
+        let fixed = self.space.bytes() + self.other.counted();
         match &self.store {
             Store::Dense(rows) => state_limit(fixed + rows.bytes(), 0, &self.query),
             Store::Sparse(sp) => {
@@ -457,7 +457,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                 && (bytes <= ROWS_SMALL
                     || bytes <= ROWS_BYTES_PER_STATE.saturating_mul(self.states.len()))
                 && state_limit(
-                    self.space.bytes() + self.growth.counted() + bytes,
+                    self.space.bytes() + self.other.counted() + bytes,
                     0,
                     &self.query,
                 ) >= self.state_limit
@@ -561,7 +561,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                 heap,
                 pruned_by_cost,
                 state_limit,
-                growth,
+                other,
                 ..
             } = self;
             let search = Relaxation {
@@ -575,7 +575,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                 heap,
                 pruned_by_cost,
                 state_limit,
-                growth,
+                other,
             };
             let r = match store {
                 Store::Dense(rows) => search.relax(rows, s, v, key, g),

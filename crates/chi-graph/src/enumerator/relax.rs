@@ -124,7 +124,7 @@ pub(super) struct OtherBytes {
 }
 
 impl OtherBytes {
-    /// Growth counted from the bytes `memo` holds now.
+    /// Counting from the bytes `memo` holds now, with nothing held outside.
     pub(super) fn new(memo: &EdgeKeys) -> Self {
         let b = memo.used_bytes();
         Self {
@@ -165,11 +165,16 @@ impl OtherBytes {
     }
 }
 
-/// The state limit once `store` holds room for every key of `space` and the memo has grown
-/// by `memo` bytes.
-fn state_limit_for<S: StoreRows>(store: &S, space: &KeySpace, memo: usize, query: &Query) -> usize {
+/// The state limit once `store` holds room for every key of `space`, beside `other` bytes
+/// counted elsewhere ([`OtherBytes::counted`]).
+fn state_limit_for<S: StoreRows>(
+    store: &S,
+    space: &KeySpace,
+    other: usize,
+    query: &Query,
+) -> usize {
     state_limit(
-        store.fixed_bytes() + space.bytes() + memo,
+        store.fixed_bytes() + space.bytes() + other,
         store.per_state(),
         query,
     )
@@ -247,7 +252,7 @@ pub(super) struct Relaxation<'r, 'a, const D: usize, G: BaseGraph<D>> {
     pub(super) heap: &'r mut OpenList,
     pub(super) pruned_by_cost: &'r mut bool,
     pub(super) state_limit: &'r mut usize,
-    pub(super) growth: &'r mut OtherBytes,
+    pub(super) other: &'r mut OtherBytes,
 }
 
 impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
@@ -277,7 +282,7 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
             heap,
             pruned_by_cost,
             state_limit,
-            growth,
+            other,
         } = self;
         let graph: &G = graph;
         let query: &Query = query;
@@ -322,9 +327,9 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
                 };
                 // A delta computed just now, or a new key, takes memory the cap counts (the
                 // dense rows count new keys below, as they make room for them).
-                if growth.changed(memo, space) {
-                    growth.note(memo, space);
-                    *state_limit = recount(store, space, *growth, query, states.len())?;
+                if other.changed(memo, space) {
+                    other.note(memo, space);
+                    *state_limit = recount(store, space, *other, query, states.len())?;
                 }
                 match next {
                     None => continue,
@@ -335,7 +340,7 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
                             if !store.add_key(space.len(), query) {
                                 return Err(Relax::RowsFull);
                             }
-                            *state_limit = recount(store, space, *growth, query, states.len())?;
+                            *state_limit = recount(store, space, *other, query, states.len())?;
                         }
                         (nkey, store.row(nkey))
                     }
@@ -374,7 +379,7 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
                 });
                 store.insert_at(at, nkey, w, t, ng, states);
                 if new_page {
-                    *state_limit = state_limit_for(store, space, growth.counted(), query);
+                    *state_limit = state_limit_for(store, space, other.counted(), query);
                 }
                 t
             } else {
