@@ -97,7 +97,8 @@ impl StoreRows for SparseStates {
         true
     }
     fn fixed_bytes(&self) -> usize {
-        0
+        // The marks, as `ClassEnumerator::limit` counts them.
+        self.marks_bytes()
     }
     fn per_state(&self) -> usize {
         SPARSE_STATE_BOUND
