@@ -50,6 +50,8 @@ fn compact(c: &[Crossing], sign: i32) -> Vec<EdgeCrossing> {
 
 const UNKNOWN: u32 = 0;
 const ZERO: u32 = 1;
+/// The slot of a zero-delta edge in [`EdgeKeys::flat_slots`].
+pub(crate) const ZERO_SLOT: u32 = ZERO;
 const BLOCKED: u32 = 2;
 const FIRST: u32 = 3;
 
@@ -282,6 +284,13 @@ impl EdgeKeys {
     #[must_use]
     pub fn cache_bytes(&self) -> usize {
         self.bytes() - self.slot.flat.len() * 4
+    }
+
+    /// The slots of a small graph's edges, by edge id ([`ZERO_SLOT`] for a zero delta);
+    /// empty for a graph with more than [`DENSE_EDGES`] edges (paged slots).
+    #[inline]
+    pub(crate) fn flat_slots(&self) -> &[u32] {
+        &self.slot.flat
     }
 
     /// Whether edge `e` is known to cross nothing (most edges): the search's fast path.

@@ -26,6 +26,12 @@ pub trait BaseGraph<const D: usize> {
     fn out_edges(&self, v: usize) -> impl Iterator<Item = (usize, usize, f64)> + '_ {
         self.edges(v).map(|e| (e, self.target(e), self.weight(e)))
     }
+    /// The heads and weights of the edges leaving v, in the order of [`BaseGraph::edges`],
+    /// when the graph stores them as arrays (`None` by default): the search's filter of the
+    /// edges that cannot improve anything walks them as slices.
+    fn out_arrays(&self, _v: usize) -> Option<(&[u32], &[f64])> {
+        None
+    }
     /// The edge v → u for the edge e = u → v, when the graph has it: its crossing deltas are
     /// the negated ones, so they are computed once.
     fn reverse(&self, e: usize) -> Option<usize>;
@@ -268,6 +274,11 @@ impl<const D: usize> BaseGraph<D> for CsrGraph<D> {
             .zip(&self.weights[r.clone()])
             .zip(r)
             .map(|((&t, &w), e)| (e, t as usize, w))
+    }
+    #[inline]
+    fn out_arrays(&self, v: usize) -> Option<(&[u32], &[f64])> {
+        let r = self.edges(v);
+        Some((&self.targets[r.clone()], &self.weights[r]))
     }
     fn reverse(&self, e: usize) -> Option<usize> {
         let r = self.reverse[e];

@@ -594,6 +594,12 @@ impl<const D: usize> BaseGraph<D> for AnyLattice<D> {
             AnyLattice::Implicit(g) => Either::Right(g.out_edges(v)),
         }
     }
+    fn out_arrays(&self, v: usize) -> Option<(&[u32], &[f64])> {
+        match self {
+            AnyLattice::Csr(l) => l.out_arrays(v),
+            AnyLattice::Implicit(_) => None,
+        }
+    }
     fn reverse(&self, e: usize) -> Option<usize> {
         match self {
             AnyLattice::Csr(l) => l.reverse(e),

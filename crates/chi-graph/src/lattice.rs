@@ -465,6 +465,10 @@ impl<const D: usize> BaseGraph<D> for Lattice<D> {
     fn out_edges(&self, v: usize) -> impl Iterator<Item = (usize, usize, f64)> + '_ {
         self.graph.out_edges(v)
     }
+    #[inline]
+    fn out_arrays(&self, v: usize) -> Option<(&[u32], &[f64])> {
+        self.graph.out_arrays(v)
+    }
     fn reverse(&self, e: usize) -> Option<usize> {
         self.graph.reverse(e)
     }

@@ -102,6 +102,12 @@ pub(crate) trait StateStore {
     fn probe(&self, key: u32, v: usize, states: &[State]) -> Self::At {
         self.probe_row(self.row(key), v, states)
     }
+    /// The best costs of `row`'s key by vertex, when they lie in one slice (∞ where there is
+    /// no state, [`CLOSED`] once expanded): whole dense rows.
+    #[inline]
+    fn row_costs(&self, _row: Self::Row) -> Option<&[f64]> {
+        None
+    }
     /// The state id at a probe (`NONE` if there is none).
     fn slot(&self, at: Self::At) -> u32;
     /// The state of (key, v) and its best cost: (`NONE`, ∞) if there is none, cost
@@ -342,6 +348,13 @@ impl StateStore for DenseRows {
         }
         let i = p as usize * self.page_len + (v & ((1 << self.bits) - 1));
         DenseAt(i, self.costs[i])
+    }
+    #[inline]
+    fn row_costs(&self, row: DenseRow) -> Option<&[f64]> {
+        if row.page == NO_PAGE {
+            return None;
+        }
+        self.costs.get(row.page..row.page + self.page_len)
     }
     #[inline]
     fn slot(&self, at: DenseAt) -> u32 {

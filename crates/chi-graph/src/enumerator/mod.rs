@@ -127,6 +127,9 @@ pub struct ClassEnumerator<'a, const D: usize, G: BaseGraph<D>> {
     /// What the edge memo has gained during this search, and what the caller holds of its
     /// results (counted against `max_bytes`).
     other: OtherBytes,
+    /// The edges out of the state being expanded that may improve a state (a buffer the
+    /// relaxation reuses).
+    unsettled: Vec<(usize, usize, f64)>,
 }
 
 /// The storage of one enumeration (state table, per-key rows, open list), kept between
@@ -231,6 +234,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             rows_check: 0,
             deadline: None,
             other,
+            unsettled: Vec::new(),
         }
     }
 
@@ -562,6 +566,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                 pruned_by_cost,
                 state_limit,
                 other,
+                unsettled,
                 ..
             } = self;
             let search = Relaxation {
@@ -576,6 +581,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                 pruned_by_cost,
                 state_limit,
                 other,
+                unsettled,
             };
             let r = match store {
                 Store::Dense(rows) => search.relax(rows, s, v, key, g),

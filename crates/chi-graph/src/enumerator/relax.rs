@@ -4,7 +4,7 @@
 use chi_core::prelude::ClassKeys;
 
 use super::{BYTES_PER_STATE, StopReason};
-use crate::edge_keys::{Delta, EdgeKeys};
+use crate::edge_keys::{Delta, EdgeKeys, ZERO_SLOT};
 use crate::graph::BaseGraph;
 use crate::heuristic::CostToGo;
 use crate::key_space::KeySpace;
@@ -254,14 +254,16 @@ pub(super) struct Relaxation<'r, 'a, const D: usize, G: BaseGraph<D>> {
     pub(super) pruned_by_cost: &'r mut bool,
     pub(super) state_limit: &'r mut usize,
     pub(super) other: &'r mut OtherBytes,
+    pub(super) unsettled: &'r mut Vec<(usize, usize, f64)>,
 }
 
 impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
     /// Relaxes the edges out of state `s` = (v, key) at cost g in `store`: the hot loop.
     #[expect(
         clippy::too_many_lines,
-        reason = "the hot loop in one piece: split into functions it spilled its values \
-                  (callgrind: 17.4 M instructions a 16³ query became 18.1 M)"
+        reason = "the relaxation of the unsettled edges in one piece: with its rare paths \
+                  in functions of their own it spilled its values (callgrind: 17.4 M \
+                  instructions a 16³ query became 18.1 M)"
     )]
     #[inline]
     pub(super) fn relax<S: StoreRows>(
@@ -284,6 +286,7 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
             pruned_by_cost,
             state_limit,
             other,
+            unsettled,
         } = self;
         let graph: &G = graph;
         let query: &Query = query;
@@ -306,11 +309,37 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
         let eps = query.epsilon;
         let limit = query.limits.max_cost.min(f64::MAX);
         let row = store.row(key);
-        for (e, w, we) in graph.out_edges(v) {
+        // The common case (a zero-delta edge to a neighbour already closed or as cheap)
+        // filtered out first, in a loop of its own over plain slices whose few values stay in
+        // registers: in the loop below, beside the calls of the rarer cases, they were
+        // spilled to the stack (37 instructions an edge, 13 here; a 16³ warm query took
+        // 17.8 M instructions, 14.9 M with the filter, callgrind). Where the memo's slots
+        // are paged (graphs beyond `DENSE_EDGES` edges) or the key's row is not one slice,
+        // every edge goes to the loop below. The loop below lowers costs only, so an edge
+        // settled before it stays settled.
+        unsettled.clear();
+        let edge_ids = graph.edges(v);
+        match (
+            memo.flat_slots().get(edge_ids.clone()),
+            store.row_costs(row),
+        ) {
+            (Some(slots), Some(costs)) => {
+                if let Some((heads, weights)) = graph.out_arrays(v) {
+                    let arrays = (slots, heads, weights);
+                    keep_unsettled_arrays(edge_ids.start, arrays, costs, g, unsettled);
+                } else {
+                    let edges = graph.out_edges(v);
+                    keep_unsettled(edges, edge_ids.start, slots, costs, g, unsettled);
+                }
+            }
+            _ => unsettled.extend(graph.out_edges(v)),
+        }
+        for &(e, w, we) in unsettled.iter() {
             let ng = g + we;
-            // The common case first: a zero-delta edge to a neighbour already closed or as
-            // cheap costs two loads. The cost limit and h come after, since no push follows
-            // such an edge either way.
+            // The common case first (where the filter above could not run, every edge comes
+            // here): a zero-delta edge to a neighbour already closed or as cheap costs two
+            // loads. The cost limit and h come after, since no push follows such an edge
+            // either way.
             let (nkey, nrow) = if memo.is_zero(e) {
                 (key, row)
             } else {
@@ -391,5 +420,47 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
             heap.push_or_decrease(priority(ng + eps * hw, ng), t);
         }
         Ok(())
+    }
+}
+
+/// Appends to `out` the edges of `edges` (out of a state at cost g) that may improve a
+/// state: all but the zero-delta edges (`slots`, the memo's slots of the edges `first..`,
+/// which `edges` may skip) to a neighbour closed or as cheap (`costs`, the key's row), which
+/// are most edges of a search.
+#[inline(never)]
+fn keep_unsettled<I>(
+    edges: I,
+    first: usize,
+    slots: &[u32],
+    costs: &[f64],
+    g: f64,
+    out: &mut Vec<(usize, usize, f64)>,
+) where
+    I: Iterator<Item = (usize, usize, f64)>,
+{
+    for (e, w, we) in edges {
+        // An edge or head out of range (not expected) reads as unsettled: the caller decides.
+        let zero = slots.get(e.wrapping_sub(first)) == Some(&ZERO_SLOT);
+        if !zero || !costs.get(w).is_some_and(|&c| g + we >= c) {
+            out.push((e, w, we));
+        }
+    }
+}
+
+/// [`keep_unsettled`] over a graph's arrays: the memo's slots, heads and weights of the
+/// edges `first..` (the edges of [`BaseGraph::out_arrays`]).
+#[inline(never)]
+fn keep_unsettled_arrays(
+    first: usize,
+    (slots, heads, weights): (&[u32], &[u32], &[f64]),
+    costs: &[f64],
+    g: f64,
+    out: &mut Vec<(usize, usize, f64)>,
+) {
+    for (i, ((&slot, &w), &we)) in slots.iter().zip(heads).zip(weights).enumerate() {
+        let w = w as usize;
+        if slot != ZERO_SLOT || !costs.get(w).is_some_and(|&c| g + we >= c) {
+            out.push((first + i, w, we));
+        }
     }
 }
