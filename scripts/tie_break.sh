@@ -1,41 +1,61 @@
 #!/usr/bin/env bash
 # What the search's tie-break (among states whose f agree to 2^-32 relative, the larger g
 # first: `priority` in crates/chi-graph/src/enumerator/relax.rs) costs and buys: the README's
-# figures on the 16³ scene and on the 512² random map.
+# figures on the 16³ scene and on random maps.
 #
-#   scripts/tie_break.sh [COMMIT]      (default HEAD)
+#   scripts/tie_break.sh [COMMIT [BITS]]      (default HEAD)
 #
 # Makes a second commit beside COMMIT (in a worktree, on no branch) whose priority is f's
-# bits alone, then
+# bits alone or, with BITS given, whose tie-break takes BITS mantissa bits (TIE_BITS; fewer
+# is weaker: f ordered to 2^-(52-BITS) relative before g), then
 #   1. scripts/warm_queries.sh on both: warm 16³ k = 10 queries, time and instructions;
-#   2. both `chi-plan plan` binaries on random512-10-1's longest problem (k = 1), the one
-#      without the tie-break stopped by --max-seconds 60.
+#   2. both `chi-plan plan` binaries, k = 1, each stopped by --max-seconds 60, on
+#      random512-10-1's longest problem and on a 2048² random map at 10 %
+#      (scripts/grid_maps.py, seed 3: 418 997 blocked cells) from corner to corner.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 base="$(git -C "$root" rev-parse --short "${1:-HEAD}")"
+bits="${2:-}"
 work=/tmp/tie_break
 mkdir -p "$work"
-wt="$work/untied"
+wt="$work/other_${base}_${bits:-none}"
 [ -d "$wt" ] || git -C "$root" worktree add -f --detach "$wt" "$base" > /dev/null
 relax="$wt/crates/chi-graph/src/enumerator/relax.rs"
-if grep -q '(f.to_bits() & !mask) | deeper' "$relax"; then
-  sed -i 's/^    (f.to_bits() & !mask) | deeper$/    let _ = (mask, deeper);\n    f.to_bits()/' "$relax"
-  git -C "$wt" -c user.name=tie_break -c user.email=tie_break@localhost commit -q -am \
-    "priority without the tie-break (scripts/tie_break.sh)"
+commit() {
+  git -C "$wt" -c user.name=tie_break -c user.email=tie_break@localhost commit -q -am "$1"
+}
+if [ -n "$bits" ]; then
+  what="a tie-break of $bits bits"
+  if ! grep -q "^const TIE_BITS: u32 = $bits;" "$relax"; then
+    sed -i "s/^const TIE_BITS: u32 = .*;/const TIE_BITS: u32 = $bits;/" "$relax"
+    commit "$what (scripts/tie_break.sh)"
+  fi
+else
+  what="f alone"
+  if grep -q '(f.to_bits() & !mask) | deeper' "$relax"; then
+    sed -i 's/^    (f.to_bits() & !mask) | deeper$/    let _ = (mask, deeper);\n    f.to_bits()/' "$relax"
+    commit "priority without the tie-break (scripts/tie_break.sh)"
+  fi
 fi
-untied="$(git -C "$wt" rev-parse --short HEAD)"
-echo "== $base (tie-break) against $untied (f alone)"
-"$root/scripts/warm_queries.sh" "$base" "$untied"
+other="$(git -C "$wt" rev-parse --short HEAD)"
+echo "== $base (tie-break) against $other ($what)"
+"$root/scripts/warm_queries.sh" "$base" "$other"
 
 map="$root/../shared/maps/movingai/random512-10-1.map"
-for c in "$base" "$untied"; do
-  dir="/tmp/warm_queries/$c"
-  (cd "$dir" && CARGO_TARGET_DIR="/tmp/warm_queries/target_$c" cargo build -q --release --bin chi-plan)
-  echo "== $c: random512-10-1, 98 0 -> 480 511 (optimum 677.431), k = 1"
-  /usr/bin/time -f "%e s, %M KB peak" "/tmp/warm_queries/target_$c/release/chi-plan" plan \
-    --quiet --map "$map" --start 98.5,0.5 --goal 480.5,511.5 --k 1 --max-seconds 60 |
-    python3 -c 'import json, sys
+big="$work/random2048-10"
+[ -f "$big.map" ] || python3 "$root/scripts/grid_maps.py" random 2048 10 --seed 3 "$big" > /dev/null
+summary='import json, sys
 d = json.load(sys.stdin)
 s = d["stats"]
 print(s["stop"], "cost", [round(c["cost"], 4) for c in d["classes"]], s["expansions"], "expansions")'
+for c in "$base" "$other"; do
+  dir="/tmp/warm_queries/$c"
+  (cd "$dir" && CARGO_TARGET_DIR="/tmp/warm_queries/target_$c" cargo build -q --release --bin chi-plan)
+  bin="/tmp/warm_queries/target_$c/release/chi-plan"
+  echo "== $c: random512-10-1, 98 0 -> 480 511 (optimum 677.431), k = 1"
+  /usr/bin/time -f "%e s, %M KB peak" "$bin" plan --quiet --map "$map" --start 98.5,0.5 \
+    --goal 480.5,511.5 --k 1 --max-seconds 60 | python3 -c "$summary"
+  echo "== $c: random2048-10 (seed 3), 1 1 -> 2046 2046, k = 1"
+  /usr/bin/time -f "%e s, %M KB peak" "$bin" plan --quiet --map "$big.map" --start 1.5,1.5 \
+    --goal 2046.5,2046.5 --k 1 --max-seconds 60 | python3 -c "$summary"
 done
