@@ -312,7 +312,7 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
         // The common case (a zero-delta edge to a neighbour already closed or as cheap)
         // filtered out first, in a loop of its own over plain slices whose few values stay in
         // registers: in the loop below, beside the calls of the rarer cases, they were
-        // spilled to the stack (37 instructions an edge, 13 here; a 16³ warm query took
+        // spilled to the stack (37 instructions an edge, 14 here; a 16³ warm query took
         // 17.8 M instructions, 14.9 M with the filter, callgrind). Where the memo's slots
         // are paged (graphs beyond `DENSE_EDGES` edges) or the key's row is not one slice,
         // every edge goes to the loop below. The loop below lowers costs only, so an edge
