@@ -26,9 +26,10 @@ pub trait BaseGraph<const D: usize> {
     fn out_edges(&self, v: usize) -> impl Iterator<Item = (usize, usize, f64)> + '_ {
         self.edges(v).map(|e| (e, self.target(e), self.weight(e)))
     }
-    /// The heads and weights of the edges leaving v, in the order of [`BaseGraph::edges`],
-    /// when the graph stores them as arrays (`None` by default): the search's filter of the
-    /// edges that cannot improve anything walks them as slices.
+    /// The heads and weights of the edges leaving v, in the order of [`BaseGraph::edges`]
+    /// and as long as it, when the graph stores them as arrays (`None` by default): the
+    /// search's filter of the edges that cannot improve anything walks them as slices. The
+    /// search walks [`BaseGraph::out_edges`] instead when their lengths differ.
     fn out_arrays(&self, _v: usize) -> Option<(&[u32], &[f64])> {
         None
     }

@@ -324,7 +324,10 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
             store.row_costs(row),
         ) {
             (Some(slots), Some(costs)) => {
-                if let Some((heads, weights)) = graph.out_arrays(v) {
+                let arrays = graph.out_arrays(v).filter(|(heads, weights)| {
+                    heads.len() == slots.len() && weights.len() == slots.len()
+                });
+                if let Some((heads, weights)) = arrays {
                     let arrays = (slots, heads, weights);
                     keep_unsettled_arrays(edge_ids.start, arrays, costs, g, unsettled);
                 } else {
