@@ -205,6 +205,12 @@ impl VoxelMap {
     /// cells of a lattice whose cells are the map's voxels.
     #[must_use]
     pub fn blocked_centres(&self, grow: f64) -> Vec<bool> {
+        // Another voxel's centre is half a voxel or more from an occupied voxel's box, so
+        // below a quarter voxel (far from any rounding of that half) only the occupied
+        // voxels' own centres are blocked.
+        if (0.0..0.25 * self.size).contains(&grow) {
+            return self.occupied.clone();
+        }
         let mut out = vec![false; self.occupied.len()];
         let reach = if grow.is_finite() {
             (grow / self.size).ceil().max(0.0) + 1.0
@@ -623,7 +629,7 @@ mod blocked_centres_tests {
             let n = dims[0] * dims[1] * dims[2];
             let occupied: Vec<u64> = (0..n as u64).filter(|_| next() % 10 == 0).collect();
             let m = VoxelMap::new([0.5, -1.0, 2.0], 0.7, dims, &occupied).unwrap();
-            for grow in [0.0, 0.2, 0.35, 0.7, 1.3, 2.9] {
+            for grow in [0.0, 0.17, 0.2, 0.35, 0.7, 1.3, 2.9] {
                 let mask = m.blocked_centres(grow);
                 for (i, &b) in mask.iter().enumerate() {
                     let c = m.coords(i);

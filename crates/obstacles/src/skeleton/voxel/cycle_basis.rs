@@ -22,7 +22,9 @@
 
 use rustc_hash::FxHashMap as HashMap;
 
-use crate::skeleton::voxel::{Adjacency, EMPTY, N26, Padded, SHELL, SOLID, VoxelGrid};
+use crate::skeleton::voxel::{
+    Adjacency, EMPTY, N26, Padded, SHELL, SOLID, Visit, VoxelGrid, offset_within,
+};
 
 /// One basis loop: closed polyline vertices (the last joins the first), and the grid index
 /// of a solid voxel on it (to name the obstacle it runs through).
@@ -401,25 +403,30 @@ pub(crate) fn points_2d(
     p: &mut Padded,
     adjacency: Adjacency,
 ) -> Vec<([f64; 3], usize)> {
+    // The in-plane offsets that join solid voxels, chosen once (not per voxel visited).
+    let offsets: Vec<[i8; 3]> = N26
+        .iter()
+        .filter(|o| o[2] == 0 && adjacency.joins(**o))
+        .copied()
+        .collect();
     let mut out = Vec::new();
+    let mut stack = Vec::new();
     for k in 0..p.initial_solid().len() {
         let i = p.initial_solid()[k];
         if p.marked(i) {
             continue;
         }
         p.mark(i, true);
-        let mut stack = vec![i];
+        stack.push(i);
         let mut bounded = true;
         while let Some(a) = stack.pop() {
-            for o in N26.iter().filter(|o| o[2] == 0 && adjacency.joins(**o)) {
-                if let Some(b) = p.step(a, *o) {
-                    match p.get(b) {
-                        SHELL => bounded = false,
-                        SOLID if !p.marked(b) => {
-                            p.mark(b, true);
-                            stack.push(b);
-                        }
-                        _ => {}
+            let c = Padded::coords(a);
+            for o in &offsets {
+                if let Some(n) = offset_within(c, *o, p.dims) {
+                    match p.mark_if_solid_at(n) {
+                        Visit::Shell => bounded = false,
+                        Visit::Marked => stack.push(Padded::id(n)),
+                        Visit::Other => {}
                     }
                 }
             }

@@ -229,6 +229,17 @@ pub(crate) struct Padded {
     solid: Vec<usize>,
 }
 
+/// What [`Padded::mark_if_solid_at`] found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Visit {
+    /// The shell.
+    Shell,
+    /// An unmarked solid voxel, marked now.
+    Marked,
+    /// Anything else: empty, or solid and already marked.
+    Other,
+}
+
 pub(crate) const EMPTY: u8 = 0;
 pub(crate) const SOLID: u8 = 1;
 pub(crate) const SHELL: u8 = 2;
@@ -420,6 +431,26 @@ impl Padded {
         }
     }
 
+    /// For the flood fills: marks the voxel at padded coordinates `c` if it is solid and not
+    /// marked yet, and says what it found (one brick lookup for what [`Padded::get_at`],
+    /// [`Padded::marked`] and [`Padded::mark`] would take three).
+    #[inline]
+    pub fn mark_if_solid_at(&mut self, c: [usize; 3]) -> Visit {
+        if self.on_shell(c) {
+            return Visit::Shell;
+        }
+        let Some(k) = self.slot(c) else {
+            return Visit::Other;
+        };
+        let b = self.cells[k];
+        if b == SOLID {
+            self.cells[k] = SOLID | MARK;
+            Visit::Marked
+        } else {
+            Visit::Other
+        }
+    }
+
     /// Bytes held (directory, bricks and the solid list).
     #[cfg(test)]
     pub fn bytes(&self) -> usize {
@@ -464,7 +495,7 @@ pub fn skeletons_3d(
     grid.loops_with(adjacency)
         .into_iter()
         .map(|l| {
-            let owner = set.blocking(grid.centre(grid.coords(l.voxel))).unwrap_or(0);
+            let owner = owner_of(set, grid.centre(grid.coords(l.voxel)));
             let pts: Vec<Point<3>> = l.points.iter().map(|&p| Point::<3>::from(p)).collect();
             Singularity::closed_polyline(&pts)
                 .map(|s| (owner, s))
@@ -474,6 +505,17 @@ pub fn skeletons_3d(
                 })
         })
         .collect()
+}
+
+/// The obstacle that owns a skeleton through voxel centre `c`: the first blocking it, else
+/// the first. With one obstacle (a map scene) that is obstacle 0 whatever `c`, and nothing
+/// is looked up (on a 512² random map a lookup per hole was a tenth of the skeletons' time).
+fn owner_of(set: &ObstacleSet, c: [f64; 3]) -> usize {
+    if set.obstacles().len() <= 1 {
+        0
+    } else {
+        set.blocking(c).unwrap_or(0)
+    }
 }
 
 /// The skeletons of a 2-D scene by the general skeletoniser: one point per connected
@@ -490,7 +532,7 @@ pub fn skeletons_2d(
     grid.hole_points_with(adjacency)
         .into_iter()
         .map(|(c, _)| {
-            let owner = set.blocking(c).unwrap_or(0);
+            let owner = owner_of(set, c);
             Singularity::point(Point::<2>::new(c[0], c[1]), 1.0)
                 .map(|s| (owner, s))
                 .map_err(|e| SkeletonError::Invalid {
