@@ -151,6 +151,15 @@ impl<const D: usize> GridGraph<D> {
     fn free_around(&self, v: usize, c: &[usize; D]) -> u128 {
         let base = i64::try_from(v).unwrap_or(i64::MAX);
         let mut mask = 0u128;
+        // Away from the box's faces every cell around is inside: bit tests alone.
+        if (0..D).all(|k| c[k] > 0 && c[k] + 1 < self.cells[k]) {
+            for (i, (s, _)) in self.around.iter().enumerate() {
+                if usize::try_from(base + s).is_ok_and(|x| self.is_free(x)) {
+                    mask |= 1 << i;
+                }
+            }
+            return mask;
+        }
         for (i, (s, o)) in self.around.iter().enumerate() {
             let inside = (0..D).all(|k| match o[k] {
                 -1 => c[k] > 0,
@@ -331,8 +340,25 @@ impl<const D: usize> BaseGraph<D> for GridGraph<D> {
     }
     fn for_each_predecessor(&self, v: usize, f: &mut dyn FnMut(usize, f64)) {
         // Every move has its reverse with the same weight and box.
-        for (_, u, w) in self.out_edges(v) {
-            f(u, w);
+        if self.around.is_empty() {
+            for (_, u, w) in self.out_edges(v) {
+                f(u, w);
+            }
+            return;
+        }
+        // The moves' bits at once, then one test a move: the backward searches of the
+        // heuristics call this for every vertex they close.
+        let mask = self.free_around(v, &self.coords(v));
+        let base = i64::try_from(v).unwrap_or(i64::MAX);
+        for ((&need, &shift), &w) in self.need.iter().zip(&self.shift).zip(&self.weights) {
+            if mask & need == need {
+                #[expect(
+                    clippy::cast_sign_loss,
+                    clippy::cast_possible_truncation,
+                    reason = "a free target is inside the lattice: 0 ≤ t < cells < 2³²"
+                )]
+                f((base + shift) as usize, w);
+            }
         }
     }
     /// The octile distance of the lattice's moves (see `octile_cells`).

@@ -177,9 +177,9 @@ impl<const D: usize> Lattice<D> {
             let idx = unflatten(c, &cells);
             Point::<D>::from_fn(|k, _| min[k] + (idx[k] as f64 + 0.5) * h[k])
         };
-        // The flat target of offset `oi` from flat cell `flat`, if inside the lattice.
-        let target_of = |flat: usize, oi: usize| -> Option<usize> {
-            let base = unflatten(flat, &cells);
+        // The flat target of offset `oi` from flat cell `flat` (at per-axis indices `base`),
+        // if inside the lattice.
+        let target_of = |flat: usize, base: &[usize; D], oi: usize| -> Option<usize> {
             let inside = (0..D).all(|k| match offsets[oi][k] {
                 -1 => base[k] > 0,
                 1 => base[k] + 1 < cells[k],
@@ -206,15 +206,17 @@ impl<const D: usize> Lattice<D> {
                     let (v, oi) = (i / n_off, i % n_off);
                     let from = cell_of[v] as usize;
                     (forward[oi] || mirror[oi].is_none())
-                        && target_of(from, oi)
+                        && target_of(from, &unflatten(from, &cells), oi)
                             .is_some_and(|t| vertex_of[t] != NONE && f(&centre(from), &centre(t)))
                 })
                 .collect()
         });
         let graph = CsrGraph::from_successors_par(positions, |v, out| {
             let flat = cell_of[v] as usize;
+            // The cell's indices once, for all its offsets (a division per axis).
+            let base = unflatten(flat, &cells);
             for oi in 0..n_off {
-                let Some(target) = target_of(flat, oi) else {
+                let Some(target) = target_of(flat, &base, oi) else {
                     continue;
                 };
                 let open = match &table {
