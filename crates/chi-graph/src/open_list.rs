@@ -125,15 +125,27 @@ impl OpenList {
             if first >= n {
                 break;
             }
-            let end = (first + ARITY).min(n);
-            let mut best = first;
-            let mut b = self.prio[first];
-            for (j, &c) in self.prio[first + 1..end].iter().enumerate() {
-                // Selects without a branch: which child is least is unpredictable.
-                let less = c < b;
-                b = if less { c } else { b };
-                best = if less { first + 1 + j } else { best };
-            }
+            let (best, b) = if let Some(c) = self.prio.get(first..first + ARITY) {
+                // A full node: the least of four as a tournament of two pairs (two compares
+                // deep, not three), selected without a branch, since which child is least is
+                // unpredictable. Ties go to the first child, as in the partial node below.
+                let (l, il) = if c[1] < c[0] { (c[1], 1) } else { (c[0], 0) };
+                let (r, ir) = if c[3] < c[2] { (c[3], 3) } else { (c[2], 2) };
+                if r < l {
+                    (first + ir, r)
+                } else {
+                    (first + il, l)
+                }
+            } else {
+                let mut best = first;
+                let mut b = self.prio[first];
+                for (j, &c) in self.prio[first + 1..n].iter().enumerate() {
+                    let less = c < b;
+                    b = if less { c } else { b };
+                    best = if less { first + 1 + j } else { best };
+                }
+                (best, b)
+            };
             if p <= b {
                 break;
             }
