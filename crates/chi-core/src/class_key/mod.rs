@@ -352,8 +352,10 @@ impl<const D: usize> ClassKeys<D> {
     /// Whether a segment inside the box [lo, hi] may cross a cone or touch a singularity:
     /// false only when no cone simplex's bounding box meets [lo, hi] widened by the touch
     /// tolerance, so that [`ClassKeys::edge_crossings`] of every segment in the box visits
-    /// no cone and finds a zero delta. Always true in D = 2, whose ray index tests segments
-    /// one by one. A graph's memo asks it once for all the edges out of a vertex.
+    /// no cone and finds a zero delta. In D = 2, whose cones are rays along one direction,
+    /// false only when the ray index holds no candidate for any segment in the box (the
+    /// rays' offsets across the box, widened the same way, and none starting beyond it). A
+    /// graph's memo asks it once for all the edges out of a vertex.
     ///
     /// ```
     /// use chi_core::prelude::*;
@@ -377,8 +379,10 @@ impl<const D: usize> ClassKeys<D> {
     /// ```
     #[must_use]
     pub fn may_cross_in(&self, lo: &Point<D>, hi: &Point<D>) -> bool {
-        if self.rays.is_some() {
-            return true;
+        if let Some(rays) = &self.rays {
+            // The rays' own index: their boxes span the map, a box query would meet them
+            // everywhere.
+            return rays.any_in(lo.as_slice(), hi.as_slice(), self.touch);
         }
         let t = self.touch;
         let qbox: Aabb<D> = (

@@ -65,6 +65,41 @@ impl RayIndex {
         })
     }
 
+    /// Whether [`RayIndex::query`] could report a ray for some segment inside the box
+    /// `lo`–`hi` (2-D) with this `margin`: the box's corners bound every such segment's
+    /// projections, and the rounding allowance is twice a segment's (which covers the
+    /// rounding of both projections), so no candidate here means none for any segment in
+    /// the box.
+    pub(super) fn any_in(&self, lo: &[f64], hi: &[f64], margin: f64) -> bool {
+        let corners = [
+            [lo[0], lo[1]],
+            [hi[0], lo[1]],
+            [lo[0], hi[1]],
+            [hi[0], hi[1]],
+        ];
+        let (mut smin, mut smax, mut tmax, mut size) =
+            (f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY, 0.0f64);
+        for c in corners {
+            let s = c[0] * self.normal[0] + c[1] * self.normal[1];
+            let t = c[0] * self.dir[0] + c[1] * self.dir[1];
+            smin = smin.min(s);
+            smax = smax.max(s);
+            tmax = tmax.max(t);
+            size = size.max(s.abs()).max(t.abs());
+        }
+        if !(smin.is_finite() && smax.is_finite() && tmax.is_finite()) {
+            return true;
+        }
+        let round = 32.0 * f64::EPSILON * (size + self.reach + 1.0);
+        let (lo, hi) = (smin - margin - round, smax + margin + round);
+        let ahead = tmax + margin + round;
+        let start = self.sorted.partition_point(|r| r.0 < lo);
+        self.sorted[start..]
+            .iter()
+            .take_while(|r| r.0 <= hi)
+            .any(|r| r.1 <= ahead)
+    }
+
     /// Calls `f` with every ray whose offset is within the segment a b's range of offsets
     /// and whose point does not lie beyond both ends along the rays' direction (such a ray
     /// starts past the segment and cannot meet it), both widened by `margin` and by the
