@@ -205,13 +205,18 @@ impl VoxelMap {
     /// cells of a lattice whose cells are the map's voxels.
     #[must_use]
     pub fn blocked_centres(&self, grow: f64) -> Vec<bool> {
+        // Zeroed pages stay untouched (and out of the resident set) where nothing is blocked:
+        // most of a Warframe map.
+        let mut out = vec![false; self.occupied.len()];
         // Another voxel's centre is half a voxel or more from an occupied voxel's box, so
         // below a quarter voxel (far from any rounding of that half) only the occupied
         // voxels' own centres are blocked.
         if (0.0..0.25 * self.size).contains(&grow) {
-            return self.occupied.clone();
+            for &i in &self.list {
+                out[i] = true;
+            }
+            return out;
         }
-        let mut out = vec![false; self.occupied.len()];
         let reach = if grow.is_finite() {
             (grow / self.size).ceil().max(0.0) + 1.0
         } else {
