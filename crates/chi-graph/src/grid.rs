@@ -154,9 +154,15 @@ impl<const D: usize> GridGraph<D> {
         // Away from the box's faces every cell around is inside: bit tests alone.
         if (0..D).all(|k| c[k] > 0 && c[k] + 1 < self.cells[k]) {
             for (i, (s, _)) in self.around.iter().enumerate() {
-                if usize::try_from(base + s).is_ok_and(|x| self.is_free(x)) {
-                    mask |= 1 << i;
-                }
+                // Inside the lattice here; a bit read and or-ed in without a branch.
+                #[expect(
+                    clippy::cast_sign_loss,
+                    clippy::cast_possible_truncation,
+                    reason = "a cell around an interior vertex: 0 ≤ x < cells < 2³²"
+                )]
+                let x = (base + s) as usize;
+                let bit = self.free.get(x / 64).map_or(0, |w| (w >> (x % 64)) & 1);
+                mask |= u128::from(bit) << i;
             }
             return mask;
         }
@@ -171,6 +177,34 @@ impl<const D: usize> GridGraph<D> {
             }
         }
         mask
+    }
+
+    /// Move `m` out of v (at coordinates c), its box tested cell by cell: for lattices with
+    /// more cells around a vertex than a mask holds (no [`GridGraph::around`]).
+    #[inline(never)]
+    fn move_by_cells(&self, v: usize, c: &[usize; D], m: usize) -> Option<(usize, usize, f64)> {
+        let n = self.offsets.len();
+        let base = i64::try_from(v).unwrap_or(i64::MAX);
+        let o = &self.offsets[m];
+        let inside = (0..D).all(|k| match o[k] {
+            -1 => c[k] > 0,
+            1 => c[k] + 1 < self.cells[k],
+            _ => true,
+        });
+        if !inside {
+            return None;
+        }
+        let free = |s: i64| usize::try_from(base + s).is_ok_and(|x| self.is_free(x));
+        let t = base + self.shift[m];
+        if !free(self.shift[m]) || !self.corners[m].iter().all(|&s| free(s)) {
+            return None;
+        }
+        #[expect(
+            clippy::cast_sign_loss,
+            clippy::cast_possible_truncation,
+            reason = "inside the lattice: 0 ≤ t < cells < 2³²"
+        )]
+        Some((v * n + m, t as usize, self.weights[m]))
     }
 
     /// Whether cell `c` (flat index) is free.
@@ -295,13 +329,13 @@ impl<const D: usize> BaseGraph<D> for GridGraph<D> {
         let c = self.coords(v);
         let n = self.offsets.len();
         let base = i64::try_from(v).unwrap_or(i64::MAX);
-        let mask = if self.around.is_empty() {
-            0
-        } else {
-            self.free_around(v, &c)
-        };
+        let masked = !self.around.is_empty();
+        let mask = if masked { self.free_around(v, &c) } else { 0 };
+        // The closure stays small (one test a move) so that it is inlined into the
+        // relaxation's loop: with the box-by-box case in it, it was a call a move (a 64³
+        // warm query spent 0.47 G of its 1.69 G instructions in those calls, callgrind).
         (0..n).filter_map(move |m| {
-            if !self.around.is_empty() {
+            if masked {
                 let need = self.need[m];
                 #[expect(
                     clippy::cast_sign_loss,
@@ -311,26 +345,7 @@ impl<const D: usize> BaseGraph<D> for GridGraph<D> {
                 return (mask & need == need)
                     .then(|| (v * n + m, (base + self.shift[m]) as usize, self.weights[m]));
             }
-            let o = &self.offsets[m];
-            let inside = (0..D).all(|k| match o[k] {
-                -1 => c[k] > 0,
-                1 => c[k] + 1 < self.cells[k],
-                _ => true,
-            });
-            if !inside {
-                return None;
-            }
-            let free = |s: i64| usize::try_from(base + s).is_ok_and(|x| self.is_free(x));
-            let t = base + self.shift[m];
-            if !free(self.shift[m]) || !self.corners[m].iter().all(|&s| free(s)) {
-                return None;
-            }
-            #[expect(
-                clippy::cast_sign_loss,
-                clippy::cast_possible_truncation,
-                reason = "inside the lattice: 0 ≤ t < cells < 2³²"
-            )]
-            Some((v * n + m, t as usize, self.weights[m]))
+            self.move_by_cells(v, &c, m)
         })
     }
     fn reverse(&self, e: usize) -> Option<usize> {
