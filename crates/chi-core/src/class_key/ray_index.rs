@@ -65,6 +65,29 @@ impl RayIndex {
         })
     }
 
+    /// The candidate window of the points `pts` (a segment's ends, a box's corners): the
+    /// range of offsets across the rays and the furthest position along them, widened by
+    /// `margin` and by `slack` times the rounding allowance of one segment's projections.
+    #[inline]
+    fn window(&self, pts: &[[f64; 2]], margin: f64, slack: f64) -> (f64, f64, f64) {
+        let (mut smin, mut smax, mut tmax, mut size) =
+            (f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY, 0.0f64);
+        for c in pts {
+            let s = c[0] * self.normal[0] + c[1] * self.normal[1];
+            let t = c[0] * self.dir[0] + c[1] * self.dir[1];
+            smin = smin.min(s);
+            smax = smax.max(s);
+            tmax = tmax.max(t);
+            size = size.max(s.abs()).max(t.abs());
+        }
+        let round = slack * 16.0 * f64::EPSILON * (size + self.reach + 1.0);
+        (
+            smin - margin - round,
+            smax + margin + round,
+            tmax + margin + round,
+        )
+    }
+
     /// Whether [`RayIndex::query`] could report a ray for some segment inside the box
     /// `lo`–`hi` (2-D) with this `margin`: the box's corners bound every such segment's
     /// projections, and the rounding allowance is twice a segment's (which covers the
@@ -77,22 +100,10 @@ impl RayIndex {
             [lo[0], hi[1]],
             [hi[0], hi[1]],
         ];
-        let (mut smin, mut smax, mut tmax, mut size) =
-            (f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY, 0.0f64);
-        for c in corners {
-            let s = c[0] * self.normal[0] + c[1] * self.normal[1];
-            let t = c[0] * self.dir[0] + c[1] * self.dir[1];
-            smin = smin.min(s);
-            smax = smax.max(s);
-            tmax = tmax.max(t);
-            size = size.max(s.abs()).max(t.abs());
-        }
-        if !(smin.is_finite() && smax.is_finite() && tmax.is_finite()) {
+        let (lo, hi, ahead) = self.window(&corners, margin, 2.0);
+        if !(lo.is_finite() && hi.is_finite() && ahead.is_finite()) {
             return true;
         }
-        let round = 32.0 * f64::EPSILON * (size + self.reach + 1.0);
-        let (lo, hi) = (smin - margin - round, smax + margin + round);
-        let ahead = tmax + margin + round;
         let start = self.sorted.partition_point(|r| r.0 < lo);
         self.sorted[start..]
             .iter()
@@ -105,18 +116,7 @@ impl RayIndex {
     /// starts past the segment and cannot meet it), both widened by `margin` and by the
     /// rounding of the projections: a conservative filter, the exact predicates decide.
     pub(super) fn query(&self, a: &[f64], b: &[f64], margin: f64, mut f: impl FnMut(usize)) {
-        let (sa, sb) = (
-            a[0] * self.normal[0] + a[1] * self.normal[1],
-            b[0] * self.normal[0] + b[1] * self.normal[1],
-        );
-        let (ta, tb) = (
-            a[0] * self.dir[0] + a[1] * self.dir[1],
-            b[0] * self.dir[0] + b[1] * self.dir[1],
-        );
-        let size = sa.abs().max(sb.abs()).max(ta.abs()).max(tb.abs());
-        let round = 16.0 * f64::EPSILON * (size + self.reach + 1.0);
-        let (lo, hi) = (sa.min(sb) - margin - round, sa.max(sb) + margin + round);
-        let ahead = ta.max(tb) + margin + round;
+        let (lo, hi, ahead) = self.window(&[[a[0], a[1]], [b[0], b[1]]], margin, 1.0);
         let start = self.sorted.partition_point(|r| r.0 < lo);
         for &(s, t, i) in &self.sorted[start..] {
             if s > hi {
