@@ -26,6 +26,16 @@ pub trait BaseGraph<const D: usize> {
     fn out_edges(&self, v: usize) -> impl Iterator<Item = (usize, usize, f64)> + '_ {
         self.edges(v).map(|e| (e, self.target(e), self.weight(e)))
     }
+    /// Calls `f(e, target(e), weight(e))` for every edge leaving v, in the order of
+    /// [`BaseGraph::out_edges`]: the search's filter of the edges that cannot improve
+    /// anything. Graphs that generate their edges (the implicit lattice) override it with a
+    /// loop of their own, which compiles tighter than a walk of their iterator.
+    #[inline]
+    fn for_each_out_edge(&self, v: usize, mut f: impl FnMut(usize, usize, f64)) {
+        for (e, w, we) in self.out_edges(v) {
+            f(e, w, we);
+        }
+    }
     /// The heads and weights of the edges leaving v, in the order of [`BaseGraph::edges`]
     /// and as long as it, when the graph stores them as arrays (`None` by default): the
     /// search's filter of the edges that cannot improve anything walks them as slices. The

@@ -14,6 +14,10 @@ use chi_core::prelude::Point;
 use crate::graph::BaseGraph;
 use crate::lattice::{Connectivity, LocateError, neighbour_offsets};
 
+/// A cell around a vertex: its flat shift, per-axis offset and bit in the mask of the cells
+/// around (see `GridGraph::around`).
+type AroundCell<const D: usize> = (i64, [i64; D], u32);
+
 /// An implicit lattice over a free-cell bitset.
 ///
 /// ```
@@ -45,11 +49,16 @@ pub struct GridGraph<const D: usize> {
     mirror: Vec<usize>,
     /// Per move: the flat shifts of the cells of its box besides its two ends.
     corners: Vec<Vec<i64>>,
-    /// The cells around a vertex that some move's box holds: their flat shift and per-axis
-    /// offset, in the order of the bits of [`GridGraph::free_around`]'s mask (empty when
-    /// there are more than 128, D ≥ 5: the moves are then tested one by one).
-    around: Vec<(i64, [i64; D])>,
-    /// Per move, the bits of `around` its box needs free (its target and corners).
+    /// The cells around a vertex that some move's box holds: their flat shift, per-axis
+    /// offset and bit in [`GridGraph::free_around`]'s mask ([`block_bit`]: the 3^D block
+    /// around the vertex in rows along axis 0, four bits a row). Empty when D ≥ 5: the moves
+    /// are then tested one by one.
+    around: Vec<AroundCell<D>>,
+    /// The block's rows along axis 0 whose bits fall in the mask's low and high 64 bits: the
+    /// flat shift of each row's first cell (o[0] = −1) and its bit within that half, so that
+    /// an interior vertex reads its mask three bits at a time.
+    rows: [Vec<(i64, u32)>; 2],
+    /// Per move, the bits of the block its box needs free (its target and corners).
     need: Vec<u128>,
 }
 
@@ -127,6 +136,16 @@ impl<const D: usize> GridGraph<D> {
             })
             .collect();
         let (around, need) = around_and_need(&offsets, &flat);
+        let rows = if around.is_empty() {
+            [Vec::new(), Vec::new()]
+        } else {
+            let (lo, hi): (Vec<_>, Vec<_>) = block_rows::<D>(&flat)
+                .into_iter()
+                .partition(|&(_, b)| b < 64);
+            [lo, hi.into_iter().map(|(s, b)| (s, b - 64)).collect()]
+        };
+        // One word past the cells, so that a row's three bits read as two words.
+        bits.push(0);
         Self {
             min,
             h,
@@ -140,40 +159,55 @@ impl<const D: usize> GridGraph<D> {
             mirror,
             corners,
             around,
+            rows,
             need,
         }
     }
 
     /// The free cells among [`GridGraph::around`]'s of v (at coordinates c), as bits: one
-    /// pass of bit tests serves all of v's moves, whose boxes share cells (26 moves in 3-D
-    /// test 98 box cells, 26 of them distinct).
+    /// pass serves all of v's moves, whose boxes share cells (26 moves in 3-D test 98 box
+    /// cells, 26 of them distinct).
     #[inline]
     fn free_around(&self, v: usize, c: &[usize; D]) -> u128 {
         let base = i64::try_from(v).unwrap_or(i64::MAX);
         let mut mask = 0u128;
-        // Away from the box's faces every cell around is inside: bit tests alone.
+        // Away from the box's faces the whole block is inside: three bits a row, from the
+        // two words that hold them (a 64³ warm query spent 239 M of its 1.07 G instructions
+        // here when it read the 26 cells bit by bit, callgrind).
         if (0..D).all(|k| c[k] > 0 && c[k] + 1 < self.cells[k]) {
-            for (i, (s, _)) in self.around.iter().enumerate() {
-                // Inside the lattice here; a bit read and or-ed in without a branch.
-                #[expect(
-                    clippy::cast_sign_loss,
-                    clippy::cast_possible_truncation,
-                    reason = "a cell around an interior vertex: 0 ≤ x < cells < 2³²"
-                )]
-                let x = (base + s) as usize;
-                let bit = self.free.get(x / 64).map_or(0, |w| (w >> (x % 64)) & 1);
-                mask |= u128::from(bit) << i;
-            }
-            return mask;
+            let half = |rows: &[(i64, u32)]| {
+                let mut bits = 0u64;
+                for &(s, bit) in rows {
+                    #[expect(
+                        clippy::cast_sign_loss,
+                        clippy::cast_possible_truncation,
+                        reason = "a row around an interior vertex: 0 ≤ x < cells < 2³²"
+                    )]
+                    let x = (base + s) as usize;
+                    let (w, off) = (x / 64, x % 64);
+                    let lo = self.free.get(w).copied().unwrap_or(0);
+                    let hi = self.free.get(w + 1).copied().unwrap_or(0);
+                    // hi << (64 − off) without the shift by 64 when off = 0.
+                    let three = ((lo >> off) | ((hi << 1) << (63 - off))) & 7;
+                    bits |= three << bit;
+                }
+                bits
+            };
+            let hi = if self.rows[1].is_empty() {
+                0
+            } else {
+                half(&self.rows[1])
+            };
+            return u128::from(half(&self.rows[0])) | (u128::from(hi) << 64);
         }
-        for (i, (s, o)) in self.around.iter().enumerate() {
+        for &(s, o, bit) in &self.around {
             let inside = (0..D).all(|k| match o[k] {
                 -1 => c[k] > 0,
                 1 => c[k] + 1 < self.cells[k],
                 _ => true,
             });
             if inside && usize::try_from(base + s).is_ok_and(|x| self.is_free(x)) {
-                mask |= 1 << i;
+                mask |= 1 << bit;
             }
         }
         mask
@@ -348,6 +382,34 @@ impl<const D: usize> BaseGraph<D> for GridGraph<D> {
             self.move_by_cells(v, &c, m)
         })
     }
+    /// One mask of the cells around v, then one test a move over the moves' arrays.
+    #[inline]
+    fn for_each_out_edge(&self, v: usize, mut f: impl FnMut(usize, usize, f64)) {
+        let c = self.coords(v);
+        let n = self.offsets.len();
+        if self.around.is_empty() {
+            for m in 0..n {
+                if let Some((e, w, we)) = self.move_by_cells(v, &c, m) {
+                    f(e, w, we);
+                }
+            }
+            return;
+        }
+        let mask = self.free_around(v, &c);
+        let base = i64::try_from(v).unwrap_or(i64::MAX);
+        let first = v * n;
+        let moves = self.need.iter().zip(&self.shift).zip(&self.weights);
+        for (m, ((&need, &shift), &we)) in moves.enumerate() {
+            if mask & need == need {
+                #[expect(
+                    clippy::cast_sign_loss,
+                    clippy::cast_possible_truncation,
+                    reason = "a free target is inside the lattice: 0 ≤ t < cells < 2³²"
+                )]
+                f(first + m, (base + shift) as usize, we);
+            }
+        }
+    }
     fn reverse(&self, e: usize) -> Option<usize> {
         let n = self.offsets.len();
         let m = self.mirror[e % n];
@@ -387,14 +449,30 @@ impl<const D: usize> BaseGraph<D> for GridGraph<D> {
     }
 }
 
+/// The bit of the cell at offset `o` (each entry −1, 0 or 1) in the 3^D block around a
+/// vertex, in rows along axis 0 of four bits each (so that no row straddles the mask's
+/// halves): o[0] + 1 + 4 · Σ_{k ≥ 1} (o[k] + 1)·3^(k−1), below 128 for D ≤ 4.
+fn block_bit<const D: usize>(o: &[i64; D]) -> u32 {
+    let digit = |x: i64| u32::try_from(x + 1).unwrap_or(u32::MAX);
+    let mut row = 0;
+    for k in (1..D).rev() {
+        row = 3 * row + digit(o[k]);
+    }
+    digit(o[0]) + 4 * row
+}
+
 /// The cells around a vertex that the boxes of `offsets`' moves hold (flat shift by `flat`,
-/// per-axis offset), and per move the bits of those cells its box needs: every combination
-/// of 0 or o[k] per axis but the start. Empty when they are more than 128.
+/// per-axis offset, [`block_bit`]), and per move the bits of those cells its box needs:
+/// every combination of 0 or o[k] per axis but the start. Empty when the block has more
+/// than 128 cells (D ≥ 5).
 fn around_and_need<const D: usize>(
     offsets: &[[i64; D]],
     flat: &impl Fn(&[i64; D]) -> i64,
-) -> (Vec<(i64, [i64; D])>, Vec<u128>) {
-    let mut around: Vec<(i64, [i64; D])> = Vec::new();
+) -> (Vec<AroundCell<D>>, Vec<u128>) {
+    if D > 4 {
+        return (Vec::new(), Vec::new());
+    }
+    let mut around: Vec<AroundCell<D>> = Vec::new();
     let mut need = Vec::with_capacity(offsets.len());
     for o in offsets {
         let moved: Vec<usize> = (0..D).filter(|&k| o[k] != 0).collect();
@@ -406,18 +484,36 @@ fn around_and_need<const D: usize>(
                     c[k] = o[k];
                 }
             }
-            let i = around.iter().position(|(_, a)| *a == c).unwrap_or_else(|| {
-                around.push((flat(&c), c));
-                around.len() - 1
-            });
-            if i >= 128 {
-                return (Vec::new(), Vec::new());
+            let bit = block_bit(&c);
+            if !around.iter().any(|&(_, _, b)| b == bit) {
+                around.push((flat(&c), c, bit));
             }
-            bits |= 1 << i;
+            bits |= 1 << bit;
         }
         need.push(bits);
     }
     (around, need)
+}
+
+/// The rows of the 3^D block along axis 0 (see [`GridGraph::rows`]): per combination of
+/// offsets −1, 0, 1 on axes 1.., the flat shift (by `flat`) of its cell at o[0] = −1 and
+/// its [`block_bit`].
+fn block_rows<const D: usize>(flat: &impl Fn(&[i64; D]) -> i64) -> Vec<(i64, u32)> {
+    let count = 3usize.pow(u32::try_from(D.saturating_sub(1)).unwrap_or(u32::MAX));
+    (0..count)
+        .map(|r| {
+            let mut o = [0i64; D];
+            o[0] = -1;
+            let mut rest = r;
+            for ok in o.iter_mut().skip(1) {
+                #[expect(clippy::cast_possible_wrap, reason = "a base-3 digit: 0, 1 or 2")]
+                let digit = (rest % 3) as i64;
+                *ok = digit - 1;
+                rest /= 3;
+            }
+            (flat(&o), block_bit(&o))
+        })
+        .collect()
 }
 
 impl<const D: usize> GridGraph<D> {
@@ -433,45 +529,71 @@ mod tests {
     use super::*;
     use crate::lattice_builder::LatticeBuilder;
 
+    /// A 70 %-free random mask of `total` cells (xorshift from `seed`).
+    fn random_mask(total: usize, mut x: u64) -> Vec<bool> {
+        (0..total)
+            .map(|_| {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                x % 10 < 7
+            })
+            .collect()
+    }
+
+    /// Checks the implicit lattice of `cells` cells against the CSR lattice of the same mask:
+    /// the same edges and weights out of every free cell through `out_edges`,
+    /// `for_each_out_edge` and (reversed) `for_each_predecessor`, edge ids that name their
+    /// targets and reverses.
+    fn check_against_csr<const D: usize>(cells: [usize; D], conn: Connectivity, seed: u64) {
+        let total: usize = cells.iter().product();
+        let mask = random_mask(total, seed);
+        let hi = Point::<D>::from_fn(|k, _| cells[k] as f64);
+        let shape = LatticeBuilder::new(Point::<D>::zeros(), hi, cells).connectivity(conn);
+        let (csr, grid) = (shape.build_from_mask(&mask), shape.build_implicit(&mask));
+        for v in 0..csr.vertex_count() {
+            let c = csr.cell(v);
+            let mut want: Vec<(usize, u64)> = csr
+                .out_edges(v)
+                .map(|(_, w, wt)| (csr.cell(w), wt.to_bits()))
+                .collect();
+            want.sort_unstable();
+            let mut walked: Vec<(usize, u64)> = grid
+                .out_edges(c)
+                .map(|(_, w, wt)| (w, wt.to_bits()))
+                .collect();
+            walked.sort_unstable();
+            assert_eq!(walked, want, "out_edges of cell {c}");
+            let mut called = Vec::new();
+            grid.for_each_out_edge(c, |e, w, wt| called.push((e, w, wt)));
+            let listed: Vec<(usize, usize, f64)> = grid.out_edges(c).collect();
+            assert_eq!(called, listed, "for_each_out_edge of cell {c}");
+            let mut preds = Vec::new();
+            grid.for_each_predecessor(c, &mut |u, wt| preds.push((u, wt.to_bits())));
+            preds.sort_unstable();
+            assert_eq!(preds, want, "predecessors of cell {c}");
+            for (e, w, _) in grid.out_edges(c) {
+                assert_eq!(grid.target(e), w);
+                let r = grid.reverse(e).unwrap();
+                assert_eq!(grid.target(r), c);
+                assert!(grid.out_edges(w).any(|(f, _, _)| f == r));
+            }
+            assert_eq!(csr.position(v), grid.position(c));
+        }
+    }
+
     /// The implicit lattice has exactly the CSR lattice's edges and weights (the CSR numbers
-    /// free cells, this one all cells), on random masks in 2-D and 3-D, both connectivities.
+    /// free cells, this one all cells), on random masks in 2-D, 3-D and 4-D, both
+    /// connectivities. The first axis is longer than a bitset word, so that the rows the
+    /// interior mask reads three bits at a time straddle words; in 4-D the mask's rows fill
+    /// both its halves.
     #[test]
     fn implicit_edges_equal_the_csr_lattice() {
-        let mut x = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut coin = move || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            x % 10 < 7
-        };
         for conn in [Connectivity::Full, Connectivity::Axis] {
-            let cells = [6, 5, 4];
-            let total = 120;
-            let mask: Vec<bool> = (0..total).map(|_| coin()).collect();
-            let (lo, hi) = (Point::<3>::zeros(), Point::<3>::new(6.0, 5.0, 2.0));
-            let shape = LatticeBuilder::new(lo, hi, cells).connectivity(conn);
-            let (csr, grid) = (shape.build_from_mask(&mask), shape.build_implicit(&mask));
-            for v in 0..csr.vertex_count() {
-                let c = csr.cell(v);
-                let mut a: Vec<(usize, u64)> = csr
-                    .out_edges(v)
-                    .map(|(_, w, wt)| (csr.cell(w), wt.to_bits()))
-                    .collect();
-                let mut b: Vec<(usize, u64)> = grid
-                    .out_edges(c)
-                    .map(|(_, w, wt)| (w, wt.to_bits()))
-                    .collect();
-                a.sort_unstable();
-                b.sort_unstable();
-                assert_eq!(a, b, "cell {c}");
-                for (e, w, _) in grid.out_edges(c) {
-                    assert_eq!(grid.target(e), w);
-                    let r = grid.reverse(e).unwrap();
-                    assert_eq!(grid.target(r), c);
-                    assert!(grid.out_edges(w).any(|(f, _, _)| f == r));
-                }
-                assert_eq!(csr.position(v), grid.position(c));
-            }
+            check_against_csr([70, 9], conn, 0x9e37_79b9_7f4a_7c15);
+            check_against_csr([6, 5, 4], conn, 0x2545_f491_4f6c_dd1d);
+            check_against_csr([67, 4, 3], conn, 0x1234_5678_9abc_def1);
+            check_against_csr([7, 5, 4, 3], conn, 0x0bad_5eed_0bad_5eed);
         }
     }
 
@@ -633,6 +755,12 @@ impl<const D: usize> BaseGraph<D> for AnyLattice<D> {
         match self {
             AnyLattice::Csr(l) => Either::Left(l.out_edges(v)),
             AnyLattice::Implicit(g) => Either::Right(g.out_edges(v)),
+        }
+    }
+    fn for_each_out_edge(&self, v: usize, f: impl FnMut(usize, usize, f64)) {
+        match self {
+            AnyLattice::Csr(l) => l.for_each_out_edge(v, f),
+            AnyLattice::Implicit(g) => g.for_each_out_edge(v, f),
         }
     }
     fn out_arrays(&self, v: usize) -> Option<(&[u32], &[f64])> {

@@ -331,8 +331,7 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
                     let arrays = (slots, heads, weights);
                     keep_unsettled_arrays(edge_ids.start, arrays, costs, g, unsettled);
                 } else {
-                    let edges = graph.out_edges(v);
-                    keep_unsettled(edges, edge_ids.start, slots, costs, g, unsettled);
+                    keep_unsettled(graph, v, edge_ids.start, slots, costs, g, unsettled);
                 }
             }
             _ => unsettled.extend(graph.out_edges(v)),
@@ -426,28 +425,26 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
     }
 }
 
-/// Appends to `out` the edges of `edges` (out of a state at cost g) that may improve a
-/// state: all but the zero-delta edges (`slots`, the memo's slots of the edges `first..`,
-/// which `edges` may skip) to a neighbour closed or as cheap (`costs`, the key's row), which
-/// are most edges of a search.
+/// Appends to `out` the edges out of v (a state at cost g) that may improve a state: all
+/// but the zero-delta edges (`slots`, the memo's slots of the edges `first..`) to a
+/// neighbour closed or as cheap (`costs`, the key's row), which are most edges of a search.
 #[inline(never)]
-fn keep_unsettled<I>(
-    edges: I,
+fn keep_unsettled<const D: usize, G: BaseGraph<D>>(
+    graph: &G,
+    v: usize,
     first: usize,
     slots: &[u32],
     costs: &[f64],
     g: f64,
     out: &mut Vec<(usize, usize, f64)>,
-) where
-    I: Iterator<Item = (usize, usize, f64)>,
-{
-    for (e, w, we) in edges {
+) {
+    graph.for_each_out_edge(v, |e, w, we| {
         // An edge or head out of range (not expected) reads as unsettled: the caller decides.
         let zero = slots.get(e.wrapping_sub(first)) == Some(&ZERO_SLOT);
         if !zero || !costs.get(w).is_some_and(|&c| g + we >= c) {
             out.push((e, w, we));
         }
-    }
+    });
 }
 
 /// [`keep_unsettled`] over a graph's arrays: the memo's slots, heads and weights of the
