@@ -368,7 +368,16 @@ impl EdgeKeys {
         }
     }
 
-    fn intern(&mut self, c: &[EdgeCrossing]) -> u32 {
+    /// The entries of pool slot `slot` (as [`Delta::Crossings`] gives it).
+    fn pool_entries(&self, slot: u32) -> &[EdgeCrossing] {
+        let i = slot.wrapping_sub(FIRST) as usize;
+        match (self.starts.get(i), self.starts.get(i + 1)) {
+            (Some(&a), Some(&b)) => &self.pool[a..b],
+            _ => &[],
+        }
+    }
+
+    pub(crate) fn intern(&mut self, c: &[EdgeCrossing]) -> u32 {
         let Self {
             pool,
             starts,
@@ -443,6 +452,13 @@ fn edge_delta<const D: usize, G: BaseGraph<D>>(
     let mut out = Vec::new();
     keys.edge_crossings(&g.position(u), &g.position(g.target(e)), &mut out)?;
     Ok(out)
+}
+
+/// The key space reads the deltas' entries from the memo's pool, where they are stored once.
+impl crate::key_space::DeltaEntries for EdgeKeys {
+    fn entries(&self, slot: u32) -> &[EdgeCrossing] {
+        self.pool_entries(slot)
+    }
 }
 
 #[cfg(test)]

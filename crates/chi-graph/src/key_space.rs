@@ -17,21 +17,25 @@
 //! "key + slot → key" are cached, so the common relaxation reads one table entry.
 //!
 //! Bytes per key: its fingerprint (8), origin (8), a slot in the fingerprint table (5 to 12
-//! with the table's load); plus bounded transition tables and the deltas met. See
-//! [`KeySpace::bytes`].
+//! with the table's load); plus bounded transition tables and, per distinct delta met, its
+//! fingerprint and edge-memo slot (the delta's entries stay in the memo, which holds them
+//! once for every search: [`DeltaEntries`]). See [`KeySpace::bytes`].
 
 use crate::edge_keys::EdgeCrossing;
 use hashbrown::HashTable;
 use rustc_hash::FxHashMap;
 
-/// A delta's non-zero entries: (component, count), ascending by component.
-type SparseDelta = Box<[(u32, i32)]>;
-
-/// The bytes a delta met is counted at in [`KeySpace::bytes`]: its fingerprint, the boxed
-/// slice and its entries.
-fn delta_bytes(d: &SparseDelta) -> usize {
-    16 + 16 + d.len() * 8
+/// Where the entries of the deltas a key space is fed live, by slot: the edge memo's pool
+/// ([`crate::edge_keys::EdgeKeys`]). A slot's entries must not change while a key space
+/// that met it is in use (the memo only grows during a search).
+pub(crate) trait DeltaEntries {
+    /// The crossings of delta slot `slot` (any order; a component may repeat).
+    fn entries(&self, slot: u32) -> &[EdgeCrossing];
 }
+
+/// The bytes a distinct delta met is counted at in [`KeySpace::bytes`]: its fingerprint and
+/// slot.
+const BYTES_PER_DELTA: usize = 8 + 4;
 
 /// No key (the zero key's parent).
 const NONE: u32 = u32::MAX;
@@ -48,11 +52,9 @@ pub(crate) struct KeySpace {
     ids: HashTable<u32>,
     /// Edge-memo slot → index in `deltas`.
     slot_delta: FxHashMap<u32, u32>,
-    /// The distinct deltas met: fingerprint and non-zero entries, ascending by component.
-    deltas: Vec<(u64, SparseDelta)>,
-    /// The bytes of `deltas` (kept as they are added, so that [`KeySpace::bytes`] is
-    /// constant time: the search reads it after each new delta).
-    delta_bytes: usize,
+    /// The distinct deltas met: fingerprint and slot of their entries ([`DeltaEntries`]);
+    /// the slot is `NONE` for a delta whose entries cancel (the key stays).
+    deltas: Vec<(u64, u32)>,
     /// (key id, delta slot of the edge memo) → the key reached, for the first
     /// [`DENSE_KEYS`] keys and [`DENSE_SLOTS`] slots: a flat table (index key · DENSE_SLOTS
     /// + slot, `u32::MAX` unknown), one read on the search's crossing edges.
@@ -155,7 +157,6 @@ impl KeySpace {
             ids: HashTable::new(),
             slot_delta: FxHashMap::default(),
             deltas: Vec::new(),
-            delta_bytes: 0,
             near: Vec::new(),
             cache: Vec::new(),
             mask,
@@ -171,20 +172,20 @@ impl KeySpace {
     }
 
     /// Approximate bytes held: per key its fingerprint, origin and table slot; the transition
-    /// tables (bounded); the deltas met (their entries). None of it depends on the number of
-    /// components.
+    /// tables (bounded); per distinct delta met its fingerprint and slot. None of it depends
+    /// on the number of components, nor on how many a delta crosses.
     pub(crate) fn bytes(&self) -> usize {
         self.prints.len() * BYTES_PER_KEY
             + self.cache.len() * std::mem::size_of::<Transition>()
             + self.slot_delta.capacity() * 9
-            + self.delta_bytes
+            + self.deltas.len() * BYTES_PER_DELTA
             + self.near.len() * 4
     }
 
-    /// The key reached from `key` over an edge whose delta is pool entry `slot` of the edge
-    /// memo, with crossings `crossings`.
+    /// The key reached from `key` over an edge whose delta is entry `slot` of `src` (the
+    /// edge memo).
     #[inline]
-    pub(crate) fn next(&mut self, key: u32, slot: u32, crossings: &[EdgeCrossing]) -> u32 {
+    pub(crate) fn next(&mut self, key: u32, slot: u32, src: &impl DeltaEntries) -> u32 {
         let known = if key < DENSE_KEYS && slot < DENSE_SLOTS {
             self.near
                 .get((key * DENSE_SLOTS + slot) as usize)
@@ -198,15 +199,15 @@ impl KeySpace {
         };
         match known {
             Some(k) => k,
-            None => self.add_transition(key, slot, crossings),
+            None => self.add_transition(key, slot, src),
         }
     }
 
     #[cold]
     #[inline(never)]
-    fn add_transition(&mut self, key: u32, slot: u32, crossings: &[EdgeCrossing]) -> u32 {
-        let d = self.delta_of(slot, crossings);
-        let id = self.sum(key, d);
+    fn add_transition(&mut self, key: u32, slot: u32, src: &impl DeltaEntries) -> u32 {
+        let d = self.delta_of(slot, src);
+        let id = self.sum(key, d, src);
         if key < DENSE_KEYS && slot < DENSE_SLOTS {
             let i = (key * DENSE_SLOTS + slot) as usize;
             if self.near.len() <= i {
@@ -232,25 +233,25 @@ impl KeySpace {
     }
 
     /// The index in `deltas` of the memo slot's delta (added on first use).
-    fn delta_of(&mut self, slot: u32, crossings: &[EdgeCrossing]) -> u32 {
+    fn delta_of(&mut self, slot: u32, src: &impl DeltaEntries) -> u32 {
         if let Some(&d) = self.slot_delta.get(&slot) {
             return d;
         }
-        let entries = canonical(crossings.iter().map(|c| (c.component, i64::from(c.delta))));
+        let entries = canonical(src.entries(slot));
         let d = u32::try_from(self.deltas.len()).unwrap_or(NONE);
-        self.delta_bytes += delta_bytes(&entries);
-        self.deltas.push((fingerprint(&entries), entries));
+        let kept = if entries.is_empty() { NONE } else { slot };
+        self.deltas.push((fingerprint(&entries), kept));
         self.slot_delta.insert(slot, d);
         d
     }
 
-    /// The id of key `key` + delta `d`, interned.
-    fn sum(&mut self, key: u32, d: u32) -> u32 {
-        let (dfp, entries) = &self.deltas[d as usize];
-        if entries.is_empty() {
+    /// The id of key `key` + delta `d` (its entries in `src`), interned.
+    fn sum(&mut self, key: u32, d: u32, src: &impl DeltaEntries) -> u32 {
+        let (dfp, slot) = self.deltas[d as usize];
+        if slot == NONE {
             return key;
         }
-        let fp = self.prints[key as usize].wrapping_add(*dfp) & self.mask;
+        let fp = self.prints[key as usize].wrapping_add(dfp) & self.mask;
         let h = hash_of(fp);
         let candidates: Vec<u32> = self
             .ids
@@ -259,7 +260,7 @@ impl KeySpace {
             .filter(|&id| self.prints[id as usize] == fp)
             .collect();
         for id in candidates {
-            if self.origin[id as usize] == (key, d) || self.equal_to_sum(id, key, d) {
+            if self.origin[id as usize] == (key, d) || self.equal_to_sum(id, key, d, src) {
                 return id;
             }
         }
@@ -276,7 +277,7 @@ impl KeySpace {
     /// of `a` and `b` up to their common ancestor, summed (+ for `a`'s side, − for `b`'s and
     /// for `d`), must cancel. Parents have smaller ids than their children, so walking up
     /// from the larger id meets the common ancestor.
-    fn equal_to_sum(&mut self, a: u32, b: u32, d: u32) -> bool {
+    fn equal_to_sum(&mut self, a: u32, b: u32, d: u32, src: &impl DeltaEntries) -> bool {
         let Self {
             origin,
             deltas,
@@ -285,8 +286,8 @@ impl KeySpace {
         } = self;
         scratch.clear();
         let mut add = |d: u32, sign: i64| {
-            for &(c, n) in &deltas[d as usize].1 {
-                *scratch.entry(c).or_insert(0) += sign * i64::from(n);
+            for x in src.entries(deltas[d as usize].1) {
+                *scratch.entry(x.component).or_insert(0) += sign * i64::from(x.delta);
             }
         };
         add(d, -1);
@@ -305,14 +306,15 @@ impl KeySpace {
         scratch.values().all(|&n| n == 0)
     }
 
-    /// The key with id `key` as a dense vector of `m` entries (its origin chain summed).
-    pub(crate) fn dense(&self, key: u32, m: usize) -> Vec<i64> {
+    /// The key with id `key` as a dense vector of `m` entries (its origin chain summed, the
+    /// deltas' entries read from `src`).
+    pub(crate) fn dense(&self, key: u32, m: usize, src: &impl DeltaEntries) -> Vec<i64> {
         let mut out = vec![0i64; m];
         let mut k = key;
         while k != 0 && k != NONE {
             let (p, d) = self.origin[k as usize];
-            for &(c, n) in &self.deltas[d as usize].1 {
-                out[c as usize] += i64::from(n);
+            for x in src.entries(self.deltas[d as usize].1) {
+                out[x.component as usize] += i64::from(x.delta);
             }
             k = p;
         }
@@ -321,8 +323,11 @@ impl KeySpace {
 }
 
 /// Entries summed per component, zeros dropped, ascending by component.
-fn canonical(entries: impl Iterator<Item = (u32, i64)>) -> SparseDelta {
-    let mut v: Vec<(u32, i64)> = entries.collect();
+fn canonical(entries: &[EdgeCrossing]) -> Vec<(u32, i32)> {
+    let mut v: Vec<(u32, i64)> = entries
+        .iter()
+        .map(|c| (c.component, i64::from(c.delta)))
+        .collect();
     v.sort_unstable_by_key(|&(c, _)| c);
     let mut out: Vec<(u32, i32)> = Vec::with_capacity(v.len());
     let mut i = 0;
@@ -337,7 +342,7 @@ fn canonical(entries: impl Iterator<Item = (u32, i64)>) -> SparseDelta {
             out.push((c, i32::try_from(n).unwrap_or(i32::MAX)));
         }
     }
-    out.into_boxed_slice()
+    out
 }
 
 #[cfg(test)]
@@ -352,28 +357,71 @@ mod tests {
         }
     }
 
+    /// Deltas by slot, as the edge memo's pool holds them.
+    struct Slots(BTreeMap<u32, Vec<EdgeCrossing>>);
+
+    impl DeltaEntries for Slots {
+        fn entries(&self, slot: u32) -> &[EdgeCrossing] {
+            self.0.get(&slot).map_or(&[], Vec::as_slice)
+        }
+    }
+
+    fn slots(list: &[(u32, &[EdgeCrossing])]) -> Slots {
+        Slots(list.iter().map(|(s, d)| (*s, d.to_vec())).collect())
+    }
+
     /// Equal keys interned once whatever the order of the crossings that built them, and the
     /// dense form is the sum of the deltas along the way.
     #[test]
     fn keys_add_like_dense_vectors_and_intern_once() {
+        let src = slots(&[
+            (7, &[c(5, 1), c(2, -1)]),
+            (3, &[c(5, -1)]),
+            (9, &[c(2, -1)]),
+            (4, &[c(2, 1)]),
+            (40, &[c(1, 2), c(1, -2)]),
+        ]);
         let mut s = KeySpace::new();
-        let a = s.next(0, 7, &[c(5, 1), c(2, -1)]);
-        let b = s.next(a, 3, &[c(5, -1)]);
-        assert_eq!(s.dense(b, 8), vec![0, 0, -1, 0, 0, 0, 0, 0]);
+        let a = s.next(0, 7, &src);
+        let b = s.next(a, 3, &src);
+        assert_eq!(s.dense(b, 8, &src), vec![0, 0, -1, 0, 0, 0, 0, 0]);
         // The same key by another route: component 2 first, then nothing on 5.
-        let x = s.next(0, 9, &[c(2, -1)]);
+        let x = s.next(0, 9, &src);
         assert_eq!(x, b);
         // Back to zero: the zero key, id 0.
-        let z = s.next(b, 4, &[c(2, 1)]);
+        let z = s.next(b, 4, &src);
         assert_eq!(z, 0);
-        assert_eq!(s.next(0, 7, &[]), a, "the transition is memoised");
+        // The transition is memoised: with the slot's entries gone it is still known.
+        assert_eq!(s.next(0, 7, &slots(&[])), a);
         // A delta whose crossings cancel leaves the key as it is.
-        assert_eq!(s.next(a, 40, &[c(1, 2), c(1, -2)]), a);
+        assert_eq!(s.next(a, 40, &src), a);
         assert_eq!(s.len(), 3);
-        // The running byte count of the deltas met is their sum.
-        let summed: usize = s.deltas.iter().map(|(_, d)| 32 + d.len() * 8).sum();
-        assert_eq!(s.delta_bytes, summed);
-        assert!(!s.deltas.is_empty());
+    }
+
+    /// The key space's bytes do not grow with the number of components a delta crosses (its
+    /// entries stay with their source, the edge memo): the same walk over deltas of 1 and of
+    /// 5 000 entries takes the same bytes, and gives keys of those sizes.
+    #[test]
+    fn bytes_do_not_grow_with_the_entries_of_a_delta() {
+        let walk = |width: usize| {
+            let src = Slots(
+                (0..50u32)
+                    .map(|slot| {
+                        let d = (0..width).map(|j| c(j * 50 + slot as usize, 1)).collect();
+                        (slot, d)
+                    })
+                    .collect(),
+            );
+            let mut s = KeySpace::new();
+            let mut key = 0;
+            for slot in 0..50 {
+                key = s.next(key, slot, &src);
+            }
+            let dense = s.dense(key, width * 50, &src);
+            assert!(dense.iter().all(|&n| n == 1), "width {width}");
+            (s.len(), s.bytes())
+        };
+        assert_eq!(walk(1), walk(5000));
     }
 
     /// Fingerprints are only a lookup aid: with 2-bit fingerprints nearly every pair of keys
@@ -399,6 +447,7 @@ mod tests {
                         .collect()
                 })
                 .collect();
+            let src = Slots((0u32..).zip(slots.iter().cloned()).collect());
             let mut full: Vec<BTreeMap<usize, i64>> = vec![BTreeMap::new()];
             let mut by_id: BTreeMap<u32, BTreeMap<usize, i64>> = BTreeMap::new();
             by_id.insert(0, BTreeMap::new());
@@ -406,7 +455,7 @@ mod tests {
             for _ in 0..4000 {
                 let i = usize::try_from(next() % ids.len() as u64).unwrap();
                 let slot = (next() % 40) as u32;
-                let id = s.next(ids[i], slot, &slots[slot as usize]);
+                let id = s.next(ids[i], slot, &src);
                 let mut key = full[i].clone();
                 for x in &slots[slot as usize] {
                     *key.entry(x.component as usize).or_insert(0) += i64::from(x.delta);
@@ -421,7 +470,7 @@ mod tests {
                     );
                     by_id.insert(id, key.clone());
                 }
-                let dense = s.dense(id, 6);
+                let dense = s.dense(id, 6, &src);
                 for (comp, n) in dense.iter().enumerate() {
                     assert_eq!(*n, key.get(&comp).copied().unwrap_or(0));
                 }

@@ -672,7 +672,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             }
             if v == self.goal {
                 self.stats.goal_states += 1;
-                let class: ClassKey = self.space.dense(key, self.keys.len());
+                let class: ClassKey = self.space.dense(key, self.keys.len(), &*self.memo);
                 let chi: Vec<f64> = class
                     .iter()
                     .zip(self.chi_offset())

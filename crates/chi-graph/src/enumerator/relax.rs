@@ -355,7 +355,7 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
                 let next = match memo.get(graph, keys, v, e) {
                     Delta::Zero => Some(key),
                     Delta::Blocked => None,
-                    Delta::Crossings(c, slot) => Some(space.next(key, slot, c)),
+                    Delta::Crossings(_, slot) => Some(space.next(key, slot, &*memo)),
                 };
                 // A delta computed just now, or a new key, takes memory the cap counts (the
                 // dense rows count new keys below, as they make room for them).
