@@ -17,9 +17,9 @@
 //! "key + slot → key" are cached, so the common relaxation reads one table entry.
 //!
 //! Bytes per key: its fingerprint (8), origin (8), a slot in the fingerprint table (5 to 12
-//! with the table's load); plus bounded transition tables and, per distinct delta met, its
-//! fingerprint and edge-memo slot (the delta's entries stay in the memo, which holds them
-//! once for every search: [`DeltaEntries`]). See [`KeySpace::bytes`].
+//! with the table's load); plus bounded transition tables. A key's origin names its delta by
+//! its edge-memo slot: the delta's entries stay in the memo, which holds them once for every
+//! search ([`DeltaEntries`]). See [`KeySpace::bytes`].
 
 use crate::edge_keys::EdgeCrossing;
 use hashbrown::HashTable;
@@ -33,10 +33,6 @@ pub(crate) trait DeltaEntries {
     fn entries(&self, slot: u32) -> &[EdgeCrossing];
 }
 
-/// The bytes a distinct delta met is counted at in [`KeySpace::bytes`]: its fingerprint and
-/// slot.
-const BYTES_PER_DELTA: usize = 8 + 4;
-
 /// No key (the zero key's parent).
 const NONE: u32 = u32::MAX;
 
@@ -45,16 +41,11 @@ const NONE: u32 = u32::MAX;
 pub(crate) struct KeySpace {
     /// Per key id, its fingerprint (masked by `mask`).
     prints: Vec<u64>,
-    /// Per key id: the key it was first reached from and the index in `deltas` of the delta
-    /// added; (`NONE`, `NONE`) for the zero key, id 0.
+    /// Per key id: the key it was first reached from and the edge-memo slot of the delta
+    /// added ([`DeltaEntries`]); (`NONE`, `NONE`) for the zero key, id 0.
     origin: Vec<(u32, u32)>,
     /// Key ids, hashed by fingerprint.
     ids: HashTable<u32>,
-    /// Edge-memo slot → index in `deltas`.
-    slot_delta: FxHashMap<u32, u32>,
-    /// The distinct deltas met: fingerprint and slot of their entries ([`DeltaEntries`]);
-    /// the slot is `NONE` for a delta whose entries cancel (the key stays).
-    deltas: Vec<(u64, u32)>,
     /// (key id, delta slot of the edge memo) → the key reached, for the first
     /// [`DENSE_KEYS`] keys and [`DENSE_SLOTS`] slots: a flat table (index key · DENSE_SLOTS
     /// + slot, `u32::MAX` unknown), one read on the search's crossing edges.
@@ -115,10 +106,10 @@ fn weight(c: u32) -> u64 {
 }
 
 /// The fingerprint of sparse entries.
-fn fingerprint(entries: &[(u32, i32)]) -> u64 {
-    entries.iter().fold(0u64, |acc, &(c, n)| {
+fn fingerprint(entries: &[EdgeCrossing]) -> u64 {
+    entries.iter().fold(0u64, |acc, x| {
         // n as a 64-bit two's-complement integer: the sum is linear modulo 2⁶⁴.
-        acc.wrapping_add(weight(c).wrapping_mul(i64::from(n).cast_unsigned()))
+        acc.wrapping_add(weight(x.component).wrapping_mul(i64::from(x.delta).cast_unsigned()))
     })
 }
 
@@ -155,8 +146,6 @@ impl KeySpace {
             prints: vec![0],
             origin: vec![(NONE, NONE)],
             ids: HashTable::new(),
-            slot_delta: FxHashMap::default(),
-            deltas: Vec::new(),
             near: Vec::new(),
             cache: Vec::new(),
             mask,
@@ -177,8 +166,6 @@ impl KeySpace {
     pub(crate) fn bytes(&self) -> usize {
         self.prints.len() * BYTES_PER_KEY
             + self.cache.len() * std::mem::size_of::<Transition>()
-            + self.slot_delta.capacity() * 9
-            + self.deltas.len() * BYTES_PER_DELTA
             + self.near.len() * 4
     }
 
@@ -206,8 +193,7 @@ impl KeySpace {
     #[cold]
     #[inline(never)]
     fn add_transition(&mut self, key: u32, slot: u32, src: &impl DeltaEntries) -> u32 {
-        let d = self.delta_of(slot, src);
-        let id = self.sum(key, d, src);
+        let id = self.sum(key, slot, src);
         if key < DENSE_KEYS && slot < DENSE_SLOTS {
             let i = (key * DENSE_SLOTS + slot) as usize;
             if self.near.len() <= i {
@@ -232,23 +218,12 @@ impl KeySpace {
         id
     }
 
-    /// The index in `deltas` of the memo slot's delta (added on first use).
-    fn delta_of(&mut self, slot: u32, src: &impl DeltaEntries) -> u32 {
-        if let Some(&d) = self.slot_delta.get(&slot) {
-            return d;
-        }
-        let entries = canonical(src.entries(slot));
-        let d = u32::try_from(self.deltas.len()).unwrap_or(NONE);
-        let kept = if entries.is_empty() { NONE } else { slot };
-        self.deltas.push((fingerprint(&entries), kept));
-        self.slot_delta.insert(slot, d);
-        d
-    }
-
-    /// The id of key `key` + delta `d` (its entries in `src`), interned.
-    fn sum(&mut self, key: u32, d: u32, src: &impl DeltaEntries) -> u32 {
-        let (dfp, slot) = self.deltas[d as usize];
-        if slot == NONE {
+    /// The id of key `key` + the delta of slot `slot` (its entries in `src`), interned.
+    fn sum(&mut self, key: u32, slot: u32, src: &impl DeltaEntries) -> u32 {
+        let entries = src.entries(slot);
+        let dfp = fingerprint(entries);
+        // A delta whose entries cancel (fingerprint 0, then checked exactly) leaves the key.
+        if dfp == 0 && cancels(entries) {
             return key;
         }
         let fp = self.prints[key as usize].wrapping_add(dfp) & self.mask;
@@ -260,13 +235,13 @@ impl KeySpace {
             .filter(|&id| self.prints[id as usize] == fp)
             .collect();
         for id in candidates {
-            if self.origin[id as usize] == (key, d) || self.equal_to_sum(id, key, d, src) {
+            if self.origin[id as usize] == (key, slot) || self.equal_to_sum(id, key, slot, src) {
                 return id;
             }
         }
         let id = u32::try_from(self.prints.len()).unwrap_or(NONE);
         self.prints.push(fp);
-        self.origin.push((key, d));
+        self.origin.push((key, slot));
         let prints = &self.prints;
         self.ids
             .insert_unique(h, id, |&i| hash_of(prints[i as usize]));
@@ -279,14 +254,11 @@ impl KeySpace {
     /// from the larger id meets the common ancestor.
     fn equal_to_sum(&mut self, a: u32, b: u32, d: u32, src: &impl DeltaEntries) -> bool {
         let Self {
-            origin,
-            deltas,
-            scratch,
-            ..
+            origin, scratch, ..
         } = self;
         scratch.clear();
         let mut add = |d: u32, sign: i64| {
-            for x in src.entries(deltas[d as usize].1) {
+            for x in src.entries(d) {
                 *scratch.entry(x.component).or_insert(0) += sign * i64::from(x.delta);
             }
         };
@@ -313,7 +285,7 @@ impl KeySpace {
         let mut k = key;
         while k != 0 && k != NONE {
             let (p, d) = self.origin[k as usize];
-            for x in src.entries(self.deltas[d as usize].1) {
+            for x in src.entries(d) {
                 out[x.component as usize] += i64::from(x.delta);
             }
             k = p;
@@ -322,27 +294,15 @@ impl KeySpace {
     }
 }
 
-/// Entries summed per component, zeros dropped, ascending by component.
-fn canonical(entries: &[EdgeCrossing]) -> Vec<(u32, i32)> {
+/// Whether the entries sum to zero on every component (a delta that leaves the key).
+fn cancels(entries: &[EdgeCrossing]) -> bool {
     let mut v: Vec<(u32, i64)> = entries
         .iter()
         .map(|c| (c.component, i64::from(c.delta)))
         .collect();
     v.sort_unstable_by_key(|&(c, _)| c);
-    let mut out: Vec<(u32, i32)> = Vec::with_capacity(v.len());
-    let mut i = 0;
-    while i < v.len() {
-        let c = v[i].0;
-        let mut n = 0i64;
-        while i < v.len() && v[i].0 == c {
-            n += v[i].1;
-            i += 1;
-        }
-        if n != 0 {
-            out.push((c, i32::try_from(n).unwrap_or(i32::MAX)));
-        }
-    }
-    out
+    v.chunk_by(|a, b| a.0 == b.0)
+        .all(|run| run.iter().map(|&(_, n)| n).sum::<i64>() == 0)
 }
 
 #[cfg(test)]
