@@ -321,3 +321,47 @@ fn wide_search_on_thousands_of_holes_stays_under_64_bytes_per_state() {
         s.keys
     );
 }
+
+/// A narrow search on thousands of holes, where nearly every state has a class key of its
+/// own: the states themselves (record, table slot, open-list entry) take at most 64 bytes
+/// each, and the keys a bounded number each (fingerprint, origin and table slot, 28 bytes;
+/// their share of the transition caches, at most 24 for the direct-mapped cache and 128 for
+/// the flat table of the first 1 024 keys; the cache's first 256 entries), whatever the
+/// number of holes. Keys used to hold copies of the deltas they were reached by (on this map
+/// an edge crosses tens of holes' rays), which made the key space grow with the holes a path
+/// passes: on the 512² random map a k = 1 search held 356 bytes a state, most of them those
+/// copies.
+#[test]
+fn narrow_search_on_thousands_of_holes_takes_bounded_bytes_per_state_and_key() {
+    let b = blocked();
+    let occupied: Vec<usize> = (0..W * H).filter(|&i| b[i]).collect();
+    let text = serde_json::json!({
+        "workspace": {"min": [0, 0], "max": [W, H]}, "grid": {"cells": [W, H]},
+        "obstacles": [{"type": "voxels", "origin": [0, 0], "voxel_size": 1, "dims": [W, H],
+                       "occupied": occupied}],
+        "start": [START.0 as f64 + 0.5, START.1 as f64 + 0.5],
+        "goal": [GOAL.0 as f64 + 0.5, GOAL.1 as f64 + 0.5],
+        "query": {"k": 3}
+    })
+    .to_string();
+    let spec = scene::parse(&text).unwrap();
+    let mut planner = AnyPlanner::new(&spec).unwrap();
+    let out = planner.plan(&spec.start, &spec.goal, &spec.query).unwrap();
+    let s = &out.stats;
+    assert!(
+        s.keys * 4 > s.states && planner.components() > 2000,
+        "{} keys for {} states, {} holes: not the search this test is about",
+        s.keys,
+        s.states,
+        planner.components()
+    );
+    let own = s.bytes - s.key_bytes - s.path_bytes;
+    assert!(own <= 64 * s.states, "{own} bytes for {} states", s.states);
+    let per_key_bound = 28 + 24 + 128;
+    assert!(
+        s.key_bytes <= per_key_bound * s.keys + 256 * 12,
+        "{} bytes for {} keys",
+        s.key_bytes,
+        s.keys
+    );
+}

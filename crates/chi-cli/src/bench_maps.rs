@@ -169,10 +169,21 @@ fn row<const D: usize>(file: &Path, reps: usize) -> Result<String, InputError> {
         })
         .unwrap_or_default();
     let [_, occupied, _] = map.counts();
-    let per_state =
-        |o: &chi_plan::output::PlanOut| o.stats.bytes as f64 / o.stats.states.max(1) as f64;
+    // The bytes of the states themselves (record, table slot, open-list entry) a state, and
+    // beside them the class keys' and the returned paths'.
+    let memory = |o: &chi_plan::output::PlanOut| {
+        let st = &o.stats;
+        let own = st.bytes.saturating_sub(st.key_bytes + st.path_bytes);
+        format!(
+            "{:.1} MB: {:.0} B/state, keys {:.2} MB, paths {:.2} MB",
+            st.bytes as f64 / 1e6,
+            own as f64 / st.states.max(1) as f64,
+            st.key_bytes as f64 / 1e6,
+            st.path_bytes as f64 / 1e6
+        )
+    };
     Ok(format!(
-        "| {name} ({} cells, {occupied} blocked, {} holes), line {} | {:.2} ms, cost {:.4} (published {}), {} expansions | {:.2} ms = {:.1} × A*, warm {:.2} ms; cost {:.4}, {} expansions, {:.1} MB, {:.0} B/state | {:.2} ms, warm {:.2} ms; 10th cost {:.4}, {} expansions, {:.1} MB, {:.0} B/state; {smooth_txt} |",
+        "| {name} ({} cells, {occupied} blocked, {} holes), line {} | {:.2} ms, cost {:.4} (published {}), {} expansions | {:.2} ms = {:.1} × A*, warm {:.2} ms; cost {:.4}, {} expansions, {} | {:.2} ms, warm {:.2} ms; 10th cost {:.4}, {} expansions, {}; {smooth_txt} |",
         dims(&map.dims),
         one.stats.components.len(),
         p.line,
@@ -185,14 +196,12 @@ fn row<const D: usize>(file: &Path, reps: usize) -> Result<String, InputError> {
         warm[0] * 1e3,
         one.classes.first().map_or(f64::NAN, |c| c.cost),
         one.stats.expansions,
-        one.stats.bytes as f64 / 1e6,
-        per_state(one),
+        memory(one),
         e2e[1] * 1e3,
         warm[1] * 1e3,
         ten.classes.last().map_or(f64::NAN, |c| c.cost),
         ten.stats.expansions,
-        ten.stats.bytes as f64 / 1e6,
-        per_state(ten),
+        memory(ten),
     ))
 }
 

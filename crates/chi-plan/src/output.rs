@@ -43,6 +43,10 @@ pub struct StatsOut {
     pub states: usize,
     /// Approximate bytes held by the search and the returned paths.
     pub bytes: usize,
+    /// The part of `bytes` the class keys take (see `key_bytes` of the search's stats).
+    pub key_bytes: usize,
+    /// The part of `bytes` the returned paths take.
+    pub path_bytes: usize,
     /// Bytes the edge memo gained during the search (deltas of edges met for the first
     /// time, kept for later queries). `max_bytes` caps `bytes + memo_bytes`.
     pub memo_bytes: usize,

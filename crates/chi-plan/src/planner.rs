@@ -414,6 +414,11 @@ impl<const D: usize> Planner<D> {
             }
         };
         let (found, st, offset) = self.search(s, g, &query, h, reference, progress)?;
+        // As the search counted them in `st.bytes`.
+        let path_bytes = found
+            .iter()
+            .map(|c| c.vertices.len() * BYTES_PER_PATH_POINT)
+            .sum();
         let classes = if q.smooth == Some(true) {
             self.smoothed(found, &offset, q.smooth_rounds.unwrap_or(0))
         } else {
@@ -431,6 +436,8 @@ impl<const D: usize> Planner<D> {
                 expansions: st.expansions,
                 states: st.states,
                 bytes: st.bytes,
+                key_bytes: st.key_bytes,
+                path_bytes,
                 memo_bytes: st.memo_bytes,
                 keys: st.keys,
                 blocked_edges: st.blocked_edges,

@@ -218,6 +218,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                 returned: 0,
                 blocked_edges: 0,
                 bytes: 0,
+                key_bytes: 0,
                 memo_bytes: 0,
                 stop: None,
             },
@@ -386,6 +387,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             + self.store.bytes()
             + self.space.bytes()
             + self.heap.len() * BYTES_PER_OPEN;
+        s.key_bytes = self.space.bytes();
         s.memo_bytes = self.other.bytes();
         s
     }

@@ -127,8 +127,12 @@ pub struct SearchStats {
     pub returned: usize,
     /// Edges skipped because they touch a singularity.
     pub blocked_edges: usize,
-    /// Bytes held by states, state slots and the heap (approximately).
+    /// Bytes held by states, state slots, the heap and the class keys (approximately).
     pub bytes: usize,
+    /// The part of `bytes` the class keys take (per key its fingerprint, origin and table
+    /// slot, and the bounded transition caches): `bytes − key_bytes` is what the states
+    /// themselves take, a bounded number of bytes each whatever the number of components.
+    pub key_bytes: usize,
     /// Bytes the edge memo gained during this search: the deltas of the edges it met for
     /// the first time (kept for later queries). `max_bytes` caps `bytes + memo_bytes`.
     pub memo_bytes: usize,
