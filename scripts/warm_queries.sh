@@ -4,16 +4,25 @@
 # benches do not exist at every commit, the library's Planner API does).
 #
 #   scripts/warm_queries.sh COMMIT [COMMIT ...]
+#   CELLS=64 REPS=4 WARM_COUNTED=1 scripts/warm_queries.sh COMMIT [COMMIT ...]
 #
 # For each commit: a worktree under /tmp/warm_queries/COMMIT, a harness example written into
-# it (build the planner, plan once cold, then 2 000 warm queries), built in release. Then the
-# binaries run alternately, three rounds, each printing ms per warm query; with valgrind
-# installed, the instructions of one warm query (callgrind: 6 queries less 1, over 5).
+# it (build the planner, plan once cold, then REPS warm queries, 2 000 by default), built in
+# release. Then the binaries run alternately, three rounds, each printing the cold query and
+# ms per warm query; with valgrind installed, the instructions of one warm query (callgrind:
+# 1 + WARM_COUNTED queries less 1, over WARM_COUNTED, 5 by default). CELLS (16 by default)
+# refines the scene's grid to CELLS³ cells over the same workspace, as `chi-plan bench`'s
+# 32³ and 64³ rows do.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-scene="$root/examples/scenes/linked_tori.json"
 work=/tmp/warm_queries
 mkdir -p "$work"
+cells=${CELLS:-16}
+warm=${WARM_COUNTED:-5}
+scene="$work/linked_tori_$cells.json"
+sed "s/\"cells\": \[16, 16, 16\]/\"cells\": [$cells, $cells, $cells]/" \
+  "$root/examples/scenes/linked_tori.json" > "$scene"
+grep -q "\"cells\": \[$cells, $cells, $cells\]" "$scene"
 bins=()
 for c in "$@"; do
   wt="$work/$c"
@@ -36,12 +45,15 @@ fn main() {
         assert_eq!(found, 10 * n);
         return;
     }
+    let t = std::time::Instant::now();
     plan();
-    let reps = 2000;
+    let cold = t.elapsed().as_secs_f64() * 1e3;
+    let reps: usize = std::env::var("REPS").map_or(2000, |r| r.parse().expect("a count"));
     let t = std::time::Instant::now();
     let found: usize = (0..reps).map(|_| plan()).sum();
     assert_eq!(found, 10 * reps);
-    println!("{:.3} ms a warm query", t.elapsed().as_secs_f64() * 1e3 / reps as f64);
+    let warm = t.elapsed().as_secs_f64() * 1e3 / reps as f64;
+    println!("cold {cold:.1} ms, {warm:.3} ms a warm query (mean of {reps})");
 }
 RS
   (cd "$wt" && CARGO_TARGET_DIR="$work/target_$c" cargo build -q --release --example zz_warm_queries)
@@ -58,7 +70,7 @@ if command -v valgrind > /dev/null; then
       valgrind --tool=callgrind --callgrind-out-file=/dev/null "${bins[$i]}" "$scene" "$1" 2>&1 |
         sed -n 's/.*refs: *//p' | tr -d ,
     }
-    one=$(count 1); six=$(count 6)
-    echo "${*:$((i + 1)):1}: $(( (six - one) / 5 )) instructions a warm query"
+    one=$(count 1); more=$(count $((1 + warm)))
+    echo "${*:$((i + 1)):1}: $(( (more - one) / warm )) instructions a warm query"
   done
 fi
