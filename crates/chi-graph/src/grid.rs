@@ -144,7 +144,8 @@ impl<const D: usize> GridGraph<D> {
                 .partition(|&(_, b)| b < 64);
             [lo, hi.into_iter().map(|(s, b)| (s, b - 64)).collect()]
         };
-        // One word past the cells, so that a row's three bits read as two words.
+        // One word past the cells: a row's three bits are read from two words, and the last
+        // row's second word is then there (a read past the end would read as blocked).
         bits.push(0);
         Self {
             min,
@@ -463,8 +464,8 @@ fn block_bit<const D: usize>(o: &[i64; D]) -> u32 {
 
 /// The cells around a vertex that the boxes of `offsets`' moves hold (flat shift by `flat`,
 /// per-axis offset, [`block_bit`]), and per move the bits of those cells its box needs:
-/// every combination of 0 or o[k] per axis but the start. Empty when the block has more
-/// than 128 cells (D ≥ 5).
+/// every combination of 0 or o[k] per axis but the start. Empty for D ≥ 5, whose block's
+/// rows take more than a mask's 128 bits.
 fn around_and_need<const D: usize>(
     offsets: &[[i64; D]],
     flat: &impl Fn(&[i64; D]) -> i64,

@@ -105,7 +105,7 @@ fn weight(c: u32) -> u64 {
     mix(mix(u64::from(c)) ^ 0xD1B5_4A32_D192_ED03)
 }
 
-/// The fingerprint of sparse entries.
+/// The fingerprint of a delta's entries: linear, so a component that repeats adds up.
 fn fingerprint(entries: &[EdgeCrossing]) -> u64 {
     entries.iter().fold(0u64, |acc, x| {
         // n as a 64-bit two's-complement integer: the sum is linear modulo 2⁶⁴.
@@ -160,9 +160,9 @@ impl KeySpace {
         self.prints.len()
     }
 
-    /// Approximate bytes held: per key its fingerprint, origin and table slot; the transition
-    /// tables (bounded); per distinct delta met its fingerprint and slot. None of it depends
-    /// on the number of components, nor on how many a delta crosses.
+    /// Approximate bytes held: per key its fingerprint, origin and table slot, and the
+    /// transition tables (bounded). None of it depends on the number of components, nor on
+    /// how many a delta crosses (its entries stay with their source, [`DeltaEntries`]).
     pub(crate) fn bytes(&self) -> usize {
         self.prints.len() * BYTES_PER_KEY
             + self.cache.len() * std::mem::size_of::<Transition>()
@@ -248,10 +248,10 @@ impl KeySpace {
         id
     }
 
-    /// Whether key `a` equals key `b` + delta `d`, exactly: the deltas on the origin chains
-    /// of `a` and `b` up to their common ancestor, summed (+ for `a`'s side, − for `b`'s and
-    /// for `d`), must cancel. Parents have smaller ids than their children, so walking up
-    /// from the larger id meets the common ancestor.
+    /// Whether key `a` equals key `b` + the delta of slot `d`, exactly: the deltas on the
+    /// origin chains of `a` and `b` up to their common ancestor, summed (+ for `a`'s side, −
+    /// for `b`'s and for `d`), must cancel. Parents have smaller ids than their children, so
+    /// walking up from the larger id meets the common ancestor.
     fn equal_to_sum(&mut self, a: u32, b: u32, d: u32, src: &impl DeltaEntries) -> bool {
         let Self {
             origin, scratch, ..
