@@ -209,6 +209,21 @@ fn cell_of(x: f64) -> usize {
     x.floor() as usize
 }
 
+/// The scene of map `b` (one voxel obstacle, a lattice cell per map cell) from START to GOAL
+/// with `query`.
+fn scene_text(b: &[bool], query: &serde_json::Value) -> String {
+    let occupied: Vec<usize> = (0..W * H).filter(|&i| b[i]).collect();
+    serde_json::json!({
+        "workspace": {"min": [0, 0], "max": [W, H]}, "grid": {"cells": [W, H]},
+        "obstacles": [{"type": "voxels", "origin": [0, 0], "voxel_size": 1, "dims": [W, H],
+                       "occupied": occupied}],
+        "start": [START.0 as f64 + 0.5, START.1 as f64 + 0.5],
+        "goal": [GOAL.0 as f64 + 0.5, GOAL.1 as f64 + 0.5],
+        "query": query
+    })
+    .to_string()
+}
+
 #[test]
 fn k_classes_on_thousands_of_holes_match_an_independent_enumeration_in_little_memory() {
     let b = blocked();
@@ -217,16 +232,7 @@ fn k_classes_on_thousands_of_holes_match_an_independent_enumeration_in_little_me
     for (h, &(c, r)) in reps.iter().enumerate() {
         by_column[c].push((r, u32::try_from(h).unwrap()));
     }
-    let occupied: Vec<usize> = (0..W * H).filter(|&i| b[i]).collect();
-    let text = serde_json::json!({
-        "workspace": {"min": [0, 0], "max": [W, H]}, "grid": {"cells": [W, H]},
-        "obstacles": [{"type": "voxels", "origin": [0, 0], "voxel_size": 1, "dims": [W, H],
-                       "occupied": occupied}],
-        "start": [START.0 as f64 + 0.5, START.1 as f64 + 0.5],
-        "goal": [GOAL.0 as f64 + 0.5, GOAL.1 as f64 + 0.5],
-        "query": {"k": K}
-    })
-    .to_string();
+    let text = scene_text(&b, &serde_json::json!({"k": K}));
     let spec = scene::parse(&text).unwrap();
     let mut planner = AnyPlanner::new(&spec).unwrap();
     assert!(
@@ -291,17 +297,9 @@ fn k_classes_on_thousands_of_holes_match_an_independent_enumeration_in_little_me
 #[test]
 fn wide_search_on_thousands_of_holes_stays_under_64_bytes_per_state() {
     let b = blocked();
-    let occupied: Vec<usize> = (0..W * H).filter(|&i| b[i]).collect();
-    let text = serde_json::json!({
-        "workspace": {"min": [0, 0], "max": [W, H]}, "grid": {"cells": [W, H]},
-        "obstacles": [{"type": "voxels", "origin": [0, 0], "voxel_size": 1, "dims": [W, H],
-                       "occupied": occupied}],
-        "start": [START.0 as f64 + 0.5, START.1 as f64 + 0.5],
-        "goal": [GOAL.0 as f64 + 0.5, GOAL.1 as f64 + 0.5],
-        "query": {"k": 1000, "heuristic": "octile", "max_expansions": 400_000,
-                  "state_storage": "sparse"}
-    })
-    .to_string();
+    let query = serde_json::json!({"k": 1000, "heuristic": "octile", "max_expansions": 400_000,
+                                   "state_storage": "sparse"});
+    let text = scene_text(&b, &query);
     let spec = scene::parse(&text).unwrap();
     let mut planner = AnyPlanner::new(&spec).unwrap();
     let out = planner.plan(&spec.start, &spec.goal, &spec.query).unwrap();
@@ -334,16 +332,7 @@ fn wide_search_on_thousands_of_holes_stays_under_64_bytes_per_state() {
 #[test]
 fn narrow_search_on_thousands_of_holes_takes_bounded_bytes_per_state_and_key() {
     let b = blocked();
-    let occupied: Vec<usize> = (0..W * H).filter(|&i| b[i]).collect();
-    let text = serde_json::json!({
-        "workspace": {"min": [0, 0], "max": [W, H]}, "grid": {"cells": [W, H]},
-        "obstacles": [{"type": "voxels", "origin": [0, 0], "voxel_size": 1, "dims": [W, H],
-                       "occupied": occupied}],
-        "start": [START.0 as f64 + 0.5, START.1 as f64 + 0.5],
-        "goal": [GOAL.0 as f64 + 0.5, GOAL.1 as f64 + 0.5],
-        "query": {"k": 3}
-    })
-    .to_string();
+    let text = scene_text(&b, &serde_json::json!({"k": 3}));
     let spec = scene::parse(&text).unwrap();
     let mut planner = AnyPlanner::new(&spec).unwrap();
     let out = planner.plan(&spec.start, &spec.goal, &spec.query).unwrap();
