@@ -209,19 +209,9 @@ fn cell_of(x: f64) -> usize {
     x.floor() as usize
 }
 
-/// The scene of map `b` (one voxel obstacle, a lattice cell per map cell) from START to GOAL
-/// with `query`.
+/// The scene of map `b` from START to GOAL with `query`.
 fn scene_text(b: &[bool], query: &serde_json::Value) -> String {
-    let occupied: Vec<usize> = (0..W * H).filter(|&i| b[i]).collect();
-    serde_json::json!({
-        "workspace": {"min": [0, 0], "max": [W, H]}, "grid": {"cells": [W, H]},
-        "obstacles": [{"type": "voxels", "origin": [0, 0], "voxel_size": 1, "dims": [W, H],
-                       "occupied": occupied}],
-        "start": [START.0 as f64 + 0.5, START.1 as f64 + 0.5],
-        "goal": [GOAL.0 as f64 + 0.5, GOAL.1 as f64 + 0.5],
-        "query": query
-    })
-    .to_string()
+    crate::common::occupancy_scene((W, H), b, START, GOAL, query)
 }
 
 #[test]

@@ -252,15 +252,8 @@ fn check_map(
 ) -> (f64, f64, usize) {
     let occupied: Vec<usize> = (0..n * n).filter(|&i| blocked[i]).collect();
     let scene = |smooth: bool| {
-        serde_json::json!({
-            "workspace": {"min": [0, 0], "max": [n, n]}, "grid": {"cells": [n, n]},
-            "obstacles": [{"type": "voxels", "origin": [0, 0], "voxel_size": 1, "dims": [n, n],
-                           "occupied": occupied}],
-            "start": [start.0 as f64 + 0.5, start.1 as f64 + 0.5],
-            "goal": [goal.0 as f64 + 0.5, goal.1 as f64 + 0.5],
-            "query": {"k": k, "smooth": smooth}
-        })
-        .to_string()
+        let query = serde_json::json!({"k": k, "smooth": smooth});
+        crate::common::occupancy_scene((n, n), blocked, start, goal, &query)
     };
     let lattice = plan(&scene(false));
     let smoothed = plan(&scene(true));

@@ -113,3 +113,25 @@ pub fn random_blocked(cells: usize, seed: u64, one_in: u64) -> Vec<bool> {
         })
         .collect()
 }
+
+/// The scene of a `w` × `h` occupancy map (`blocked`, row-major: a voxel obstacle with a
+/// lattice cell per map cell) from the centre of cell `start` to that of cell `goal`, with
+/// `query`.
+pub fn occupancy_scene(
+    (w, h): (usize, usize),
+    blocked: &[bool],
+    start: (usize, usize),
+    goal: (usize, usize),
+    query: &serde_json::Value,
+) -> String {
+    let occupied: Vec<usize> = (0..w * h).filter(|&i| blocked[i]).collect();
+    serde_json::json!({
+        "workspace": {"min": [0, 0], "max": [w, h]}, "grid": {"cells": [w, h]},
+        "obstacles": [{"type": "voxels", "origin": [0, 0], "voxel_size": 1, "dims": [w, h],
+                       "occupied": occupied}],
+        "start": [start.0 as f64 + 0.5, start.1 as f64 + 0.5],
+        "goal": [goal.0 as f64 + 0.5, goal.1 as f64 + 0.5],
+        "query": query
+    })
+    .to_string()
+}
