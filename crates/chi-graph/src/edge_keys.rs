@@ -361,10 +361,7 @@ impl EdgeKeys {
         match self.slot.get(e) {
             ZERO => Delta::Zero,
             BLOCKED => Delta::Blocked,
-            s => {
-                let i = (s - FIRST) as usize;
-                Delta::Crossings(&self.pool[self.starts[i]..self.starts[i + 1]], s)
-            }
+            s => Delta::Crossings(self.pool_entries(s), s),
         }
     }
 

@@ -417,27 +417,9 @@ impl<const D: usize> BaseGraph<D> for GridGraph<D> {
         (m != usize::MAX).then(|| self.target(e) * n + m)
     }
     fn for_each_predecessor(&self, v: usize, f: &mut dyn FnMut(usize, f64)) {
-        // Every move has its reverse with the same weight and box.
-        if self.around.is_empty() {
-            for (_, u, w) in self.out_edges(v) {
-                f(u, w);
-            }
-            return;
-        }
-        // The moves' bits at once, then one test a move: the backward searches of the
-        // heuristics call this for every vertex they close.
-        let mask = self.free_around(v, &self.coords(v));
-        let base = i64::try_from(v).unwrap_or(i64::MAX);
-        for ((&need, &shift), &w) in self.need.iter().zip(&self.shift).zip(&self.weights) {
-            if mask & need == need {
-                #[expect(
-                    clippy::cast_sign_loss,
-                    clippy::cast_possible_truncation,
-                    reason = "a free target is inside the lattice: 0 ≤ t < cells < 2³²"
-                )]
-                f((base + shift) as usize, w);
-            }
-        }
+        // Every move has its reverse with the same weight and box: the predecessors are the
+        // successors (the heuristics' backward searches call this for every vertex they close).
+        self.for_each_out_edge(v, |_, u, w| f(u, w));
     }
     /// The octile distance of the lattice's moves (see `octile_cells`).
     fn octile(&self, u: usize, v: usize) -> f64 {

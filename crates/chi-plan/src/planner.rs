@@ -415,10 +415,7 @@ impl<const D: usize> Planner<D> {
         };
         let (found, st, offset) = self.search(s, g, &query, h, reference, progress)?;
         // As the search counted them in `st.bytes`.
-        let path_bytes = found
-            .iter()
-            .map(|c| c.vertices.len() * BYTES_PER_PATH_POINT)
-            .sum();
+        let path_bytes = found.iter().map(path_bytes).sum();
         let classes = if q.smooth == Some(true) {
             self.smoothed(found, &offset, q.smooth_rounds.unwrap_or(0))
         } else {
@@ -604,7 +601,7 @@ impl<const D: usize> Enumeration<'_, '_, D> {
         let mut out_bytes = 0usize;
         let mut over = false;
         while let Some(c) = it.next() {
-            let more = c.vertices.len() * BYTES_PER_PATH_POINT;
+            let more = path_bytes(&c);
             let st = it.stats();
             if st.bytes + st.memo_bytes + out_bytes + more > query.limits.max_bytes {
                 over = true;
@@ -626,6 +623,11 @@ impl<const D: usize> Enumeration<'_, '_, D> {
 /// Bytes a returned path point takes in the output (its vertex id, its coordinates and the
 /// vector holding them), counted against [`chi_graph::query::Limits::max_bytes`].
 pub const BYTES_PER_PATH_POINT: usize = 8 + 24 + 8 * 4;
+
+/// The bytes a returned path is counted at against the byte cap.
+fn path_bytes(c: &PathClass) -> usize {
+    c.vertices.len() * BYTES_PER_PATH_POINT
+}
 
 /// Φ per component at vertices s and g: cached values, or both evaluated in parallel.
 fn potentials_of<const D: usize>(
