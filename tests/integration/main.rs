@@ -14,6 +14,7 @@ mod cli_bench;
 mod cli_plan;
 mod common;
 mod concurrency;
+mod dao_maps;
 mod error_table;
 mod hole_filter;
 mod many_holes;
