@@ -334,7 +334,7 @@ fn narrow_search_on_thousands_of_holes_takes_bounded_bytes_per_state_and_key() {
         s.states,
         planner.components()
     );
-    let own = s.bytes - s.key_bytes - s.path_bytes;
+    let own = s.bytes - s.key_bytes - s.class_bytes;
     assert!(own <= 64 * s.states, "{own} bytes for {} states", s.states);
     let per_key_bound = 28 + 24 + 128;
     assert!(

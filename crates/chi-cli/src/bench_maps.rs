@@ -173,13 +173,13 @@ fn row<const D: usize>(file: &Path, reps: usize) -> Result<String, InputError> {
     // beside them the class keys' and the returned paths'.
     let memory = |o: &chi_plan::output::PlanOut| {
         let st = &o.stats;
-        let own = st.bytes.saturating_sub(st.key_bytes + st.path_bytes);
+        let own = st.bytes.saturating_sub(st.key_bytes + st.class_bytes);
         format!(
-            "{:.1} MB: {:.0} B/state, keys {:.2} MB, paths {:.2} MB",
+            "{:.1} MB: {:.0} B/state, keys {:.2} MB, classes {:.2} MB",
             st.bytes as f64 / 1e6,
             own as f64 / st.states.max(1) as f64,
             st.key_bytes as f64 / 1e6,
-            st.path_bytes as f64 / 1e6
+            st.class_bytes as f64 / 1e6
         )
     };
     Ok(format!(

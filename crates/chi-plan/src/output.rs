@@ -45,8 +45,8 @@ pub struct StatsOut {
     pub bytes: usize,
     /// The part of `bytes` the class keys take (see `key_bytes` of the search's stats).
     pub key_bytes: usize,
-    /// The part of `bytes` the returned paths take.
-    pub path_bytes: usize,
+    /// The part of `bytes` the returned classes take: their paths, χ and keys.
+    pub class_bytes: usize,
     /// Bytes the edge memo gained during the search (deltas of edges met for the first
     /// time, kept for later queries). `max_bytes` caps `bytes + memo_bytes`.
     pub memo_bytes: usize,

@@ -415,7 +415,7 @@ impl<const D: usize> Planner<D> {
         };
         let (found, st, offset) = self.search(s, g, &query, h, reference, progress)?;
         // As the search counted them in `st.bytes`.
-        let path_bytes = found.iter().map(path_bytes).sum();
+        let class_bytes = found.iter().map(class_bytes).sum();
         let classes = if q.smooth == Some(true) {
             self.smoothed(found, &offset, q.smooth_rounds.unwrap_or(0))
         } else {
@@ -434,7 +434,7 @@ impl<const D: usize> Planner<D> {
                 states: st.states,
                 bytes: st.bytes,
                 key_bytes: st.key_bytes,
-                path_bytes,
+                class_bytes,
                 memo_bytes: st.memo_bytes,
                 keys: st.keys,
                 blocked_edges: st.blocked_edges,
@@ -601,7 +601,7 @@ impl<const D: usize> Enumeration<'_, '_, D> {
         let mut out_bytes = 0usize;
         let mut over = false;
         while let Some(c) = it.next() {
-            let more = path_bytes(&c);
+            let more = class_bytes(&c);
             let st = it.stats();
             if st.bytes + st.memo_bytes + out_bytes + more > query.limits.max_bytes {
                 over = true;
@@ -624,9 +624,11 @@ impl<const D: usize> Enumeration<'_, '_, D> {
 /// vector holding them), counted against [`chi_graph::query::Limits::max_bytes`].
 pub const BYTES_PER_PATH_POINT: usize = 8 + 24 + 8 * 4;
 
-/// The bytes a returned path is counted at against the byte cap.
-fn path_bytes(c: &PathClass) -> usize {
-    c.vertices.len() * BYTES_PER_PATH_POINT
+/// The bytes a returned class is counted at against the byte cap: its path's points, and its
+/// χ and key, 8 bytes a component each (on the 512² random map, 16 541 components: 265 kB a
+/// class, more than its path).
+fn class_bytes(c: &PathClass) -> usize {
+    c.vertices.len() * BYTES_PER_PATH_POINT + (c.chi.len() + c.class.len()) * 8 + 2 * 24
 }
 
 /// Φ per component at vertices s and g: cached values, or both evaluated in parallel.

@@ -17,6 +17,7 @@ mod planner_memory_across_queries;
 mod primitive_skeleton_missing_a_hole;
 mod reference_class_refused_by_the_filters;
 mod reference_off_the_cell_centre;
+mod returned_chi_and_keys_within_the_byte_cap;
 mod rotating_mesh_passed_through_by_the_swept_test;
 mod sliver_workspace;
 mod solid_angle_branch_next_to_a_face;
