@@ -428,12 +428,39 @@ fn plan_command(args: PlanArgs, quiet: bool) -> Result<String, InputError> {
         render::render(session.planner(), &out.classes, file)?;
     }
     let format = if csv { Format::Csv } else { format };
-    let text = format_plan(session.spec(), &out, format, pretty, &frame_id, speed);
+    let text = if format == Format::Json {
+        write_json(&out, pretty)
+    } else {
+        format_plan(session.spec(), &out, format, pretty, &frame_id, speed)
+    };
     // The process ends once the answer is written: freeing the planner's many small
     // allocations (a map's thousands of skeletons, cones and keys) took a tenth of a
     // `plan --map` run on the 512² random map, so the operating system reclaims them instead.
     std::mem::forget(session);
     text
+}
+
+/// Writes `v` as JSON straight to stdout, with a final newline, and returns no text for
+/// `main` to print: a plan of thousands of classes on a map of thousands of components is
+/// hundreds of megabytes of χ and keys, which a `String` would hold a second time (the 512²
+/// random map, `max_bytes` 512 MiB, k = 1 000 000: peak RSS 1.16 GB with the text held,
+/// 0.55 GB written as it goes). A reader that stops reading ends the command quietly.
+fn write_json(v: &impl serde::Serialize, pretty: bool) -> Result<String, InputError> {
+    let mut w = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
+    let written = if pretty {
+        serde_json::to_writer_pretty(&mut w, v)
+    } else {
+        serde_json::to_writer(&mut w, v)
+    };
+    match written
+        .map_err(std::io::Error::from)
+        .and_then(|()| writeln!(w))
+        .and_then(|()| w.flush())
+    {
+        Ok(()) => Ok(String::new()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(String::new()),
+        Err(e) => Err(InputError::new("writing the output", e)),
+    }
 }
 
 /// The part of a saved plan result that `render` reads.

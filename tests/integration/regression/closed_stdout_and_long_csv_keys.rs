@@ -32,20 +32,29 @@ fn a_reader_closing_early_ends_the_command_quietly() {
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("scene.json");
     std::fs::write(&file, scene(20)).unwrap();
-    let mut child = Command::new(BIN)
-        .args(["plan", file.to_str().unwrap(), "--format", "csv", "--quiet"])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    // Read the header line's worth, then close the pipe: the rest (hundreds of kB) has
-    // nowhere to go.
-    let mut first = [0u8; 16];
-    child.stdout.take().unwrap().read_exact(&mut first).unwrap();
-    let out = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "{:?}: {err}", out.status);
-    assert!(!err.contains("internal error"), "{err}");
+    // CSV is printed from a string, JSON written as it is serialised: both end quietly.
+    for format in ["csv", "json"] {
+        let mut child = Command::new(BIN)
+            .args([
+                "plan",
+                file.to_str().unwrap(),
+                "--format",
+                format,
+                "--quiet",
+            ])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Read the header line's worth, then close the pipe: the rest (hundreds of kB) has
+        // nowhere to go.
+        let mut first = [0u8; 16];
+        child.stdout.take().unwrap().read_exact(&mut first).unwrap();
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{format}: {:?}: {err}", out.status);
+        assert!(!err.contains("internal error"), "{format}: {err}");
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
 
