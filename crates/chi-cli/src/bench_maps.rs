@@ -170,7 +170,7 @@ fn row<const D: usize>(file: &Path, reps: usize) -> Result<String, InputError> {
         .unwrap_or_default();
     let [_, occupied, _] = map.counts();
     // The bytes of the states themselves (record, table slot, open-list entry) a state, and
-    // beside them the class keys' and the returned paths'.
+    // beside them the class keys' and the returned classes'.
     let memory = |o: &chi_plan::output::PlanOut| {
         let st = &o.stats;
         let own = st.bytes.saturating_sub(st.key_bytes + st.class_bytes);

@@ -41,7 +41,7 @@ pub struct StatsOut {
     pub expansions: usize,
     /// States stored.
     pub states: usize,
-    /// Approximate bytes held by the search and the returned paths.
+    /// Approximate bytes held by the search and the returned classes.
     pub bytes: usize,
     /// The part of `bytes` the class keys take (see `key_bytes` of the search's stats).
     pub key_bytes: usize,
