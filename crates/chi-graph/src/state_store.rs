@@ -57,20 +57,19 @@ fn vertex_bits(nv: usize) -> u32 {
     nv.max(1).next_power_of_two().trailing_zeros()
 }
 
-/// The distinct (key, page) pairs of `states` for pages of 2^`bits` vertices, `ppk` pages a
-/// key, `keys` keys.
-fn pages_touched(states: &[State], keys: usize, ppk: usize, bits: u32) -> usize {
-    let mut seen = vec![0u64; (keys * ppk).div_ceil(64)];
-    let mut n = 0;
-    for st in states {
-        let i = st.key as usize * ppk + (st.vertex as usize >> bits);
-        let (w, b) = (i / 64, 1u64 << (i % 64));
-        if seen[w] & b == 0 {
-            seen[w] |= b;
-            n += 1;
-        }
-    }
-    n
+/// The distinct (key, page) pairs of `states` for pages of 2^`bits` vertices. Counted by
+/// sorting one 8-byte id a state, for the count's duration: a bitset over every key's pages
+/// takes keys × pages bits, which on a map with many holes is the keys × vertices shape the
+/// sparse table exists to avoid (the 512² random map without the tie-break: 564 k keys ×
+/// 4 096 row pages a key, a 289 MB bitset for a search capped at 64 MB, peak RSS 277 MB).
+fn pages_touched(states: &[State], bits: u32) -> usize {
+    let mut ids: Vec<u64> = states
+        .iter()
+        .map(|st| (u64::from(st.key) << 32) | u64::from(st.vertex >> bits))
+        .collect();
+    ids.sort_unstable();
+    ids.dedup();
+    ids.len()
 }
 
 /// Bytes one state takes in the sparse table besides its slot in the index: its cost.
@@ -192,8 +191,8 @@ impl DenseRows {
     }
 
     /// The distinct (key, page) pairs of `states`: what rows holding them would take.
-    pub(crate) fn pages_of(&self, keys: usize, states: &[State]) -> usize {
-        pages_touched(states, keys, self.pages_per_key(), self.bits)
+    pub(crate) fn pages_of(&self, states: &[State]) -> usize {
+        pages_touched(states, self.bits)
     }
 
     /// The states of the sparse table moved to rows for `keys` keys over `nv` vertices (in
@@ -432,8 +431,14 @@ impl Marks {
     /// The bytes marks of the states `states` under `keys` keys would take on a graph of
     /// `nv` vertices.
     pub(crate) fn bytes_for(nv: usize, keys: usize, states: &[State]) -> usize {
+        Self::bytes_with(nv, keys, pages_touched(states, Self::new(nv).bits))
+    }
+
+    /// The bytes marks would take on a graph of `nv` vertices with `pages` pages of marks
+    /// under `keys` keys (at least one a key: [`Marks::bytes_for`] is never less than
+    /// `bytes_with(nv, keys, keys)`).
+    pub(crate) fn bytes_with(nv: usize, keys: usize, pages: usize) -> usize {
         let m = Self::new(nv);
-        let pages = pages_touched(states, keys, m.ppk, m.bits);
         keys.saturating_mul(m.ppk).saturating_mul(4) + pages.saturating_mul((2 << m.bits) / 8)
     }
 
@@ -736,8 +741,44 @@ mod tests {
             }
         }
         // 300 vertices from 1000 span pages 15..=20 (64 vertices each): 6 per key.
-        assert_eq!(rows.pages_of(5, &states), 30);
+        assert_eq!(rows.pages_of(&states), 30);
         let tables = 5 * (nv / 64) * 4;
         assert_eq!(rows.bytes(), tables + 30 * 64 * BYTES_PER_ROW_VERTEX);
+    }
+
+    /// Regression: the (key, page) pairs of the states were counted in a bitset of keys ×
+    /// pages bits, allocated whole: on the 512² random map without the tie-break a search
+    /// capped at 64 MB reached 564 k keys, and the count for its check of dense rows took a
+    /// 289 MB bitset (peak RSS 277 MB, 86 MB since). The count now sorts the states' ids:
+    /// it equals a hash set's, and states under key ids in the billions (whose bitset would
+    /// not fit any memory) are counted like any others.
+    #[test]
+    fn pages_are_counted_without_a_bitset_over_every_key() {
+        let mut next = stream(0x2026_1224);
+        let st = |key: u32, vertex: u32| State {
+            parent: NONE,
+            vertex,
+            key,
+        };
+        let states: Vec<State> = (0..5000)
+            .map(|_| {
+                let r = next();
+                let low = |x: u64, n: u64| u32::try_from(x % n).unwrap();
+                st(low(r, 300), low(r >> 20, 100_000))
+            })
+            .collect();
+        for bits in [0, 6, 12] {
+            let set: std::collections::HashSet<(u32, u32)> =
+                states.iter().map(|s| (s.key, s.vertex >> bits)).collect();
+            assert_eq!(pages_touched(&states, bits), set.len(), "bits {bits}");
+        }
+        let far = [
+            st(u32::MAX - 1, u32::MAX - 1),
+            st(u32::MAX - 1, 7),
+            st(3_000_000_000, 7),
+        ];
+        assert_eq!(pages_touched(&far, 6), 3);
+        let marks = Marks::bytes_for(1 << 20, 2, &far[..2]);
+        assert_eq!(marks, Marks::bytes_with(1 << 20, 2, 2));
     }
 }

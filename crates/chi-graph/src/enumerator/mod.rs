@@ -456,7 +456,6 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         let mut paged = DenseRows::default();
         paged.reset(nv, false);
         let whole = DenseRows::whole_bytes(nv, keys);
-        let pages = paged.bytes_with(keys, paged.pages_of(keys, &self.states));
         let passes = |bytes: usize| {
             bytes <= budget
                 && bytes <= ROWS_OVER_TABLE.saturating_mul(sparse.bytes())
@@ -467,6 +466,15 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                     0,
                     &self.query,
                 ) >= self.state_limit
+        };
+        // The pages are counted (a sort of the states' (key, page) ids) only if rows with a
+        // page a key would pass: with many keys their page tables alone do not, and that
+        // least figure stands for them below.
+        let least = paged.bytes_with(keys, keys);
+        let pages = if passes(least) {
+            paged.bytes_with(keys, paged.pages_of(&self.states))
+        } else {
+            least
         };
         let choice = if passes(whole) {
             Some(true)
@@ -483,9 +491,10 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             return;
         }
         let bytes = pages;
+        let marks_fit = |bytes: usize| bytes.saturating_mul(MARKS_OVER_TABLE) <= sparse.bytes();
         if !sparse.has_marks()
-            && Marks::bytes_for(nv, keys, &self.states).saturating_mul(MARKS_OVER_TABLE)
-                <= sparse.bytes()
+            && marks_fit(Marks::bytes_with(nv, keys, keys))
+            && marks_fit(Marks::bytes_for(nv, keys, &self.states))
         {
             sparse.start_marks(nv, &self.states);
         }
