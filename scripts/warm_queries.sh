@@ -5,11 +5,13 @@
 #
 #   scripts/warm_queries.sh COMMIT [COMMIT ...]
 #   CELLS=64 REPS=4 WARM_COUNTED=1 scripts/warm_queries.sh COMMIT [COMMIT ...]
+#   ROUNDS=6 REPS=1000 scripts/warm_queries.sh COMMIT [COMMIT ...]
 #
 # For each commit: a worktree under /tmp/warm_queries/COMMIT, a harness example written into
 # it (build the planner, plan once cold, then REPS warm queries, 2 000 by default), built in
-# release. Then the binaries run alternately, three rounds, each printing the cold query and
-# ms per warm query; with valgrind installed, the instructions of one warm query (callgrind:
+# release. Then the binaries run alternately, ROUNDS rounds (3 by default), each printing the
+# cold query and ms per warm query, then the least per commit (the median moves by 10 % from
+# run to run on the 2-core machine); with valgrind installed, the instructions of one warm query (callgrind:
 # 1 + WARM_COUNTED queries less 1, over WARM_COUNTED, 5 by default). CELLS (16 by default)
 # refines the scene's grid to CELLS³ cells over the same workspace, as `chi-plan bench`'s
 # 32³ and 64³ rows do.
@@ -59,10 +61,19 @@ RS
   (cd "$wt" && CARGO_TARGET_DIR="$work/target_$c" cargo build -q --release --example zz_warm_queries)
   bins+=("$work/target_$c/release/examples/zz_warm_queries")
 done
-for round in 1 2 3; do
+declare -A least
+for round in $(seq 1 "${ROUNDS:-3}"); do
   for i in "${!bins[@]}"; do
-    echo "${*:$((i + 1)):1}: $("${bins[$i]}" "$scene")"
+    line="$("${bins[$i]}" "$scene")"
+    echo "${*:$((i + 1)):1}: $line"
+    ms=$(sed -n 's/.*, \([0-9.]*\) ms a warm query.*/\1/p' <<< "$line")
+    if [ -z "${least[$i]:-}" ] || awk "BEGIN { exit !($ms < ${least[$i]}) }"; then
+      least[$i]=$ms
+    fi
   done
+done
+for i in "${!bins[@]}"; do
+  echo "${*:$((i + 1)):1}: least of ${ROUNDS:-3} rounds ${least[$i]} ms a warm query"
 done
 if command -v valgrind > /dev/null; then
   for i in "${!bins[@]}"; do
