@@ -44,13 +44,13 @@ fn edge_memo_growth_counts_against_max_bytes() {
         "{}",
         all.classes[0].cost
     );
-    // The premise: here the memo weighs about as much as the states, and the stats report
-    // its growth.
+    // The premise: here the memo weighs about as much as the states (`bytes` less the
+    // returned classes'), and the stats report its growth.
     let used = all.stats.memo_bytes;
+    let states = all.stats.bytes - all.stats.class_bytes;
     assert!(
-        2 * used > all.stats.bytes,
-        "memo grew {used} bytes beside {} of states: not the map this test is about",
-        all.stats.bytes
+        2 * used > states,
+        "memo grew {used} bytes beside {states} of states: not the map this test is about"
     );
     assert!(
         used <= grown && grown <= 2 * used + 4096,
