@@ -428,11 +428,7 @@ fn plan_command(args: PlanArgs, quiet: bool) -> Result<String, InputError> {
         render::render(session.planner(), &out.classes, file)?;
     }
     let format = if csv { Format::Csv } else { format };
-    let text = if format == Format::Json {
-        write_json(&out, pretty)
-    } else {
-        format_plan(session.spec(), &out, format, pretty, &frame_id, speed)
-    };
+    let text = format_plan(session.spec(), &out, format, pretty, &frame_id, speed);
     // The process ends once the answer is written: freeing the planner's many small
     // allocations (a map's thousands of skeletons, cones and keys) took a tenth of a
     // `plan --map` run on the 512² random map, so the operating system reclaims them instead.
@@ -485,6 +481,8 @@ fn default_job(quiet: bool) -> Result<String, InputError> {
     Ok(table.trim_end().to_string())
 }
 
+/// The plan in `format`: JSON and poses written to stdout as they serialise ([`write_json`],
+/// returning no text), the table and CSV as text for `main` to print.
 fn format_plan(
     spec: &scene::SceneSpec,
     out: &PlanOut,
@@ -494,9 +492,8 @@ fn format_plan(
     speed: f64,
 ) -> Result<String, InputError> {
     let sd = spec.workspace.min.len();
-    let json = |v: &dyn erased::Json| v.to_json(pretty);
     match format {
-        Format::Json => json(out),
+        Format::Json => write_json(out, pretty),
         Format::Table => Ok(output::table(out, sd).trim_end().to_string()),
         Format::Csv => {
             let mut coords: Vec<&str> = ["x", "y", "z"][..sd].to_vec();
@@ -505,33 +502,10 @@ fn format_plan(
             }
             Ok(output::csv(out, &coords).trim_end().to_string())
         }
-        Format::Poses => json(&output::poses(
-            out,
-            sd,
-            spec.time.is_some(),
-            speed,
-            frame_id,
-        )),
-    }
-}
-
-/// JSON output of either a plan or poses, through one function.
-mod erased {
-    use chi_plan::InputError;
-
-    pub trait Json {
-        fn to_json(&self, pretty: bool) -> Result<String, InputError>;
-    }
-
-    impl<T: serde::Serialize> Json for T {
-        fn to_json(&self, pretty: bool) -> Result<String, InputError> {
-            let s = if pretty {
-                serde_json::to_string_pretty(self)
-            } else {
-                serde_json::to_string(self)
-            };
-            s.map_err(|e| InputError::new("output", e))
-        }
+        Format::Poses => write_json(
+            &output::poses(out, sd, spec.time.is_some(), speed, frame_id),
+            pretty,
+        ),
     }
 }
 

@@ -32,8 +32,9 @@ fn a_reader_closing_early_ends_the_command_quietly() {
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("scene.json");
     std::fs::write(&file, scene(20)).unwrap();
-    // CSV is printed from a string, JSON written as it is serialised: both end quietly.
-    for format in ["csv", "json"] {
+    // CSV is printed from a string, JSON and poses written as they are serialised: all end
+    // quietly.
+    for format in ["csv", "json", "poses"] {
         let mut child = Command::new(BIN)
             .args([
                 "plan",
