@@ -55,30 +55,14 @@ impl Grid {
 
     /// Blocked 8-connected components that touch no edge of the map.
     fn holes(&self) -> usize {
-        let mut seen = vec![false; self.blocked.len()];
-        let mut holes = 0;
-        for start in 0..self.blocked.len() {
-            if !self.blocked[start] || seen[start] {
-                continue;
-            }
-            let (mut stack, mut edge) = (vec![start], false);
-            seen[start] = true;
-            while let Some(i) = stack.pop() {
-                let (x, y) = self.cell(i);
-                edge |= x == 0 || y == 0 || x == self.w - 1 || y == self.h - 1;
-                for (dx, dy) in (-1..=1).flat_map(|dx| (-1..=1).map(move |dy| (dx, dy))) {
-                    if let Some(j) = self.index(x + dx, y + dy)
-                        && self.blocked[j]
-                        && !seen[j]
-                    {
-                        seen[j] = true;
-                        stack.push(j);
-                    }
-                }
-            }
-            holes += usize::from(!edge);
-        }
-        holes
+        let dims = (
+            usize::try_from(self.w).unwrap(),
+            usize::try_from(self.h).unwrap(),
+        );
+        crate::common::blocked_components(dims, &self.blocked)
+            .iter()
+            .filter(|c| !c.on_edge)
+            .count()
     }
 
     /// The shortest cost from `s` to `g` by `pathfinding::dijkstra`, in nanometres of a

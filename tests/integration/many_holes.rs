@@ -26,34 +26,6 @@ fn blocked() -> Vec<bool> {
     b
 }
 
-/// One cell of each 8-connected blocked component, by flood fill: (column, row).
-fn hole_cells(b: &[bool]) -> Vec<(usize, usize)> {
-    let mut seen = vec![false; W * H];
-    let mut reps = Vec::new();
-    for start in 0..W * H {
-        if !b[start] || seen[start] {
-            continue;
-        }
-        reps.push((start % W, start / W));
-        let mut stack = vec![start];
-        seen[start] = true;
-        while let Some(i) = stack.pop() {
-            for dy in -1..=1 {
-                for dx in -1..=1 {
-                    if let Some((nx, ny)) = step(i % W, i / W, dx, dy) {
-                        let j = ny * W + nx;
-                        if b[j] && !seen[j] {
-                            seen[j] = true;
-                            stack.push(j);
-                        }
-                    }
-                }
-            }
-        }
-    }
-    reps
-}
-
 /// The cell (x + dx, y + dy), if it is on the map.
 fn step(x: usize, y: usize, dx: isize, dy: isize) -> Option<(usize, usize)> {
     let (nx, ny) = (x.checked_add_signed(dx)?, y.checked_add_signed(dy)?);
@@ -217,7 +189,11 @@ fn scene_text(b: &[bool], query: &serde_json::Value) -> String {
 #[test]
 fn k_classes_on_thousands_of_holes_match_an_independent_enumeration_in_little_memory() {
     let b = blocked();
-    let reps = hole_cells(&b);
+    // One cell of each blocked component (column, row).
+    let reps: Vec<(usize, usize)> = crate::common::blocked_components((W, H), &b)
+        .iter()
+        .map(|c| c.first)
+        .collect();
     let mut by_column: Vec<Vec<(usize, u32)>> = vec![Vec::new(); W];
     for (h, &(c, r)) in reps.iter().enumerate() {
         by_column[c].push((r, u32::try_from(h).unwrap()));

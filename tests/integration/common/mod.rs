@@ -114,6 +114,48 @@ pub fn random_blocked(cells: usize, seed: u64, one_in: u64) -> Vec<bool> {
         .collect()
 }
 
+/// An 8-connected component of a grid's blocked cells: its first cell in row-major order
+/// (column, row) and whether any of its cells is on the grid's edge.
+pub struct BlockedComponent {
+    pub first: (usize, usize),
+    pub on_edge: bool,
+}
+
+/// The 8-connected components of the blocked cells of a `w` × `h` row-major mask, by a
+/// flood fill, in the order of their first cells.
+pub fn blocked_components((w, h): (usize, usize), blocked: &[bool]) -> Vec<BlockedComponent> {
+    assert_eq!(blocked.len(), w * h);
+    let mut seen = vec![false; w * h];
+    let mut out = Vec::new();
+    for start in 0..w * h {
+        if !blocked[start] || seen[start] {
+            continue;
+        }
+        let (mut stack, mut on_edge) = (vec![start], false);
+        seen[start] = true;
+        while let Some(i) = stack.pop() {
+            let (x, y) = (i % w, i / w);
+            on_edge |= x == 0 || y == 0 || x == w - 1 || y == h - 1;
+            for (dx, dy) in (-1..=1).flat_map(|dx| (-1..=1).map(move |dy| (dx, dy))) {
+                let (Some(nx), Some(ny)) = (x.checked_add_signed(dx), y.checked_add_signed(dy))
+                else {
+                    continue;
+                };
+                let j = ny * w + nx;
+                if nx < w && ny < h && blocked[j] && !seen[j] {
+                    seen[j] = true;
+                    stack.push(j);
+                }
+            }
+        }
+        out.push(BlockedComponent {
+            first: (start % w, start / w),
+            on_edge,
+        });
+    }
+    out
+}
+
 /// The scene of a `w` × `h` occupancy map (`blocked`, row-major: a voxel obstacle with a
 /// lattice cell per map cell) from the centre of cell `start` to that of cell `goal`, with
 /// `query`.
