@@ -3,15 +3,18 @@
 # first: `priority` in crates/chi-graph/src/enumerator/relax.rs) costs and buys: the README's
 # figures on the 16³ scene and on random maps.
 #
-#   scripts/tie_break.sh [COMMIT [BITS]]      (default HEAD)
+#   scripts/tie_break.sh [COMMIT [BITS | lifo]]      (default HEAD)
 #
 # Makes a second commit beside COMMIT (in a worktree, on no branch) whose priority is f's
 # bits alone or, with BITS given, whose tie-break takes BITS mantissa bits (TIE_BITS; fewer
-# is weaker: f ordered to 2^-(52-BITS) relative before g), then
+# is weaker: f ordered to 2^-(52-BITS) relative before g), or, with `lifo`, whose priority
+# is f alone and whose open list pops the state pushed last among equal priorities (a stack
+# beside the heap: scripts/lifo_open_list.patch, made against a01985c), then
 #   1. scripts/warm_queries.sh on both: warm 16³ k = 10 queries, time and instructions;
 #   2. both `chi-plan plan` binaries, k = 1, each stopped by --max-seconds 60, on
 #      random512-10-1's longest problem and on a 2048² random map at 10 %
-#      (scripts/grid_maps.py, seed 3: 418 997 blocked cells) from corner to corner.
+#      (scripts/grid_maps.py, seed 3: 418 997 blocked cells) from corner to corner;
+#   3. with `lifo`, the smoothing test around one disc in the variant's worktree.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 base="$(git -C "$root" rev-parse --short "${1:-HEAD}")"
@@ -24,7 +27,13 @@ relax="$wt/crates/chi-graph/src/enumerator/relax.rs"
 commit() {
   git -C "$wt" -c user.name=tie_break -c user.email=tie_break@localhost commit -q -am "$1"
 }
-if [ -n "$bits" ]; then
+if [ "$bits" = lifo ]; then
+  what="a stack among equal f"
+  if ! grep -q "STACKED" "$wt/crates/chi-graph/src/open_list.rs"; then
+    git -C "$wt" apply "$root/scripts/lifo_open_list.patch"
+    commit "$what (scripts/tie_break.sh lifo)"
+  fi
+elif [ -n "$bits" ]; then
   what="a tie-break of $bits bits"
   if ! grep -q "^const TIE_BITS: u32 = $bits;" "$relax"; then
     sed -i "s/^const TIE_BITS: u32 = .*;/const TIE_BITS: u32 = $bits;/" "$relax"
@@ -59,3 +68,9 @@ for c in "$base" "$other"; do
   /usr/bin/time -f "%e s, %M KB peak" "$bin" plan --quiet --map "$big.map" --start 1.5,1.5 \
     --goal 2046.5,2046.5 --k 1 --max-seconds 60 | python3 -c "$summary"
 done
+if [ "$bits" = lifo ]; then
+  echo "== $other: smoothing around one disc (within 1 % of the analytic length?)"
+  (cd "/tmp/warm_queries/$other" && CARGO_TARGET_DIR="/tmp/warm_queries/target_$other" \
+    cargo test -q --release --test integration smoothed_paths_around_a_disc 2>&1 |
+    grep -E "test result|smoothed [0-9]" || true)
+fi
