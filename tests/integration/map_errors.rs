@@ -268,3 +268,59 @@ fn scenarios_against_astar_need_no_published_optimum() {
         assert_eq!(p["reference"], "A* cost");
     }
 }
+
+/// `scenarios --astar` on a problem without a path: the planner and A* agreed (none), yet
+/// the problem counted as differing (A*'s NaN against the planner's none: relative
+/// difference ∞) and the command exited 1. Agreeing on no path is a match; one method
+/// finding a path the other does not is not.
+#[test]
+fn scenarios_against_astar_agree_on_no_path() {
+    let dir = std::env::temp_dir().join(format!("chi-scen-no-path-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // Two rooms split by a full wall (column 5).
+    let mut map = String::from("type octile\nheight 6\nwidth 11\nmap\n");
+    for _ in 0..6 {
+        map.push_str(".....@.....\n");
+    }
+    std::fs::write(dir.join("split.map"), map).unwrap();
+    std::fs::write(
+        dir.join("split.map.scen"),
+        "version 1\n0\tsplit.map\t11\t6\t1\t1\t9\t4\t0\n0\tsplit.map\t11\t6\t1\t1\t3\t4\t0\n",
+    )
+    .unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_chi-plan"))
+        .current_dir(&dir)
+        .args(["scenarios", "split.map.scen", "--astar", "--format", "json"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let p = json["problems"].as_array().unwrap();
+    assert!(
+        p[0]["cost"].is_null() && p[0]["optimal"].is_null(),
+        "{}",
+        p[0]
+    );
+    assert_eq!(p[0]["relative_difference"], 0.0);
+    // Across the room: 3 + (√2 − 1)·2 by the octile formula.
+    let octile = 3.0 + (2f64.sqrt() - 1.0) * 2.0;
+    assert!(
+        (p[1]["cost"].as_f64().unwrap() - octile).abs() < 1e-9,
+        "{}",
+        p[1]
+    );
+    assert!(
+        (p[1]["optimal"].as_f64().unwrap() - octile).abs() < 1e-9,
+        "{}",
+        p[1]
+    );
+    // Against the published column (0 for both), neither matches.
+    let (code, err) = run(&dir, &["scenarios", "split.map.scen"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("2 of 2 problems differ"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -201,11 +201,13 @@ pub struct Outcome {
     pub line: usize,
     /// Our cheapest cost (`None`: no path found).
     pub cost: Option<f64>,
-    /// The reference cost: the published optimum, or a second method's ([`run_against`]).
-    pub optimal: f64,
+    /// The reference cost: the published optimum, or a second method's ([`run_against`]);
+    /// `None` where the second method finds no path.
+    pub optimal: Option<f64>,
     /// What `optimal` is ("published optimum", "A* cost").
     pub reference: &'static str,
-    /// |cost − optimal| / max(optimal, 1).
+    /// |cost − optimal| / max(optimal, 1); 0 where neither finds a path, ∞ where only one
+    /// does.
     pub relative_difference: f64,
     /// Wall time of the query (the planner is built once per map).
     pub seconds: f64,
@@ -257,8 +259,9 @@ type Built = (
 );
 
 /// [`run`] with each problem's reference cost from `reference` = (its name, the cost given
-/// the map and the problem) instead of the file's `optimal` column: a second method's
-/// shortest path, for scenario files whose optimum is not published.
+/// the map and the problem, NaN or ∞ for no path) instead of the file's `optimal` column: a
+/// second method's shortest path, for scenario files whose optimum is not published (and
+/// whose problems may have no path: then the planner must find none).
 ///
 /// # Errors
 /// As [`run`].
@@ -294,8 +297,8 @@ pub fn run_against(
             .get_mut(&map)
             .ok_or_else(|| InputError::new("scenarios", "the planner was just built"))?;
         let optimal = match grid {
-            Some(g) => reference(g, p),
-            None => p.optimal,
+            Some(g) => Some(reference(g, p)).filter(|c| c.is_finite()),
+            None => Some(p.optimal),
         };
         let t = std::time::Instant::now();
         let plan = planner
@@ -308,8 +311,11 @@ pub fn run_against(
             cost,
             optimal,
             reference: name,
-            relative_difference: cost
-                .map_or(f64::INFINITY, |c| (c - optimal).abs() / optimal.max(1.0)),
+            relative_difference: match (cost, optimal) {
+                (Some(c), Some(o)) => (c - o).abs() / o.max(1.0),
+                (None, None) => 0.0,
+                _ => f64::INFINITY,
+            },
             seconds,
             expansions: plan.stats.expansions,
             classes: plan.classes.len(),
@@ -339,14 +345,12 @@ pub fn table(outcomes: &[Outcome], k: usize) -> String {
     }
     s.push('\n');
     for o in outcomes {
-        let cost = o
-            .cost
-            .map_or_else(|| "none".to_string(), |c| format!("{c:.6}"));
+        let text = |c: Option<f64>| c.map_or_else(|| "none".to_string(), |c| format!("{c:.6}"));
+        let (cost, optimal) = (text(o.cost), text(o.optimal));
         let _ = write!(
             s,
-            "{:>6}  {cost:>12}  {:>12.6}  {:>9.1e}  {:>9.2}  {:>10}",
+            "{:>6}  {cost:>12}  {optimal:>12}  {:>9.1e}  {:>9.2}  {:>10}",
             o.line,
-            o.optimal,
             o.relative_difference,
             o.seconds * 1e3,
             o.expansions
