@@ -48,3 +48,69 @@ fn quick_bench_prints_one_filled_table() {
     assert!(table.contains("pathfinding::yen"));
     assert!(table.contains("rotating loop"));
 }
+
+/// A map row's problem without a path, or with fewer classes than the row asks, reads as
+/// such: `bench --scenario` printed "cost NaN" for a goal walled off from the start (a
+/// 35 % random map's corner-to-corner problem) and "10th cost" for the last of fewer.
+#[test]
+fn map_rows_say_no_path_and_how_many_classes() {
+    let dir = std::env::temp_dir().join(format!("chi-bench-rows-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // Two rooms split by a full wall (column 5): no path from the left one to the right.
+    let mut map = String::from("type octile\nheight 6\nwidth 11\nmap\n");
+    for _ in 0..6 {
+        map.push_str(".....@.....\n");
+    }
+    std::fs::write(dir.join("split.map"), map).unwrap();
+    std::fs::write(
+        dir.join("split.map.scen"),
+        "version 1\n0\tsplit.map\t11\t6\t1\t1\t9\t4\t0\n",
+    )
+    .unwrap();
+    // One room and no hole: one class only.
+    let mut open = String::from("type octile\nheight 6\nwidth 11\nmap\n");
+    for _ in 0..6 {
+        open.push_str("...........\n");
+    }
+    std::fs::write(dir.join("open.map"), open).unwrap();
+    std::fs::write(
+        dir.join("open.map.scen"),
+        "version 1\n0\topen.map\t11\t6\t1\t1\t9\t4\t9.24264069\n",
+    )
+    .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_chi-plan"))
+        .arg("--quiet")
+        .arg("bench")
+        .arg("--scenario")
+        .arg(dir.join("split.map.scen"))
+        .arg("--scenario")
+        .arg(dir.join("open.map.scen"))
+        .output()
+        .unwrap();
+    let table = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{table}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!table.contains("NaN"), "{table}");
+    let row = |name: &str| {
+        table
+            .lines()
+            .find(|l| l.starts_with(&format!("| {name} ")))
+            .unwrap_or_else(|| panic!("no row for {name}: {table}"))
+            .to_string()
+    };
+    let split = row("split");
+    // A*'s column, k = 1's and k = 10's.
+    assert_eq!(split.matches("no path").count(), 3, "{split}");
+    assert!(split.contains("no path (exhausted)"), "{split}");
+    let open = row("open");
+    // 8 + (√2 − 1)·3 = 9.2426 by the octile formula: A*, k = 1 and k = 10's one class.
+    assert_eq!(open.matches("cost 9.2426").count(), 3, "{open}");
+    assert!(
+        open.contains("1 of 10 classes (exhausted), last cost 9.2426"),
+        "{open}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

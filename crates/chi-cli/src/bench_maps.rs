@@ -183,26 +183,50 @@ fn row<const D: usize>(file: &Path, reps: usize) -> Result<String, InputError> {
         )
     };
     Ok(format!(
-        "| {name} ({} cells, {occupied} blocked, {} holes), line {} | {:.2} ms, cost {:.4} (published {}), {} expansions | {:.2} ms = {:.1} × A*, warm {:.2} ms; cost {:.4}, {} expansions, {} | {:.2} ms, warm {:.2} ms; 10th cost {:.4}, {} expansions, {}; {smooth_txt} |",
+        "| {name} ({} cells, {occupied} blocked, {} holes), line {} | {:.2} ms, {} (published {}), {} expansions | {:.2} ms = {:.1} × A*, warm {:.2} ms; {}, {} expansions, {} | {:.2} ms, warm {:.2} ms; {}, {} expansions, {}; {smooth_txt} |",
         dims(&map.dims),
         one.stats.components.len(),
         p.line,
         astar.0 * 1e3,
-        astar.1,
+        cost_text(astar.1),
         p.optimal,
         astar.2,
         e2e[0] * 1e3,
         e2e[0] / astar.0,
         warm[0] * 1e3,
-        one.classes.first().map_or(f64::NAN, |c| c.cost),
+        found_text(one, 1),
         one.stats.expansions,
         memory(one),
         e2e[1] * 1e3,
         warm[1] * 1e3,
-        ten.classes.last().map_or(f64::NAN, |c| c.cost),
+        found_text(ten, 10),
         ten.stats.expansions,
         memory(ten),
     ))
+}
+
+/// A cost for the table, or "no path" where there is none (NaN or ∞).
+fn cost_text(c: f64) -> String {
+    if c.is_finite() {
+        format!("cost {c:.4}")
+    } else {
+        "no path".into()
+    }
+}
+
+/// What a search for `k` classes returned: the cost of the first (k = 1) or the k-th, or how
+/// many classes it found and why it stopped when it found fewer.
+fn found_text(out: &chi_plan::output::PlanOut, k: usize) -> String {
+    let n = out.classes.len();
+    match out.classes.last() {
+        None => format!("no path ({})", out.stats.stop),
+        Some(c) if n == k && k == 1 => format!("cost {:.4}", c.cost),
+        Some(c) if n == k => format!("{k}th cost {:.4}", c.cost),
+        Some(c) => format!(
+            "{n} of {k} classes ({}), last cost {:.4}",
+            out.stats.stop, c.cost
+        ),
+    }
 }
 
 /// Smoothing the ten classes of problem `p` of the map scene `text`: the warm search with and
