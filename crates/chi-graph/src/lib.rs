@@ -46,6 +46,7 @@ pub mod lattice;
 pub mod lattice_builder;
 mod open_list;
 pub mod query;
+mod reachability;
 pub mod reversed;
 mod state_store;
 pub use state_store::DENSE_BUDGET;

@@ -75,21 +75,39 @@ type HeuristicFor = (usize, Heuristic, Option<usize>);
 
 /// The heuristic a query's `kind` means here: `auto` is the exact table up to
 /// [`chi_graph::heuristic::AUTO_TABLE_VERTICES`] vertices and on space-time lattices (one
-/// backward sweep), the lazy exact search on larger static lattices of up to
-/// [`chi_graph::heuristic::AUTO_EXACT_VERTICES`] (exact values for the part of the lattice
-/// the search looks at, instead of a backward Dijkstra over every cell), octile above.
-fn resolve_heuristic(kind: Heuristic, space_time: bool, vertices: usize) -> Heuristic {
+/// backward sweep), the lazy exact search on larger static lattices (exact values for the
+/// part of the lattice the search looks at, instead of a backward Dijkstra over every cell),
+/// and beyond [`chi_graph::heuristic::AUTO_EXACT_VERTICES`] vertices the lazy search (which
+/// there stores only the pages of vertices it reaches) on lattices of at least
+/// [`LAZY_COMPONENTS`] components, the octile distance on the others.
+fn resolve_heuristic(
+    kind: Heuristic,
+    space_time: bool,
+    vertices: usize,
+    components: usize,
+) -> Heuristic {
     use chi_graph::heuristic::{AUTO_EXACT_VERTICES, AUTO_TABLE_VERTICES};
     match kind {
         Heuristic::Auto
             if !space_time
-                && (AUTO_TABLE_VERTICES + 1..=AUTO_EXACT_VERTICES).contains(&vertices) =>
+                && vertices > AUTO_TABLE_VERTICES
+                && (vertices <= AUTO_EXACT_VERTICES || components >= LAZY_COMPONENTS) =>
         {
             Heuristic::Lazy
         }
         h => h,
     }
 }
+
+/// Components from which `auto` takes the lazy exact search over the octile distance on
+/// lattices beyond [`chi_graph::heuristic::AUTO_EXACT_VERTICES`] vertices. Between holes
+/// the octile distance leaves many classes of nearly equal f, over which the search widens
+/// (2 100² maps, k = 1, 2026-12-24: rooms with 10 093 holes and a 2 % random map with 81 571
+/// stopped after 10 M expansions without a path, 13 s and 44 s; with exact values 0.6 s and
+/// 0.3 s); with few it guides as well for less (Warframe-style maps of 36–131 holes, k = 10:
+/// the lazy search took 1.5–2 × as long, 8.7 s → 13.2 s on the slowest; 2 000 one-cell holes
+/// in open ground: both at once).
+const LAZY_COMPONENTS: usize = 1000;
 
 impl<const D: usize> Planner<D> {
     /// Builds the lattice, skeletons and class keys of a scene.
@@ -400,6 +418,7 @@ impl<const D: usize> Planner<D> {
             query.heuristic,
             self.scene.time.is_some(),
             self.graph.graph().vertex_count(),
+            self.graph.keys().len(),
         );
         let wanted: HeuristicFor = (g, kind, (kind == Heuristic::Lazy).then_some(s));
         let h = match &self.heuristic {

@@ -3,6 +3,7 @@
 //! exception is the C ABI's (`crates/chi-ffi/tests/regression_wrapping_lengths.rs`): calling
 //! the ABI takes `unsafe`, which this crate forbids.
 
+mod big_maps_beyond_the_exact_table;
 mod closed_stdout_and_long_csv_keys;
 mod discs_crossing_in_space_time;
 mod edge_memo_within_the_byte_cap;

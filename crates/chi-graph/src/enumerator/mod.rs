@@ -35,6 +35,7 @@ use crate::heuristic::CostToGo;
 use crate::key_space::KeySpace;
 use crate::open_list::OpenList;
 use crate::query::{Query, StateStorage};
+use crate::reachability::Reach;
 use crate::state_store::{CLOSED, DenseRows, Marks, NONE, Probe, SparseStates, State, StateStore};
 pub use outcome::{ClassKey, PathClass, ReferenceError, SearchStats, StopReason, reference_key};
 use relax::{
@@ -65,6 +66,15 @@ const MARKS_OVER_TABLE: usize = 4;
 
 /// Expansions between two looks at the clock when [`crate::query::Limits::max_time`] is set.
 pub const TIME_CHECK_EVERY: usize = 1 << 10;
+
+/// Expansions without a goal state after which the search first asks whether the goal can
+/// be reached at all ([`crate::reachability`]); it asks again at twice as many while the
+/// answer is unknown.
+const REACH_CHECK_FIRST: usize = 1 << 16;
+
+/// Bytes a vertex visited by the reachability check holds (its hash-set entry and queue
+/// slot, with the set's spare capacity).
+const BYTES_PER_REACH_VISIT: usize = 32;
 
 /// Bytes one stored state takes (parent, vertex, key, and its position in the open list).
 /// Where it is recorded adds more: in dense rows a cost and a slot per vertex per key seen,
@@ -130,6 +140,9 @@ pub struct ClassEnumerator<'a, const D: usize, G: BaseGraph<D>> {
     /// The edges out of the state being expanded that may improve a state (a buffer the
     /// relaxation reuses).
     unsettled: Vec<(usize, usize, f64)>,
+    /// The expansion count at which to check next whether the goal is reachable
+    /// ([`ClassEnumerator::goal_unreachable`]); `usize::MAX` once it is known to be.
+    next_reach_check: usize,
 }
 
 /// The storage of one enumeration (state table, per-key rows, open list), kept between
@@ -236,6 +249,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             deadline: None,
             other,
             unsettled: Vec::new(),
+            next_reach_check: REACH_CHECK_FIRST,
         }
     }
 
@@ -606,6 +620,53 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         }
     }
 
+    /// Whether the goal is known to be unreachable from the start over the graph's edges,
+    /// asked after [`REACH_CHECK_FIRST`] expansions and then at twice as many while the
+    /// answer is unknown, each time within as many vertices as the search has expanded (and
+    /// the bytes `max_bytes` leaves): so the check costs at most about what the search has
+    /// done. Where the cost-to-go is exact an unreachable start has h = ∞ and the search
+    /// ends before it asks; under the octile distance it would flood the start's component
+    /// in every class first.
+    fn goal_unreachable(&mut self) -> bool {
+        if self.stats.goal_states > 0 {
+            self.next_reach_check = usize::MAX;
+            return false;
+        }
+        let left = self
+            .query
+            .limits
+            .max_bytes
+            .saturating_sub(self.stats().bytes + self.other.counted());
+        let budget = self.stats.expansions.min(left / BYTES_PER_REACH_VISIT);
+        match crate::reachability::connected(self.graph, self.start_vertex, self.goal, budget) {
+            Reach::Apart => true,
+            Reach::Connected => {
+                self.next_reach_check = usize::MAX;
+                false
+            }
+            Reach::Unknown => {
+                self.next_reach_check = self.next_reach_check.saturating_mul(2);
+                false
+            }
+        }
+    }
+
+    /// Whether the reference class is one the other filters refuse (forbidden, outside
+    /// `allowed`, over max_abs_chi): then nothing is admitted, which the search says at
+    /// once rather than search every class up to the expansion limit (a fuzz case spent
+    /// 10 M expansions, 15 s, on a 10 × 10 grid).
+    fn target_refused(&mut self) -> bool {
+        let Some(t) = self.target.clone() else {
+            return false;
+        };
+        let chi: Vec<f64> = t
+            .iter()
+            .zip(self.chi_offset())
+            .map(|(k, o)| *k as f64 + o)
+            .collect();
+        !self.admitted(&t, &chi)
+    }
+
     /// Expands states until the next admitted goal state; `None` when stopped.
     fn step(&mut self) -> Option<PathClass> {
         if self.stats.stop.is_some() {
@@ -619,21 +680,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             self.stats.stop = Some(StopReason::FoundK);
             return None;
         }
-        // A reference class the other filters refuse (forbidden, outside `allowed`, over
-        // max_abs_chi) admits nothing: say so now rather than search every class up to the
-        // expansion limit (a fuzz case spent 10 M expansions, 15 s, on a 10 × 10 grid).
-        let refused = match self.target.clone() {
-            Some(t) => {
-                let chi: Vec<f64> = t
-                    .iter()
-                    .zip(self.chi_offset())
-                    .map(|(k, o)| *k as f64 + o)
-                    .collect();
-                !self.admitted(&t, &chi)
-            }
-            None => false,
-        };
-        if refused {
+        if self.target_refused() {
             self.stats.stop = Some(StopReason::Exhausted);
             return None;
         }
@@ -676,6 +723,10 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             }
             if let Err(stop) = self.relax_all(s, v, key, g) {
                 self.stats.stop = Some(stop);
+                return None;
+            }
+            if self.stats.expansions == self.next_reach_check && self.goal_unreachable() {
+                self.stats.stop = Some(StopReason::Exhausted);
                 return None;
             }
             if self.rows_check != 0 && self.states.len() >= self.rows_check {

@@ -1,0 +1,110 @@
+//! Whether a goal can be reached at all, decided within a budget: the enumerator's way out
+//! of a search that can never succeed.
+//!
+//! With an exact cost-to-go a start that cannot reach the goal has h = ∞ and the search
+//! ends at once; with the octile distance (lattices beyond the exact table's size) it does
+//! not, and the search floods the start's whole component in every class before it stops:
+//! a 2 108 × 2 048 random map with the goal walled into a 5 × 5 pocket ran 10 M expansions
+//! for 40 s and 1.1 GB without an answer. Searching breadth first from both ends in turn
+//! settles it as soon as the smaller side runs out of vertices.
+
+use std::collections::{HashSet, VecDeque};
+
+use crate::graph::BaseGraph;
+
+/// What [`connected`] found out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Reach {
+    /// A path from the start to the goal exists (over the graph's edges).
+    Connected,
+    /// None exists: one side's breadth-first search ran out of vertices.
+    Apart,
+    /// Neither, within the budget.
+    Unknown,
+}
+
+/// Breadth-first searches forward from `start` and backward from `goal` (over
+/// [`BaseGraph::for_each_predecessor`]), the side that has seen fewer vertices first, until they
+/// meet, one runs out, or `budget` vertices have been visited on both sides together.
+pub(crate) fn connected<const D: usize, G: BaseGraph<D>>(
+    graph: &G,
+    start: usize,
+    goal: usize,
+    budget: usize,
+) -> Reach {
+    if start == goal {
+        return Reach::Connected;
+    }
+    let mut seen = [HashSet::from([start]), HashSet::from([goal])];
+    let mut queue = [VecDeque::from([start]), VecDeque::from([goal])];
+    let mut visited = 2;
+    while visited < budget {
+        let side = usize::from(seen[1].len() < seen[0].len());
+        let Some(v) = queue[side].pop_front() else {
+            return Reach::Apart;
+        };
+        let mut met = false;
+        let mut visit = |u: usize| {
+            if seen[1 - side].contains(&u) {
+                met = true;
+            } else if seen[side].insert(u) {
+                queue[side].push_back(u);
+                visited += 1;
+            }
+        };
+        if side == 0 {
+            graph.for_each_out_edge(v, |_, u, _| visit(u));
+        } else {
+            graph.for_each_predecessor(v, &mut |u, _| visit(u));
+        }
+        if met {
+            return Reach::Connected;
+        }
+    }
+    Reach::Unknown
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::graph::CsrGraph;
+    use chi_core::prelude::Point;
+
+    /// A path graph 0 → 1 → … → n − 1, edges one way.
+    fn chain(n: usize) -> CsrGraph<2> {
+        let pts = (0..n).map(|i| Point::<2>::new(i as f64, 0.0)).collect();
+        CsrGraph::from_successors(pts, |v| {
+            if v + 1 < n {
+                vec![(v + 1, 1.0)]
+            } else {
+                vec![]
+            }
+        })
+    }
+
+    #[test]
+    fn one_way_edges_decide_reachability() {
+        let g = chain(50);
+        assert_eq!(connected(&g, 3, 40, 1000), Reach::Connected);
+        // Against the edges' direction: the backward side from 3 runs out at 0.
+        assert_eq!(connected(&g, 40, 3, 1000), Reach::Apart);
+        assert_eq!(connected(&g, 7, 7, 0), Reach::Connected);
+        // Too small a budget to tell.
+        assert_eq!(connected(&g, 0, 49, 10), Reach::Unknown);
+    }
+
+    #[test]
+    fn a_walled_pocket_is_apart_within_its_size() {
+        // Two components: a long chain 0..1000 and a pocket {1000, 1001}.
+        let n: usize = 1002;
+        let pts = (0..n).map(|i| Point::<2>::new(i as f64, 0.0)).collect();
+        let g = CsrGraph::from_successors(pts, |v| match v {
+            999 | 1001 => vec![],
+            1000 => vec![(1001, 1.0)],
+            v => vec![(v + 1, 1.0)],
+        });
+        // The pocket's side runs out after its two vertices, long before the chain's.
+        assert_eq!(connected(&g, 0, 1001, 20), Reach::Apart);
+        assert_eq!(connected(&g, 1000, 999, 20), Reach::Apart);
+    }
+}

@@ -1,0 +1,128 @@
+//! Two faults of 2-D maps just beyond the exact heuristic's 4 Mi cells (2 100 × 2 050 here),
+//! where `auto` took the octile distance:
+//!
+//! * on a map of many holes (a 2 % random map: tens of thousands of one-cell holes) k = 1
+//!   found no path at all: the octile distance leaves the search thousands of classes of
+//!   nearly equal f to widen over (10 M expansions, 3.5 M class keys, 44 s). Now `auto`
+//!   takes the lazy exact search there (paged beyond 4 Mi cells), and k = 1 is the optimum
+//!   by `pathfinding`'s A* within a few thousand expansions;
+//! * on a map of few holes with the goal walled in, the search flooded the start's whole
+//!   component in every class until `max_expansions` (10 M, 40 s, 1.1 GB) and said
+//!   `max_expansions`, not that no path exists. Now it asks whether the goal can be reached
+//!   at all after 2¹⁶ expansions and stops `exhausted` with no class.
+
+use chi_plan::scene;
+use chi_plan::session::AnyPlanner;
+
+const W: usize = 2100;
+const H: usize = 2050;
+
+/// A planner on the map `blocked` (row-major, `true` blocked), written as a MovingAI file.
+fn planner(name: &str, blocked: &[bool]) -> AnyPlanner {
+    let dir = std::env::temp_dir().join(format!("chi-big-map-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join(format!("{name}.map"));
+    let mut text = format!("type octile\nheight {H}\nwidth {W}\nmap\n");
+    for row in blocked.chunks(W) {
+        text.extend(row.iter().map(|&b| if b { '@' } else { '.' }));
+        text.push('\n');
+    }
+    std::fs::write(&file, text).unwrap();
+    let spec = scene::parse(
+        &serde_json::json!({"map": {"file": file}, "start": [1.5, 1.5], "goal": [1.5, 1.5]})
+            .to_string(),
+    )
+    .unwrap();
+    let planner = AnyPlanner::new(&spec).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    planner
+}
+
+/// The shortest cost by `pathfinding::astar` (8-connected, no corner cutting, costs 1 and
+/// √2 in nanometres of a cell, the octile distance rounded down as its heuristic).
+fn astar(blocked: &[bool], s: (usize, usize), g: (usize, usize)) -> Option<f64> {
+    const UNIT: f64 = 1e9;
+    let free = |x: usize, y: usize| x < W && y < H && !blocked[y * W + x];
+    #[expect(
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss,
+        reason = "costs in nanometres of a cell, far below 2⁶⁴"
+    )]
+    let nm = |c: f64| (c * UNIT) as u64;
+    let diagonal = nm(std::f64::consts::SQRT_2).saturating_add(1);
+    let successors = |&(x, y): &(usize, usize)| {
+        let mut out = Vec::new();
+        for (dx, dy) in (-1isize..=1).flat_map(|dx| (-1isize..=1).map(move |dy| (dx, dy))) {
+            let (Some(nx), Some(ny)) = (x.checked_add_signed(dx), y.checked_add_signed(dy)) else {
+                continue;
+            };
+            let diag = dx != 0 && dy != 0;
+            if (dx, dy) == (0, 0) || !free(nx, ny) || (diag && !(free(nx, y) && free(x, ny))) {
+                continue;
+            }
+            out.push(((nx, ny), if diag { diagonal } else { nm(1.0) }));
+        }
+        out
+    };
+    let octile = |&(x, y): &(usize, usize)| {
+        let (dx, dy) = (x.abs_diff(g.0) as f64, y.abs_diff(g.1) as f64);
+        nm(dx.max(dy) + (std::f64::consts::SQRT_2 - 1.0) * dx.min(dy))
+    };
+    let (_, c) = pathfinding::prelude::astar(&s, successors, octile, |&n| n == g)?;
+    Some(c as f64 / UNIT)
+}
+
+#[test]
+fn many_holes_just_beyond_the_exact_table_still_plan_optimally() {
+    let mut blocked = crate::common::random_blocked(W * H, 7, 50);
+    let (s, g) = ((1, 1), (W - 3, H - 3));
+    for (x, y) in [s, g] {
+        blocked[y * W + x] = false;
+    }
+    let mut planner = planner("random", &blocked);
+    assert!(
+        planner.components() > 10_000,
+        "{} holes",
+        planner.components()
+    );
+    let query = scene::QuerySpec {
+        k: Some(1),
+        max_expansions: Some(200_000),
+        ..scene::QuerySpec::default()
+    };
+    let at = |(x, y): (usize, usize)| vec![x as f64 + 0.5, y as f64 + 0.5];
+    let out = planner.plan(&at(s), &at(g), &query).unwrap();
+    assert_eq!(out.stats.stop, "found_k", "{:?}", out.stats);
+    // The reference's diagonal is rounded up by at most 1 nm: 3 000 moves, 3e-6 in all.
+    let want = astar(&blocked, s, g).unwrap();
+    let got = out.classes[0].cost;
+    assert!(
+        (got - want).abs() <= 1e-8 * want,
+        "{got} against A*'s {want}"
+    );
+}
+
+#[test]
+fn a_walled_in_goal_on_a_big_map_is_exhausted_early() {
+    // Open ground and one ring of blocked cells (a hole) around the goal.
+    let mut blocked = vec![false; W * H];
+    let (gx, gy) = (W - 60, H - 60);
+    for y in gy - 3..=gy + 3 {
+        for x in gx - 3..=gx + 3 {
+            blocked[y * W + x] = x.abs_diff(gx) == 3 || y.abs_diff(gy) == 3;
+        }
+    }
+    let mut planner = planner("walled", &blocked);
+    assert_eq!(planner.components(), 1);
+    let query = scene::QuerySpec {
+        k: Some(10),
+        ..scene::QuerySpec::default()
+    };
+    let centre = |x: usize, y: usize| vec![x as f64 + 0.5, y as f64 + 0.5];
+    let out = planner
+        .plan(&centre(1, 1), &centre(gx, gy), &query)
+        .unwrap();
+    assert_eq!(out.stats.stop, "exhausted", "{:?}", out.stats);
+    assert!(out.classes.is_empty());
+    assert!(out.stats.expansions <= 1 << 16, "{:?}", out.stats);
+}
