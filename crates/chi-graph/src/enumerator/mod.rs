@@ -624,11 +624,14 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
     /// asked after [`REACH_CHECK_FIRST`] expansions and then at twice as many while the
     /// answer is unknown, each time within as many vertices as the search has expanded (and
     /// the bytes `max_bytes` leaves): so the check costs at most about what the search has
-    /// done. Where the cost-to-go is exact an unreachable start has h = ∞ and the search
-    /// ends before it asks; under the octile distance it would flood the start's component
-    /// in every class first.
+    /// done. Only under the octile distance, which would flood the start's component in
+    /// every class first: under exact values (a table or the lazy search) an unreachable
+    /// start has h = ∞ and the search ends before it asks, and the zero and Euclidean
+    /// tables, asked for by name, are searched as asked.
     fn goal_unreachable(&mut self) -> bool {
-        if self.stats.goal_states > 0 {
+        // Exact values (a table or the lazy search) have said ∞ already where the goal is
+        // out of reach; asking would only build a directed graph's predecessor index.
+        if self.stats.goal_states > 0 || !matches!(self.h, CostToGo::Octile { .. }) {
             self.next_reach_check = usize::MAX;
             return false;
         }
