@@ -57,41 +57,33 @@ fn map_rows_say_no_path_and_how_many_classes() {
     let dir = std::env::temp_dir().join(format!("chi-bench-rows-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     // Two rooms split by a full wall (column 5): no path from the left one to the right.
-    let mut map = String::from("type octile\nheight 6\nwidth 11\nmap\n");
-    for _ in 0..6 {
-        map.push_str(".....@.....\n");
-    }
-    std::fs::write(dir.join("split.map"), map).unwrap();
-    std::fs::write(
-        dir.join("split.map.scen"),
-        "version 1\n0\tsplit.map\t11\t6\t1\t1\t9\t4\t0\n",
-    )
-    .unwrap();
+    crate::common::write_movingai(
+        &dir,
+        "split",
+        6,
+        |_| ".....@.....".into(),
+        &[(1, 1, 9, 4, "0")],
+    );
     // One room and no hole: one class only.
-    let mut open = String::from("type octile\nheight 6\nwidth 11\nmap\n");
-    for _ in 0..6 {
-        open.push_str("...........\n");
-    }
-    std::fs::write(dir.join("open.map"), open).unwrap();
-    std::fs::write(
-        dir.join("open.map.scen"),
-        "version 1\n0\topen.map\t11\t6\t1\t1\t9\t4\t9.24264069\n",
-    )
-    .unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_chi-plan"))
-        .arg("--quiet")
-        .arg("bench")
-        .arg("--scenario")
-        .arg(dir.join("split.map.scen"))
-        .arg("--scenario")
-        .arg(dir.join("open.map.scen"))
-        .output()
-        .unwrap();
-    let table = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{table}{}",
-        String::from_utf8_lossy(&out.stderr)
+    crate::common::write_movingai(
+        &dir,
+        "open",
+        6,
+        |_| "...........".into(),
+        &[(1, 1, 9, 4, "9.24264069")],
+    );
+    let scen = |name: &str| dir.join(format!("{name}.map.scen")).display().to_string();
+    let (split_scen, open_scen) = (scen("split"), scen("open"));
+    let table = crate::common::chi_plan_ok(
+        &dir,
+        &[
+            "--quiet",
+            "bench",
+            "--scenario",
+            &split_scen,
+            "--scenario",
+            &open_scen,
+        ],
     );
     assert!(!table.contains("NaN"), "{table}");
     let row = |name: &str| {

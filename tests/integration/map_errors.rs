@@ -278,27 +278,13 @@ fn scenarios_against_astar_agree_on_no_path() {
     let dir = std::env::temp_dir().join(format!("chi-scen-no-path-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     // Two rooms split by a full wall (column 5).
-    let mut map = String::from("type octile\nheight 6\nwidth 11\nmap\n");
-    for _ in 0..6 {
-        map.push_str(".....@.....\n");
-    }
-    std::fs::write(dir.join("split.map"), map).unwrap();
-    std::fs::write(
-        dir.join("split.map.scen"),
-        "version 1\n0\tsplit.map\t11\t6\t1\t1\t9\t4\t0\n0\tsplit.map\t11\t6\t1\t1\t3\t4\t0\n",
-    )
-    .unwrap();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_chi-plan"))
-        .current_dir(&dir)
-        .args(["scenarios", "split.map.scen", "--astar", "--format", "json"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let problems = [(1, 1, 9, 4, "0"), (1, 1, 3, 4, "0")];
+    crate::common::write_movingai(&dir, "split", 6, |_| ".....@.....".into(), &problems);
+    let out = crate::common::chi_plan_ok(
+        &dir,
+        &["scenarios", "split.map.scen", "--astar", "--format", "json"],
     );
-    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&out).unwrap();
     let p = json["problems"].as_array().unwrap();
     assert!(
         p[0]["cost"].is_null() && p[0]["optimal"].is_null(),

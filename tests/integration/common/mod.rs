@@ -177,3 +177,45 @@ pub fn occupancy_scene(
     })
     .to_string()
 }
+
+/// Writes the MovingAI map `{name}.map` into `dir`, `h` rows of `row(y)` (`.` free, `@`
+/// blocked), and its scenario file `{name}.map.scen` with one line per problem (start x, y,
+/// goal x, y, the optimum column as given).
+pub fn write_movingai(
+    dir: &std::path::Path,
+    name: &str,
+    h: usize,
+    row: impl Fn(usize) -> String,
+    problems: &[(usize, usize, usize, usize, &str)],
+) {
+    let rows: Vec<String> = (0..h).map(row).collect();
+    let w = rows.first().map_or(0, String::len);
+    let mut map = format!("type octile\nheight {h}\nwidth {w}\nmap\n");
+    for r in &rows {
+        map.push_str(r);
+        map.push('\n');
+    }
+    std::fs::write(dir.join(format!("{name}.map")), map).unwrap();
+    let mut scen = String::from("version 1\n");
+    for (sx, sy, gx, gy, optimal) in problems {
+        let line = format!("0\t{name}.map\t{w}\t{h}\t{sx}\t{sy}\t{gx}\t{gy}\t{optimal}\n");
+        scen.push_str(&line);
+    }
+    std::fs::write(dir.join(format!("{name}.map.scen")), scen).unwrap();
+}
+
+/// Runs `chi-plan` with `args` in `dir` and returns its stdout; panics with its stderr if
+/// it fails.
+pub fn chi_plan_ok(dir: &std::path::Path, args: &[&str]) -> String {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_chi-plan"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
