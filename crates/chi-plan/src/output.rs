@@ -80,6 +80,7 @@ pub(crate) fn describe_stop(
     stop: Option<StopReason>,
     query: &Query,
     found: usize,
+    components: usize,
 ) -> (&'static str, String) {
     // The planner runs every search to its end; one still running has given what was asked.
     let stop = stop.unwrap_or(StopReason::FoundK);
@@ -89,6 +90,9 @@ pub(crate) fn describe_stop(
             "the goal cannot be reached from the start: every state reachable from the start was expanded without meeting it (they lie in separate parts of the free space)".to_string()
         }
         StopReason::FoundK => "the requested number of classes was found".to_string(),
+        StopReason::Exhausted if components == 0 && !filtered => {
+            "there is one class, returned: no obstacle leaves a hole that class keys count (a hole in 2-D, a handle in 3-D), so every path is in it".to_string()
+        }
         StopReason::Exhausted => {
             "no further classes exist that the filters admit (every reachable state was expanded, or same_class_as names a class the other filters refuse)".to_string()
         }

@@ -443,7 +443,7 @@ impl<const D: usize> Planner<D> {
         if cfg!(debug_assertions) || q.verify == Some(true) {
             self.verify(&classes)?;
         }
-        let (stop, reason) = describe_stop(st.stop, &query, classes.len());
+        let (stop, reason) = describe_stop(st.stop, &query, classes.len(), self.graph.keys().len());
         Ok(PlanOut {
             classes,
             stats: StatsOut {

@@ -12,6 +12,7 @@ mod extreme_aspect_workspace;
 mod huge_robot_radius;
 mod huge_time_limit;
 mod map_beyond_two_to_the_27_voxels;
+mod more_classes_than_a_hole_free_map_has;
 mod motion_faster_than_the_workspace;
 mod newline_in_field_name;
 mod planner_memory_across_queries;

@@ -748,6 +748,10 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                     if self.target.is_some() {
                         // The only admitted class has been found.
                         self.stats.stop = Some(StopReason::FoundK);
+                    } else if self.keys.is_empty() && self.stats.returned < self.query.k {
+                        // No class keys: every path is in the one class just found, and
+                        // searching on for more would flood the free space.
+                        self.stats.stop = Some(StopReason::Exhausted);
                     }
                     return Some(PathClass {
                         cost: g,

@@ -76,8 +76,9 @@ pub struct PathClass {
 pub enum StopReason {
     /// k classes were returned.
     FoundK,
-    /// Every reachable state was expanded: no more classes exist (or the filters admit
-    /// none: `same_class_as` names a class that `forbidden`, `allowed` or `max_abs_chi`
+    /// No more classes exist: every reachable state was expanded, or there are no class
+    /// keys (no singularities) and the one class has been returned; or the filters admit
+    /// none (`same_class_as` names a class that `forbidden`, `allowed` or `max_abs_chi`
     /// refuses).
     Exhausted,
     /// Every state within the cost limit was expanded; more classes may exist beyond it.
