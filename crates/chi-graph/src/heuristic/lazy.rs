@@ -1,0 +1,296 @@
+//! The exact cost-to-go found on demand ([`LazyExact`]): a backward A* from the goal, run
+//! only as far as the forward search asks, over one of two stores of its distances.
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+use super::AUTO_EXACT_VERTICES;
+use crate::graph::BaseGraph;
+use crate::open_list::OpenList;
+use crate::reversed::{Reversed, Successors};
+
+/// The exact cost-to-go on demand: a backward A* from the goal whose heuristic is the octile
+/// distance to the start (consistent, as edges weigh at least their octile span), resumed
+/// until the vertex asked for is closed. A closed vertex's distance is final; vertices the
+/// search never reaches are ∞. Asking only near the start-goal corridor closes only that
+/// corridor (a Warframe map of 1.45 M cells: 111 expansions forward, a few thousand backward,
+/// instead of a Dijkstra over every cell).
+#[derive(Debug, Clone)]
+pub struct LazyExact {
+    start: usize,
+    search: Backward,
+    /// Vertices closed so far.
+    settled: usize,
+}
+
+/// The backward search's distances, closed marks and open list.
+#[derive(Debug, Clone)]
+enum Backward {
+    /// Arrays over every vertex: graphs of up to [`AUTO_EXACT_VERTICES`] vertices.
+    Dense(Dense),
+    /// Pages made where the search reaches: larger graphs.
+    Paged(Paged),
+}
+
+/// The backward search's store as its loop ([`search_until`]) sees it.
+trait Frontier {
+    /// v's distance if v is closed (final).
+    fn closed(&self, v: usize) -> Option<f64>;
+    /// Closes the open vertex of least priority and returns it with its distance; `None`
+    /// once none is open.
+    fn close_next(&mut self) -> Option<(usize, f64)>;
+    /// Lowers open or unseen `p`'s distance to `d`, queued at `priority()`; a closed vertex
+    /// or one already as near is left alone.
+    fn lower(&mut self, p: usize, d: f64, priority: impl FnOnce() -> u64);
+    /// Bytes held.
+    fn bytes(&self) -> usize;
+}
+
+/// Distances and closed bits over every vertex, with the decrease-key open list (12 bytes a
+/// vertex besides the open list).
+#[derive(Debug, Clone)]
+struct Dense {
+    /// Best known distance to the goal per vertex (∞ unknown).
+    dist: Vec<f64>,
+    /// Closed vertices, a bit each.
+    closed: Vec<u64>,
+    open: OpenList,
+}
+
+impl Dense {
+    fn is_closed(&self, v: usize) -> bool {
+        self.closed[v / 64] >> (v % 64) & 1 == 1
+    }
+}
+
+impl Frontier for Dense {
+    fn closed(&self, v: usize) -> Option<f64> {
+        self.is_closed(v).then(|| self.dist[v])
+    }
+
+    fn close_next(&mut self) -> Option<(usize, f64)> {
+        let u = self.open.pop()? as usize;
+        self.closed[u / 64] |= 1 << (u % 64);
+        Some((u, self.dist[u]))
+    }
+
+    fn lower(&mut self, p: usize, d: f64, priority: impl FnOnce() -> u64) {
+        if d < self.dist[p] && !self.is_closed(p) {
+            self.dist[p] = d;
+            self.open.push_or_decrease(priority(), vertex_id(p));
+        }
+    }
+
+    fn bytes(&self) -> usize {
+        self.dist.len() * 8 + self.closed.len() * 8 + self.open.capacity_bytes()
+    }
+}
+
+/// Vertices a page of [`Paged`] holds (32 KiB of distances).
+const PAGE: usize = 1 << 12;
+
+/// Distances in pages of [`PAGE`] vertices made where the search reaches (a closed vertex's
+/// distance with its sign bit set), and a heap whose stale entries are skipped: for graphs
+/// where arrays over every vertex would cost more than the search (a Warframe map of 62 M
+/// cells: 0.75 GB) and the search reaches a corridor.
+#[derive(Debug, Clone)]
+struct Paged {
+    pages: Vec<Option<Box<[f64]>>>,
+    /// Pages made so far.
+    made: usize,
+    open: BinaryHeap<Reverse<(u64, u32)>>,
+}
+
+impl Paged {
+    /// The distance slot of vertex `v`, its page made (all ∞) if it had none.
+    fn slot(&mut self, v: usize) -> &mut f64 {
+        let page = &mut self.pages[v / PAGE];
+        if page.is_none() {
+            self.made += 1;
+        }
+        let page = page.get_or_insert_with(|| vec![f64::INFINITY; PAGE].into());
+        &mut page[v % PAGE]
+    }
+}
+
+impl Frontier for Paged {
+    fn closed(&self, v: usize) -> Option<f64> {
+        let d = self.pages[v / PAGE].as_ref()?[v % PAGE];
+        d.is_sign_negative().then_some(-d)
+    }
+
+    fn close_next(&mut self) -> Option<(usize, f64)> {
+        loop {
+            let Reverse((_, u)) = self.open.pop()?;
+            let slot = self.slot(u as usize);
+            // A closed vertex's entry is a stale one: skipped.
+            if !slot.is_sign_negative() {
+                let d = *slot;
+                *slot = -d;
+                return Some((u as usize, d));
+            }
+        }
+    }
+
+    fn lower(&mut self, p: usize, d: f64, priority: impl FnOnce() -> u64) {
+        let slot = self.slot(p);
+        if !slot.is_sign_negative() && d < *slot {
+            *slot = d;
+            self.open.push(Reverse((priority(), vertex_id(p))));
+        }
+    }
+
+    fn bytes(&self) -> usize {
+        self.made * PAGE * 8 + self.pages.len() * 8 + self.open.capacity() * 16
+    }
+}
+
+/// `v` as the u32 the open lists hold.
+#[expect(
+    clippy::cast_possible_truncation,
+    reason = "vertex ids are below u32::MAX (the graph stores them as u32)"
+)]
+fn vertex_id(v: usize) -> u32 {
+    v as u32
+}
+
+/// Runs the backward search in `f` until `v` is closed and returns v's distance (∞ if the
+/// search ends first: the goal cannot be reached from v), counting closed vertices in
+/// `settled`. Priorities are distance + octile distance to `start`, as IEEE bits.
+fn search_until<const D: usize, G: BaseGraph<D>>(
+    f: &mut impl Frontier,
+    graph: &G,
+    start: usize,
+    v: usize,
+    settled: &mut usize,
+) -> f64 {
+    loop {
+        if let Some(d) = f.closed(v) {
+            return d;
+        }
+        let Some((u, d)) = f.close_next() else {
+            return f64::INFINITY;
+        };
+        *settled += 1;
+        Reversed(graph).for_each_successor(u, &mut |p, w| {
+            let nd = d + w;
+            f.lower(p, nd, || (nd + graph.octile(p, start)).to_bits());
+        });
+    }
+}
+
+impl LazyExact {
+    /// A backward search from `goal`, aimed at `start`, not yet run.
+    #[must_use]
+    pub fn new<const D: usize, G: BaseGraph<D>>(graph: &G, start: usize, goal: usize) -> Self {
+        Self::with_storage(
+            graph,
+            start,
+            goal,
+            graph.vertex_count() > AUTO_EXACT_VERTICES,
+        )
+    }
+
+    /// [`LazyExact::new`] with the storage chosen: `sparse` for the pages and heap.
+    fn with_storage<const D: usize, G: BaseGraph<D>>(
+        graph: &G,
+        start: usize,
+        goal: usize,
+        sparse: bool,
+    ) -> Self {
+        let n = graph.vertex_count();
+        let first = graph.octile(goal, start).to_bits();
+        let search = if sparse {
+            let mut paged = Paged {
+                pages: vec![None; n.div_ceil(PAGE)],
+                made: 0,
+                open: BinaryHeap::from([Reverse((first, vertex_id(goal)))]),
+            };
+            *paged.slot(goal) = 0.0;
+            Backward::Paged(paged)
+        } else {
+            let mut dense = Dense {
+                dist: vec![f64::INFINITY; n],
+                closed: vec![0; n.div_ceil(64)],
+                open: OpenList::default(),
+            };
+            dense.dist[goal] = 0.0;
+            dense.open.push_or_decrease(first, vertex_id(goal));
+            Backward::Dense(dense)
+        };
+        Self {
+            start,
+            search,
+            settled: 0,
+        }
+    }
+
+    /// The cost from `v` to the goal, searching on until `v` is closed.
+    pub fn at<const D: usize, G: BaseGraph<D>>(&mut self, graph: &G, v: usize) -> f64 {
+        let (start, settled) = (self.start, &mut self.settled);
+        match &mut self.search {
+            Backward::Dense(f) => search_until(f, graph, start, v, settled),
+            Backward::Paged(f) => search_until(f, graph, start, v, settled),
+        }
+    }
+
+    /// Vertices closed so far.
+    #[must_use]
+    pub fn settled(&self) -> usize {
+        self.settled
+    }
+
+    /// Bytes held: the distances (every vertex's, or the pages made) and the open list.
+    #[must_use]
+    pub fn bytes(&self) -> usize {
+        match &self.search {
+            Backward::Dense(f) => f.bytes(),
+            Backward::Paged(f) => f.bytes(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::heuristic::cost_to_go;
+    use crate::lattice::{Connectivity, Lattice};
+    use chi_core::prelude::Point;
+
+    /// The lazy backward A* gives the exact table's values at every vertex, asked in any
+    /// order (vertices the goal cannot be reached from: ∞), on a 2-D lattice with a wall
+    /// and pillars, from several starts and goals.
+    #[test]
+    fn lazy_exact_equals_the_exact_table() {
+        let lat = Lattice::<2>::new(
+            Point::<2>::zeros(),
+            Point::<2>::new(30.0, 20.0),
+            [30, 20],
+            Connectivity::Full,
+            |p: &Point<2>| {
+                let wall = (p.x - 15.0).abs() < 1.0 && p.y > 4.0;
+                let pillar = ((p.x * 0.7).sin() * (p.y * 0.9).cos()) > 0.8;
+                !(wall || pillar)
+            },
+        );
+        let n = lat.vertex_count();
+        // Both storages: arrays over every vertex, and the pages and heap of graphs beyond
+        // AUTO_EXACT_VERTICES.
+        for sparse in [false, true] {
+            for (start, goal) in [(0, n - 1), (n / 3, 7), (n - 1, n / 2)] {
+                let table = cost_to_go(&lat, goal);
+                let mut lazy = LazyExact::with_storage(&lat, start, goal, sparse);
+                // The start first (the corridor), then the rest scattered.
+                let order = std::iter::once(start).chain((0..n).map(|i| (i * 7919) % n));
+                for v in order {
+                    let (a, b) = (lazy.at(&lat, v), table[v]);
+                    assert!(
+                        a.to_bits() == b.to_bits() || (a - b).abs() <= 1e-12 * b.abs(),
+                        "sparse {sparse}, vertex {v}: lazy {a}, table {b}"
+                    );
+                }
+                assert!(lazy.settled() <= n);
+            }
+        }
+    }
+}
