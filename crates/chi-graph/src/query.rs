@@ -60,7 +60,8 @@ pub struct Limits {
     pub max_states: usize,
     /// Stop before the search holds more bytes than this: states, open-list entries and
     /// the per-key rows together (the total [`SearchStats::bytes`](crate::enumerator::SearchStats::bytes) reports), with the
-    /// edge deltas the memo gains on the way ([`SearchStats::memo_bytes`](crate::enumerator::SearchStats::memo_bytes)). Default 4 GiB.
+    /// edge deltas the memo gains on the way ([`SearchStats::memo_bytes`](crate::enumerator::SearchStats::memo_bytes)) and the
+    /// heuristic's table or lazy search ([`SearchStats::heuristic_bytes`](crate::enumerator::SearchStats::heuristic_bytes)). Default 4 GiB.
     pub max_bytes: usize,
     /// Stop once this much wall-clock time has passed since the search started (its first
     /// `next`; the clock is read every [`TIME_CHECK_EVERY`](crate::enumerator::TIME_CHECK_EVERY) expansions). Default: no limit.

@@ -48,8 +48,12 @@ pub struct StatsOut {
     /// The part of `bytes` the returned classes take: their paths, χ and keys.
     pub class_bytes: usize,
     /// Bytes the edge memo gained during the search (deltas of edges met for the first
-    /// time, kept for later queries). `max_bytes` caps `bytes + memo_bytes`.
+    /// time, kept for later queries).
     pub memo_bytes: usize,
+    /// Bytes the heuristic holds: its table, or what the lazy backward search has stored
+    /// (kept for later queries to the same goal). `max_bytes` caps
+    /// `bytes + memo_bytes + heuristic_bytes`.
+    pub heuristic_bytes: usize,
     /// Distinct class keys seen.
     pub keys: usize,
     /// Edges skipped because they touch a singularity.

@@ -79,22 +79,31 @@ type HeuristicFor = (usize, Heuristic, Option<usize>);
 /// part of the lattice the search looks at, instead of a backward Dijkstra over every cell),
 /// and beyond [`chi_graph::heuristic::AUTO_EXACT_VERTICES`] vertices the lazy search (which
 /// there stores only the pages of vertices it reaches) on lattices of at least
-/// [`LAZY_COMPONENTS`] components, the octile distance on the others.
+/// [`LAZY_COMPONENTS`] components, the octile distance on the others. The lazy search's
+/// arrays over every vertex (12 bytes each, up to 4 Mi vertices) count against `max_bytes`:
+/// where they would take more than half of it, `auto` is the octile distance, which holds
+/// nothing (below that the lazy search is kept: on a map of many holes the octile distance
+/// finds no class within such a cap: on the 512² random map's longest problem within
+/// 8 MiB, none in 54 723 expansions, where the lazy search, holding 4.3 MB, returns 8).
 fn resolve_heuristic(
     kind: Heuristic,
     space_time: bool,
     vertices: usize,
     components: usize,
+    max_bytes: usize,
 ) -> Heuristic {
     use chi_graph::heuristic::{AUTO_EXACT_VERTICES, AUTO_TABLE_VERTICES};
+    let arrays_fit = vertices.saturating_mul(12) <= max_bytes / 2;
     match kind {
         Heuristic::Auto
             if !space_time
                 && vertices > AUTO_TABLE_VERTICES
-                && (vertices <= AUTO_EXACT_VERTICES || components >= LAZY_COMPONENTS) =>
+                && ((vertices <= AUTO_EXACT_VERTICES && arrays_fit)
+                    || (vertices > AUTO_EXACT_VERTICES && components >= LAZY_COMPONENTS)) =>
         {
             Heuristic::Lazy
         }
+        Heuristic::Auto if !space_time && vertices > AUTO_TABLE_VERTICES => Heuristic::Octile,
         h => h,
     }
 }
@@ -419,6 +428,7 @@ impl<const D: usize> Planner<D> {
             self.scene.time.is_some(),
             self.graph.graph().vertex_count(),
             self.graph.keys().len(),
+            query.limits.max_bytes,
         );
         let wanted: HeuristicFor = (g, kind, (kind == Heuristic::Lazy).then_some(s));
         let h = match &self.heuristic {
@@ -455,6 +465,7 @@ impl<const D: usize> Planner<D> {
                 key_bytes: st.key_bytes,
                 class_bytes,
                 memo_bytes: st.memo_bytes,
+                heuristic_bytes: st.heuristic_bytes,
                 keys: st.keys,
                 blocked_edges: st.blocked_edges,
                 vertices: self.graph.graph().free_count(),
@@ -622,7 +633,9 @@ impl<const D: usize> Enumeration<'_, '_, D> {
         while let Some(c) = it.next() {
             let more = class_bytes(&c);
             let st = it.stats();
-            if st.bytes + st.memo_bytes + out_bytes + more > query.limits.max_bytes {
+            if st.bytes + st.memo_bytes + st.heuristic_bytes + out_bytes + more
+                > query.limits.max_bytes
+            {
                 over = true;
                 break;
             }

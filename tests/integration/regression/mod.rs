@@ -9,6 +9,7 @@ mod discs_crossing_in_space_time;
 mod edge_memo_within_the_byte_cap;
 mod error_bars_near_the_singularity;
 mod extreme_aspect_workspace;
+mod heuristic_within_the_byte_cap;
 mod huge_robot_radius;
 mod huge_time_limit;
 mod map_beyond_two_to_the_27_voxels;

@@ -233,6 +233,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
                 bytes: 0,
                 key_bytes: 0,
                 memo_bytes: 0,
+                heuristic_bytes: 0,
                 stop: None,
             },
             target: query.filters.target.clone(),
@@ -343,6 +344,8 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             Store::Sparse(_) => None,
         };
         self.store = dense.map_or_else(|| Store::Sparse(SparseStates::default()), Store::Dense);
+        // The lazy heuristic's growth from here on is counted as the relaxations ask it.
+        self.other.heuristic = self.h.bytes();
         self.state_limit = self.limit();
         if self.is_sparse() && self.query.storage == StateStorage::Auto {
             self.rows_check = (nv / 2).clamp(1, ROWS_CHECK_FIRST);
@@ -403,6 +406,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             + self.heap.len() * BYTES_PER_OPEN;
         s.key_bytes = self.space.bytes();
         s.memo_bytes = self.other.bytes();
+        s.heuristic_bytes = self.other.heuristic;
         s
     }
 

@@ -135,8 +135,12 @@ pub struct SearchStats {
     /// themselves take, a bounded number of bytes each whatever the number of components.
     pub key_bytes: usize,
     /// Bytes the edge memo gained during this search: the deltas of the edges it met for
-    /// the first time (kept for later queries). `max_bytes` caps `bytes + memo_bytes`.
+    /// the first time (kept for later queries).
     pub memo_bytes: usize,
+    /// Bytes the heuristic holds: its table, or the lazy search's distances and open list
+    /// as they grow (kept for later queries to the same goal). `max_bytes` caps
+    /// `bytes + memo_bytes + heuristic_bytes`.
+    pub heuristic_bytes: usize,
     /// Why it stopped; `None` while it runs.
     pub stop: Option<StopReason>,
 }

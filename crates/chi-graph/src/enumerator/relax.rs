@@ -111,7 +111,8 @@ impl StoreRows for SparseStates {
 /// holes' rays), and what the caller holds of the search's results (returned
 /// paths). The memo learns a vertex's deltas all at once, and their size only once
 /// computed, so the largest such step so far is kept in reserve: the search stops while the
-/// next one would still fit if it is no larger.
+/// next one would still fit if it is no larger. The heuristic's bytes count too (a lazy
+/// one's as they grow, noted after each expansion).
 #[derive(Debug, Clone, Copy, Default)]
 pub(super) struct OtherBytes {
     start: usize,
@@ -122,6 +123,8 @@ pub(super) struct OtherBytes {
     fills: u64,
     /// Bytes the caller holds ([`ClassEnumerator::hold_outside`](super::ClassEnumerator::hold_outside)).
     pub(super) outside: usize,
+    /// Bytes the heuristic holds, as last noted.
+    pub(super) heuristic: usize,
 }
 
 impl OtherBytes {
@@ -135,6 +138,7 @@ impl OtherBytes {
             keys: 0,
             fills: memo.fills(),
             outside: 0,
+            heuristic: 0,
         }
     }
 
@@ -143,10 +147,10 @@ impl OtherBytes {
         self.seen.saturating_sub(self.start)
     }
 
-    /// The bytes counted against the cap: those gained, the reserve for the next step, and
-    /// those held outside.
+    /// The bytes counted against the cap: those gained, the reserve for the next step,
+    /// those held outside and the heuristic's.
     pub(super) fn counted(self) -> usize {
-        self.bytes() + self.largest_step + self.outside
+        self.bytes() + self.largest_step + self.outside + self.heuristic
     }
 
     /// Whether the memo has computed deltas, or `space` gained keys, since last noted.
@@ -420,6 +424,14 @@ impl<const D: usize, G: BaseGraph<D>> Relaxation<'_, '_, D, G> {
                 slot
             };
             heap.push_or_decrease(priority(ng + eps * hw, ng), t);
+        }
+        // What the lazy heuristic's backward search made while this expansion asked it.
+        if let Some(l) = &lazy {
+            let b = l.bytes();
+            if b != other.heuristic {
+                other.heuristic = b;
+                *state_limit = recount(store, space, *other, query, states.len())?;
+            }
         }
         Ok(())
     }
