@@ -40,6 +40,11 @@ impl OpenList {
         self.prio.capacity() * 8 + self.state.capacity() * 4 + self.pos.capacity() * 4
     }
 
+    /// The states in the heap, in heap order.
+    pub(crate) fn states(&self) -> &[u32] {
+        &self.state
+    }
+
     /// Empties the heap, keeping its allocations.
     pub(crate) fn clear(&mut self) {
         self.prio.clear();

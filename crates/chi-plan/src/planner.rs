@@ -79,7 +79,9 @@ type HeuristicFor = (usize, Heuristic, Option<usize>);
 /// part of the lattice the search looks at, instead of a backward Dijkstra over every cell),
 /// and beyond [`chi_graph::heuristic::AUTO_EXACT_VERTICES`] vertices the lazy search (which
 /// there stores only the pages of vertices it reaches) on lattices of at least
-/// [`LAZY_COMPONENTS`] components, the octile distance on the others. The lazy search's
+/// [`LAZY_COMPONENTS`] components, the octile distance on the others (from which a search
+/// that widens over 8 class keys without meeting the goal moves to the lazy search: see
+/// `chi_graph::enumerator`'s `exact_fallback`). The lazy search's
 /// arrays over every vertex (12 bytes each, up to 4 Mi vertices) count against `max_bytes`:
 /// where they would take more than half of it, `auto` is the octile distance, which holds
 /// nothing (below that the lazy search is kept: on a map of many holes the octile distance
@@ -115,7 +117,10 @@ fn resolve_heuristic(
 /// stopped after 10 M expansions without a path, 13 s and 44 s; with exact values 0.6 s and
 /// 0.3 s); with few it guides as well for less (Warframe-style maps of 36–131 holes, k = 10:
 /// the lazy search took 1.5–2 × as long, 8.7 s → 13.2 s on the slowest; 2 000 one-cell holes
-/// in open ground: both at once).
+/// in open ground: both at once; 3-D, 200 × 200 × 120 with 2 000 square rings: 0.15 s
+/// against 0.58 s), except between walls, which the search under the octile distance meets
+/// by widening over classes and then leaves for the lazy search (2 100² rooms of 68–257
+/// holes: no path in 10 M expansions before, k = 10 in 0.8–1.3 s with exact values).
 const LAZY_COMPONENTS: usize = 1000;
 
 impl<const D: usize> Planner<D> {

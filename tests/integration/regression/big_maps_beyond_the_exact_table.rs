@@ -9,9 +9,15 @@
 //! * on a map of few holes with the goal walled in, the search flooded the start's whole
 //!   component in every class until `max_expansions` (10 M, 40 s, 1.1 GB) and said
 //!   `max_expansions`, not that no path exists. Now it asks whether the goal can be reached
-//!   at all after 2¹⁶ expansions and stops `exhausted` with no class.
+//!   at all after 2¹⁶ expansions and stops `exhausted` with no class;
+//! * on a map of rooms with few holes (56 pillars, under the 1 000 components from which
+//!   `auto` takes the lazy search there) k = 1 found no path either: the octile distance
+//!   misses the detours through the doors by hundreds of cells, and the search widened over
+//!   the classes of every room it could reach (10 M expansions, 21 s). Now a search that has
+//!   met 8 class keys without a goal state takes exact values (at 2¹⁶ expansions, or twice
+//!   as many, …), and k = 1 is A*'s cost within a few hundred thousand expansions.
 
-use chi_plan::scene;
+use chi_plan::scene::{self, HeuristicSpec};
 use chi_plan::session::AnyPlanner;
 
 const W: usize = 2100;
@@ -125,4 +131,68 @@ fn a_walled_in_goal_on_a_big_map_is_exhausted_early() {
     assert_eq!(out.stats.stop, "exhausted", "{:?}", out.stats);
     assert!(out.classes.is_empty());
     assert!(out.stats.expansions <= 1 << 16, "{:?}", out.stats);
+}
+
+#[test]
+fn rooms_of_few_holes_just_beyond_the_exact_table_still_plan_optimally() {
+    // Walls every 300 columns and 250 rows with a 3-cell door in every stretch between two
+    // junctions, and a 3 × 3 pillar in every room (the only holes: the walls meet the
+    // border).
+    let door = |i: usize, j: usize| (i * 7919 + j * 104_729) % 200 + 25;
+    let mut blocked = vec![false; W * H];
+    for y in 0..H {
+        for x in 0..W {
+            let mut b = false;
+            if x % 300 == 150 {
+                let d = door(x / 300, (y + 125) / 250);
+                b = !(d..d + 3).contains(&((y + 125) % 250));
+            }
+            if y % 250 == 125 {
+                let d = door((x + 150) / 300, y / 250 + 17) + 25;
+                b = b || x % 300 == 150 || !(d..d + 3).contains(&((x + 150) % 300));
+            }
+            b = b || ((40..43).contains(&(x % 300)) && (60..63).contains(&(y % 250)));
+            blocked[y * W + x] = b;
+        }
+    }
+    let mut planner = planner("rooms", &blocked);
+    let holes = planner.components();
+    assert!((50..1000).contains(&holes), "{holes} holes");
+    let (s, g) = ((W - 3, 1), (1, H - 3));
+    let query = scene::QuerySpec {
+        k: Some(1),
+        max_expansions: Some(2_000_000),
+        ..scene::QuerySpec::default()
+    };
+    let at = |(x, y): (usize, usize)| vec![x as f64 + 0.5, y as f64 + 0.5];
+    let out = planner.plan(&at(s), &at(g), &query).unwrap();
+    assert_eq!(out.stats.stop, "found_k", "{:?}", out.stats);
+    let want = astar(&blocked, s, g).unwrap();
+    let got = out.classes[0].cost;
+    assert!(
+        (got - want).abs() <= 1e-8 * want,
+        "{got} against A*'s {want}"
+    );
+    // Classes after the switch come out in the order exact values give from the start.
+    let five = |heuristic| scene::QuerySpec {
+        k: Some(5),
+        heuristic: Some(heuristic),
+        ..query.clone()
+    };
+    let switched = planner
+        .plan(&at(s), &at(g), &five(HeuristicSpec::Auto))
+        .unwrap();
+    let exact = planner
+        .plan(&at(s), &at(g), &five(HeuristicSpec::Lazy))
+        .unwrap();
+    assert_eq!(switched.classes.len(), 5);
+    assert_eq!(exact.classes.len(), 5);
+    for (a, b) in switched.classes.iter().zip(&exact.classes) {
+        assert!(
+            (a.cost - b.cost).abs() <= 1e-9 * b.cost,
+            "{} against {}",
+            a.cost,
+            b.cost
+        );
+    }
 }

@@ -22,6 +22,7 @@
 //! read. An edge that crosses a spanning chain (rare) maps (key, delta) to the next key
 //! through a memoised transition.
 
+mod exact_fallback;
 mod outcome;
 mod relax;
 
@@ -141,8 +142,11 @@ pub struct ClassEnumerator<'a, const D: usize, G: BaseGraph<D>> {
     /// relaxation reuses).
     unsettled: Vec<(usize, usize, f64)>,
     /// The expansion count at which to check next whether the goal is reachable
-    /// ([`ClassEnumerator::goal_unreachable`]); `usize::MAX` once it is known to be.
+    /// ([`ClassEnumerator::goal_unreachable`]); `usize::MAX` once no check is needed.
     next_reach_check: usize,
+    /// The expansion count at which to look next whether to take exact values
+    /// ([`ClassEnumerator::wants_exact_values`]); `usize::MAX` once no look is needed.
+    next_fallback_check: usize,
 }
 
 /// The storage of one enumeration (state table, per-key rows, open list), kept between
@@ -251,6 +255,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             other,
             unsettled: Vec::new(),
             next_reach_check: REACH_CHECK_FIRST,
+            next_fallback_check: exact_fallback::EXACT_FALLBACK_AT,
         }
     }
 
@@ -735,6 +740,9 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
             if self.stats.expansions == self.next_reach_check && self.goal_unreachable() {
                 self.stats.stop = Some(StopReason::Exhausted);
                 return None;
+            }
+            if self.stats.expansions == self.next_fallback_check && self.wants_exact_values() {
+                self.take_exact_values();
             }
             if self.rows_check != 0 && self.states.len() >= self.rows_check {
                 self.consider_rows();

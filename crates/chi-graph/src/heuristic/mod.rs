@@ -30,7 +30,10 @@ pub enum Heuristic {
     Lazy,
     /// `Exact` on graphs of up to [`AUTO_EXACT_VERTICES`] vertices, `Octile` above (where
     /// the backward search over the whole graph costs more than the search it guides, and
-    /// its table 8 bytes per vertex).
+    /// its table 8 bytes per vertex). The enumerator searching under `Auto` with the octile
+    /// distance takes `Lazy` in mid-search where the octile distance has led it over 8 class
+    /// keys without meeting the goal (looked at after 2¹⁶ expansions, then at twice as
+    /// many): between walls it misses the detours, and the search widens over classes.
     #[default]
     Auto,
 }

@@ -228,7 +228,8 @@ impl BoxRotation {
 #[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum HeuristicSpec {
-    /// `exact` on small and space-time lattices, `lazy` on larger static ones, `octile` above.
+    /// `exact` on small and space-time lattices, `lazy` on larger static ones, `octile` above
+    /// (with a switch to `lazy` in mid-search where it widens over classes).
     Auto,
     /// The exact cost-to-go from a backward search over the whole lattice.
     Exact,
