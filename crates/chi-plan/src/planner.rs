@@ -78,10 +78,15 @@ type HeuristicFor = (usize, Heuristic, Option<usize>);
 /// backward sweep), the lazy exact search on larger static lattices (exact values for the
 /// part of the lattice the search looks at, instead of a backward Dijkstra over every cell),
 /// and beyond [`chi_graph::heuristic::AUTO_EXACT_VERTICES`] vertices the lazy search (which
-/// there stores only the pages of vertices it reaches) on lattices of at least
-/// [`LAZY_COMPONENTS`] components, the octile distance on the others (from which a search
-/// that widens over 8 class keys without meeting the goal moves to the lazy search: see
-/// `chi_graph::enumerator`'s `exact_fallback`). The lazy search's
+/// there stores only the pages of vertices it reaches) on 2-D lattices and on lattices of at
+/// least [`LAZY_COMPONENTS`] components, the octile distance on the others (from which a
+/// search that widens over 8 class keys without meeting the goal moves to the lazy search:
+/// see `chi_graph::enumerator`'s `exact_fallback`). In 2-D the octile distance misses every
+/// detour around a wall, and the lazy search costs about one plain A* more: on a 2 304² map
+/// (Berlin_0_256 scaled 9 ×, 18 holes) k = 1 on five problems took 12.2 s with the octile
+/// distance and 1.5 s with exact values, k = 10 26.3 s (one problem stopped at 10 M
+/// expansions with 6 classes) and 14.4 s; on open ground with 499 one-cell holes, k = 10 on
+/// two problems, 0.25 s against 0.57 s. The lazy search's
 /// arrays over every vertex (12 bytes each, up to 4 Mi vertices) count against `max_bytes`:
 /// where they would take more than half of it, `auto` is the octile distance, which holds
 /// nothing (below that the lazy search is kept: on a map of many holes the octile distance
@@ -89,38 +94,57 @@ type HeuristicFor = (usize, Heuristic, Option<usize>);
 /// 8 MiB, none in 54 723 expansions, where the lazy search, holding 4.3 MB, returns 8).
 fn resolve_heuristic(
     kind: Heuristic,
-    space_time: bool,
-    vertices: usize,
+    lattice: LatticeShape,
     components: usize,
     max_bytes: usize,
 ) -> Heuristic {
     use chi_graph::heuristic::{AUTO_EXACT_VERTICES, AUTO_TABLE_VERTICES};
-    let arrays_fit = vertices.saturating_mul(12) <= max_bytes / 2;
-    match kind {
-        Heuristic::Auto
-            if !space_time
-                && vertices > AUTO_TABLE_VERTICES
-                && ((vertices <= AUTO_EXACT_VERTICES && arrays_fit)
-                    || (vertices > AUTO_EXACT_VERTICES && components >= LAZY_COMPONENTS)) =>
-        {
-            Heuristic::Lazy
-        }
-        Heuristic::Auto if !space_time && vertices > AUTO_TABLE_VERTICES => Heuristic::Octile,
-        h => h,
+    let LatticeShape {
+        space_time,
+        planar,
+        vertices,
+    } = lattice;
+    if kind != Heuristic::Auto || space_time || vertices <= AUTO_TABLE_VERTICES {
+        // Chi-graph resolves `auto` there: the exact table, octile beyond 4 Mi vertices.
+        return kind;
+    }
+    let lazy = if vertices <= AUTO_EXACT_VERTICES {
+        vertices.saturating_mul(12) <= max_bytes / 2
+    } else {
+        planar || components >= LAZY_COMPONENTS
+    };
+    if lazy {
+        Heuristic::Lazy
+    } else {
+        Heuristic::Octile
     }
 }
 
+/// What [`resolve_heuristic`] asks of the lattice.
+#[derive(Debug, Clone, Copy)]
+struct LatticeShape {
+    /// A space-time lattice (edges forward in time).
+    space_time: bool,
+    /// Two dimensions of space and no time.
+    planar: bool,
+    /// Its vertices.
+    vertices: usize,
+}
+
 /// Components from which `auto` takes the lazy exact search over the octile distance on
-/// lattices beyond [`chi_graph::heuristic::AUTO_EXACT_VERTICES`] vertices. Between holes
+/// 3-D lattices beyond [`chi_graph::heuristic::AUTO_EXACT_VERTICES`] vertices (2-D ones
+/// take it whatever their components). Between holes
 /// the octile distance leaves many classes of nearly equal f, over which the search widens
 /// (2 100² maps, k = 1, 2026-12-24: rooms with 10 093 holes and a 2 % random map with 81 571
 /// stopped after 10 M expansions without a path, 13 s and 44 s; with exact values 0.6 s and
 /// 0.3 s); with few it guides as well for less (Warframe-style maps of 36–131 holes, k = 10:
 /// the lazy search took 1.5–2 × as long, 8.7 s → 13.2 s on the slowest; 2 000 one-cell holes
 /// in open ground: both at once; 3-D, 200 × 200 × 120 with 2 000 square rings: 0.15 s
-/// against 0.58 s), except between walls, which the search under the octile distance meets
-/// by widening over classes and then leaves for the lazy search (2 100² rooms of 68–257
-/// holes: no path in 10 M expansions before, k = 10 in 0.8–1.3 s with exact values).
+/// against 0.58 s; a 170³ map of 5 % random voxels, 1 648 holes: 4.1 s against 0.7 s),
+/// except between walls, which the search under the octile distance meets by widening over
+/// classes and then leaves for the lazy search (an 800 × 800 × 8 one-storey building of
+/// 115 holes: no path in 10 M expansions, 48 s, before; k = 1 as a process in 3.0 and 5.7 s
+/// with the switch, 1.6 and 1.9 s with exact values from the start).
 const LAZY_COMPONENTS: usize = 1000;
 
 impl<const D: usize> Planner<D> {
@@ -428,10 +452,14 @@ impl<const D: usize> Planner<D> {
                     .collect::<Result<_, _>>()?,
             ),
         };
+        let shape = LatticeShape {
+            space_time: self.scene.time.is_some(),
+            planar: D == 2,
+            vertices: self.graph.graph().vertex_count(),
+        };
         let kind = resolve_heuristic(
             query.heuristic,
-            self.scene.time.is_some(),
-            self.graph.graph().vertex_count(),
+            shape,
             self.graph.keys().len(),
             query.limits.max_bytes,
         );

@@ -11,11 +11,17 @@
 //!   `max_expansions`, not that no path exists. Now it asks whether the goal can be reached
 //!   at all after 2¹⁶ expansions and stops `exhausted` with no class;
 //! * on a map of rooms with few holes (56 pillars, under the 1 000 components from which
-//!   `auto` takes the lazy search there) k = 1 found no path either: the octile distance
+//!   `auto` took the lazy search there) k = 1 found no path either: the octile distance
 //!   misses the detours through the doors by hundreds of cells, and the search widened over
-//!   the classes of every room it could reach (10 M expansions, 21 s). Now a search that has
-//!   met 8 class keys without a goal state takes exact values (at 2¹⁶ expansions, or twice
-//!   as many, …), and k = 1 is A*'s cost within a few hundred thousand expansions.
+//!   the classes of every room it could reach (10 M expansions, 21 s). Now `auto` takes the
+//!   lazy search on every 2-D lattice beyond 4 Mi cells, and k = 1 is A*'s cost;
+//! * the same in 3-D, a one-storey building of 800 × 800 × 7 voxels (113 holes): no path in
+//!   10 M expansions (57 s). Warframe maps keep the octile distance below 1 000 holes (it
+//!   is faster there), so the search itself now leaves it for exact values once it has met
+//!   8 class keys without a goal state (looked at after 2¹⁶ expansions, then at twice as
+//!   many), and k = 1 and k = 3 equal the lazy search's from the start.
+
+use std::fmt::Write as _;
 
 use chi_plan::scene::{self, HeuristicSpec};
 use chi_plan::session::AnyPlanner;
@@ -173,26 +179,69 @@ fn rooms_of_few_holes_just_beyond_the_exact_table_still_plan_optimally() {
         (got - want).abs() <= 1e-8 * want,
         "{got} against A*'s {want}"
     );
-    // Classes after the switch come out in the order exact values give from the start.
-    let five = |heuristic| scene::QuerySpec {
-        k: Some(5),
+}
+
+#[test]
+fn a_one_storey_building_beyond_the_exact_table_leaves_the_octile_distance() {
+    // Walls every 100 voxels in x and y, floor to ceiling, with a 3-voxel door in every
+    // stretch between two junctions, and a 3 × 3 pillar in every room.
+    let (w, h, z) = (800usize, 800usize, 7usize);
+    let door = |i: usize, j: usize| (i * 7919 + j * 104_729) % 60 + 10;
+    let mut text = format!("voxel {w} {h} {z}\n");
+    for y in 0..h {
+        for x in 0..w {
+            let mut b = x % 100 == 0 && x > 0 && {
+                let d = door(x / 100, y / 100);
+                !(d..d + 3).contains(&(y % 100))
+            };
+            if y % 100 == 0 && y > 0 {
+                let d = door(x / 100, y / 100 + 17);
+                b = b || (x % 100 == 0 && x > 0) || !(d..d + 3).contains(&(x % 100));
+            }
+            b = b || ((20..23).contains(&(x % 100)) && (30..33).contains(&(y % 100)));
+            if b {
+                for k in 0..z {
+                    writeln!(text, "{x} {y} {k}").unwrap();
+                }
+            }
+        }
+    }
+    let dir = std::env::temp_dir().join(format!("chi-big-map-{}-storey", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("storey.3dmap");
+    std::fs::write(&file, text).unwrap();
+    let spec = scene::parse(
+        &serde_json::json!({"map": {"file": file}, "start": [1.5, 1.5, 1.5], "goal": [1.5, 1.5, 1.5]})
+            .to_string(),
+    )
+    .unwrap();
+    let mut planner = AnyPlanner::new(&spec).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    let holes = planner.components();
+    assert!((50..1000).contains(&holes), "{holes} holes");
+    let (s, g) = (vec![1.5, 1.5, 1.5], vec![797.5, 797.5, 5.5]);
+    let query = |k, heuristic| scene::QuerySpec {
+        k: Some(k),
         heuristic: Some(heuristic),
-        ..query.clone()
+        max_expansions: Some(1_000_000),
+        ..scene::QuerySpec::default()
     };
-    let switched = planner
-        .plan(&at(s), &at(g), &five(HeuristicSpec::Auto))
-        .unwrap();
-    let exact = planner
-        .plan(&at(s), &at(g), &five(HeuristicSpec::Lazy))
-        .unwrap();
-    assert_eq!(switched.classes.len(), 5);
-    assert_eq!(exact.classes.len(), 5);
-    for (a, b) in switched.classes.iter().zip(&exact.classes) {
-        assert!(
-            (a.cost - b.cost).abs() <= 1e-9 * b.cost,
-            "{} against {}",
-            a.cost,
-            b.cost
-        );
+    for k in [1, 3] {
+        let auto = planner
+            .plan(&s, &g, &query(k, HeuristicSpec::Auto))
+            .unwrap();
+        let lazy = planner
+            .plan(&s, &g, &query(k, HeuristicSpec::Lazy))
+            .unwrap();
+        assert_eq!(auto.stats.stop, "found_k", "{:?}", auto.stats);
+        assert_eq!(auto.classes.len(), lazy.classes.len());
+        for (a, b) in auto.classes.iter().zip(&lazy.classes) {
+            assert!(
+                (a.cost - b.cost).abs() <= 1e-9 * b.cost,
+                "{} against {}",
+                a.cost,
+                b.cost
+            );
+        }
     }
 }

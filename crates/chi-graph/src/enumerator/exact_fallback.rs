@@ -7,9 +7,10 @@
 //! Why: between walls the octile distance underestimates by the detours, and the augmented
 //! search widens over every class of the region it leaves unpruned. On 2 100² maps of rooms
 //! (68 to 1 113 holes, 2026-12-24) k = 1 found no path within 10 M expansions (15–18 s) on
-//! most problems, while the lazy exact search found k = 10 in 0.4–1.3 s; on the maps where
-//! the octile distance serves it meets the goal first, or widens over few keys (the
-//! Warframe maps), and is kept.
+//! most problems, while the lazy exact search found k = 10 in 0.4–1.3 s; on an 800 × 800 × 8
+//! one-storey building (115 holes) no path in 10 M expansions (48 s), and with the switch
+//! A*'s cost after 67 k and 263 k expansions (2.8 s and 5.1 s). Where the octile distance
+//! serves it meets the goal first, or widens over few keys (the Warframe maps), and is kept.
 //!
 //! Why it stays exact: both heuristics are consistent, so a state closed under the first
 //! has its least cost, and the open states re-queued under the second are popped in the
