@@ -84,6 +84,31 @@ fn astar(blocked: &[bool], s: (usize, usize), g: (usize, usize)) -> Option<f64> 
     Some(c as f64 / UNIT)
 }
 
+/// Asserts that k = 1 from `s` to `g` within `max_expansions` is `pathfinding::astar`'s cost
+/// on `blocked`.
+fn k1_is_astars(
+    planner: &mut AnyPlanner,
+    blocked: &[bool],
+    (s, g): ((usize, usize), (usize, usize)),
+    max_expansions: usize,
+) {
+    let query = scene::QuerySpec {
+        k: Some(1),
+        max_expansions: Some(max_expansions),
+        ..scene::QuerySpec::default()
+    };
+    let at = |(x, y): (usize, usize)| vec![x as f64 + 0.5, y as f64 + 0.5];
+    let out = planner.plan(&at(s), &at(g), &query).unwrap();
+    assert_eq!(out.stats.stop, "found_k", "{:?}", out.stats);
+    // The reference's diagonal is rounded up by at most 1 nm: 3 000 moves, 3e-6 in all.
+    let want = astar(blocked, s, g).unwrap();
+    let got = out.classes[0].cost;
+    assert!(
+        (got - want).abs() <= 1e-8 * want,
+        "{got} against A*'s {want}"
+    );
+}
+
 #[test]
 fn many_holes_just_beyond_the_exact_table_still_plan_optimally() {
     let mut blocked = crate::common::random_blocked(W * H, 7, 50);
@@ -97,21 +122,7 @@ fn many_holes_just_beyond_the_exact_table_still_plan_optimally() {
         "{} holes",
         planner.components()
     );
-    let query = scene::QuerySpec {
-        k: Some(1),
-        max_expansions: Some(200_000),
-        ..scene::QuerySpec::default()
-    };
-    let at = |(x, y): (usize, usize)| vec![x as f64 + 0.5, y as f64 + 0.5];
-    let out = planner.plan(&at(s), &at(g), &query).unwrap();
-    assert_eq!(out.stats.stop, "found_k", "{:?}", out.stats);
-    // The reference's diagonal is rounded up by at most 1 nm: 3 000 moves, 3e-6 in all.
-    let want = astar(&blocked, s, g).unwrap();
-    let got = out.classes[0].cost;
-    assert!(
-        (got - want).abs() <= 1e-8 * want,
-        "{got} against A*'s {want}"
-    );
+    k1_is_astars(&mut planner, &blocked, (s, g), 200_000);
 }
 
 #[test]
@@ -165,20 +176,7 @@ fn rooms_of_few_holes_just_beyond_the_exact_table_still_plan_optimally() {
     let holes = planner.components();
     assert!((50..1000).contains(&holes), "{holes} holes");
     let (s, g) = ((W - 3, 1), (1, H - 3));
-    let query = scene::QuerySpec {
-        k: Some(1),
-        max_expansions: Some(2_000_000),
-        ..scene::QuerySpec::default()
-    };
-    let at = |(x, y): (usize, usize)| vec![x as f64 + 0.5, y as f64 + 0.5];
-    let out = planner.plan(&at(s), &at(g), &query).unwrap();
-    assert_eq!(out.stats.stop, "found_k", "{:?}", out.stats);
-    let want = astar(&blocked, s, g).unwrap();
-    let got = out.classes[0].cost;
-    assert!(
-        (got - want).abs() <= 1e-8 * want,
-        "{got} against A*'s {want}"
-    );
+    k1_is_astars(&mut planner, &blocked, (s, g), 2_000_000);
 }
 
 #[test]
