@@ -32,9 +32,10 @@ pub(super) const EXACT_FALLBACK_AT: usize = 1 << 16;
 /// Class keys met without a goal state from which the search takes exact values: the sign
 /// that it is widening over classes. A search that stays in few keys costs what a plain A*
 /// costs, and there the octile distance is kept: on the 62 M-cell Warframe map DA1 (131
-/// holes) the searches of 65 k to 600 k expansions meet one key, and exact values taken at
-/// 2¹⁶ expansions made its first 400 problems 1.7 × slower in all (34 s → 58 s); on the
-/// 2 100² rooms map of 68 holes the search had met 2–3 keys at 2¹⁶ expansions, 6–9 at 2¹⁸.
+/// holes) most searches of 65 k to 600 k expansions meet one key, and exact values taken at
+/// 2¹⁶ expansions made its first 400 problems 1.7 × slower in all (34 s → 58 s) where 8 keys
+/// made 3 of them switch (34 s → 38 s); on the 2 100² rooms map of 68 holes the search had
+/// met 2–3 keys at 2¹⁶ expansions, 6–9 at 2¹⁸.
 const FALLBACK_KEYS: usize = 8;
 
 impl<const D: usize, G: BaseGraph<D>> ClassEnumerator<'_, D, G> {
@@ -56,6 +57,7 @@ impl<const D: usize, G: BaseGraph<D>> ClassEnumerator<'_, D, G> {
         self.next_fallback_check = self.next_fallback_check.saturating_mul(2);
         false
     }
+
     /// Replaces the octile distance by the lazy exact cost-to-go and re-queues every open
     /// state under it (dropping those from which the goal cannot be reached, or not within
     /// `max_cost`, as a relaxation would not have queued them).
