@@ -8,7 +8,9 @@
 //! for 40 s and 1.1 GB without an answer. Searching breadth first from both ends in turn
 //! settles it as soon as the smaller side runs out of vertices.
 
-use std::collections::{HashSet, VecDeque};
+use std::collections::VecDeque;
+
+use rustc_hash::FxHashSet;
 
 use crate::graph::BaseGraph;
 
@@ -35,7 +37,8 @@ pub(crate) fn connected<const D: usize, G: BaseGraph<D>>(
     if start == goal {
         return Reach::Connected;
     }
-    let mut seen = [HashSet::from([start]), HashSet::from([goal])];
+    let mut seen: [FxHashSet<usize>; 2] =
+        [[start].into_iter().collect(), [goal].into_iter().collect()];
     let mut queue = [VecDeque::from([start]), VecDeque::from([goal])];
     let mut visited = 2;
     while visited < budget {

@@ -1,10 +1,8 @@
 //! The exact cost-to-go found on demand ([`LazyExact`]): a backward A* from the goal, run
 //! only as far as the forward search asks, over one of two stores of its distances.
 
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
-
 use super::AUTO_EXACT_VERTICES;
+use super::radix_queue::RadixQueue;
 use crate::graph::BaseGraph;
 use crate::open_list::OpenList;
 use crate::reversed::{Reversed, Successors};
@@ -90,7 +88,8 @@ impl Frontier for Dense {
 const PAGE: usize = 1 << 12;
 
 /// Distances in pages of [`PAGE`] vertices made where the search reaches (a closed vertex's
-/// distance with its sign bit set), and a heap whose stale entries are skipped: for graphs
+/// distance with its sign bit set), and a radix heap whose stale entries are skipped (the
+/// priorities are consistent, so monotone): for graphs
 /// where arrays over every vertex would cost more than the search (a Warframe map of 62 M
 /// cells: 0.75 GB) and the search reaches a corridor.
 #[derive(Debug, Clone)]
@@ -98,7 +97,7 @@ struct Paged {
     pages: Vec<Option<Box<[f64]>>>,
     /// Pages made so far.
     made: usize,
-    open: BinaryHeap<Reverse<(u64, u32)>>,
+    open: RadixQueue,
 }
 
 impl Paged {
@@ -121,7 +120,7 @@ impl Frontier for Paged {
 
     fn close_next(&mut self) -> Option<(usize, f64)> {
         loop {
-            let Reverse((_, u)) = self.open.pop()?;
+            let (_, u) = self.open.pop()?;
             let slot = self.slot(u as usize);
             // A closed vertex's entry is a stale one: skipped.
             if !slot.is_sign_negative() {
@@ -136,12 +135,12 @@ impl Frontier for Paged {
         let slot = self.slot(p);
         if !slot.is_sign_negative() && d < *slot {
             *slot = d;
-            self.open.push(Reverse((priority(), vertex_id(p))));
+            self.open.push(priority(), vertex_id(p));
         }
     }
 
     fn bytes(&self) -> usize {
-        self.made * PAGE * 8 + self.pages.len() * 8 + self.open.capacity() * 16
+        self.made * PAGE * 8 + self.pages.len() * 8 + self.open.capacity_bytes()
     }
 }
 
@@ -204,8 +203,9 @@ impl LazyExact {
             let mut paged = Paged {
                 pages: vec![None; n.div_ceil(PAGE)],
                 made: 0,
-                open: BinaryHeap::from([Reverse((first, vertex_id(goal)))]),
+                open: RadixQueue::default(),
             };
+            paged.open.push(first, vertex_id(goal));
             *paged.slot(goal) = 0.0;
             Backward::Paged(paged)
         } else {

@@ -6,6 +6,7 @@ use crate::open_list::OpenList;
 use crate::reversed::{Reversed, Successors};
 
 mod lazy;
+mod radix_queue;
 pub use lazy::LazyExact;
 
 /// Which lower bound on the cost to the goal the search uses.
