@@ -54,6 +54,17 @@ pub trait BaseGraph<const D: usize> {
     fn octile(&self, u: usize, v: usize) -> f64 {
         (self.position(u) - self.position(v)).norm()
     }
+    /// Vertex v's place in a store paged by locality (the lazy heuristic's on big graphs):
+    /// distinct per vertex and below [`BaseGraph::locality_len`], vertices near each other
+    /// sharing runs of 4 096 places where the graph knows its layout. v itself by default;
+    /// the implicit lattice numbers its cells tile by tile (64² in 2-D, 16³ in 3-D).
+    fn locality_index(&self, v: usize) -> usize {
+        v
+    }
+    /// One past the largest [`BaseGraph::locality_index`].
+    fn locality_len(&self) -> usize {
+        self.vertex_count()
+    }
 }
 
 /// A graph in compressed sparse row form, built from a successor closure in the spirit of

@@ -11,8 +11,10 @@
 
 use chi_core::prelude::Point;
 
+use crate::divide::Divisor;
 use crate::graph::BaseGraph;
 use crate::lattice::{Connectivity, LocateError, neighbour_offsets};
+use crate::tiles::Tiles;
 
 /// A cell around a vertex: its flat shift, per-axis offset and bit in the mask of the cells
 /// around (see `GridGraph::around`).
@@ -60,6 +62,10 @@ pub struct GridGraph<const D: usize> {
     rows: [Vec<(i64, u32)>; 2],
     /// Per move, the bits of the block its box needs free (its target and corners).
     need: Vec<u128>,
+    /// The cells numbered tile by tile ([`BaseGraph::locality_index`]).
+    tiles: Tiles<D>,
+    /// Per axis: its cell count as a divisor, for [`GridGraph::coords`].
+    div: [Divisor; D],
 }
 
 impl<const D: usize> GridGraph<D> {
@@ -162,6 +168,9 @@ impl<const D: usize> GridGraph<D> {
             around,
             rows,
             need,
+            tiles: Tiles::new(cells),
+            // (A lattice of no cells never asks for coordinates.)
+            div: cells.map(|n| Divisor::new(n.max(1))),
         }
     }
 
@@ -283,8 +292,8 @@ impl<const D: usize> GridGraph<D> {
     #[inline]
     fn coords(&self, mut c: usize) -> [usize; D] {
         std::array::from_fn(|k| {
-            let i = c % self.cells[k];
-            c /= self.cells[k];
+            let (q, i) = self.div[k].div_rem(c);
+            c = q;
             i
         })
     }
@@ -429,6 +438,12 @@ impl<const D: usize> BaseGraph<D> for GridGraph<D> {
             &self.h,
             self.offsets.len() == 2 * D,
         )
+    }
+    fn locality_index(&self, v: usize) -> usize {
+        self.tiles.index(&self.coords(v))
+    }
+    fn locality_len(&self) -> usize {
+        self.tiles.len()
     }
 }
 
@@ -768,6 +783,18 @@ impl<const D: usize> BaseGraph<D> for AnyLattice<D> {
         match self {
             AnyLattice::Csr(l) => l.octile(u, v),
             AnyLattice::Implicit(g) => g.octile(u, v),
+        }
+    }
+    fn locality_index(&self, v: usize) -> usize {
+        match self {
+            AnyLattice::Csr(l) => l.locality_index(v),
+            AnyLattice::Implicit(g) => g.locality_index(v),
+        }
+    }
+    fn locality_len(&self) -> usize {
+        match self {
+            AnyLattice::Csr(l) => l.locality_len(),
+            AnyLattice::Implicit(g) => g.locality_len(),
         }
     }
 }

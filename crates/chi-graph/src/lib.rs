@@ -36,6 +36,7 @@
 //! ```
 
 pub mod augmented;
+mod divide;
 pub mod edge_keys;
 pub mod enumerator;
 pub mod graph;
@@ -49,6 +50,7 @@ pub mod query;
 mod reachability;
 pub mod reversed;
 mod state_store;
+mod tiles;
 pub use state_store::DENSE_BUDGET;
 
 /// The items most programs need.
