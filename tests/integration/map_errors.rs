@@ -237,9 +237,9 @@ fn scenarios_against_astar_need_no_published_optimum() {
         &["scenarios", "zero.scen", "--maps", &maps_arg, "--astar"],
     );
     assert_eq!(code, 0, "{err}");
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_chi-plan"))
-        .current_dir(&dir)
-        .args([
+    let out = crate::common::chi_plan_ok(
+        &dir,
+        &[
             "scenarios",
             "ok.scen",
             "--maps",
@@ -247,15 +247,9 @@ fn scenarios_against_astar_need_no_published_optimum() {
             "--astar",
             "--format",
             "json",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+        ],
     );
-    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&out).unwrap();
     let problems = json["problems"].as_array().unwrap();
     assert_eq!(problems.len(), 20);
     for (p, line) in problems.iter().zip(&lines[1..]) {
