@@ -88,14 +88,16 @@ impl<const D: usize> GridGraph<D> {
             total < u32::MAX as usize,
             "lattice size {total} out of range"
         );
-        let mut bits = vec![0u64; total.div_ceil(64)];
-        let mut free_count = 0;
-        for (c, &f) in free.iter().enumerate() {
-            if f {
-                bits[c / 64] |= 1 << (c % 64);
-                free_count += 1;
-            }
-        }
+        // 64 cells a word, with no branch on the cell (a Warframe map is 62 M cells).
+        let mut bits: Vec<u64> = free
+            .chunks(64)
+            .map(|run| {
+                run.iter()
+                    .enumerate()
+                    .fold(0, |w, (i, &f)| w | u64::from(f) << i)
+            })
+            .collect();
+        let free_count = bits.iter().map(|w| w.count_ones() as usize).sum();
         let h = Point::<D>::from_fn(|k, _| (max[k] - min[k]) / cells[k] as f64);
         let stride: [usize; D] = std::array::from_fn(|k| cells[..k].iter().product());
         let flat = |o: &[i64; D]| -> i64 {
