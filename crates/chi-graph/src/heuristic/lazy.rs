@@ -314,6 +314,35 @@ mod tests {
         agrees_with_the_table(&grid);
     }
 
+    /// Pages of rows: the paged store kept runs of 4 096 vertices in row order, so a search
+    /// along a diagonal made a page for every two rows it crossed. On an open 2 100² grid
+    /// (beyond 4 Mi cells: the paged store), corner to corner along the diagonal, the
+    /// search closes the diagonal's 2 100 cells and made 1 077 pages, 35 MB; pages that
+    /// hold 64² tiles make those the diagonal crosses and their neighbours (97, 3.4 MB).
+    #[test]
+    fn pages_along_a_diagonal_are_the_tiles_it_crosses() {
+        let n = 2100;
+        let grid = GridGraph::from_mask(
+            Point::<2>::zeros(),
+            Point::<2>::new(n as f64, n as f64),
+            [n, n],
+            Connectivity::Full,
+            &vec![true; n * n],
+        );
+        let (start, goal) = (0, n * n - 1);
+        let mut lazy = LazyExact::new(&grid, start, goal);
+        assert!(matches!(lazy.search, Backward::Paged(_)));
+        let d = lazy.at(&grid, start);
+        let diagonal = (n - 1) as f64 * std::f64::consts::SQRT_2;
+        assert!((d - diagonal).abs() < 1e-9 * diagonal, "{d}");
+        // 33 tiles along the diagonal, each with at most two neighbours it spills into.
+        let Backward::Paged(paged) = &lazy.search else {
+            unreachable!()
+        };
+        assert!(paged.made <= 3 * n.div_ceil(64), "{} pages", paged.made);
+        assert!(lazy.bytes() < 4 << 20, "{} bytes", lazy.bytes());
+    }
+
     /// [`lazy_exact_equals_the_exact_table`] on one graph, with both storages: arrays over
     /// every vertex, and the pages and heap of graphs beyond AUTO_EXACT_VERTICES.
     fn agrees_with_the_table<const D: usize>(g: &impl BaseGraph<D>) {
