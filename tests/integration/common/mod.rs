@@ -219,3 +219,17 @@ pub fn chi_plan_ok(dir: &std::path::Path, args: &[&str]) -> String {
     );
     String::from_utf8(out.stdout).unwrap()
 }
+
+/// Asserts that the classes of `a` and `b`, taken pairwise in rank order, cost the same
+/// within 1e-9 relative (paths of equal cost may sum their steps in another order). The
+/// caller checks the counts: this compares as many as both hold.
+pub fn assert_same_costs(a: &[chi_plan::output::ClassOut], b: &[chi_plan::output::ClassOut]) {
+    for (x, y) in a.iter().zip(b) {
+        assert!(
+            (x.cost - y.cost).abs() <= 1e-9 * y.cost,
+            "{} against {}",
+            x.cost,
+            y.cost
+        );
+    }
+}

@@ -233,13 +233,6 @@ fn a_one_storey_building_beyond_the_exact_table_leaves_the_octile_distance() {
             .unwrap();
         assert_eq!(auto.stats.stop, "found_k", "{:?}", auto.stats);
         assert_eq!(auto.classes.len(), lazy.classes.len());
-        for (a, b) in auto.classes.iter().zip(&lazy.classes) {
-            assert!(
-                (a.cost - b.cost).abs() <= 1e-9 * b.cost,
-                "{} against {}",
-                a.cost,
-                b.cost
-            );
-        }
+        crate::common::assert_same_costs(&auto.classes, &lazy.classes);
     }
 }

@@ -75,13 +75,8 @@ fn edge_memo_growth_counts_against_max_bytes() {
         "{used} against {grown}"
     );
     assert!(out.classes.len() < 10);
+    crate::common::assert_same_costs(&out.classes, &all.classes);
     for (c, d) in out.classes.iter().zip(&all.classes) {
-        assert!(
-            (c.cost - d.cost).abs() <= 1e-9 * d.cost,
-            "{} {}",
-            c.cost,
-            d.cost
-        );
         assert_eq!(c.class, d.class);
     }
 }

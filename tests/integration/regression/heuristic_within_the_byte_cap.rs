@@ -63,14 +63,7 @@ fn the_lazy_heuristic_counts_against_max_bytes() {
     // The k cheapest classes' costs do not depend on the heuristic (paths of equal cost may
     // sum their steps in another order: 1e-9 relative).
     assert_eq!(auto.classes.len(), free.classes.len());
-    for (a, b) in auto.classes.iter().zip(&free.classes) {
-        assert!(
-            (a.cost - b.cost).abs() <= 1e-9 * b.cost,
-            "{} against {}",
-            a.cost,
-            b.cost
-        );
-    }
+    crate::common::assert_same_costs(&auto.classes, &free.classes);
     // Capped between: whatever is returned, everything counted stays within the cap.
     for cap in [
         free.stats.heuristic_bytes + 20_000,
