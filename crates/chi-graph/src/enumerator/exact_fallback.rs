@@ -35,7 +35,9 @@ pub(super) const EXACT_FALLBACK_AT: usize = 1 << 16;
 /// holes) most searches of 65 k to 600 k expansions meet one key, and exact values taken at
 /// 2¹⁶ expansions made its first 400 problems 1.7 × slower in all (34 s → 58 s) where 8 keys
 /// made 3 of them switch (34 s → 38 s); on the 2 100² rooms map of 68 holes the search had
-/// met 2–3 keys at 2¹⁶ expansions, 6–9 at 2¹⁸.
+/// met 2–3 keys at 2¹⁶ expansions, 6–9 at 2¹⁸. Measured again with the radix-heap backward
+/// search (227 of DA1's problems of 2¹⁶ expansions or more): 8 keys 55.7 s in all, 4 keys
+/// 59.7 s, any key 68.9 s, 8 keys or 2¹⁸ expansions 67.1 s.
 const FALLBACK_KEYS: usize = 8;
 
 impl<const D: usize, G: BaseGraph<D>> ClassEnumerator<'_, D, G> {
