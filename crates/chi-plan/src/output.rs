@@ -117,7 +117,8 @@ pub(crate) fn describe_stop(
     (stop.as_str(), reason)
 }
 
-/// Spatial length of a path (time excluded when `time` is set).
+/// Spatial length of a path (time excluded when `time` is set). Summed from +0.0: `f64`'s
+/// `Sum` starts from −0.0, which the table printed as "-0.000" for a start that is the goal.
 fn length(c: &ClassOut, sd: usize) -> f64 {
     c.path
         .windows(2)
@@ -127,7 +128,7 @@ fn length(c: &ClassOut, sd: usize) -> f64 {
                 .sum::<f64>()
                 .sqrt()
         })
-        .sum()
+        .fold(0.0, |a, b| a + b)
 }
 
 fn key(c: &ClassOut, sep: &str) -> String {

@@ -25,6 +25,7 @@ mod rotating_mesh_passed_through_by_the_swept_test;
 mod sliver_workspace;
 mod solid_angle_branch_next_to_a_face;
 mod spinning_long_capsule;
+mod start_at_the_goal;
 mod thin_torus;
 mod time_step_out_of_proportion;
 mod unreachable_goal;
