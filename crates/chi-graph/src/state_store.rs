@@ -355,9 +355,13 @@ impl StateStore for DenseRows {
         }
         self.costs.get(row.page..row.page + self.page_len)
     }
+    /// A cost of ∞ is a slot with no state (slots and costs are written together, and a
+    /// state's cost is finite or [`CLOSED`]), so a new state costs no read of the slots: on
+    /// a big map that read missed the cache (14 % of the search loop's samples on a 7.7 M-cell
+    /// voxel map, k = 10).
     #[inline]
     fn slot(&self, at: DenseAt) -> u32 {
-        if at.0 == NO_PAGE {
+        if at.0 == NO_PAGE || at.1 == f64::INFINITY {
             NONE
         } else {
             self.slots[at.0]
