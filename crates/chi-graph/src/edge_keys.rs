@@ -164,6 +164,34 @@ impl Slots {
         page[i / 32] = (page[i / 32] & !(3 << shift)) | (code << shift);
     }
 
+    /// Marks edge `e` as crossing nothing unless its slot is known already: [`Slots::get`]
+    /// then [`Slots::set`] in one page lookup, for the memo's fill of a vertex far from
+    /// every singularity (each of its 26 edges in 3-D looked its page up twice: 12 % of a
+    /// 7.7 M-cell voxel map's k = 10 search, callgrind).
+    #[inline]
+    fn zero_if_unknown(&mut self, e: usize) {
+        if let Some(slot) = self.flat.get_mut(e) {
+            if *slot == UNKNOWN {
+                *slot = ZERO;
+            }
+            return;
+        }
+        match self.pages.get_mut(e / PAGE_EDGES) {
+            Some(Some(page)) => {
+                let i = e % PAGE_EDGES;
+                let shift = 2 * (i % 32);
+                if (page[i / 32] >> shift) & 3 == u64::from(UNKNOWN) {
+                    page[i / 32] |= u64::from(ZERO) << shift;
+                }
+            }
+            _ => {
+                if self.get(e) == UNKNOWN {
+                    self.set(e, ZERO);
+                }
+            }
+        }
+    }
+
     /// Number of edges whose slot is known.
     fn known(&self) -> usize {
         let paged: usize = self
@@ -330,22 +358,16 @@ impl EdgeKeys {
         self.fills += 1;
         // All of u's edges at once: one box query decides them when no cone is near (most
         // of a map's vertices), and the search relaxes them all next anyway.
-        let p = g.position(u);
-        let (mut lo, mut hi) = (p, p);
-        for (_, w, _) in g.out_edges(u) {
-            let q = g.position(w);
-            lo = lo.inf(&q);
-            hi = hi.sup(&q);
-        }
+        let (lo, hi) = g.neighbourhood_box(u);
         let clear = !keys.may_cross_in(&lo, &hi);
         for (f, _, _) in g.out_edges(u).chain(std::iter::once((e, 0, 0.0))) {
-            if self.slot.get(f) != UNKNOWN {
-                continue;
-            }
             if clear {
                 // Not the reverse edges: those sit with the other vertices (a cache miss
                 // each), whose own box query decides them as cheaply when they are left.
-                self.slot.set(f, ZERO);
+                self.slot.zero_if_unknown(f);
+                continue;
+            }
+            if self.slot.get(f) != UNKNOWN {
                 continue;
             }
             let (s, r) = self.compute(g, keys, u, f);
@@ -498,8 +520,14 @@ mod tests {
                 2 => FIRST,
                 _ => FIRST + u32::try_from((r >> 44) % 100_000).unwrap(),
             };
-            slots.set(e, s);
-            oracle.insert(e, s);
+            if (r >> 60) % 3 == 0 {
+                // The fill of a vertex far from every singularity: known slots stay.
+                slots.zero_if_unknown(e);
+                oracle.entry(e).or_insert(ZERO);
+            } else {
+                slots.set(e, s);
+                oracle.insert(e, s);
+            }
         }
         for e in 0..edges + 5 {
             assert_eq!(

@@ -65,6 +65,20 @@ pub trait BaseGraph<const D: usize> {
     fn locality_len(&self) -> usize {
         self.vertex_count()
     }
+    /// A box (lower and upper corners) holding v and the heads of all its out-edges: the
+    /// edge memo asks once per vertex whether a singularity comes near any of them. By
+    /// default the bounds of those points; the implicit lattice answers from v's cell and
+    /// its moves' reach alone, a box that may be larger (it also holds blocked neighbours).
+    fn neighbourhood_box(&self, v: usize) -> (Point<D>, Point<D>) {
+        let p = self.position(v);
+        let (mut lo, mut hi) = (p, p);
+        for (_, w, _) in self.out_edges(v) {
+            let q = self.position(w);
+            lo = lo.inf(&q);
+            hi = hi.sup(&q);
+        }
+        (lo, hi)
+    }
 }
 
 /// A graph in compressed sparse row form, built from a successor closure in the spirit of

@@ -66,6 +66,8 @@ pub struct GridGraph<const D: usize> {
     tiles: Tiles<D>,
     /// Per axis: its cell count as a divisor, for [`GridGraph::coords`].
     div: [Divisor; D],
+    /// Per axis: the largest offset of a move along it (1 for the `Full` and `Axis` moves).
+    reach: [usize; D],
 }
 
 impl<const D: usize> GridGraph<D> {
@@ -106,6 +108,13 @@ impl<const D: usize> GridGraph<D> {
                 .sum()
         };
         let offsets = neighbour_offsets::<D>(connectivity);
+        let reach: [usize; D] = std::array::from_fn(|k| {
+            offsets
+                .iter()
+                .map(|o| usize::try_from(o[k].unsigned_abs()).unwrap_or(usize::MAX))
+                .max()
+                .unwrap_or(0)
+        });
         let shift: Vec<i64> = offsets.iter().map(flat).collect();
         let weights = offsets
             .iter()
@@ -173,6 +182,7 @@ impl<const D: usize> GridGraph<D> {
             tiles: Tiles::new(cells),
             // (A lattice of no cells never asks for coordinates.)
             div: cells.map(|n| Divisor::new(n.max(1))),
+            reach,
         }
     }
 
@@ -444,6 +454,22 @@ impl<const D: usize> BaseGraph<D> for GridGraph<D> {
     fn locality_index(&self, v: usize) -> usize {
         self.tiles.index(&self.coords(v))
     }
+    /// v's cell ± the moves' reach along each axis, clipped to the lattice, from v's
+    /// coordinates alone: the edge memo asked for the positions of all 26 neighbours in
+    /// 3-D, which took 11 % of a 7.7 M-cell map's k = 10 search (callgrind).
+    fn neighbourhood_box(&self, v: usize) -> (Point<D>, Point<D>) {
+        let c = self.coords(v);
+        let at = |k: usize, i: usize| self.min[k] + (i as f64 + 0.5) * self.h[k];
+        let lo = Point::<D>::from_fn(|k, _| at(k, c[k].saturating_sub(self.reach[k])));
+        let hi = Point::<D>::from_fn(|k, _| {
+            at(
+                k,
+                c[k].saturating_add(self.reach[k])
+                    .min(self.cells[k].saturating_sub(1)),
+            )
+        });
+        (lo, hi)
+    }
     fn locality_len(&self) -> usize {
         self.tiles.len()
     }
@@ -579,6 +605,18 @@ mod tests {
                 assert!(grid.out_edges(w).any(|(f, _, _)| f == r));
             }
             assert_eq!(csr.position(v), grid.position(c));
+            // The box the edge memo queries holds the cell and every head (the CSR
+            // lattice's box is their exact bounds), and lies within one cell of the cell.
+            let (lo, hi) = grid.neighbourhood_box(c);
+            let (exact_lo, exact_hi) = csr.neighbourhood_box(v);
+            let p = grid.position(c);
+            for k in 0..D {
+                assert!(
+                    lo[k] <= exact_lo[k] && exact_hi[k] <= hi[k],
+                    "box of cell {c}"
+                );
+                assert!(p[k] - lo[k] <= 1.0 + 1e-12 && hi[k] - p[k] <= 1.0 + 1e-12);
+            }
         }
     }
 
@@ -797,6 +835,12 @@ impl<const D: usize> BaseGraph<D> for AnyLattice<D> {
         match self {
             AnyLattice::Csr(l) => l.locality_len(),
             AnyLattice::Implicit(g) => g.locality_len(),
+        }
+    }
+    fn neighbourhood_box(&self, v: usize) -> (Point<D>, Point<D>) {
+        match self {
+            AnyLattice::Csr(l) => l.neighbourhood_box(v),
+            AnyLattice::Implicit(g) => g.neighbourhood_box(v),
         }
     }
 }
