@@ -1,10 +1,11 @@
 //! Where the enumerator keeps each (vertex, key) state's id and best cost.
 //!
 //! * [`DenseRows`]: each key id owns a row of state slots and costs over all vertices, cut
-//!   into pages (the whole row on graphs of up to 64 Ki vertices, 64 vertices a page above)
-//!   that take memory only once a state falls in them, so the common relaxation (a
-//!   neighbour already closed or as cheap) is two array reads next to the neighbours'
-//!   entries. Fast, and small while the search's states fill the pages they touch.
+//!   into pages (the whole row on graphs of up to 64 Ki vertices, 64 vertices a page above,
+//!   found through blocks of page numbers) that take memory only once a state falls in
+//!   them, so the common relaxation (a neighbour already closed or as cheap) is a few array
+//!   reads next to the neighbours' entries. Fast, and small while the search's states fill
+//!   the pages they touch.
 //! * [`SparseStates`]: a hash table from (key, vertex) to state id, costs per state: memory
 //!   grows with the states the search creates, whatever the number of keys or vertices (a
 //!   512² map whose paths see a thousand keys). Once it holds many states under few keys it
@@ -52,6 +53,16 @@ pub(crate) const ROW_PAGE_BITS: u32 = 6;
 /// then costs one read that stays in L1.
 pub(crate) const ONE_PAGE_VERTICES: usize = 1 << 16;
 
+/// Paged rows find their pages through two levels: per key, a table of blocks of
+/// 2^`BLOCK_PAGES_BITS` row pages (256 pages, 16 Ki vertices: 1 KiB of page numbers),
+/// each made where states fall. One level — a page number per 64 vertices of every key's
+/// row — took 3.9 MB a key on a 62 M-cell map, which kept searches of tens of keys there
+/// in the hash table.
+const BLOCK_PAGES_BITS: u32 = 8;
+
+/// Bytes of one block of page numbers.
+const BLOCK_BYTES: usize = 4 << BLOCK_PAGES_BITS;
+
 /// The bits a vertex id of a graph of `nv` vertices takes: a page of 2^that holds them all.
 fn vertex_bits(nv: usize) -> u32 {
     nv.max(1).next_power_of_two().trailing_zeros()
@@ -63,13 +74,19 @@ fn vertex_bits(nv: usize) -> u32 {
 /// sparse table exists to avoid (the 512² random map without the tie-break: 564 k keys ×
 /// 4 096 row pages a key, a 289 MB bitset for a search capped at 64 MB, peak RSS 277 MB).
 fn pages_touched(states: &[State], bits: u32) -> usize {
+    touched(states, bits).len()
+}
+
+/// The distinct (key, page) ids of `states` for pages of 2^`bits` vertices (key · 2³² +
+/// page), sorted.
+fn touched(states: &[State], bits: u32) -> Vec<u64> {
     let mut ids: Vec<u64> = states
         .iter()
         .map(|st| (u64::from(st.key) << 32) | u64::from(st.vertex >> bits))
         .collect();
     ids.sort_unstable();
     ids.dedup();
-    ids.len()
+    ids
 }
 
 /// Bytes one state takes in the sparse table besides its slot in the index: its cost.
@@ -128,15 +145,19 @@ pub(crate) trait StateStore {
 }
 
 /// Dense rows, in pages: each key's row over all vertices is cut into pages of
-/// 2^[`PAGE_BITS`] consecutive vertex ids, and a page takes memory only once a state of
-/// that key falls in it. A probe is two array reads (the page table, then the page), and
-/// memory grows with the (key, page) pairs the search touches, not with keys × vertices: a
-/// search on a 7.8 M-cell voxel map whose classes wind around 20 keys holds the pages around
-/// its paths only.
+/// 2^[`ROW_PAGE_BITS`] consecutive vertex ids, and a page takes memory only once a state of
+/// that key falls in it. A probe is three array reads (the key's table of blocks, the
+/// block's page numbers, then the page), and memory grows with the (key, page) pairs the
+/// search touches, not with keys × vertices: a search on a 7.8 M-cell voxel map whose
+/// classes wind around 20 keys holds the pages around its paths only. Whole rows (one page
+/// a key) are one read.
 #[derive(Debug, Default)]
 pub(crate) struct DenseRows {
-    /// Per key, per page of its row: the page's number in `slots` and `costs`, or `NONE`.
+    /// Whole rows: per key, its page's number in `slots` and `costs`, or `NONE`. Paged
+    /// rows: per key, per block of its row, the block's number in `blocks`, or `NONE`.
     table: Vec<u32>,
+    /// Paged rows: per block, the number of each of its pages, or `NONE`.
+    blocks: Vec<u32>,
     pub(crate) slots: Vec<u32>,
     pub(crate) costs: Vec<f64>,
     nv: usize,
@@ -144,7 +165,7 @@ pub(crate) struct DenseRows {
     bits: u32,
     /// Vertices per page: 2^`bits`, or `nv` when a key's row is one page.
     page_len: usize,
-    /// Pages in one key's row.
+    /// Entries of `table` per key: 1 (whole rows) or the blocks of a row.
     ppk: usize,
     /// Whether a key's row is one page (whole rows).
     whole: bool,
@@ -163,6 +184,7 @@ impl DenseRows {
     /// dependent read of the page table (it is one entry a key).
     pub(crate) fn reset(&mut self, nv: usize, whole: bool) {
         self.table.clear();
+        self.blocks.clear();
         self.slots.clear();
         self.costs.clear();
         self.nv = nv;
@@ -173,26 +195,47 @@ impl DenseRows {
         } else {
             (ROW_PAGE_BITS, 1 << ROW_PAGE_BITS)
         };
-        self.ppk = nv.div_ceil(1 << self.bits).max(1);
+        self.ppk = if self.whole {
+            1
+        } else {
+            nv.div_ceil(1 << (self.bits + BLOCK_PAGES_BITS)).max(1)
+        };
         self.budget = None;
     }
 
-    /// Pages in one key's row.
+    /// Entries of the table per key.
     #[inline]
     fn pages_per_key(&self) -> usize {
         self.ppk
     }
 
-    /// The bytes rows of `keys` keys take when they hold the (key, page) pairs `pages`
-    /// (the page table included).
-    pub(crate) fn bytes_with(&self, keys: usize, pages: usize) -> usize {
-        keys.saturating_mul(self.pages_per_key()).saturating_mul(4)
-            + pages.saturating_mul(BYTES_PER_ROW_VERTEX * self.page_len)
+    /// The bytes rows of `keys` keys take when they hold the (key, page) pairs and
+    /// (key, block) pairs `(pages, blocks)` (the tables included).
+    pub(crate) fn bytes_with(&self, keys: usize, (pages, blocks): (usize, usize)) -> usize {
+        let blocks = if self.whole { 0 } else { blocks };
+        keys.saturating_mul(self.pages_per_key())
+            .saturating_mul(4)
+            .saturating_add(pages.saturating_mul(BYTES_PER_ROW_VERTEX * self.page_len))
+            .saturating_add(blocks.saturating_mul(BLOCK_BYTES))
     }
 
-    /// The distinct (key, page) pairs of `states`: what rows holding them would take.
-    pub(crate) fn pages_of(&self, states: &[State]) -> usize {
-        pages_touched(states, self.bits)
+    /// The distinct (key, page) and (key, block) pairs of `states`: what rows holding them
+    /// would take ([`DenseRows::bytes_with`]).
+    pub(crate) fn pages_of(&self, states: &[State]) -> (usize, usize) {
+        let ids = touched(states, self.bits);
+        // Sorted by key, then page: a block's pages are consecutive.
+        let blocks = ids
+            .chunk_by(|a, b| a >> BLOCK_PAGES_BITS == b >> BLOCK_PAGES_BITS)
+            .count();
+        (ids.len(), blocks)
+    }
+
+    /// The (pages, blocks) the rows hold.
+    fn held(&self) -> (usize, usize) {
+        (
+            self.slots.len() / self.page_len,
+            self.blocks.len() >> BLOCK_PAGES_BITS,
+        )
     }
 
     /// The states of the sparse table moved to rows for `keys` keys over `nv` vertices (in
@@ -241,29 +284,33 @@ impl DenseRows {
         if self.table.len() >= n {
             return true;
         }
-        if self.bytes_with(keys, self.slots.len() / self.page_len) > budget {
+        if self.bytes_with(keys, self.held()) > budget {
             return false;
         }
         self.table.resize(n, NONE);
         true
     }
 
-    /// Whether one more page fits `budget` bytes.
+    /// Whether one more page (and the block of page numbers it may need) fits `budget`
+    /// bytes.
     pub(crate) fn page_fits(&self, budget: usize) -> bool {
-        self.bytes() + BYTES_PER_ROW_VERTEX * self.page_len <= budget
+        let block = if self.whole { 0 } else { BLOCK_BYTES };
+        self.bytes() + BYTES_PER_ROW_VERTEX * self.page_len + block <= budget
     }
 
-    /// Bytes held by the rows in use (pages and page tables).
+    /// Bytes held by the rows in use (pages and tables).
     pub(crate) fn bytes(&self) -> usize {
-        self.slots.len() * BYTES_PER_ROW_VERTEX + self.table.len() * 4
+        self.slots.len() * BYTES_PER_ROW_VERTEX + (self.table.len() + self.blocks.len()) * 4
     }
 
     /// Bytes of capacity held.
     pub(crate) fn capacity_bytes(&self) -> usize {
-        self.slots.capacity() * 4 + self.costs.capacity() * 8 + self.table.capacity() * 4
+        self.slots.capacity() * 4
+            + self.costs.capacity() * 8
+            + (self.table.capacity() + self.blocks.capacity()) * 4
     }
 
-    /// Where key `key`'s page table starts in `table`.
+    /// Where key `key`'s entries start in `table`.
     #[inline]
     fn table_start(&self, key: u32) -> usize {
         key as usize * self.pages_per_key()
@@ -275,13 +322,36 @@ impl DenseRows {
         (key as usize + 1) * self.pages_per_key() <= self.table.len()
     }
 
-    /// The index of (row, v) in the pages, allocating its page.
+    /// Where in `blocks` the page number of (row, v) of paged rows is, allocating its
+    /// block.
+    fn block_entry_or_block(&mut self, row: usize, v: usize) -> usize {
+        let t = row + (v >> (self.bits + BLOCK_PAGES_BITS));
+        let mut b = self.table[t];
+        if b == NONE {
+            b = u32::try_from(self.blocks.len() >> BLOCK_PAGES_BITS).unwrap_or(NONE);
+            self.table[t] = b;
+            self.blocks
+                .resize(self.blocks.len() + (1 << BLOCK_PAGES_BITS), NONE);
+        }
+        ((b as usize) << BLOCK_PAGES_BITS) + ((v >> self.bits) & ((1 << BLOCK_PAGES_BITS) - 1))
+    }
+
+    /// The index of (row, v) in the pages, allocating its page (and block).
     fn index_or_page(&mut self, row: usize, v: usize) -> usize {
-        let t = row + (v >> self.bits);
-        let mut p = self.table[t];
+        let at = if self.whole {
+            row
+        } else {
+            self.block_entry_or_block(row, v)
+        };
+        let entries = if self.whole {
+            &mut self.table
+        } else {
+            &mut self.blocks
+        };
+        let mut p = entries[at];
         if p == NONE {
             p = u32::try_from(self.slots.len() / self.page_len).unwrap_or(NONE);
-            self.table[t] = p;
+            entries[at] = p;
             let len = self.slots.len() + self.page_len;
             self.slots.resize(len, NONE);
             self.costs.resize(len, f64::INFINITY);
@@ -313,8 +383,8 @@ impl Probe for SparseAt {
     }
 }
 
-/// A key located in the rows: the start of its page table and, in whole rows, of its one
-/// page ([`NO_PAGE`] if it has none yet, or the rows are paged).
+/// A key located in the rows: the start of its entries in the table and, in whole rows, of
+/// its one page ([`NO_PAGE`] if it has none yet, or the rows are paged).
 #[derive(Clone, Copy)]
 pub(crate) struct DenseRow {
     table: usize,
@@ -341,7 +411,16 @@ impl StateStore for DenseRows {
             let i = row.page + v;
             return DenseAt(i, self.costs[i]);
         }
-        let p = self.table[row.table + (v >> self.bits)];
+        let p = if self.whole {
+            self.table[row.table]
+        } else {
+            let b = self.table[row.table + (v >> (self.bits + BLOCK_PAGES_BITS))];
+            if b == NONE {
+                return DenseAt(NO_PAGE, f64::INFINITY);
+            }
+            let in_block = (v >> self.bits) & ((1 << BLOCK_PAGES_BITS) - 1);
+            self.blocks[((b as usize) << BLOCK_PAGES_BITS) + in_block]
+        };
         if p == NONE {
             return DenseAt(NO_PAGE, f64::INFINITY);
         }
@@ -744,10 +823,33 @@ mod tests {
                 rows.insert(k, v, s, 1.0, &states);
             }
         }
-        // 300 vertices from 1000 span pages 15..=20 (64 vertices each): 6 per key.
-        assert_eq!(rows.pages_of(&states), 30);
-        let tables = 5 * (nv / 64) * 4;
-        assert_eq!(rows.bytes(), tables + 30 * 64 * BYTES_PER_ROW_VERTEX);
+        // 300 vertices from 1000 span pages 15..=20 (64 vertices each): 6 per key, all in
+        // each key's first block (16 Ki vertices).
+        assert_eq!(rows.pages_of(&states), (30, 5));
+        let tables = 5 * (nv / (1 << 14)) * 4;
+        let blocks = 5 * 256 * 4;
+        assert_eq!(
+            rows.bytes(),
+            tables + blocks + 30 * 64 * BYTES_PER_ROW_VERTEX
+        );
+        // The same pages a key apart by more than a block are pages of other blocks.
+        let far: Vec<State> = states
+            .iter()
+            .map(|st| State {
+                vertex: st.vertex + (st.key << 14),
+                ..*st
+            })
+            .collect();
+        assert_eq!(rows.pages_of(&far), (30, 5));
+        let spread: Vec<State> = states
+            .iter()
+            .enumerate()
+            .map(|(i, st)| State {
+                vertex: st.vertex + (u32::from(i % 2 == 1) << 14),
+                ..*st
+            })
+            .collect();
+        assert_eq!(rows.pages_of(&spread), (60, 10));
     }
 
     /// Regression: the (key, page) pairs of the states were counted in a bitset of keys ×

@@ -461,7 +461,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
     /// at most [`ROWS_OVER_TABLE`] times the table's bytes, beyond [`ROWS_SMALL`] at most
     /// [`ROWS_BYTES_PER_STATE`] bytes a state, fit a quarter of `max_bytes` and leave room
     /// for at least as many states: whole rows if they pass (a probe is one array read),
-    /// else rows in pages where its states are (two reads), instead of a hash lookup. On the
+    /// else rows in pages where its states are (three reads), instead of a hash lookup. On the
     /// Warframe map Simple (1.45 M cells, 1 hole) k = 10 stores 10 M states under 10 keys;
     /// all in rows it ran in 13.7 s, all in the table 34.5 s. A search that stays in the
     /// table starts keeping its [`Marks`](crate::state_store::Marks) once they take at most
@@ -493,7 +493,7 @@ impl<'a, const D: usize, G: BaseGraph<D>> ClassEnumerator<'a, D, G> {
         // The pages are counted (a sort of the states' (key, page) ids) only if rows with a
         // page a key would pass: with many keys their page tables alone do not, and that
         // least figure stands for them below.
-        let least = paged.bytes_with(keys, keys);
+        let least = paged.bytes_with(keys, (keys, keys));
         let pages = if passes(least) {
             paged.bytes_with(keys, paged.pages_of(&self.states))
         } else {
