@@ -192,6 +192,42 @@ impl Slots {
         }
     }
 
+    /// [`Slots::zero_if_unknown`] for the edges `first..first + n` (a vertex's edges),
+    /// 32 edges a word of a page at a time.
+    fn zero_unknown_run(&mut self, first: usize, n: usize) {
+        /// The low bit of every 2-bit code of a word.
+        const LOW: u64 = 0x5555_5555_5555_5555;
+        if let Some(run) = self.flat.get_mut(first..first + n) {
+            for slot in run.iter_mut().filter(|s| **s == UNKNOWN) {
+                *slot = ZERO;
+            }
+            return;
+        }
+        let end = first + n;
+        let mut e = first;
+        while e < end {
+            let within = e % PAGE_EDGES;
+            let (word, field) = (within / 32, within % 32);
+            let take = (32 - field).min(end - e);
+            if let Some(Some(page)) = self.pages.get_mut(e / PAGE_EDGES) {
+                let w = page[word];
+                // Codes 00 (unknown) become 01 (zero); the others stay.
+                let unknown = !(w | (w >> 1)) & LOW;
+                let fields = if take == 32 {
+                    LOW
+                } else {
+                    (((1u64 << (2 * take)) - 1) & LOW) << (2 * field)
+                };
+                page[word] = w | (unknown & fields);
+            } else {
+                for f in e..e + take {
+                    self.zero_if_unknown(f);
+                }
+            }
+            e += take;
+        }
+    }
+
     /// Number of edges whose slot is known.
     fn known(&self) -> usize {
         let paged: usize = self
@@ -359,14 +395,20 @@ impl EdgeKeys {
         // All of u's edges at once: one box query decides them when no cone is near (most
         // of a map's vertices), and the search relaxes them all next anyway.
         let (lo, hi) = g.neighbourhood_box(u);
-        let clear = !keys.may_cross_in(&lo, &hi);
-        for (f, _, _) in g.out_edges(u).chain(std::iter::once((e, 0, 0.0))) {
-            if clear {
-                // Not the reverse edges: those sit with the other vertices (a cache miss
-                // each), whose own box query decides them as cheaply when they are left.
-                self.slot.zero_if_unknown(f);
-                continue;
+        if !keys.may_cross_in(&lo, &hi) {
+            // Every edge of u crosses nothing (on an implicit lattice also the move slots of
+            // moves u does not have, which are never asked for). Not the reverse edges:
+            // those sit with the other vertices (a cache miss each), whose own box query
+            // decides them as cheaply when they are left.
+            let run = g.edges(u);
+            self.slot.zero_unknown_run(run.start, run.len());
+            if self.slot.get(e) == UNKNOWN {
+                // (e leaves u, so this is not expected.)
+                self.slot.set(e, ZERO);
             }
+            return;
+        }
+        for (f, _, _) in g.out_edges(u).chain(std::iter::once((e, 0, 0.0))) {
             if self.slot.get(f) != UNKNOWN {
                 continue;
             }
@@ -524,6 +566,14 @@ mod tests {
                 // The fill of a vertex far from every singularity: known slots stay.
                 slots.zero_if_unknown(e);
                 oracle.entry(e).or_insert(ZERO);
+            } else if (r >> 60) % 3 == 1 && (r >> 58) % 2 == 0 {
+                // A vertex's run of edges (26 in 3-D), across words and pages.
+                let n = usize::try_from((r >> 32) % 70).unwrap();
+                let first = e.saturating_sub(n / 2).min(edges - n);
+                slots.zero_unknown_run(first, n);
+                for f in first..first + n {
+                    oracle.entry(f).or_insert(ZERO);
+                }
             } else {
                 slots.set(e, s);
                 oracle.insert(e, s);
@@ -537,9 +587,20 @@ mod tests {
             );
         }
         // Only the touched pages are allocated (3; 6 and 7 either side of 7 · 4096; the
-        // last), and every stored edge of the table counts as known.
-        assert_eq!(slots.pages.iter().flatten().count(), 4);
-        assert_eq!(slots.paged, 4, "the page count kept as pages are made");
+        // last; and those the runs reach into), and every stored edge of the table counts
+        // as known.
+        let touched: std::collections::HashSet<usize> = oracle
+            .keys()
+            .filter(|&&e| e < edges)
+            .map(|&e| e / PAGE_EDGES)
+            .collect();
+        assert!(touched.len() >= 4);
+        assert_eq!(slots.pages.iter().flatten().count(), touched.len());
+        assert_eq!(
+            slots.paged,
+            touched.len(),
+            "the page count kept as pages are made"
+        );
         let inside = oracle.keys().filter(|&&e| e < edges).count();
         assert_eq!(slots.known(), inside);
     }
