@@ -166,8 +166,8 @@ impl Slots {
 
     /// Marks edge `e` as crossing nothing unless its slot is known already: [`Slots::get`]
     /// then [`Slots::set`] in one page lookup, for the memo's fill of a vertex far from
-    /// every singularity (each of its 26 edges in 3-D looked its page up twice: 12 % of a
-    /// 7.7 M-cell voxel map's k = 10 search, callgrind).
+    /// every singularity (each of its 26 edges in 3-D looked its page up twice: about 10 %
+    /// of a 7.7 M-cell voxel map's k = 10 search, callgrind).
     #[inline]
     fn zero_if_unknown(&mut self, e: usize) {
         if let Some(slot) = self.flat.get_mut(e) {
