@@ -5,10 +5,16 @@
 //! ends at once; with the octile distance (lattices beyond the exact table's size) it does
 //! not, and the search floods the start's whole component in every class before it stops:
 //! a 2 108 × 2 048 random map with the goal walled into a 5 × 5 pocket ran 10 M expansions
-//! for 40 s and 1.1 GB without an answer. Searching breadth first from both ends in turn
-//! settles it as soon as the smaller side runs out of vertices.
+//! for 40 s and 1.1 GB without an answer. Searching from both ends in turn settles it as
+//! soon as the smaller side runs out of vertices. Each side visits first the vertex nearest
+//! the other end ([`BaseGraph::octile`]): where the ends are connected that walks towards
+//! it and meets in about the path's length, where a breadth-first search visited the ball
+//! around each end (on the first 300 problems of the 62 M-cell Warframe map DA1, k = 1, the
+//! check took 12 % of the time, perf: a hash insert per vertex of balls of up to 65 k
+//! vertices, most of them asked again at twice the budget).
 
-use std::collections::VecDeque;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 
 use rustc_hash::FxHashSet;
 
@@ -19,15 +25,16 @@ use crate::graph::BaseGraph;
 pub(crate) enum Reach {
     /// A path from the start to the goal exists (over the graph's edges).
     Connected,
-    /// None exists: one side's breadth-first search ran out of vertices.
+    /// None exists: one side's search ran out of vertices.
     Apart,
     /// Neither, within the budget.
     Unknown,
 }
 
-/// Breadth-first searches forward from `start` and backward from `goal` (over
-/// [`BaseGraph::for_each_predecessor`]), the side that has seen fewer vertices first, until they
-/// meet, one runs out, or `budget` vertices have been visited on both sides together.
+/// Searches forward from `start` and backward from `goal` (over
+/// [`BaseGraph::for_each_predecessor`]), each side taking next the vertex it has seen that
+/// is nearest the other end, the side that has seen fewer vertices first, until they meet,
+/// one runs out, or `budget` vertices have been visited on both sides together.
 pub(crate) fn connected<const D: usize, G: BaseGraph<D>>(
     graph: &G,
     start: usize,
@@ -37,13 +44,19 @@ pub(crate) fn connected<const D: usize, G: BaseGraph<D>>(
     if start == goal {
         return Reach::Connected;
     }
+    let ends = [goal, start];
+    // The distance to the other end as its IEEE bits (it is ≥ 0, so they order like it).
+    let near = |side: usize, v: usize| Reverse((graph.octile(v, ends[side]).to_bits(), v));
     let mut seen: [FxHashSet<usize>; 2] =
         [[start].into_iter().collect(), [goal].into_iter().collect()];
-    let mut queue = [VecDeque::from([start]), VecDeque::from([goal])];
+    let mut open = [
+        BinaryHeap::from([near(0, start)]),
+        BinaryHeap::from([near(1, goal)]),
+    ];
     let mut visited = 2;
     while visited < budget {
         let side = usize::from(seen[1].len() < seen[0].len());
-        let Some(v) = queue[side].pop_front() else {
+        let Some(Reverse((_, v))) = open[side].pop() else {
             return Reach::Apart;
         };
         let mut met = false;
@@ -51,7 +64,7 @@ pub(crate) fn connected<const D: usize, G: BaseGraph<D>>(
             if seen[1 - side].contains(&u) {
                 met = true;
             } else if seen[side].insert(u) {
-                queue[side].push_back(u);
+                open[side].push(near(side, u));
                 visited += 1;
             }
         };
