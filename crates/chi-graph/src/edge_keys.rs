@@ -402,9 +402,9 @@ impl EdgeKeys {
             // decides them as cheaply when they are left.
             let run = g.edges(u);
             self.slot.zero_unknown_run(run.start, run.len());
-            if self.slot.get(e) == UNKNOWN {
+            if !run.contains(&e) {
                 // (e leaves u, so this is not expected.)
-                self.slot.set(e, ZERO);
+                self.slot.zero_if_unknown(e);
             }
             return;
         }
